@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.21)
+
+project(
+  exoleg
+  VERSION 0.1.0
+  DESCRIPTION "Knee/ankle dynamics of a 2-DOF lower-limb rehabilitation exoskeleton"
+  LANGUAGES CXX)
+
+include(cmake/prelude.cmake)
+
+# ---- Options ----
+# Tests, benchmarks and tools only when developing exoleg itself (cmake-init's pattern): a parent
+# project that adds exoleg with add_subdirectory or FetchContent builds none of them.
+option(EXOLEG_DEVELOPER_MODE "Build exoleg's tests, benchmarks and tools" OFF)
+option(EXOLEG_BUILD_TOOLS "Build the exoleg command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(EXOLEG_WITH_SUNDIALS "Provide the exoleg::cvode component (SUNDIALS CVODE backend)" OFF)
+option(EXOLEG_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
+
+# ---- The header-only library ----
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_library(exoleg INTERFACE)
+add_library(exoleg::exoleg ALIAS exoleg)
+target_include_directories(
+  exoleg INTERFACE "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+                   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_compile_features(exoleg INTERFACE cxx_std_17)
+target_link_libraries(exoleg INTERFACE Eigen3::Eigen)
+
+include(cmake/components.cmake OPTIONAL)
+
+if(EXOLEG_INSTALL)
+  include(cmake/install-rules.cmake)
+endif()
+
+# ---- Developer targets ----
+if(EXOLEG_DEVELOPER_MODE OR EXOLEG_BUILD_TOOLS)
+  include(cmake/warnings.cmake)
+endif()
+
+if(EXOLEG_BUILD_TOOLS)
+  add_subdirectory(src)
+endif()
+
+if(EXOLEG_DEVELOPER_MODE)
+  enable_testing()
+  add_subdirectory(tests)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,39 @@
+// exoleg: classical fixed-step Runge-Kutta 4 (Hairer, Norsett, Wanner, "Solving Ordinary
+// Differential Equations I", 2nd ed., sec. II.1, Table 1.2).
+//
+// The path that runs inside the motor-controller loop in float: fixed size, allocation-free,
+// noexcept, and free of double literals (every constant is Scalar(...)).
+#pragma once
+
+namespace exoleg {
+
+/// One RK4 step of xdot = f(t, x, u) with the input u held constant over the step (zero-order
+/// hold, as a motor controller applies it).
+/// \param[in] f  callable f(t, x, u) returning dx/dt (same type as x); must be noexcept in
+///               a control loop
+/// \param[in] t  time at the start of the step [s];  \param[in] h step [s]
+/// \param[in] x  state at t;  \param[in] u input held over [t, t + h]
+/// \return the state at t + h
+template <class Scalar, class StateT, class InputT, class F>
+StateT rk4_step(F&& f, const Scalar& t, const StateT& x, const InputT& u,
+                const Scalar& h) noexcept(noexcept(f(t, x, u))) {
+  const Scalar half = h * Scalar(0.5);
+  const StateT k1 = f(t, x, u);
+  const StateT k2 = f(t + half, StateT(x + half * k1), u);
+  const StateT k3 = f(t + half, StateT(x + half * k2), u);
+  const StateT k4 = f(t + h, StateT(x + h * k3), u);
+  return StateT(x + (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4));
+}
+
+/// `steps` RK4 steps of size h from (t, x) with u held; returns the final state.
+template <class Scalar, class StateT, class InputT, class F>
+StateT rk4_integrate(F&& f, Scalar t, StateT x, const InputT& u, const Scalar& h,
+                     int steps) noexcept(noexcept(f(t, x, u))) {
+  for (int i = 0; i < steps; ++i) {
+    x = rk4_step(f, t, x, u, h);
+    t += h;
+  }
+  return x;
+}
+
+}  // namespace exoleg

@@ -1,0 +1,14 @@
+# The `exoleg` command-line tool (desktop, double precision).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+
+# Each subcommand lives in its own cmd_<name>.cpp and registers itself in main.cpp.
+file(GLOB EXOLEG_CLI_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
+add_executable(exoleg_cli main.cpp cli_common.cpp ${EXOLEG_CLI_COMMANDS})
+set_target_properties(exoleg_cli PROPERTIES OUTPUT_NAME exoleg)
+target_link_libraries(exoleg_cli PRIVATE exoleg::exoleg exoleg::warnings CLI11::CLI11
+                                         nlohmann_json::nlohmann_json)
+if(TARGET exoleg::cvode)
+  target_link_libraries(exoleg_cli PRIVATE exoleg::cvode)
+  target_compile_definitions(exoleg_cli PRIVATE EXOLEG_CLI_WITH_CVODE=1)
+endif()

@@ -1,0 +1,140 @@
+#include "cli_common.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+namespace exoleg::cli {
+
+double parse_number(const std::string& text, const std::string& option) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  const bool blank = text.find_first_not_of(" \t") == std::string::npos;
+  if (blank || end == begin || *end != '\0' || errno == ERANGE) {
+    throw UsageError(option + ": '" + text + "' is not a number");
+  }
+  if (!std::isfinite(v)) {
+    throw UsageError(option + ": '" + text + "' is not a finite number");
+  }
+  return v;
+}
+
+std::vector<double> parse_vector(const std::string& text, std::size_t count,
+                                 const std::string& option, const std::string& meaning) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    fields.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (fields.size() != count) {
+    throw UsageError(option + ": expected " + std::to_string(count) + " comma-separated numbers (" +
+                     meaning + "), got " + std::to_string(fields.size()) + " in '" + text + "'");
+  }
+  std::vector<double> out;
+  out.reserve(count);
+  for (const std::string& f : fields) out.push_back(parse_number(f, option));
+  return out;
+}
+
+Eigen::Vector2d parse_vector2(const std::string& text, const std::string& option,
+                              const std::string& meaning) {
+  const std::vector<double> v = parse_vector(text, 2, option, meaning);
+  return {v[0], v[1]};
+}
+
+Eigen::Vector4d parse_vector4(const std::string& text, const std::string& option,
+                              const std::string& meaning) {
+  const std::vector<double> v = parse_vector(text, 4, option, meaning);
+  return {v[0], v[1], v[2], v[3]};
+}
+
+void ModelArgs::add_to(CLI::App& sub) {
+  sub.add_option("--height", height, "Body height H [m], 0.5 to 2.5")->required();
+  sub.add_option("--mass", mass, "Body mass MT [kg], 5 to 300")->required();
+  sub.add_option("--exo-mass-shank", exo_mass_shank,
+                 "Exoskeleton hardware on the shank [kg] (default 0.13: structure only)");
+  sub.add_option("--exo-mass-foot", exo_mass_foot,
+                 "Exoskeleton hardware on the foot [kg] (default 0.70: ankle motor, gear, "
+                 "structure)");
+  sub.add_option("--friction", friction, "Viscous friction b1,b2 [N m s/rad] (default 0.3,0.3)");
+  sub.add_option("--gravity", gravity, "Gravitational acceleration g [m/s^2] (default 9.8)");
+  sub.add_option("--torque-limit", torque_limit,
+                 "Motor peak torque knee,ankle [N m] (default 15,15)");
+}
+
+std::string describe(const Error& e) {
+  // Library field names -> the options a user typed.
+  static const std::map<std::string, std::string> option_of = {
+      {"height", "--height"},
+      {"mass", "--mass"},
+      {"exo_mass_shank", "--exo-mass-shank"},
+      {"exo_mass_foot", "--exo-mass-foot"},
+      {"friction_knee", "--friction (b1)"},
+      {"friction_ankle", "--friction (b2)"},
+      {"gravity", "--gravity"},
+      {"torque_limit_knee", "--torque-limit (knee)"},
+      {"torque_limit_ankle", "--torque-limit (ankle)"},
+  };
+  Error named = e;
+  const auto it = option_of.find(e.field);
+  if (it != option_of.end()) named.field = it->second.c_str();
+  return to_string(named);
+}
+
+Subject<double> ModelArgs::subject() const {
+  const Subject<double> s{parse_number(height, "--height"), parse_number(mass, "--mass")};
+  if (const Error e = validate(s)) throw UsageError(describe(e));
+  return s;
+}
+
+ModelOptions<double> ModelArgs::options() const {
+  ModelOptions<double> o;
+  if (!exo_mass_shank.empty()) {
+    o.hardware.shank_mass = parse_number(exo_mass_shank, "--exo-mass-shank");
+  }
+  if (!exo_mass_foot.empty()) o.hardware.foot_mass = parse_number(exo_mass_foot, "--exo-mass-foot");
+  if (!friction.empty()) {
+    const Eigen::Vector2d b = parse_vector2(friction, "--friction", "b1,b2 in N m s/rad");
+    o.friction_knee = b(0);
+    o.friction_ankle = b(1);
+  }
+  if (!gravity.empty()) o.gravity = parse_number(gravity, "--gravity");
+  if (!torque_limit.empty()) {
+    const Eigen::Vector2d t = parse_vector2(torque_limit, "--torque-limit", "knee,ankle in N m");
+    o.torque_limit_knee = t(0);
+    o.torque_limit_ankle = t(1);
+  }
+  if (const Error e = validate(o)) throw UsageError(describe(e));
+  return o;
+}
+
+Anthropometry<double> ModelArgs::anthropometry() const {
+  const Result<Anthropometry<double>> a = try_anthropometry(subject(), options().hardware);
+  if (!a.ok()) throw UsageError(describe(a.error()));
+  return a.value();
+}
+
+LegModeld ModelArgs::model() const {
+  const Result<LegModeld> m = try_make_leg_model(subject(), options());
+  if (!m.ok()) throw UsageError(describe(m.error()));
+  return m.value();
+}
+
+nlohmann::json to_json(const Eigen::Vector2d& v) { return nlohmann::json::array({v(0), v(1)}); }
+
+nlohmann::json to_json(const Eigen::Vector4d& v) {
+  return nlohmann::json::array({v(0), v(1), v(2), v(3)});
+}
+
+nlohmann::json to_json(const Eigen::Matrix2d& m) {
+  return nlohmann::json::array(
+      {nlohmann::json::array({m(0, 0), m(0, 1)}), nlohmann::json::array({m(1, 0), m(1, 1)})});
+}
+
+}  // namespace exoleg::cli

@@ -1,0 +1,113 @@
+// exoleg params: the subject's segment parameters and the model's coefficients.
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+#include "cli_common.hpp"
+
+namespace exoleg::cli {
+namespace {
+
+nlohmann::json link_json(const LinkSegment<double>& l) {
+  return {{"length", l.length},
+          {"segment_mass", l.segment_mass},
+          {"mass", l.mass},
+          {"com", l.com},
+          {"inertia", l.inertia},
+          {"radius_proximal", l.radius_proximal},
+          {"radius_distal", l.radius_distal}};
+}
+
+void print_table(std::ostream& out, const Anthropometry<double>& a, const LegModeld& m) {
+  const DynamicsCoefficients<double> k = coefficients(m);
+  out << std::fixed;
+  out << "Subject: height " << std::setprecision(3) << a.subject.height << " m, mass "
+      << a.subject.mass << " kg\n";
+  out << "Body density (Drillis & Contini, eq. 4): " << std::setprecision(2) << a.density
+      << " kg/m^3\n\n";
+  out << std::left << std::setw(24) << "" << std::right << std::setw(12) << "shank" << std::setw(12)
+      << "foot" << std::setw(12) << "thigh"
+      << "\n";
+  auto row = [&](const char* name, double s, double f, double t, int prec, bool has_thigh) {
+    out << std::left << std::setw(24) << name << std::right << std::setprecision(prec)
+        << std::setw(12) << s << std::setw(12) << f;
+    if (has_thigh) {
+      out << std::setw(12) << t;
+    } else {
+      out << std::setw(12) << "-";
+    }
+    out << "\n";
+  };
+  row("length [m]", a.shank.length, a.foot.length, a.thigh.length, 4, true);
+  row("segment mass [kg]", a.shank.segment_mass, a.foot.segment_mass, a.thigh.mass, 4, true);
+  row("link mass [kg]", a.shank.mass, a.foot.mass, 0, 4, false);
+  row("centre of mass [m]", a.shank.com, a.foot.com, 0, 4, false);
+  row("inertia (eq. 5) [kg m^2]", a.shank.inertia, a.foot.inertia, 0, 5, false);
+  row("radius proximal [m]", a.shank.radius_proximal, a.foot.radius_proximal,
+      a.thigh.radius_proximal, 4, true);
+  row("radius distal [m]", a.shank.radius_distal, a.foot.radius_distal, a.thigh.radius_distal, 4,
+      true);
+  out << "\nHardware: shank +" << std::setprecision(3) << a.hardware.shank_mass << " kg, foot +"
+      << a.hardware.foot_mass << " kg\n";
+  out << "Friction b1, b2: " << m.friction(0) << ", " << m.friction(1) << " N m s/rad\n";
+  out << "Gravity: " << m.gravity << " m/s^2\n";
+  out << "Torque limit knee, ankle: " << m.torque_limit(0) << ", " << m.torque_limit(1)
+      << " N m\n\n";
+  out << std::setprecision(4);
+  out << "Dynamics (Lagrangian; compare the numbers after the paper's eq. 25):\n";
+  out << "  M11 = " << k.k1 << " + " << k.k2 << " cos(t2)   [kg m^2]\n";
+  out << "  M12 = " << k.k3 << " + " << k.k4 << " cos(t2)   [kg m^2]\n";
+  out << "  M22 = " << k.k5 << "   [kg m^2]\n";
+  out << "  c   = " << k.h << " sin(t2) [-(2 w1 w2 + w2^2), w1^2]   [N m]\n";
+  out << "  G1  = " << k.g1 << " cos(t1) + " << k.g2 << " cos(t1 + t2)   [N m]\n";
+  out << "  G2  = " << k.g2 << " cos(t1 + t2)   [N m]\n";
+}
+
+}  // namespace
+
+void add_params_command(CLI::App& app, Action& action) {
+  auto* sub =
+      app.add_subcommand("params",
+                         "Segment parameters of a subject (paper Table 1, eq. 4-5) and the model's "
+                         "coefficients");
+  auto args = std::make_shared<ModelArgs>();
+  auto json = std::make_shared<bool>(false);
+  args->add_to(*sub);
+  sub->add_flag("--json", *json, "One JSON object on stdout (SI units)");
+  sub->callback([&action, args, json] {
+    action = [args, json](std::ostream& out) {
+      const Anthropometry<double> a = args->anthropometry();
+      const LegModeld m = args->model();
+      if (!*json) {
+        print_table(out, a, m);
+        return;
+      }
+      const DynamicsCoefficients<double> k = coefficients(m);
+      const nlohmann::json j = {
+          {"subject", {{"height", a.subject.height}, {"mass", a.subject.mass}}},
+          {"density", a.density},
+          {"shank", link_json(a.shank)},
+          {"foot", link_json(a.foot)},
+          {"thigh",
+           {{"length", a.thigh.length},
+            {"mass", a.thigh.mass},
+            {"radius_proximal", a.thigh.radius_proximal},
+            {"radius_distal", a.thigh.radius_distal}}},
+          {"friction", to_json(m.friction)},
+          {"gravity", m.gravity},
+          {"torque_limit", to_json(m.torque_limit)},
+          {"coefficients",
+           {{"k1", k.k1},
+            {"k2", k.k2},
+            {"k3", k.k3},
+            {"k4", k.k4},
+            {"k5", k.k5},
+            {"h", k.h},
+            {"g1", k.g1},
+            {"g2", k.g2}}}};
+      out << j.dump(2) << "\n";
+    };
+  });
+}
+
+}  // namespace exoleg::cli

@@ -1,0 +1,68 @@
+// Shared helpers for exoleg's tests: random states and scalar-dependent tolerances.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <random>
+
+#include "exoleg/exoleg.hpp"
+
+namespace exoleg::test {
+
+/// Tolerance for comparing a computed quantity with an independent computation of it
+/// (manif's common_tester.h uses the same idea: float ? 5e-4 : 1e-6 ...).
+template <class Scalar>
+constexpr Scalar tol() {
+  return std::is_same_v<Scalar, float> ? Scalar(2e-4) : Scalar(1e-9);
+}
+
+/// Step for central finite differences: cbrt(eps) balances truncation and rounding.
+template <class Scalar>
+Scalar fd_step() {
+  return std::cbrt(std::numeric_limits<Scalar>::epsilon());
+}
+
+/// Tolerance for central finite differences (error ~ eps^(2/3)).
+template <class Scalar>
+constexpr Scalar fd_tol() {
+  return std::is_same_v<Scalar, float> ? Scalar(2e-2) : Scalar(1e-6);
+}
+
+/// The paper's test-1 subject (1.90 m, 90 kg) with the paper's hardware and friction.
+template <class Scalar>
+LegModel<Scalar> paper_model() {
+  return make_leg_model<double>(Subject<double>{1.90, 90.0}).template cast<Scalar>();
+}
+
+/// Random generator for states inside a physically meaningful box: angles in one turn,
+/// speeds up to 10 rad/s, torques up to the 15 N m limit.
+template <class Scalar>
+struct Sampler {
+  std::mt19937 rng{12345u};
+  Scalar uniform(double lo, double hi) {
+    return static_cast<Scalar>(std::uniform_real_distribution<double>(lo, hi)(rng));
+  }
+  Vector2<Scalar> angles() { return {uniform(-3.14159, 3.14159), uniform(-3.14159, 3.14159)}; }
+  Vector2<Scalar> speeds() { return {uniform(-10, 10), uniform(-10, 10)}; }
+  Vector2<Scalar> torques() { return {uniform(-15, 15), uniform(-15, 15)}; }
+  /// A random subject in the human range, with random hardware.
+  LegModel<Scalar> model() {
+    ModelOptions<double> o;
+    o.hardware.shank_mass = uniform(0, 2);
+    o.hardware.foot_mass = uniform(0, 2);
+    o.friction_knee = uniform(0, 1);
+    o.friction_ankle = uniform(0, 1);
+    return make_leg_model<double>(Subject<double>{uniform(0.5, 2.5), uniform(5, 300)}, o)
+        .template cast<Scalar>();
+  }
+};
+
+/// |a - b| <= tol * max(1, |a|, |b|): relative for large numbers, absolute near zero.
+template <class Scalar>
+bool near(Scalar a, Scalar b, Scalar tolerance) {
+  using std::abs;
+  using std::max;
+  return abs(a - b) <= tolerance * max(Scalar(1), max(abs(a), abs(b)));
+}
+
+}  // namespace exoleg::test
