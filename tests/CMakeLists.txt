@@ -15,8 +15,9 @@ if(TARGET exoleg_cli)
 endif()
 catch_discover_tests(exoleg_tests)
 
-# No-allocation proof in its own executable: it replaces the global operator new.
-add_executable(exoleg_noalloc_tests noalloc/test_noalloc.cpp)
-target_link_libraries(exoleg_noalloc_tests PRIVATE exoleg::exoleg exoleg::warnings
-                                                   Catch2::Catch2WithMain)
-catch_discover_tests(exoleg_noalloc_tests TEST_PREFIX "noalloc: ")
+# Further test programs, each in a sub-folder with its own CMakeLists.txt (noalloc/, ...).
+file(GLOB EXOLEG_TEST_SUBDIRS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt")
+foreach(list_file IN LISTS EXOLEG_TEST_SUBDIRS)
+  get_filename_component(dir "${list_file}" DIRECTORY)
+  add_subdirectory("${dir}")
+endforeach()
