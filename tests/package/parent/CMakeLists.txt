@@ -1,0 +1,15 @@
+# A parent project that adds exoleg's source tree with add_subdirectory: it gets exoleg::exoleg
+# and builds none of exoleg's tests, tools or benchmarks.
+cmake_minimum_required(VERSION 3.21)
+project(exoleg_parent LANGUAGES CXX)
+if(NOT EXOLEG_SOURCE_DIR)
+  message(FATAL_ERROR "pass -DEXOLEG_SOURCE_DIR=<path to exoleg>")
+endif()
+add_subdirectory("${EXOLEG_SOURCE_DIR}" exoleg)
+foreach(t exoleg_tests exoleg_noalloc_tests exoleg_cli exoleg_bench)
+  if(TARGET ${t})
+    message(FATAL_ERROR "add_subdirectory(exoleg) defined the developer target ${t}")
+  endif()
+endforeach()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE exoleg::exoleg)
