@@ -102,6 +102,23 @@ TEST_CASE("The paper's V(1,1) is not the Lagrangian Coriolis term (MODEL.md item
       -2 * h * std::sin(q(1)) * qd(0) * qd(1) - h * std::sin(q(1)) * qd(1) * qd(1);
   CHECK(coriolis(m, q, qd)(0) == Approx(lagrange).epsilon(1e-12));
   CHECK(std::abs(coriolis(m, q, qd)(0) - paper) > 0.5);
+
+  // With the paper's V(1,1) in place of c1, the power balance dE/dt = qd.tau - qd.B.qd fails
+  // (no torque, no friction: the energy would have to stay constant); with exoleg's it holds.
+  LegModeld free = m;
+  free.friction.setZero();
+  auto dEdt = [&](const Eigen::Vector2d& c) {
+    const Eigen::Vector2d qdd =
+        solve_mass_matrix(mass_matrix(free, q), Eigen::Vector2d(-c - gravity(free, q)));
+    const double e = 1e-6;
+    return (total_energy(free, Eigen::Vector2d(q + e * qd), Eigen::Vector2d(qd + e * qdd)) -
+            total_energy(free, Eigen::Vector2d(q - e * qd), Eigen::Vector2d(qd - e * qdd))) /
+           (2 * e);
+  };
+  const Eigen::Vector2d c_exo = coriolis(free, q, qd);
+  const Eigen::Vector2d c_paper(paper, 0.1353 * std::sin(q(1)) * qd(0) * qd(0));
+  CHECK(std::abs(dEdt(c_exo)) < 1e-6);
+  CHECK(std::abs(dEdt(c_paper)) > 0.1);
 }
 
 TEMPLATE_TEST_CASE("G(q) is the gradient of the potential energy", "[dynamics]", float, double) {
