@@ -5,7 +5,9 @@
 
 #include "cli_common.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace exoleg::cli;
   CLI::App app{
       "exoleg: knee/ankle dynamics of a 2-DOF lower-limb rehabilitation exoskeleton\n"
@@ -43,4 +45,15 @@ int main(int argc, char** argv) {
   }
   std::cout << out.str() << std::flush;
   return std::cout ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    // Only a failure to build the command line itself (e.g. out of memory) gets here.
+    return 1;
+  }
 }

@@ -63,7 +63,7 @@ template <class Scalar>
 constexpr Error check_range(const char* field, const Scalar& value, double min, double max,
                             const char* unit) noexcept {
   using std::isfinite;
-  const double v = static_cast<double>(value);
+  const auto v = static_cast<double>(value);
   if (!isfinite(v)) {
     return Error{Errc::not_finite, field, v, min, max, unit};
   }
