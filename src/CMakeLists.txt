@@ -12,3 +12,11 @@ if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_cli PRIVATE exoleg::cvode)
   target_compile_definitions(exoleg_cli PRIVATE EXOLEG_CLI_WITH_CVODE=1)
 endif()
+# `exoleg reproduce` draws its figures with scripts/plot_figures.py: the source tree's copy for
+# a build-tree tool, the installed one (share/exoleg) otherwise.
+target_compile_definitions(
+  exoleg_cli PRIVATE "EXOLEG_PLOT_SCRIPT=\"${PROJECT_SOURCE_DIR}/scripts/plot_figures.py\"")
+if(EXOLEG_INSTALL)
+  install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/plot_figures.py"
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/exoleg")
+endif()

@@ -1,0 +1,32 @@
+# Optional components of exoleg. Included by the top-level CMakeLists.txt (OPTIONAL), before
+# install-rules.cmake.
+#
+# exoleg::cvode: the SUNDIALS CVODE backend of simulate() (include/exoleg/integrators/cvode.hpp),
+# header-only like the rest, linking SUNDIALS 6.4's CVODE, serial vector, dense matrix and dense
+# linear solver. Off unless EXOLEG_WITH_SUNDIALS (the dev and release presets turn it on); the
+# core package configures, builds and installs without SUNDIALS.
+if(EXOLEG_WITH_SUNDIALS)
+  find_package(SUNDIALS 6.4 CONFIG REQUIRED)
+
+  add_library(exoleg_cvode INTERFACE)
+  add_library(exoleg::cvode ALIAS exoleg_cvode)
+  set_target_properties(exoleg_cvode PROPERTIES EXPORT_NAME cvode)
+  target_link_libraries(
+    exoleg_cvode INTERFACE exoleg::exoleg SUNDIALS::cvode SUNDIALS::nvecserial
+                           SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+
+  if(EXOLEG_INSTALL)
+    # Same cache entry as install-rules.cmake (the first definition wins; both agree).
+    set(EXOLEG_CONFIG_DIR "${CMAKE_INSTALL_DATADIR}/exoleg/cmake"
+        CACHE STRING "Install directory of exoleg's CMake package files")
+    install(TARGETS exoleg_cvode EXPORT exolegCvodeTargets)
+    install(
+      EXPORT exolegCvodeTargets
+      NAMESPACE exoleg::
+      FILE exoleg-cvode-targets.cmake
+      DESTINATION "${EXOLEG_CONFIG_DIR}")
+    # find_package(exoleg COMPONENTS cvode) includes this file (exolegConfig.cmake.in).
+    install(FILES "${PROJECT_SOURCE_DIR}/cmake/exoleg-cvode.cmake"
+            DESTINATION "${EXOLEG_CONFIG_DIR}")
+  endif()
+endif()

@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""Draws the figures of `exoleg reproduce` from its CSV files.
+
+Usage: /usr/bin/python3 plot_figures.py --data DIR --out DIR [--only N ...]
+
+Run with Debian's /usr/bin/python3 and python3-matplotlib (not a pyenv `python3`). Every
+figure in FIGURES whose CSV files all exist in --data is drawn as figure_NN.png in --out
+(written to a temporary file and renamed, so a failure never leaves a partial PNG); figures
+whose data are missing are skipped with a note on stderr. To add a figure (e.g. the linear
+model's figures 14-22), make `exoleg reproduce` write its CSV and add a Figure(...) entry.
+
+CSV format (exoleg simulate / reproduce): header t,theta1,omega1,theta2,omega2,tau1,tau2,energy
+in SI units and radians; a sweep file holds its runs one after the other (time restarts at 0).
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+from dataclasses import dataclass
+from typing import Callable, Dict, List
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display: files only
+import matplotlib.pyplot as plt  # noqa: E402
+
+DEG = 180.0 / math.pi
+
+
+def read_runs(path: str) -> List[Dict[str, List[float]]]:
+    """The runs of a CSV file: a new run starts where the time goes back."""
+    runs: List[Dict[str, List[float]]] = []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames is None or "t" not in reader.fieldnames:
+            raise ValueError(f"{path}: no header with a 't' column")
+        last_t = math.inf
+        for row in reader:
+            t = float(row["t"])
+            if t < last_t:  # the first row, or time restarting
+                runs.append({k: [] for k in reader.fieldnames})
+            last_t = t
+            for k in reader.fieldnames:
+                runs[-1][k].append(float(row[k]))
+    if not runs:
+        raise ValueError(f"{path}: no data rows")
+    return runs
+
+
+def degrees(values: List[float]) -> List[float]:
+    return [v * DEG for v in values]
+
+
+def positions(ax, data, subject):
+    run = data[0][0]
+    ax.plot(run["t"], degrees(run["theta1"]), label="theta1 (link 1, shank)")
+    ax.plot(run["t"], degrees(run["theta2"]), label="theta2 (link 2, foot)")
+    ax.set_xlabel("Time [s]")
+    ax.set_ylabel("Position [deg]")
+    ax.legend()
+
+
+def speeds(ax, data, subject):
+    run = data[0][0]
+    ax.plot(run["t"], degrees(run["omega1"]), label="omega1 (link 1, shank)")
+    ax.plot(run["t"], degrees(run["omega2"]), label="omega2 (link 2, foot)")
+    ax.set_xlabel("Time [s]")
+    ax.set_ylabel("Speed [deg/s]")
+    ax.legend()
+
+
+def phase_plane(ax, data, subject):
+    run = data[0][0]
+    ax.plot(degrees(run["theta1"]), degrees(run["omega1"]), label="link 1 (theta1, omega1)")
+    ax.plot(degrees(run["theta2"]), degrees(run["omega2"]), label="link 2 (theta2, omega2)")
+    ax.plot([-90.0, 0.0], [0.0, 0.0], "k.", markersize=10, label="rest (-90, 0) and (0, 0)")
+    ax.set_xlabel("Position [deg]")
+    ax.set_ylabel("Speed [deg/s]")
+    ax.legend()
+
+
+def sweep(column: str, torque: str):
+    def draw(ax, data, subject):
+        for run in data[0]:
+            ax.plot(run["t"], degrees(run[column]), label=f"{torque} = {run[torque][0]:g} N m")
+        ax.set_xlabel("Time [s]")
+        ax.set_ylabel(f"{column} [deg]")
+        ax.legend(fontsize="small", ncol=2)
+
+    return draw
+
+
+@dataclass
+class Figure:
+    number: int
+    csvs: List[str]
+    draw: Callable
+    title: str
+
+
+SUBJECTS = {1: "test 1: 1.90 m, 90 kg", 2: "test 2: 1.70 m, 65 kg", 3: "test 3: 1.50 m, 50 kg"}
+
+FIGURES: List[Figure] = [
+    Figure(5, ["test1_release.csv"], positions, "Non-linear model positions response"),
+    Figure(6, ["test1_release.csv"], speeds, "Non-linear model speed response"),
+    Figure(7, ["test1_release.csv"], phase_plane, "Non-linear model phase plane"),
+    Figure(8, ["test1_knee_sweep.csv"], sweep("theta1", "tau1"),
+           "Link 1 position response (Non-linear)"),
+    Figure(9, ["test1_ankle_sweep.csv"], sweep("theta2", "tau2"),
+           "Link 2 position response (Non-linear)"),
+    Figure(10, ["test2_knee_sweep.csv"], sweep("theta1", "tau1"),
+           "Link 1, test 2 position response (Non-linear)"),
+    Figure(11, ["test2_ankle_sweep.csv"], sweep("theta2", "tau2"),
+           "Link 2, test 2 position response (Non-linear)"),
+    Figure(12, ["test3_knee_sweep.csv"], sweep("theta1", "tau1"),
+           "Link 1, test 3 position response (Non-linear)"),
+    Figure(13, ["test3_ankle_sweep.csv"], sweep("theta2", "tau2"),
+           "Link 2, test 3 position response (Non-linear)"),
+    # The linear model's figures 14-22 go here, e.g.
+    # Figure(14, ["test1_linear_release.csv"], positions, "Linear Model Position response"),
+]
+
+
+def subject_of(csvs: List[str]) -> str:
+    name = csvs[0]
+    if name.startswith("test") and name[4:5].isdigit():
+        return SUBJECTS.get(int(name[4]), "")
+    return ""
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--data", required=True, help="directory with the CSV files")
+    p.add_argument("--out", required=True, help="directory for the PNG files")
+    p.add_argument("--only", type=int, nargs="*", help="figure numbers to draw (default all)")
+    a = p.parse_args()
+    drawn = 0
+    failed = 0
+    for fig in FIGURES:
+        if a.only and fig.number not in a.only:
+            continue
+        paths = [os.path.join(a.data, c) for c in fig.csvs]
+        missing = [c for c, path in zip(fig.csvs, paths) if not os.path.isfile(path)]
+        if missing:
+            print(f"plot_figures: figure {fig.number}: skipped, no {', '.join(missing)}",
+                  file=sys.stderr)
+            continue
+        target = os.path.join(a.out, f"figure_{fig.number:02d}.png")
+        tmp = target + ".tmp.png"
+        try:
+            data = [read_runs(path) for path in paths]
+            f, ax = plt.subplots(figsize=(8, 5))
+            subject = subject_of(fig.csvs)
+            fig.draw(ax, data, subject)
+            ax.set_title(f"Figure {fig.number}. {fig.title}\n({subject}; exoleg, correct model)",
+                         fontsize="medium")
+            ax.grid(True, alpha=0.3)
+            f.tight_layout()
+            f.savefig(tmp, dpi=110)
+            plt.close(f)
+            os.replace(tmp, target)
+            drawn += 1
+        except Exception as e:  # report every figure's problem, then fail
+            failed += 1
+            if os.path.exists(tmp):
+                os.remove(tmp)
+            print(f"plot_figures: figure {fig.number}: {e}", file=sys.stderr)
+    print(f"plot_figures: {drawn} figures written to {a.out}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
