@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# CI check of the simulation area:
+#  1. the core package configures, builds (with the tool) and installs with
+#     EXOLEG_WITH_SUNDIALS=OFF, installs no cvode component, and its tool falls back to RK4;
+#  2. with SUNDIALS, the installed package provides find_package(exoleg COMPONENTS cvode) and a
+#     consumer built against the *installed* exoleg::cvode runs a CVODE simulation.
+# Runs from the repository root after scripts/setup-deps.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+work="build/ci-sim"
+rm -rf "$work"
+mkdir -p "$work"
+
+echo "-- sim: core package without SUNDIALS"
+cmake -S . -B "$work/nosundials" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEXOLEG_WITH_SUNDIALS=OFF \
+  -DEXOLEG_WARNINGS_AS_ERRORS=ON -DCMAKE_INSTALL_PREFIX="$PWD/$work/prefix-core" >/dev/null
+cmake --build "$work/nosundials" -j2
+cmake --install "$work/nosundials" >/dev/null
+if ls "$work"/prefix-core/share/exoleg/cmake | grep -q cvode; then
+  echo "sim: the core install contains cvode files" >&2
+  exit 1
+fi
+exo="$work/prefix-core/bin/exoleg"
+"$exo" simulate --height 1.9 --mass 90 --t-end 1 --dt-out 0.5 --stats > "$work/rk4.csv" 2> "$work/rk4.json"
+grep -q '"method":"rk4"' "$work/rk4.json"
+[ "$(wc -l < "$work/rk4.csv")" -eq 4 ]
+set +e
+"$exo" simulate --height 1.9 --mass 90 --integrator cvode-bdf > /dev/null 2> "$work/no-cvode.err"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "sim: cvode-bdf without SUNDIALS exited $rc, expected 2" >&2; exit 1; }
+grep -q "without SUNDIALS" "$work/no-cvode.err"
+
+echo "-- sim: installed exoleg::cvode component"
+cmake -S . -B "$work/withsundials" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DEXOLEG_WITH_SUNDIALS=ON -DEXOLEG_BUILD_TOOLS=OFF \
+  -DCMAKE_INSTALL_PREFIX="$PWD/$work/prefix-cvode" >/dev/null
+cmake --build "$work/withsundials" -j2
+cmake --install "$work/withsundials" >/dev/null
+cmake -S scripts/ci/consumer_cvode -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$PWD/$work/prefix-cvode" >/dev/null
+cmake --build "$work/consumer" -j2
+"$work/consumer/exoleg_cvode_consumer"
+echo "-- sim: all checks passed"
