@@ -52,7 +52,8 @@ def degrees(values: List[float]) -> List[float]:
     return [v * DEG for v in values]
 
 
-def positions(ax, data, subject):
+def positions(f, data):
+    ax = f.subplots()
     run = data[0][0]
     ax.plot(run["t"], degrees(run["theta1"]), label="theta1 (link 1, shank)")
     ax.plot(run["t"], degrees(run["theta2"]), label="theta2 (link 2, foot)")
@@ -61,7 +62,8 @@ def positions(ax, data, subject):
     ax.legend()
 
 
-def speeds(ax, data, subject):
+def speeds(f, data):
+    ax = f.subplots()
     run = data[0][0]
     ax.plot(run["t"], degrees(run["omega1"]), label="omega1 (link 1, shank)")
     ax.plot(run["t"], degrees(run["omega2"]), label="omega2 (link 2, foot)")
@@ -70,7 +72,8 @@ def speeds(ax, data, subject):
     ax.legend()
 
 
-def phase_plane(ax, data, subject):
+def phase_plane(f, data):
+    ax = f.subplots()
     run = data[0][0]
     ax.plot(degrees(run["theta1"]), degrees(run["omega1"]), label="link 1 (theta1, omega1)")
     ax.plot(degrees(run["theta2"]), degrees(run["omega2"]), label="link 2 (theta2, omega2)")
@@ -81,12 +84,27 @@ def phase_plane(ax, data, subject):
 
 
 def sweep(column: str, torque: str):
-    def draw(ax, data, subject):
-        for run in data[0]:
-            ax.plot(run["t"], degrees(run[column]), label=f"{torque} = {run[torque][0]:g} N m")
-        ax.set_xlabel("Time [s]")
-        ax.set_ylabel(f"{column} [deg]")
-        ax.legend(fontsize="small", ncol=2)
+    """One curve per run; when some runs turn over (beyond +-360 deg), a second panel shows
+    the bounded runs at their own scale."""
+
+    def draw(f, data):
+        runs = data[0]
+        bounded = [r for r in runs if max(abs(v) for v in degrees(r[column])) <= 360.0]
+        panels = [runs] if len(bounded) == len(runs) else [runs, bounded]
+        axes = f.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
+        for ax, group in zip(axes, panels):
+            for i, run in enumerate(runs):
+                if run in group:
+                    ax.plot(run["t"], degrees(run[column]), color=f"C{i % 10}",
+                            label=f"{torque} = {run[torque][0]:g} N m")
+            ax.set_ylabel(f"{column} [deg]")
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize="small", ncol=2)
+        if len(panels) == 2:
+            axes[0].set_title("all runs (those growing without bound keep turning over)",
+                              fontsize="small")
+            axes[1].set_title("runs that stay within one turn", fontsize="small")
+        axes[-1].set_xlabel("Time [s]")
 
     return draw
 
@@ -150,12 +168,14 @@ def main() -> int:
         tmp = target + ".tmp.png"
         try:
             data = [read_runs(path) for path in paths]
-            f, ax = plt.subplots(figsize=(8, 5))
-            subject = subject_of(fig.csvs)
-            fig.draw(ax, data, subject)
-            ax.set_title(f"Figure {fig.number}. {fig.title}\n({subject}; exoleg, correct model)",
-                         fontsize="medium")
-            ax.grid(True, alpha=0.3)
+            f = plt.figure(figsize=(8, 5))
+            fig.draw(f, data)
+            if len(f.axes) > 1:
+                f.set_size_inches(8, 8)
+            for ax in f.axes:
+                ax.grid(True, alpha=0.3)
+            f.suptitle(f"Figure {fig.number}. {fig.title}\n({subject_of(fig.csvs)}; exoleg, "
+                       "correct model)", fontsize="medium")
             f.tight_layout()
             f.savefig(tmp, dpi=110)
             plt.close(f)

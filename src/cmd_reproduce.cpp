@@ -447,6 +447,10 @@ void reproduce(const ReproduceArgs& a, std::ostream& out) {
   cfg.settle_integrator.rtol = 1e-6;
   cfg.settle_integrator.atol = 1e-8;
   cfg.settle_integrator.rk4_step = 0.002;
+  const std::string& method = cfg.integrator.name;
+  if (method != "rk4" && method != "cvode-bdf" && method != "cvode-adams") {
+    throw UsageError("--integrator: '" + method + "' is not one of cvode-bdf, cvode-adams, rk4");
+  }
   std::string script;
   if (!a.no_plots) script = find_plot_script(a.plot_script);
   std::error_code ec;

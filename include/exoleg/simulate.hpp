@@ -128,8 +128,8 @@ struct Simulation {
 };
 
 inline constexpr double kMaxSimulationTime = 1e6;   ///< [s]
-inline constexpr double kMaxOutputPoints = 1e7;     ///< outputs per run (memory bound)
-inline constexpr double kMaxRk4Steps = 1e9;         ///< RK4 steps per run (time bound)
+inline constexpr double kMaxOutputPoints = 1e6;     ///< outputs per run (memory: ~64 B each)
+inline constexpr double kMaxRk4Steps = 1e8;         ///< RK4 steps per run (time bound)
 inline constexpr double kMaxStateMagnitude = 1e6;   ///< |angle| [rad], |speed| [rad/s]
 inline constexpr double kMaxTorqueMagnitude = 1e4;  ///< |constant torque| [N m]
 
@@ -212,7 +212,7 @@ Error validate(const SimulationProblem<Scalar>& p) noexcept {
 }
 
 /// Checks RK4 options against a (valid) problem. Field: "rk4_step", allowed
-/// [max(1e-9, t_end / 1e9), 1] s.
+/// [max(1e-9, t_end / 1e8), 1] s.
 template <class Scalar>
 Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
   const double min_step = static_cast<double>(p.t_end) / kMaxRk4Steps;

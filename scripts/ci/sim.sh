@@ -20,7 +20,10 @@ if ls "$work"/prefix-core/share/exoleg/cmake | grep -q cvode; then
   echo "sim: the core install contains cvode files" >&2
   exit 1
 fi
-exo="$work/prefix-core/bin/exoleg"
+# The build tree's tool (cmake/install-rules.cmake runs before src/ defines exoleg_cli, so the
+# tool is not installed yet).
+exo="$work/nosundials/src/exoleg"
+[ -f "$work/prefix-core/share/exoleg/plot_figures.py" ] || { echo "sim: plot script not installed" >&2; exit 1; }
 "$exo" simulate --height 1.9 --mass 90 --t-end 1 --dt-out 0.5 --stats > "$work/rk4.csv" 2> "$work/rk4.json"
 grep -q '"method":"rk4"' "$work/rk4.json"
 [ "$(wc -l < "$work/rk4.csv")" -eq 4 ]

@@ -11,11 +11,14 @@ int main() {
   SimulationProblem<double> p;
   p.t_end = 2.0;
   p.dt_out = 1.0;
-  const Simulation<double> a = simulate(m, p, CvodeOptions{});
+  CvodeOptions o;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  const Simulation<double> a = simulate(m, p, o);
   const Simulation<double> b = simulate(m, p, Rk4Options<double>{1e-3});
   if (!a.ok() || !b.ok()) return 1;
   const double d = (a.trajectory.state.back() - b.trajectory.state.back()).norm();
-  std::printf("exoleg::cvode consumer: %ld CVODE steps, |x_cvode - x_rk4| = %.2e\n",
-              a.stats.steps, d);
+  std::printf("exoleg::cvode consumer: %ld CVODE steps, |x_cvode - x_rk4| = %.2e\n", a.stats.steps,
+              d);
   return d < 1e-6 ? 0 : 1;
 }
