@@ -18,6 +18,8 @@ int run(int argc, char** argv) {
   Action action;
   add_params_command(app, action);
   add_eval_command(app, action);
+  add_simulate_command(app, action);
+  add_reproduce_command(app, action);
 
   try {
     app.parse(argc, argv);
