@@ -22,7 +22,3 @@ install(FILES "${PROJECT_BINARY_DIR}/exolegConfig.cmake"
 # pkg-config: the include directory is relative to the prefix the .pc file is found under.
 configure_file("${PROJECT_SOURCE_DIR}/cmake/exoleg.pc.in" "${PROJECT_BINARY_DIR}/exoleg.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/exoleg.pc" DESTINATION "${CMAKE_INSTALL_DATADIR}/pkgconfig")
-
-if(EXOLEG_BUILD_TOOLS AND TARGET exoleg_cli)
-  install(TARGETS exoleg_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
-endif()

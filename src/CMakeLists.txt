@@ -20,3 +20,7 @@ if(EXOLEG_INSTALL)
   install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/plot_figures.py"
           DESTINATION "${CMAKE_INSTALL_DATADIR}/exoleg")
 endif()
+
+if(EXOLEG_INSTALL)
+  install(TARGETS exoleg_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endif()
