@@ -1,0 +1,159 @@
+// exoleg control: gravity compensation, joint PD plus gravity compensation (with optional
+// integral action and anti-windup), and computed torque.
+//
+// Every controller holds the model it *believes in* (`LegModel`, possibly not the real leg's)
+// and has the same tick interface:
+//
+//   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
+//                          const Scalar& dt) noexcept;   // x measured, dt = sample period [s]
+//   void reset() noexcept;                               // clears internal state (integrators)
+//
+// The returned torque is always saturated to the believed model's torque_limit (15 N m per
+// joint by default, paper section 3.1). The paper names these controllers as its future work
+// (sections 1 and 6); the laws are the textbook ones of Spong, Hutchinson, Vidyasagar, "Robot
+// Modeling and Control", 2nd ed., ch. 9 (PD with gravity compensation, sec. 9.3; inverse
+// dynamics / computed torque, sec. 9.4).
+//
+// Fixed size, allocation-free, noexcept, free of double arithmetic.
+#pragma once
+
+#include "exoleg/control/types.hpp"
+
+namespace exoleg::control {
+
+/// Gravity (and optionally viscous friction) compensation: tau = G(q) [+ B qd], with G and B of
+/// the believed model (paper eq. 20 G(1,1), G(2,1); eq. 11 with theta_dot). It ignores the
+/// reference: the leg is made weightless and a therapist (or the patient) moves it.
+template <class Scalar>
+class GravityCompensation {
+ public:
+  explicit GravityCompensation(const LegModel<Scalar>& model,
+                               bool compensate_friction = false) noexcept
+      : model_(model), friction_(compensate_friction) {}
+
+  /// \param[in] x measured state [rad, rad/s, rad, rad/s]; ref, dt unused
+  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
+                         const Scalar& /*dt*/) noexcept {
+    Vector2<Scalar> tau = gravity(model_, angles(x));
+    if (friction_) tau += friction(model_, velocities(x));
+    return saturate(tau, model_.torque_limit);
+  }
+  void reset() noexcept {}
+  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
+
+ private:
+  LegModel<Scalar> model_;
+  bool friction_;
+};
+
+/// Gains of the PD + gravity controller. Defaults tuned for an adult leg (shank inertia about
+/// the knee ~1 kg m^2, foot about the ankle ~0.06 kg m^2): knee about 10 rad/s, ankle about
+/// 13 rad/s natural frequency, both near 0.6 damping ratio.
+template <class Scalar>
+struct PdGains {
+  Vector2<Scalar> kp = Vector2<Scalar>(Scalar(100), Scalar(10));  ///< [N m/rad]
+  Vector2<Scalar> kd = Vector2<Scalar>(Scalar(12), Scalar(0.8));  ///< [N m s/rad]
+  /// Integral gain [N m/(rad s)]; zero (default) disables the integrator.
+  Vector2<Scalar> ki = Vector2<Scalar>::Zero();
+
+  template <class Other>
+  [[nodiscard]] PdGains<Other> cast() const noexcept {
+    return PdGains<Other>{kp.template cast<Other>(), kd.template cast<Other>(),
+                          ki.template cast<Other>()};
+  }
+};
+
+/// Joint PD plus gravity compensation (Spong et al. sec. 9.3; Takegaki & Arimoto 1981):
+///   tau = G(q) + Kp (q_ref - q) + Kd (qd_ref - qd) [+ Ki integral(q_ref - q) dt].
+/// With the believed model equal to the real one, a set point is reached with zero steady-state
+/// error (Lyapunov function 1/2 qd'M qd + 1/2 e'Kp e). With a wrong model the error is bounded
+/// by Kp^-1 |G_real - G_model|; the optional integrator removes it.
+///
+/// Anti-windup: the integrator is frozen on a joint whose torque is saturated in the direction
+/// the error would push it (conditional integration, Astrom & Hagglund, "Advanced PID
+/// Control", 2006, sec. 3.5), and its contribution is clamped to the torque limit.
+template <class Scalar>
+class PdGravity {
+ public:
+  explicit PdGravity(const LegModel<Scalar>& model,
+                     const PdGains<Scalar>& gains = PdGains<Scalar>{}) noexcept
+      : model_(model), gains_(gains) {}
+
+  /// \param[in] x measured state; ref reference; dt sample period [s] (used by the integrator)
+  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
+                         const Scalar& dt) noexcept {
+    const Vector2<Scalar> e = ref.q - angles(x);
+    const Vector2<Scalar> ed = ref.qd - velocities(x);
+    const Vector2<Scalar> base =
+        gravity(model_, angles(x)) + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
+    Command<Scalar> c = saturate(Vector2<Scalar>(base + integral_), model_.torque_limit);
+    for (int i = 0; i < 2; ++i) {
+      if (!(gains_.ki(i) > Scalar(0))) continue;
+      const bool bit = (c.saturated & (i == 0 ? kKneeSaturated : kAnkleSaturated)) != 0;
+      const Scalar push = gains_.ki(i) * e(i) * dt;
+      // Integrate unless saturated and the integration would drive further into the limit.
+      if (!bit || (push * c.requested(i) < Scalar(0))) {
+        Scalar next = integral_(i) + push;
+        const Scalar lim = model_.torque_limit(i);
+        next = next > lim ? lim : (next < -lim ? -lim : next);
+        integral_(i) = next == next ? next : Scalar(0);
+      }
+    }
+    return c;
+  }
+  /// Clears the integrator.
+  void reset() noexcept { integral_.setZero(); }
+  [[nodiscard]] const Vector2<Scalar>& integral() const noexcept { return integral_; }
+  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
+  [[nodiscard]] const PdGains<Scalar>& gains() const noexcept { return gains_; }
+
+ private:
+  LegModel<Scalar> model_;
+  PdGains<Scalar> gains_;
+  Vector2<Scalar> integral_ = Vector2<Scalar>::Zero();  ///< integral term [N m]
+};
+
+/// Gains of the computed-torque controller, in acceleration units: each joint's error obeys
+/// e'' + kd e' + kp e = 0 when the model is exact. Defaults: 20 rad/s natural frequency,
+/// critically damped (kp = 400 1/s^2, kd = 40 1/s).
+template <class Scalar>
+struct ComputedTorqueGains {
+  Vector2<Scalar> kp = Vector2<Scalar>(Scalar(400), Scalar(400));  ///< [1/s^2]
+  Vector2<Scalar> kd = Vector2<Scalar>(Scalar(40), Scalar(40));    ///< [1/s]
+
+  template <class Other>
+  [[nodiscard]] ComputedTorqueGains<Other> cast() const noexcept {
+    return ComputedTorqueGains<Other>{kp.template cast<Other>(), kd.template cast<Other>()};
+  }
+};
+
+/// Computed torque / inverse dynamics control (Spong et al. sec. 9.4):
+///   tau = M(q) (qdd_ref + Kp (q_ref - q) + Kd (qd_ref - qd)) + c(q, qd) + G(q) + B qd
+/// with M, c, G, B of the believed model (paper eq. 18-20 with the Lagrangian Coriolis term,
+/// MODEL.md item 2). With an exact model and no saturation the closed loop is linear and
+/// decoupled.
+template <class Scalar>
+class ComputedTorque {
+ public:
+  explicit ComputedTorque(const LegModel<Scalar>& model, const ComputedTorqueGains<Scalar>& gains =
+                                                             ComputedTorqueGains<Scalar>{}) noexcept
+      : model_(model), gains_(gains) {}
+
+  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
+                         const Scalar& /*dt*/) noexcept {
+    const Vector2<Scalar> q = angles(x);
+    const Vector2<Scalar> qd = velocities(x);
+    const Vector2<Scalar> v =
+        ref.qdd + gains_.kp.cwiseProduct(ref.q - q) + gains_.kd.cwiseProduct(ref.qd - qd);
+    return saturate(inverse_dynamics(model_, q, qd, v), model_.torque_limit);
+  }
+  void reset() noexcept {}
+  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
+  [[nodiscard]] const ComputedTorqueGains<Scalar>& gains() const noexcept { return gains_; }
+
+ private:
+  LegModel<Scalar> model_;
+  ComputedTorqueGains<Scalar> gains_;
+};
+
+}  // namespace exoleg::control
