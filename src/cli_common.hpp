@@ -78,5 +78,6 @@ void add_params_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_reproduce_command(CLI::App& app, Action& action);
+void add_control_command(CLI::App& app, Action& action);
 
 }  // namespace exoleg::cli

@@ -20,6 +20,7 @@ int run(int argc, char** argv) {
   add_eval_command(app, action);
   add_simulate_command(app, action);
   add_reproduce_command(app, action);
+  add_control_command(app, action);
 
   try {
     app.parse(argc, argv);
