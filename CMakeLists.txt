@@ -15,6 +15,7 @@ option(EXOLEG_DEVELOPER_MODE "Build exoleg's tests, benchmarks and tools" OFF)
 option(EXOLEG_BUILD_TOOLS "Build the exoleg command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(EXOLEG_WITH_SUNDIALS "Provide the exoleg::cvode component (SUNDIALS CVODE backend)" OFF)
 option(EXOLEG_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
+option(EXOLEG_BUILD_FIRMWARE "Build the STM32F405 firmware images (cross toolchain only)" OFF)
 
 # ---- The header-only library ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -40,6 +41,10 @@ endif()
 
 if(EXOLEG_BUILD_TOOLS)
   add_subdirectory(src)
+endif()
+
+if(EXOLEG_BUILD_FIRMWARE)
+  add_subdirectory(firmware)
 endif()
 
 if(EXOLEG_DEVELOPER_MODE)

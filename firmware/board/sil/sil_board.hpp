@@ -1,0 +1,19 @@
+// exoleg firmware: the SIL board. The "current loop" is a command mailbox that the virtual leg
+// reads; output goes through semihosting; the fault hooks of board_hooks.hpp exit QEMU.
+#pragma once
+
+#include "board/sil/line.hpp"
+#include "board/sil/semihosting.hpp"
+
+namespace exoleg::fw::sil {
+
+/// The SIL board's current-loop command [knee, ankle] [N m] (what the motors would get).
+struct CurrentLoopCommand {
+  volatile float torque[2];
+};
+extern CurrentLoopCommand g_current_loop;
+
+/// Prints one line through semihosting.
+inline void print(Line& line) noexcept { semihost::write(line.finish()); }
+
+}  // namespace exoleg::fw::sil

@@ -1,0 +1,26 @@
+// exoleg firmware: instruction counting with TIM2.
+//
+// Under QEMU's netduinoplus2 the STM32F405 timers run at 1 GHz of virtual time, and with
+// `-icount shift=0` every instruction advances virtual time by exactly 1 ns: TIM2 (32-bit,
+// prescaler 0) then counts one per executed instruction, exactly and repeatably. On the real
+// chip the same code counts timer clocks (84 MHz), a time measurement instead.
+#pragma once
+
+#include <cstdint>
+
+#include "board/stm32f405/registers.hpp"
+
+namespace exoleg::fw {
+
+inline void cycle_counter_start() noexcept {
+  reg::at(reg::kRccApb1enr) |= reg::kRccApb1Tim2;
+  reg::at(reg::kTim2 + reg::kTimCr1) = 0u;
+  reg::at(reg::kTim2 + reg::kTimPsc) = 0u;
+  reg::at(reg::kTim2 + reg::kTimArr) = 0xFFFFFFFFu;
+  reg::at(reg::kTim2 + reg::kTimEgr) = 1u;  // load the prescaler, counter to 0
+  reg::at(reg::kTim2 + reg::kTimCr1) = 1u;  // CEN
+}
+
+inline std::uint32_t cycle_counter_read() noexcept { return reg::at(reg::kTim2 + reg::kTimCnt); }
+
+}  // namespace exoleg::fw

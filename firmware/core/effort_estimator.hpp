@@ -1,0 +1,74 @@
+// exoleg firmware: one-step RK4 prediction of the leg and the patient's own torque (effort).
+//
+// Each tick the model predicts where last tick's state goes under last tick's commanded
+// torque (one RK4 step of the float LegModel). The patient's torque tau_p is what the model
+// misses: M(q) qdd = tau_cmd + tau_p - c - G - B qd, so over one tick
+//   tau_p ~= M(q_{k-1}) (qd_meas,k - qd_pred,k) / dt,
+// low-pass filtered because the difference of two velocities over 1 ms amplifies the angle
+// quantization (float: ulp(pi) / dt^2 ~ 0.2 N m per kg m^2 at 1 kHz; a 14-bit encoder is worse).
+// The measured velocity is the raw backward difference, which lags by dt/2; the prediction
+// starts from it, so both sides carry the same lag and it cancels to first order.
+#pragma once
+
+#include "exoleg/dynamics_kernel.hpp"
+
+namespace exoleg::fw {
+
+template <class Scalar, class Trig>
+class EffortEstimator {
+ public:
+  /// \param[in] dt tick period [s]; alpha low-pass coefficient in (0, 1]
+  EffortEstimator(const DynamicsKernel<Scalar, Trig>& dynamics, const Scalar& dt,
+                  const Scalar& alpha) noexcept
+      : dyn_(dynamics), dt_(dt), inv_dt_(Scalar(1) / dt), alpha_(alpha) {}
+
+  void reset() noexcept {
+    have_prediction_ = false;
+    effort_.setZero();
+  }
+
+  /// Predicts the state one tick after x [rad, rad/s] under torque u [N m] (one RK4 step).
+  void predict(const State<Scalar>& x, const Vector2<Scalar>& u) noexcept {
+    x_from_ = x;
+    x_pred_ = dyn_.rk4_step(x, u, dt_);
+    have_prediction_ = true;
+  }
+
+  /// Compares the measured velocity qd [rad/s] with the last prediction; returns the filtered
+  /// effort [knee, ankle] [N m].
+  const Vector2<Scalar>& update(const Vector2<Scalar>& qd) noexcept {
+    if (!have_prediction_) return effort_;
+    const Vector2<Scalar> dv(qd(0) - x_pred_(1), qd(1) - x_pred_(3));
+    const Scalar c2 = cos_theta2_of(x_from_);
+    const DynamicsCoefficients<Scalar>& k = dyn_.coef;
+    const Scalar m11 = k.k1 + k.k2 * c2;
+    const Scalar m12 = k.k3 + k.k4 * c2;
+    const Vector2<Scalar> raw((m11 * dv(0) + m12 * dv(1)) * inv_dt_,
+                              (m12 * dv(0) + k.k5 * dv(1)) * inv_dt_);
+    effort_ += alpha_ * (raw - effort_);
+    return effort_;
+  }
+
+  [[nodiscard]] const State<Scalar>& prediction() const noexcept { return x_pred_; }
+  [[nodiscard]] bool has_prediction() const noexcept { return have_prediction_; }
+  [[nodiscard]] const Vector2<Scalar>& effort() const noexcept { return effort_; }
+
+ private:
+  static Scalar cos_theta2_of(const State<Scalar>& x) noexcept {
+    Scalar s;
+    Scalar c;
+    Trig::sincos(x(2), s, c);
+    return c;
+  }
+
+  DynamicsKernel<Scalar, Trig> dyn_;
+  Scalar dt_;
+  Scalar inv_dt_;
+  Scalar alpha_;
+  bool have_prediction_ = false;
+  State<Scalar> x_from_ = State<Scalar>::Zero();
+  State<Scalar> x_pred_ = State<Scalar>::Zero();
+  Vector2<Scalar> effort_ = Vector2<Scalar>::Zero();
+};
+
+}  // namespace exoleg::fw

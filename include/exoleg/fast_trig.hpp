@@ -1,0 +1,90 @@
+// exoleg: trigonometry policies for the dynamics kernel (opt-in fast path for the firmware).
+//
+// `StdTrig` calls std::sin/std::cos (the library's default behaviour). `FastTrig` evaluates sin
+// and cos of one angle together: Cody-Waite reduction by multiples of pi/2 in three parts, then
+// the minimax polynomials of Cephes' sinf/cosf on [-pi/4, pi/4] (S. L. Moshier, "Methods and
+// Programs for Mathematical Functions", 1989, ch. 6; coefficients of cephes/single/sinf.c).
+// Accuracy: the polynomials are single-precision accurate (|error| < 2e-7 absolute against
+// double for |x| <= kFastTrigMaxArg, tested in tests/firmware/test_fast_trig.cpp), also when
+// Scalar is double: FastTrig is a float policy. Outside that range, and for NaN/infinity, it
+// falls back to std::sin/std::cos, so it is correct over the whole range of the scalar.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace exoleg {
+
+/// sin and cos of one angle through the standard library (the reference behaviour).
+struct StdTrig {
+  /// Whether DynamicsKernel::rk4_step may derive the later stages' trigonometry from the first.
+  static constexpr bool kAnchoredSteps = false;
+  template <class Scalar>
+  static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
+    using std::cos;
+    using std::sin;
+    s = sin(x);
+    c = cos(x);
+  }
+};
+
+/// Largest |x| [rad] the fast path reduces exactly: k = round(x / (pi/2)) stays below 2^13, so
+/// k times each part of the three-part pi/2 (at most 11 significant bits each) is exact in float.
+inline constexpr double kFastTrigMaxArg = 8192.0;
+
+/// sin and cos of one angle by one range reduction and two short polynomials (~30 instructions
+/// on a Cortex-M4F, against ~90 for each of sinf and cosf of newlib).
+struct FastTrig {
+  static constexpr bool kAnchoredSteps = true;
+  template <class Scalar>
+  static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
+    using std::abs;
+    // Also false for NaN: NaN and infinities take the std path (which returns NaN).
+    if (!(abs(x) <= Scalar(kFastTrigMaxArg))) {
+      StdTrig::sincos(x, s, c);
+      return;
+    }
+    // k = round(x / (pi/2)): adding and subtracting 1.5 * 2^(p-1) (p = mantissa digits: 2^23
+    // for float, 2^52 for double) rounds to the nearest integer for |y| < 2^(p-2), in the
+    // default round-to-nearest mode (two instructions, no branch). Needs strict IEEE
+    // evaluation: never build this with -ffast-math, which would fold it away.
+    const Scalar magic =
+        Scalar(1.5) * Scalar(std::uint64_t{1} << (std::numeric_limits<Scalar>::digits - 1));
+    const Scalar y = x * Scalar(0.636619772367581343);
+    const Scalar kf = (y + magic) - magic;
+    const std::int32_t k = static_cast<std::int32_t>(kf);
+    // pi/2 = 1.5703125 + 4.837512969970703125e-4 + 7.54978995489188216e-8 (Cephes DP1..DP3 x 2)
+    const Scalar r = ((x - kf * Scalar(1.5703125)) - kf * Scalar(4.837512969970703125e-4)) -
+                     kf * Scalar(7.54978995489188216e-8);
+    const Scalar z = r * r;
+    const Scalar sr = r + r * z *
+                              ((Scalar(-1.9515295891e-4) * z + Scalar(8.3321608736e-3)) * z -
+                               Scalar(1.6666654611e-1));
+    const Scalar cr = Scalar(1) - Scalar(0.5) * z +
+                      z * z *
+                          ((Scalar(2.443315711809948e-5) * z - Scalar(1.388731625493765e-3)) * z +
+                           Scalar(4.166664568298827e-2));
+    // Quadrant k mod 4 (the unsigned conversion is modulo 2^32, so negative k works).
+    switch (static_cast<std::uint32_t>(k) & 3u) {
+      case 0u:
+        s = sr;
+        c = cr;
+        break;
+      case 1u:
+        s = cr;
+        c = -sr;
+        break;
+      case 2u:
+        s = -sr;
+        c = -cr;
+        break;
+      default:
+        s = -cr;
+        c = sr;
+        break;
+    }
+  }
+};
+
+}  // namespace exoleg

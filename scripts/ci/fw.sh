@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# CI for the firmware (issue 6): cross build, the SIL session and the fault-injection images
+# under QEMU, the comparison with the host's double-precision run, the no-heap link check, and
+# the measured report (scripts/firmware-report).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+scripts/setup-deps fw
+
+echo "-- firmware: cross build (preset firmware)"
+cmake --preset firmware >/dev/null
+cmake --build --preset firmware
+
+echo "-- firmware: host reference (double, the library's dynamics and rk4_step)"
+cmake --preset dev >/dev/null
+cmake --build --preset dev --target exoleg_fw_host_reference
+host=build/dev/tests/firmware/exoleg_fw_host_reference
+images=build/firmware/firmware
+out=build/firmware/sil-output
+mkdir -p "$out"
+qemu=(qemu-system-arm -M netduinoplus2 -display none -monitor none -serial none
+      -semihosting-config enable=on,target=native -icount shift=0 -kernel)
+
+run_image() {  # image expected_exit_code
+  local rc=0
+  timeout 300 "${qemu[@]}" "$images/$1.elf" 2>"$out/$1.txt" || rc=$?
+  grep '^S \|^F ' "$out/$1.txt" | sed "s/^/   $1: /" || true
+  if [ "$rc" -ne "$2" ]; then
+    echo "FAIL: $1 exited $rc, expected $2" >&2
+    exit 1
+  fi
+  echo "   $1: exit code $rc (expected $2) ok"
+}
+
+echo "-- firmware: SIL session and fault injection under QEMU"
+run_image exoleg_fw_sil 0
+run_image exoleg_fw_sil_nan 1
+run_image exoleg_fw_sil_range 2
+run_image exoleg_fw_sil_stuck 3
+run_image exoleg_fw_sil_cpu_fault 5
+grep -q '^F cpu_fault torque_after_handler 0.000000 0.000000$' "$out/exoleg_fw_sil_cpu_fault.txt" ||
+  { echo "FAIL: the CPU fault handler did not zero the torque" >&2; exit 1; }
+
+echo "-- firmware: trace against the host (tolerances in docs/firmware.md)"
+for pair in "exoleg_fw_sil 0" "exoleg_fw_sil_nan 1" "exoleg_fw_sil_range 2" "exoleg_fw_sil_stuck 3"; do
+  set -- $pair
+  rc=0
+  "$host" "$2" >"$out/host_$2.txt" || rc=$?
+  [ "$rc" -eq "$2" ] || { echo "FAIL: host reference $2 exited $rc" >&2; exit 1; }
+  echo "   $1 vs host injection $2"
+  /usr/bin/python3 firmware/tools/compare_trace.py "$out/$1.txt" "$out/host_$2.txt"
+done
+
+echo "-- firmware: no heap (an image that calls malloc must not link)"
+if cmake --build --preset firmware --target exoleg_fw_malloc_probe >"$out/malloc_probe.log" 2>&1; then
+  echo "FAIL: exoleg_fw_malloc_probe linked: there is a heap" >&2
+  exit 1
+fi
+grep -q "undefined reference to \`_sbrk'" "$out/malloc_probe.log" ||
+  { echo "FAIL: malloc probe failed for another reason:" >&2; tail -5 "$out/malloc_probe.log" >&2; exit 1; }
+echo "   malloc probe: link fails with an undefined _sbrk, as it must"
+
+echo "-- firmware: report"
+report=$(scripts/firmware-report)
+echo "$report"
+/usr/bin/python3 - "$report" <<'PY'
+import json, sys
+r = json.loads(sys.argv[1])
+problems = []
+if r["forbidden_symbols"]:
+    problems.append("forbidden symbols reachable: %s" % r["forbidden_symbols"])
+if r["sil_exit_code"] != 0:
+    problems.append("SIL exit code %d" % r["sil_exit_code"])
+for key in ("text", "data", "bss", "stack_tick", "rk4_step_instructions",
+            "controller_instructions", "tick_instructions"):
+    if not isinstance(r[key], int) or r[key] <= 0:
+        problems.append("%s not measured" % key)
+# Targets are reported, not enforced, except the hard ones: no heap, flash and RAM budgets.
+if r["details"]["flash_bytes"] > 32 * 1024:
+    problems.append("flash %d > 32 KB" % r["details"]["flash_bytes"])
+if r["details"]["static_ram_bytes"] > 4 * 1024:
+    problems.append("static RAM %d > 4 KB" % r["details"]["static_ram_bytes"])
+if problems:
+    sys.exit("FAIL: " + "; ".join(problems))
+print("   report ok")
+PY
+echo "-- firmware: all checks passed"

@@ -1,0 +1,28 @@
+# Host tests of the firmware's portable loop core (firmware/core, firmware/sil) with a mock
+# hardware context, the fast trigonometry and the dynamics kernel; host compiler only.
+set(EXOLEG_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/firmware")
+
+add_executable(exoleg_firmware_tests test_fast_trig.cpp test_dynamics_kernel.cpp
+                                     test_motor_loop.cpp)
+target_include_directories(exoleg_firmware_tests PRIVATE "${EXOLEG_FIRMWARE_DIR}"
+                                                         "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(exoleg_firmware_tests PRIVATE exoleg::exoleg exoleg::warnings
+                                                    Catch2::Catch2WithMain)
+# The 10^7-tick robustness test needs an optimized build to run in seconds, also in Debug.
+target_compile_options(exoleg_firmware_tests PRIVATE -O2)
+catch_discover_tests(exoleg_firmware_tests TEST_PREFIX "firmware: ")
+
+# The SIL session computed on the host in double by the library (scripts/ci/fw.sh compares
+# the firmware's trace with it).
+add_executable(exoleg_fw_host_reference host_reference.cpp)
+target_include_directories(exoleg_fw_host_reference PRIVATE "${EXOLEG_FIRMWARE_DIR}")
+target_link_libraries(exoleg_fw_host_reference PRIVATE exoleg::exoleg exoleg::warnings)
+target_compile_options(exoleg_fw_host_reference PRIVATE -O2)
+add_test(NAME "firmware: host reference session meets its limits"
+         COMMAND exoleg_fw_host_reference 0)
+foreach(injection 1 2 3)
+  add_test(NAME "firmware: host reference injection ${injection} latches its fault"
+           COMMAND exoleg_fw_host_reference ${injection})
+  set_tests_properties("firmware: host reference injection ${injection} latches its fault"
+                       PROPERTIES PASS_REGULAR_EXPRESSION "S exit_code ${injection}\n")
+endforeach()

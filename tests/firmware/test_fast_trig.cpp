@@ -1,0 +1,90 @@
+// FastTrig against double-precision std::sin/std::cos over the whole range.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "exoleg/fast_trig.hpp"
+
+namespace {
+
+// Error budget of the float fast path against the exact value: the Cephes polynomials are
+// within ~1 ulp of 1 (6e-8) on [-pi/4, pi/4]; rounding of r and of the quadrant swap add
+// about as much again. 2.5e-7 is ~4 ulp(1): tight enough to catch a wrong coefficient or a
+// reduction bug (which give errors of 1e-5 and more).
+constexpr double kFloatTol = 2.5e-7;
+
+template <class Scalar>
+void check_against_double(Scalar x, double tol) {
+  Scalar s;
+  Scalar c;
+  exoleg::FastTrig::sincos(x, s, c);
+  const double xd = static_cast<double>(x);
+  INFO("x = " << xd);
+  REQUIRE(std::abs(static_cast<double>(s) - std::sin(xd)) <= tol);
+  REQUIRE(std::abs(static_cast<double>(c) - std::cos(xd)) <= tol);
+}
+
+}  // namespace
+
+TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
+          "[fast_trig]") {
+  // 4e6 points on [-2pi, 2pi] (spacing 3e-6 rad: every quadrant boundary region is visited).
+  const int n = 4000000;
+  for (int i = 0; i <= n; ++i) {
+    check_against_double(static_cast<float>(-2 * M_PI + 4 * M_PI * i / n), kFloatTol);
+  }
+  std::mt19937 rng(7u);
+  std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);
+  for (int i = 0; i < 2000000; ++i) check_against_double(static_cast<float>(wide(rng)), kFloatTol);
+  // Quadrant boundaries: multiples of pi/4 and their float neighbours.
+  for (int k = -10430; k <= 10430; ++k) {
+    const float x = static_cast<float>(k * 0.78539816339744830962);
+    check_against_double(x, kFloatTol);
+    check_against_double(std::nextafter(x, 1e9f), kFloatTol);
+    check_against_double(std::nextafter(x, -1e9f), kFloatTol);
+  }
+}
+
+TEST_CASE("FastTrig double: float accuracy (it is a float policy)", "[fast_trig]") {
+  std::mt19937 rng(8u);
+  std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);
+  for (int i = 0; i < 1000000; ++i) check_against_double(wide(rng), 1e-7);
+}
+
+TEST_CASE("FastTrig outside the fast range and non-finite: exactly std", "[fast_trig]") {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (float x : {8192.5f, -8192.5f, 1e5f, -3e7f, 1e30f, std::numeric_limits<float>::max()}) {
+    float s;
+    float c;
+    exoleg::FastTrig::sincos(x, s, c);
+    REQUIRE(s == std::sin(x));
+    REQUIRE(c == std::cos(x));
+  }
+  for (float x : {inf, -inf, std::numeric_limits<float>::quiet_NaN()}) {
+    float s = 0.0f;
+    float c = 0.0f;
+    exoleg::FastTrig::sincos(x, s, c);
+    REQUIRE(std::isnan(s));
+    REQUIRE(std::isnan(c));
+  }
+}
+
+TEST_CASE("FastTrig: sin^2 + cos^2 = 1 and odd/even symmetry", "[fast_trig]") {
+  std::mt19937 rng(9u);
+  std::uniform_real_distribution<float> d(-100.0f, 100.0f);
+  for (int i = 0; i < 100000; ++i) {
+    const float x = d(rng);
+    float s;
+    float c;
+    float sn;
+    float cn;
+    exoleg::FastTrig::sincos(x, s, c);
+    exoleg::FastTrig::sincos(-x, sn, cn);
+    REQUIRE(std::abs(s * s + c * c - 1.0f) <= 5e-7f);
+    REQUIRE(sn == -s);
+    REQUIRE(cn == c);
+  }
+}

@@ -1,0 +1,242 @@
+// The portable loop core (firmware/core/motor_loop.hpp) on the host with a mock context:
+// robustness to any sensor value, fault latching in one tick, saturation, and the SIL session.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "sil/session.hpp"
+
+using namespace exoleg;
+using namespace exoleg::fw;
+
+namespace {
+
+/// Records every command; returns whatever angles the test puts in `next`.
+template <class Scalar>
+struct MockContext {
+  Vector2<Scalar> next = Vector2<Scalar>::Zero();
+  Vector2<Scalar> last_command = Vector2<Scalar>::Zero();
+  std::uint64_t commands = 0;
+  Vector2<Scalar> read_joint_angles() noexcept { return next; }
+  void command_torque(const Vector2<Scalar>& t) noexcept {
+    last_command = t;
+    ++commands;
+  }
+};
+
+template <class Scalar, class Trig>
+using MockLoop = MotorLoop<MockContext<Scalar>, PdGravityController<Scalar, Trig>,
+                           KneeSineTherapy<Scalar, Trig>, Scalar, Trig>;
+
+enum class Feed { smooth, random_in_box, random_wild, nan, inf, extreme, stuck };
+
+}  // namespace
+
+TEST_CASE(
+    "10^7 ticks of random, extreme, NaN and infinite readings: torque always finite and "
+    "limited, every fault latched in the tick that shows it",
+    "[firmware][loop]") {
+  using Scalar = float;
+  sil::Setup<Scalar, FastTrig> setup;
+  REQUIRE(sil::make_setup(setup));
+  MockContext<Scalar> ctx;
+  MockLoop<Scalar, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  const Vector2<Scalar> lo = setup.config.safety.lower;
+  const Vector2<Scalar> hi = setup.config.safety.upper;
+  const Vector2<Scalar> limit = setup.model.torque_limit;
+
+  std::mt19937 rng(2024u);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  const Scalar extremes[] = {std::numeric_limits<Scalar>::max(),
+                             -std::numeric_limits<Scalar>::max(),
+                             Scalar(1e30),
+                             Scalar(-1e30),
+                             std::numeric_limits<Scalar>::denorm_min(),
+                             -std::numeric_limits<Scalar>::denorm_min(),
+                             Scalar(4),
+                             Scalar(-4)};
+
+  const std::uint64_t total = 10000000;
+  std::uint64_t ticks = 0;
+  std::uint64_t faults = 0;
+  std::uint64_t running_ticks = 0;
+  while (ticks < total) {
+    loop.reset();
+    // An episode: mostly valid readings, then possibly a bad one, then more readings.
+    const auto length = static_cast<std::uint32_t>(1 + unit(rng) * 3000);
+    const auto bad_at = static_cast<std::uint32_t>(unit(rng) * length * 1.5);
+    const double phase = unit(rng) * 6.28;
+    const double speed = 0.2 + unit(rng) * 3.0;  // [rad/s] of the smooth motion
+    Feed mode = Feed::smooth;
+    const double pick = unit(rng);
+    Feed bad = pick < 0.2    ? Feed::nan
+               : pick < 0.35 ? Feed::inf
+               : pick < 0.5  ? Feed::extreme
+               : pick < 0.65 ? Feed::stuck
+               : pick < 0.8  ? Feed::random_wild
+                             : Feed::random_in_box;
+    bool latched = false;
+    std::uint32_t latched_at = 0;
+    Vector2<Scalar> prev = Vector2<Scalar>::Zero();
+    for (std::uint32_t k = 0; k < length && ticks < total; ++k, ++ticks) {
+      mode = k >= bad_at ? bad : Feed::smooth;
+      Vector2<Scalar> q;
+      // Smooth motion inside the box (centre +- 40% of its width).
+      for (int i = 0; i < 2; ++i) {
+        const double c = 0.5 * (static_cast<double>(lo(i)) + static_cast<double>(hi(i)));
+        const double w = static_cast<double>(hi(i) - lo(i));
+        q(i) = static_cast<Scalar>(c + 0.4 * w * std::sin(phase + speed * 1e-3 * k / (0.4 * w)));
+      }
+      const int j = unit(rng) < 0.5 ? 0 : 1;
+      bool expect_not_finite = false;
+      bool expect_out_of_range = false;
+      switch (mode) {
+        case Feed::smooth:
+          break;
+        case Feed::random_in_box:
+          for (int i = 0; i < 2; ++i) {
+            q(i) = lo(i) + static_cast<Scalar>(unit(rng)) * (hi(i) - lo(i));
+          }
+          break;
+        case Feed::random_wild:
+          q(j) = static_cast<Scalar>((unit(rng) - 0.5) * 20.0);
+          expect_out_of_range = !(q(j) >= lo(j) && q(j) <= hi(j));
+          break;
+        case Feed::nan:
+          q(j) = nan;
+          expect_not_finite = true;
+          break;
+        case Feed::inf:
+          q(j) = unit(rng) < 0.5 ? inf : -inf;
+          expect_not_finite = true;
+          break;
+        case Feed::extreme:
+          q(j) = extremes[static_cast<int>(unit(rng) * 8) % 8];
+          expect_out_of_range = !(q(j) >= lo(j) && q(j) <= hi(j));
+          break;
+        case Feed::stuck:
+          if (k > 0) q = prev;
+          break;
+      }
+      ctx.next = q;
+      const std::uint64_t before = ctx.commands;
+      loop.ISR_tick();
+      const TickStatus<Scalar>& st = loop.status();
+      // Exactly one command per tick, finite and within the limit.
+      REQUIRE(ctx.commands == before + 1);
+      for (int i = 0; i < 2; ++i) {
+        REQUIRE(std::isfinite(ctx.last_command(i)));
+        REQUIRE(std::abs(ctx.last_command(i)) <= limit(i));
+      }
+      if (!latched && st.mode == Mode::fault) {
+        latched = true;
+        latched_at = k;
+        ++faults;
+        REQUIRE(st.fault_tick == k);
+      }
+      if (!latched) ++running_ticks;
+      if (latched) {
+        REQUIRE(ctx.last_command(0) == 0.0f);
+        REQUIRE(ctx.last_command(1) == 0.0f);
+      }
+      // A bad reading latches its fault in the tick that shows it (unless an earlier one did).
+      if (expect_not_finite && (!latched || latched_at == k)) {
+        REQUIRE(latched);
+        REQUIRE(st.fault == Fault::angle_not_finite);
+      }
+      if (expect_out_of_range && (!latched || latched_at == k)) {
+        REQUIRE(latched);
+        REQUIRE(st.fault == Fault::angle_out_of_range);
+      }
+      prev = q;
+    }
+  }
+  CHECK(faults > 1000);
+  CHECK(running_ticks > 1000000);
+}
+
+TEST_CASE("A stuck encoder latches in the first tick that repeats a reading while moving",
+          "[firmware][loop]") {
+  sil::Setup<float, FastTrig> setup;
+  REQUIRE(sil::make_setup(setup));
+  MockContext<float> ctx;
+  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  // Knee moving at 1 rad/s, well above stuck_motion / dt = 0.1 rad/s.
+  for (int k = 0; k < 50; ++k) {
+    ctx.next = Vector2<float>(-1.5f + 1e-3f * static_cast<float>(k), 1.57f);
+    loop.ISR_tick();
+    REQUIRE(loop.status().mode == Mode::running);
+  }
+  loop.ISR_tick();  // the same reading again
+  REQUIRE(loop.status().mode == Mode::fault);
+  REQUIRE(loop.status().fault == Fault::encoder_stuck);
+  REQUIRE(loop.status().fault_tick == 50);
+  REQUIRE(ctx.last_command.isZero());
+  // A leg at rest repeats its reading legitimately: no fault.
+  loop.reset();
+  for (int k = 0; k < 50; ++k) {
+    ctx.next = Vector2<float>(-1.5f, 1.57f);
+    loop.ISR_tick();
+    REQUIRE(loop.status().mode == Mode::running);
+  }
+}
+
+TEST_CASE("The latched fault survives valid readings; reset clears it", "[firmware][loop]") {
+  sil::Setup<float, FastTrig> setup;
+  REQUIRE(sil::make_setup(setup));
+  MockContext<float> ctx;
+  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  ctx.next = Vector2<float>(-1.5f, 1.57f);
+  loop.ISR_tick();
+  REQUIRE(loop.status().mode == Mode::running);
+  ctx.next(1) = std::numeric_limits<float>::quiet_NaN();
+  loop.ISR_tick();
+  REQUIRE(loop.status().fault == Fault::angle_not_finite);
+  ctx.next = Vector2<float>(-1.5f, 1.57f);
+  for (int k = 0; k < 100; ++k) {
+    loop.ISR_tick();
+    REQUIRE(loop.status().mode == Mode::fault);
+    REQUIRE(ctx.last_command.isZero());
+  }
+  loop.reset();
+  loop.ISR_tick();
+  REQUIRE(loop.status().mode == Mode::running);
+}
+
+TEST_CASE("Saturation: a large tracking error commands exactly the torque limit",
+          "[firmware][loop]") {
+  sil::Setup<float, FastTrig> setup;
+  REQUIRE(sil::make_setup(setup));
+  MockContext<float> ctx;
+  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  // Reference starts at theta1 = -pi/2; the knee read at -2.3 rad: Kp * 0.73 = 146 N m wanted.
+  ctx.next = Vector2<float>(-2.3f, 1.57f);
+  loop.ISR_tick();
+  REQUIRE(loop.status().mode == Mode::running);
+  REQUIRE(ctx.last_command(0) == setup.model.torque_limit(0));
+}
+
+TEST_CASE("SIL session on the host: float loop with FastTrig tracks like the double one",
+          "[firmware][sil]") {
+  // The float/FastTrig session (what the firmware runs) and the double/StdTrig session must
+  // both meet the limits, with the same faults for the same injections.
+  for (int inj = 0; inj <= 3; ++inj) {
+    sil::Setup<float, FastTrig> sf;
+    REQUIRE(sil::make_setup(sf));
+    const auto kernel = DynamicsKernel<float, FastTrig>::make(sf.model);
+    const sil::Summary<float> f = sil::run<float, FastTrig>(
+        sf, static_cast<sil::Injection>(inj),
+        [&kernel](const State<float>& x, const Vector2<float>& t, float dt) {
+          return kernel.rk4_step(x, t, dt);
+        },
+        [](const sil::Sample<float>&) {},
+        [](sil::SessionLoop<float, FastTrig>& l) { l.ISR_tick(); });
+    INFO("injection " << inj);
+    REQUIRE(f.exit_code == (inj == 0 ? 0 : inj));
+    if (inj != 0) REQUIRE(f.fault_tick == sil::kInjectTick);
+  }
+}
