@@ -37,11 +37,11 @@ __attribute__((noinline)) void rk4_std_kernel() noexcept {
   const State<float> y = g_std_kernel.rk4_step(g_x, g_u, 1e-3f);
   g_sink = y(0) + y(1) + y(2) + y(3);
 }
-JointReference<float> g_ref;
+control::Reference<float> g_ref;
+/// The control layer's PD + gravity controller (control/controllers.hpp), saturation included.
 __attribute__((noinline)) void controller_call() noexcept {
-  const Vector2<float> tau = g_setup.controller.compute(Vector2<float>(g_x(0), g_x(2)),
-                                                        Vector2<float>(g_x(1), g_x(3)), g_ref);
-  g_sink = tau(0) + tau(1);
+  const control::Command<float> c = g_setup.controller.update(g_x, g_ref, 1e-3f);
+  g_sink = c.torque(0) + c.torque(1);
 }
 __attribute__((noinline)) void reference_call() noexcept {
   g_ref = g_setup.therapy.at(static_cast<std::uint32_t>(1000.0f * (g_x(1) + 5.0f)), 1e-3f);

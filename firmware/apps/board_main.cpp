@@ -10,7 +10,7 @@ namespace {
 using namespace exoleg;
 using namespace exoleg::fw;
 
-using Loop = MotorLoop<board::Stm32Context, PdGravityController<float, FastTrig>,
+using Loop = MotorLoop<board::Stm32Context, control::PdGravity<float>,
                        KneeSineTherapy<float, FastTrig>, float, FastTrig>;
 
 board::Stm32Context g_context;

@@ -116,7 +116,7 @@ int main() {
   print_value("peak_torque_ankle_Nm", sum.peak_torque[1]);
   print_value("rms_effort_error_knee_Nm", sum.rms_effort_error[0]);
   print_value("rms_effort_error_ankle_Nm", sum.rms_effort_error[1]);
-  print_count("fault", static_cast<std::uint64_t>(sum.fault));
+  print_count("fault", sum.fault);
   print_count("fault_tick", sum.fault_tick);
   print_count("zero_torque_after_fault", sum.zero_torque_after_fault ? 1u : 0u);
   print_count("running_ticks", sum.ticks);

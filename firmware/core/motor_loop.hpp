@@ -5,22 +5,26 @@
 // a mock context. Only board files touch registers. The context provides
 //   Vector2<Scalar> read_joint_angles() noexcept;          // encoders [theta1, theta2] [rad]
 //   void command_torque(const Vector2<Scalar>&) noexcept;  // to the current loop [N m]
-// the controller `Vector2<Scalar> compute(q, qd, const JointReference<Scalar>&)` (requested
-// torque before saturation) and the therapy `JointReference<Scalar> at(tick, dt)`.
+// the therapy `control::Reference<Scalar> at(std::uint32_t tick, const Scalar& dt)`, and the
+// controller is any control-layer controller (control/controllers.hpp: `update(x, ref, dt)`).
 //
-// Per tick (ISR_tick): read angles -> safety supervisor -> velocity estimate -> effort
+// Per tick (ISR_tick): read angles -> encoder check (stuck) -> velocity estimate -> effort
 // estimate (last tick's RK4 prediction against this reading) -> therapy reference ->
-// controller -> saturate -> torque command -> RK4 prediction of the next tick. A fault latches
-// (moteus: `status_.mode = kFault; status_.fault = code;`) and commands zero torque in the
-// same tick and every tick after, until `reset`.
+// control::ControlSession::tick (reference limiter, controller with saturation, the control
+// layer's latched safety supervisor) -> torque command -> RK4 prediction of the next tick.
+// A fault latches (moteus: `status_.mode = kFault; status_.fault = code;`) and commands zero
+// torque in the same tick and every tick after, until `reset`. After a fault the firmware
+// commands exactly zero, whatever SafetyLimits::safe_damping says: the sensors that faulted
+// are not to be trusted for a damping torque.
 //
 // All memory is inside the object (static in the firmware), nothing allocates, nothing throws.
 #pragma once
 
 #include "core/effort_estimator.hpp"
+#include "core/encoder_monitor.hpp"
 #include "core/loop_types.hpp"
-#include "core/supervisor.hpp"
 #include "core/velocity_estimator.hpp"
+#include "exoleg/control/session.hpp"
 
 namespace exoleg::fw {
 
@@ -29,23 +33,24 @@ struct LoopConfig {
   Scalar dt = Scalar(1e-3);              ///< tick period [s]: 1 kHz default, 0.1 ms (10 kHz) ok
   Scalar velocity_alpha = Scalar(1);     ///< velocity low-pass coefficient (1 = raw difference)
   Scalar effort_alpha = Scalar(0.0125);  ///< effort low-pass coefficient (~2 Hz at 1 kHz)
-  SafetyLimits<Scalar> safety{};
+  Scalar stuck_motion = Scalar(1e-4);    ///< EncoderMonitor threshold [rad per tick]
+  SafetyLimits<Scalar> safety{};         ///< the control layer's supervisor limits
+  control::ReferenceLimits<Scalar> reference_limits{};  ///< soft limits of the reference
 };
 
 template <class Context, class Controller, class Therapy, class Scalar, class Trig>
 class MotorLoop {
  public:
   /// \param[in] model the patient's LegModel in the loop's scalar (cast from the double model
-  ///            built at start-up); its torque limits saturate every command
+  ///            built at start-up), for the RK4 prediction and the effort estimate
   MotorLoop(Context& context, const LegModel<Scalar>& model, const Controller& controller,
             const Therapy& therapy, const LoopConfig<Scalar>& config) noexcept
       : ctx_(context),
-        controller_(controller),
+        session_(controller, config.reference_limits, config.safety),
         therapy_(therapy),
-        supervisor_(config.safety),
+        encoder_(config.stuck_motion),
         velocity_(config.dt, config.velocity_alpha),
         effort_(DynamicsKernel<Scalar, Trig>::make(model), config.dt, config.effort_alpha),
-        limit_(model.torque_limit),
         dt_(config.dt) {}
 
   /// One loop period; called from the loop-timer interrupt.
@@ -58,9 +63,8 @@ class MotorLoop {
       ++tick_;
       return;
     }
-    const Fault fault = supervisor_.check(q, have_prev_, q_prev_, velocity_.velocity(), dt_);
-    if (fault != Fault::none) {
-      latch(fault);
+    if (have_prev_ && encoder_.stuck(q, q_prev_, velocity_.velocity(), dt_)) {
+      latch(code(FirmwareFault::encoder_stuck));
       return;
     }
     if (!have_prev_) velocity_.reset(q);
@@ -68,23 +72,24 @@ class MotorLoop {
     status_.qd = qd;
     status_.effort = effort_.update(qd);
 
-    const JointReference<Scalar> ref = therapy_.at(tick_, dt_);
-    status_.reference = ref;
-    const Vector2<Scalar> request = controller_.compute(q, qd, ref);
-    Vector2<Scalar> torque;
-    for (int i = 0; i < 2; ++i) {
-      const Scalar t = request(i);
-      if (!(t - t == Scalar(0))) {  // NaN or infinity: never reaches a motor
-        latch(Fault::torque_not_finite);
-        return;
-      }
-      torque(i) = t > limit_(i) ? limit_(i) : (t < -limit_(i) ? -limit_(i) : t);
+    const State<Scalar> x = make_state(q, qd);
+    const control::TickResult<Scalar> r = session_.tick(x, therapy_.at(tick_, dt_), dt_);
+    status_.reference = r.ref;
+    status_.clipped = r.clipped;
+    if (r.fault != Fault::none) {
+      latch(code(r.fault));
+      return;
     }
-    ctx_.command_torque(torque);
-    status_.torque = torque;
+    // The supervisor checked the command; a last guard keeps anything non-finite off a motor.
+    if (!(r.torque(0) - r.torque(0) == Scalar(0) && r.torque(1) - r.torque(1) == Scalar(0))) {
+      latch(code(Fault::command_not_finite));
+      return;
+    }
+    ctx_.command_torque(r.torque);
+    status_.torque = r.torque;
     status_.mode = Mode::running;
 
-    effort_.predict(make_state(q, qd), torque);
+    effort_.predict(x, r.torque);
     q_prev_ = q;
     have_prev_ = true;
     ++tick_;
@@ -93,13 +98,13 @@ class MotorLoop {
   /// Clears a latched fault and restarts from rest (an operator action, never automatic).
   void reset() noexcept {
     status_ = TickStatus<Scalar>{};
+    session_.reset();
     tick_ = 0;
     have_prev_ = false;
     effort_.reset();
   }
 
   [[nodiscard]] const TickStatus<Scalar>& status() const noexcept { return status_; }
-  [[nodiscard]] const Controller& controller() const noexcept { return controller_; }
   [[nodiscard]] const EffortEstimator<Scalar, Trig>& effort_estimator() const noexcept {
     return effort_;
   }
@@ -110,7 +115,7 @@ class MotorLoop {
     ctx_.command_torque(zero);
     status_.torque = zero;
   }
-  void latch(Fault fault) noexcept {
+  void latch(FaultCode fault) noexcept {
     command_zero();  // the motors first
     status_.mode = Mode::fault;
     status_.fault = fault;
@@ -119,12 +124,11 @@ class MotorLoop {
   }
 
   Context& ctx_;
-  Controller controller_;
+  control::ControlSession<Scalar, Controller> session_;
   Therapy therapy_;
-  Supervisor<Scalar> supervisor_;
+  EncoderMonitor<Scalar> encoder_;
   VelocityEstimator<Scalar> velocity_;
   EffortEstimator<Scalar, Trig> effort_;
-  Vector2<Scalar> limit_;
   Scalar dt_;
   std::uint32_t tick_ = 0;
   bool have_prev_ = false;

@@ -13,8 +13,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/fallback_control.hpp"
 #include "core/motor_loop.hpp"
+#include "core/therapy.hpp"
+#include "exoleg/control/controllers.hpp"
 #include "exoleg/leg_model.hpp"
 
 namespace exoleg::fw::sil {
@@ -30,24 +31,24 @@ inline constexpr double kMaxRmsKneeError = 0.05;    ///< [rad] (2.9 deg)
 inline constexpr double kMaxRmsAnkleError = 0.02;   ///< [rad]
 inline constexpr double kMaxRmsEffortError = 0.25;  ///< [N m], after kSettleTicks
 
-/// Exit code of a run that did not meet its limits (faults use their Fault code, 1..5).
+/// Exit code of a run that did not meet its limits (faults exit with their FaultCode).
 inline constexpr int kExitLimitsNotMet = 100;
 
 enum class Injection : std::uint8_t { none = 0, nan_angle = 1, out_of_range = 2, stuck = 3 };
 
-/// The fault an injection must produce.
-constexpr Fault expected_fault(Injection i) noexcept {
+/// The fault an injection must produce (its code is the image's exit code).
+constexpr FaultCode expected_fault(Injection i) noexcept {
   switch (i) {
     case Injection::nan_angle:
-      return Fault::angle_not_finite;
+      return code(Fault::sensor_not_finite);  // 1
     case Injection::out_of_range:
-      return Fault::angle_out_of_range;
+      return code(Fault::knee_out_of_range);  // 3
     case Injection::stuck:
-      return Fault::encoder_stuck;
+      return code(FirmwareFault::encoder_stuck);  // 32
     case Injection::none:
       break;
   }
-  return Fault::none;
+  return 0;
 }
 
 /// The SIL board's hardware context: virtual encoders reading the virtual leg (with a fault
@@ -85,7 +86,7 @@ struct SilContext {
 };
 
 template <class Scalar, class Trig>
-using SessionLoop = MotorLoop<SilContext<Scalar>, PdGravityController<Scalar, Trig>,
+using SessionLoop = MotorLoop<SilContext<Scalar>, control::PdGravity<Scalar>,
                               KneeSineTherapy<Scalar, Trig>, Scalar, Trig>;
 
 /// The patient's own torque [knee, ankle] [N m] at t [s]: slow pushes the effort estimate
@@ -101,13 +102,22 @@ Vector2<Scalar> patient_torque(const Scalar& t) noexcept {
   return Vector2<Scalar>(Scalar(0.8) * s1, Scalar(0.2) * s2);
 }
 
+/// A model with every field zero: only a placeholder until make_setup fills the real one.
+template <class Scalar>
+LegModel<Scalar> placeholder_model() noexcept {
+  LegModel<Scalar> m{};
+  m.friction.setZero();
+  m.torque_limit.setZero();
+  return m;
+}
+
 /// Everything a session needs, built at start-up: the LegModel in double from the patient's
 /// height and mass (non-throwing), then cast to the loop's scalar.
 template <class Scalar, class Trig>
 struct Setup {
-  LegModel<Scalar> model;
+  LegModel<Scalar> model = placeholder_model<Scalar>();
   LoopConfig<Scalar> config;
-  PdGravityController<Scalar, Trig> controller;
+  control::PdGravity<Scalar> controller{placeholder_model<Scalar>()};
   KneeSineTherapy<Scalar, Trig> therapy;
   State<Scalar> x0;
 };
@@ -120,14 +130,14 @@ bool make_setup(Setup<Scalar, Trig>& out) noexcept {
   const LegModel<Scalar> model = built.value().template cast<Scalar>();
   LoopConfig<Scalar> config;
   config.dt = Scalar(1e-3);
-  // AAOS range of motion in the seated posture (MODEL.md): theta1 in [-135, 0] deg, theta2 in
-  // [40, 110] deg.
-  config.safety.lower = Vector2<Scalar>(Scalar(-135 * kPi / 180), Scalar(40 * kPi / 180));
-  config.safety.upper = Vector2<Scalar>(Scalar(0), Scalar(110 * kPi / 180));
-  config.safety.stuck_motion = Scalar(1e-4);  // 0.1 rad/s at 1 kHz
-  const PdGravityController<Scalar, Trig> controller(coefficients(model),
-                                                     Vector2<Scalar>(Scalar(200), Scalar(30)),
-                                                     Vector2<Scalar>(Scalar(15), Scalar(1)));
+  config.stuck_motion = Scalar(1e-4);  // 0.1 rad/s at 1 kHz
+  // The control layer's defaults: AAOS range of motion (seated) + 5 deg, speed limits,
+  // tracking and saturation timers, zero safe torque; the motor limits of the model.
+  config.safety.torque_limit = model.torque_limit;
+  control::PdGains<Scalar> gains;
+  gains.kp = Vector2<Scalar>(Scalar(200), Scalar(30));  // [N m/rad]
+  gains.kd = Vector2<Scalar>(Scalar(15), Scalar(1));    // [N m s/rad]
+  const control::PdGravity<Scalar> controller(model, gains);
   const KneeSineTherapy<Scalar, Trig> therapy{Scalar(-kPi / 2), Scalar(kPi / 6), Scalar(0.25),
                                               Scalar(kPi / 2)};
   State<Scalar> x0;
@@ -145,7 +155,7 @@ struct Sample {
   Vector2<Scalar> torque;   ///< commanded [N m]
   Vector2<Scalar> effort;   ///< estimated patient torque [N m]
   Vector2<Scalar> patient;  ///< true patient torque [N m]
-  std::uint8_t fault;
+  FaultCode fault;
 };
 
 template <class Scalar>
@@ -153,7 +163,7 @@ struct Summary {
   Scalar rms_error[2] = {Scalar(0), Scalar(0)};         ///< tracking [rad]
   Scalar peak_torque[2] = {Scalar(0), Scalar(0)};       ///< |commanded| [N m]
   Scalar rms_effort_error[2] = {Scalar(0), Scalar(0)};  ///< estimate - true [N m]
-  Fault fault = Fault::none;
+  FaultCode fault = 0;
   std::uint32_t fault_tick = 0;
   bool zero_torque_after_fault = true;  ///< every command from the fault tick on was zero
   std::uint32_t ticks = 0;
@@ -182,7 +192,7 @@ Summary<Scalar> run(const Setup<Scalar, Trig>& setup, Injection injection, LegSt
     const TickStatus<Scalar>& st = loop.status();
     const Vector2<Scalar> patient = patient_torque<Scalar, Trig>(t);
     if (st.mode == Mode::fault) {
-      if (sum.fault == Fault::none) {
+      if (sum.fault == 0) {
         sum.fault = st.fault;
         sum.fault_tick = st.fault_tick;
       }
@@ -204,8 +214,7 @@ Summary<Scalar> run(const Setup<Scalar, Trig>& setup, Injection injection, LegSt
       ++sum.ticks;
     }
     if (k % kTraceEvery == 0) {
-      sink(Sample<Scalar>{k, st.q, st.reference.q, ctx.torque, st.effort, patient,
-                          static_cast<std::uint8_t>(st.fault)});
+      sink(Sample<Scalar>{k, st.q, st.reference.q, ctx.torque, st.effort, patient, st.fault});
     }
     x = leg_step(x, Vector2<Scalar>(ctx.torque + patient), dt);
   }
@@ -216,7 +225,7 @@ Summary<Scalar> run(const Setup<Scalar, Trig>& setup, Injection injection, LegSt
         effort_samples > 0 ? sqrt(sq_eff[i] / static_cast<Scalar>(effort_samples)) : Scalar(0);
   }
   if (injection == Injection::none) {
-    const bool ok = sum.fault == Fault::none && sum.rms_error[0] <= Scalar(kMaxRmsKneeError) &&
+    const bool ok = sum.fault == 0 && sum.rms_error[0] <= Scalar(kMaxRmsKneeError) &&
                     sum.rms_error[1] <= Scalar(kMaxRmsAnkleError) &&
                     sum.peak_torque[0] <= setup.model.torque_limit(0) &&
                     sum.peak_torque[1] <= setup.model.torque_limit(1) &&

@@ -34,18 +34,20 @@ run_image() {  # image expected_exit_code
 echo "-- firmware: SIL session and fault injection under QEMU"
 run_image exoleg_fw_sil 0
 run_image exoleg_fw_sil_nan 1
-run_image exoleg_fw_sil_range 2
-run_image exoleg_fw_sil_stuck 3
-run_image exoleg_fw_sil_cpu_fault 5
+run_image exoleg_fw_sil_range 3
+run_image exoleg_fw_sil_stuck 32
+run_image exoleg_fw_sil_cpu_fault 33
 grep -q '^F cpu_fault torque_after_handler 0.000000 0.000000$' "$out/exoleg_fw_sil_cpu_fault.txt" ||
   { echo "FAIL: the CPU fault handler did not zero the torque" >&2; exit 1; }
 
 echo "-- firmware: trace against the host (tolerances in docs/firmware.md)"
-for pair in "exoleg_fw_sil 0" "exoleg_fw_sil_nan 1" "exoleg_fw_sil_range 2" "exoleg_fw_sil_stuck 3"; do
-  set -- $pair
+# image, injection, expected exit code (the fault code; sil/session.hpp)
+for triple in "exoleg_fw_sil 0 0" "exoleg_fw_sil_nan 1 1" "exoleg_fw_sil_range 2 3" \
+              "exoleg_fw_sil_stuck 3 32"; do
+  set -- $triple
   rc=0
   "$host" "$2" >"$out/host_$2.txt" || rc=$?
-  [ "$rc" -eq "$2" ] || { echo "FAIL: host reference $2 exited $rc" >&2; exit 1; }
+  [ "$rc" -eq "$3" ] || { echo "FAIL: host reference $2 exited $rc, expected $3" >&2; exit 1; }
   echo "   $1 vs host injection $2"
   /usr/bin/python3 firmware/tools/compare_trace.py "$out/$1.txt" "$out/host_$2.txt"
 done

@@ -20,9 +20,12 @@ target_link_libraries(exoleg_fw_host_reference PRIVATE exoleg::exoleg exoleg::wa
 target_compile_options(exoleg_fw_host_reference PRIVATE -O2)
 add_test(NAME "firmware: host reference session meets its limits"
          COMMAND exoleg_fw_host_reference 0)
-foreach(injection 1 2 3)
-  add_test(NAME "firmware: host reference injection ${injection} latches its fault"
-           COMMAND exoleg_fw_host_reference ${injection})
-  set_tests_properties("firmware: host reference injection ${injection} latches its fault"
-                       PROPERTIES PASS_REGULAR_EXPRESSION "S exit_code ${injection}\n")
+# Injection -> fault code (sil/session.hpp): NaN -> 1, out of range -> 3, stuck -> 32.
+foreach(pair "1;1" "2;3" "3;32")
+  list(GET pair 0 injection)
+  list(GET pair 1 fault)
+  set(name "firmware: host reference injection ${injection} latches fault ${fault}")
+  add_test(NAME "${name}" COMMAND exoleg_fw_host_reference ${injection})
+  set_tests_properties("${name}" PROPERTIES PASS_REGULAR_EXPRESSION
+                                            "S fault_tick 3000\n.*S exit_code ${fault}\n")
 endforeach()

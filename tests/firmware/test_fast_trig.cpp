@@ -1,4 +1,5 @@
 // FastTrig against double-precision std::sin/std::cos over the whole range.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -16,15 +17,29 @@ namespace {
 // reduction bug (which give errors of 1e-5 and more).
 constexpr double kFloatTol = 2.5e-7;
 
+/// The largest error seen and where (one REQUIRE per test case keeps 10^7 samples fast).
+struct Worst {
+  double error = 0.0;
+  double x = 0.0;
+};
+
 template <class Scalar>
-void check_against_double(Scalar x, double tol) {
+void check_against_double(Scalar x, Worst& worst) {
   Scalar s;
   Scalar c;
   exoleg::FastTrig::sincos(x, s, c);
   const double xd = static_cast<double>(x);
-  INFO("x = " << xd);
-  REQUIRE(std::abs(static_cast<double>(s) - std::sin(xd)) <= tol);
-  REQUIRE(std::abs(static_cast<double>(c) - std::cos(xd)) <= tol);
+  const double e = std::max(std::abs(static_cast<double>(s) - std::sin(xd)),
+                            std::abs(static_cast<double>(c) - std::cos(xd)));
+  if (!(e <= worst.error)) {  // also records a NaN
+    worst.error = e;
+    worst.x = xd;
+  }
+}
+
+void require_within(const Worst& worst, double tol) {
+  INFO("largest |error| " << worst.error << " at x = " << worst.x);
+  REQUIRE(worst.error <= tol);
 }
 
 }  // namespace
@@ -32,26 +47,30 @@ void check_against_double(Scalar x, double tol) {
 TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
           "[fast_trig]") {
   // 4e6 points on [-2pi, 2pi] (spacing 3e-6 rad: every quadrant boundary region is visited).
+  Worst worst;
   const int n = 4000000;
   for (int i = 0; i <= n; ++i) {
-    check_against_double(static_cast<float>(-2 * M_PI + 4 * M_PI * i / n), kFloatTol);
+    check_against_double(static_cast<float>(-2 * M_PI + 4 * M_PI * i / n), worst);
   }
   std::mt19937 rng(7u);
   std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);
-  for (int i = 0; i < 2000000; ++i) check_against_double(static_cast<float>(wide(rng)), kFloatTol);
+  for (int i = 0; i < 2000000; ++i) check_against_double(static_cast<float>(wide(rng)), worst);
   // Quadrant boundaries: multiples of pi/4 and their float neighbours.
   for (int k = -10430; k <= 10430; ++k) {
     const float x = static_cast<float>(k * 0.78539816339744830962);
-    check_against_double(x, kFloatTol);
-    check_against_double(std::nextafter(x, 1e9f), kFloatTol);
-    check_against_double(std::nextafter(x, -1e9f), kFloatTol);
+    check_against_double(x, worst);
+    check_against_double(std::nextafter(x, 1e9f), worst);
+    check_against_double(std::nextafter(x, -1e9f), worst);
   }
+  require_within(worst, kFloatTol);
 }
 
 TEST_CASE("FastTrig double: float accuracy (it is a float policy)", "[fast_trig]") {
   std::mt19937 rng(8u);
   std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);
-  for (int i = 0; i < 1000000; ++i) check_against_double(wide(rng), 1e-7);
+  Worst worst;
+  for (int i = 0; i < 1000000; ++i) check_against_double(wide(rng), worst);
+  require_within(worst, 1e-7);
 }
 
 TEST_CASE("FastTrig outside the fast range and non-finite: exactly std", "[fast_trig]") {

@@ -27,8 +27,13 @@ struct MockContext {
 };
 
 template <class Scalar, class Trig>
-using MockLoop = MotorLoop<MockContext<Scalar>, PdGravityController<Scalar, Trig>,
+using MockLoop = MotorLoop<MockContext<Scalar>, control::PdGravity<Scalar>,
                            KneeSineTherapy<Scalar, Trig>, Scalar, Trig>;
+
+constexpr FaultCode kNotFinite = code(Fault::sensor_not_finite);
+bool is_range_fault(FaultCode f) {
+  return f == code(Fault::knee_out_of_range) || f == code(Fault::ankle_out_of_range);
+}
 
 enum class Feed { smooth, random_in_box, random_wild, nan, inf, extreme, stuck };
 
@@ -41,10 +46,17 @@ TEST_CASE(
   using Scalar = float;
   sil::Setup<Scalar, FastTrig> setup;
   REQUIRE(sil::make_setup(setup));
+  // The readings here do not follow the reference: without the tracking and saturation timers
+  // the loop keeps running on them, so that most ticks exercise the controller and the
+  // prediction, not the latched path.
+  setup.config.safety.check_tracking = false;
+  setup.config.safety.check_saturation = false;
   MockContext<Scalar> ctx;
   MockLoop<Scalar, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
-  const Vector2<Scalar> lo = setup.config.safety.lower;
-  const Vector2<Scalar> hi = setup.config.safety.upper;
+  // The supervisor's box: range of motion plus its margin.
+  const Scalar margin = setup.config.safety.range_margin;
+  const Vector2<Scalar> lo = setup.config.safety.range.lower.array() - margin;
+  const Vector2<Scalar> hi = setup.config.safety.range.upper.array() + margin;
   const Vector2<Scalar> limit = setup.model.torque_limit;
 
   std::mt19937 rng(2024u);
@@ -144,13 +156,15 @@ TEST_CASE(
         REQUIRE(ctx.last_command(1) == 0.0f);
       }
       // A bad reading latches its fault in the tick that shows it (unless an earlier one did).
+      // An out-of-range jump as large as FLT_MAX makes the velocity estimate infinite, which
+      // the supervisor checks first: not finite is then the right answer too.
       if (expect_not_finite && (!latched || latched_at == k)) {
         REQUIRE(latched);
-        REQUIRE(st.fault == Fault::angle_not_finite);
+        REQUIRE(st.fault == kNotFinite);
       }
       if (expect_out_of_range && (!latched || latched_at == k)) {
         REQUIRE(latched);
-        REQUIRE(st.fault == Fault::angle_out_of_range);
+        REQUIRE((is_range_fault(st.fault) || st.fault == kNotFinite));
       }
       prev = q;
     }
@@ -173,7 +187,7 @@ TEST_CASE("A stuck encoder latches in the first tick that repeats a reading whil
   }
   loop.ISR_tick();  // the same reading again
   REQUIRE(loop.status().mode == Mode::fault);
-  REQUIRE(loop.status().fault == Fault::encoder_stuck);
+  REQUIRE(loop.status().fault == code(FirmwareFault::encoder_stuck));
   REQUIRE(loop.status().fault_tick == 50);
   REQUIRE(ctx.last_command.isZero());
   // A leg at rest repeats its reading legitimately: no fault.
@@ -185,7 +199,7 @@ TEST_CASE("A stuck encoder latches in the first tick that repeats a reading whil
   }
 }
 
-TEST_CASE("The latched fault survives valid readings; reset clears it", "[firmware][loop]") {
+TEST_CASE("The latched fault survives valid readings and reset clears it", "[firmware][loop]") {
   sil::Setup<float, FastTrig> setup;
   REQUIRE(sil::make_setup(setup));
   MockContext<float> ctx;
@@ -195,7 +209,7 @@ TEST_CASE("The latched fault survives valid readings; reset clears it", "[firmwa
   REQUIRE(loop.status().mode == Mode::running);
   ctx.next(1) = std::numeric_limits<float>::quiet_NaN();
   loop.ISR_tick();
-  REQUIRE(loop.status().fault == Fault::angle_not_finite);
+  REQUIRE(loop.status().fault == kNotFinite);
   ctx.next = Vector2<float>(-1.5f, 1.57f);
   for (int k = 0; k < 100; ++k) {
     loop.ISR_tick();
@@ -220,10 +234,11 @@ TEST_CASE("Saturation: a large tracking error commands exactly the torque limit"
   REQUIRE(ctx.last_command(0) == setup.model.torque_limit(0));
 }
 
-TEST_CASE("SIL session on the host: float loop with FastTrig tracks like the double one",
-          "[firmware][sil]") {
-  // The float/FastTrig session (what the firmware runs) and the double/StdTrig session must
-  // both meet the limits, with the same faults for the same injections.
+TEST_CASE(
+    "SIL session on the host in float with FastTrig: meets its limits, latches each injection",
+    "[firmware][sil]") {
+  // The float/FastTrig session (what the firmware runs) meets the limits and every injection
+  // latches its fault in the injection tick (the double session: tests/firmware/CMakeLists.txt).
   for (int inj = 0; inj <= 3; ++inj) {
     sil::Setup<float, FastTrig> sf;
     REQUIRE(sil::make_setup(sf));
@@ -236,7 +251,9 @@ TEST_CASE("SIL session on the host: float loop with FastTrig tracks like the dou
         [](const sil::Sample<float>&) {},
         [](sil::SessionLoop<float, FastTrig>& l) { l.ISR_tick(); });
     INFO("injection " << inj);
-    REQUIRE(f.exit_code == (inj == 0 ? 0 : inj));
+    REQUIRE(
+        f.exit_code ==
+        (inj == 0 ? 0 : static_cast<int>(sil::expected_fault(static_cast<sil::Injection>(inj)))));
     if (inj != 0) REQUIRE(f.fault_tick == sil::kInjectTick);
   }
 }

@@ -3,8 +3,8 @@
 #pragma once
 
 namespace exoleg::fw {
-/// Exit code of a CPU fault (one above the loop's fault codes, see core/loop_types.hpp).
-inline constexpr int kCpuFaultExitCode = 5;
+/// Exit code of a CPU fault: FirmwareFault::cpu_fault (core/loop_types.hpp).
+inline constexpr int kCpuFaultExitCode = 33;
 }  // namespace exoleg::fw
 
 extern "C" {

@@ -1,0 +1,43 @@
+// exoleg firmware: the knee flexion-extension therapy reference of the SIL session.
+//
+// control::Sinusoid (control/reference.hpp) takes the time in seconds; in float a time of
+// t = tick * dt loses resolution as the session grows (ulp(3600 s) = 0.24 ms), and it calls
+// std::sin and std::cos per joint. This reference takes the tick count instead and reduces the
+// phase modulo the period in ticks, so it is exact however long the session, and it uses the
+// trigonometry policy (one sincos per tick).
+#pragma once
+
+#include <cstdint>
+
+#include "exoleg/control/types.hpp"
+
+namespace exoleg::fw {
+
+/// theta1 swings from `start` by `amplitude` and back,
+///   theta1(t) = start + amplitude (1 - cos(w t)) / 2,   w = 2 pi frequency,
+/// starting at rest; theta2 held at `ankle`. Angles [rad], frequency [Hz].
+template <class Scalar, class Trig>
+struct KneeSineTherapy {
+  Scalar start;
+  Scalar amplitude;
+  Scalar frequency;
+  Scalar ankle;
+
+  /// The reference at tick `tick` of period dt [s].
+  [[nodiscard]] control::Reference<Scalar> at(std::uint32_t tick, const Scalar& dt) const noexcept {
+    const Scalar w = Scalar(6.283185307179586) * frequency;
+    const auto period = static_cast<std::uint32_t>(Scalar(1) / (frequency * dt) + Scalar(0.5));
+    const Scalar t = static_cast<Scalar>(period > 0u ? tick % period : tick) * dt;
+    Scalar s;
+    Scalar c;
+    Trig::sincos(w * t, s, c);
+    const Scalar a = Scalar(0.5) * amplitude;
+    control::Reference<Scalar> r;
+    r.q = Vector2<Scalar>(start + a * (Scalar(1) - c), ankle);
+    r.qd = Vector2<Scalar>(a * w * s, Scalar(0));
+    r.qdd = Vector2<Scalar>(a * w * w * c, Scalar(0));
+    return r;
+  }
+};
+
+}  // namespace exoleg::fw
