@@ -76,6 +76,8 @@ for key in ("text", "data", "bss", "stack_tick", "rk4_step_instructions",
             "controller_instructions", "tick_instructions"):
     if not isinstance(r[key], int) or r[key] <= 0:
         problems.append("%s not measured" % key)
+if not r["details"]["soft_double_reachable_from_main"]:
+    problems.append("the symbol check does not see the start-up's soft double: it is blind")
 # Targets are reported, not enforced, except the hard ones: no heap, flash and RAM budgets.
 if r["details"]["flash_bytes"] > 32 * 1024:
     problems.append("flash %d > 32 KB" % r["details"]["flash_bytes"])
