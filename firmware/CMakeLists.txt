@@ -3,6 +3,7 @@
 #
 # Images (ELF, load with qemu-system-arm -M netduinoplus2 -kernel ...):
 #   exoleg_fw_board           the board image: loop core in the TIM3 interrupt at 1 kHz
+#   exoleg_fw_board_smoke     the same, exits after 100 interrupts (runs under QEMU in CI)
 #   exoleg_fw_sil             SIL: 10 s therapy session on a virtual patient (semihosting)
 #   exoleg_fw_sil_nan|range|stuck   the same with a fault injected at t = 3 s
 #   exoleg_fw_sil_cpu_fault   a UsageFault mid-session: the handler zeroes the torque first
@@ -63,6 +64,8 @@ function(exoleg_fw_image name)
 endfunction()
 
 exoleg_fw_image(exoleg_fw_board SOURCES apps/board_main.cpp board/stm32f405/board.cpp)
+exoleg_fw_image(exoleg_fw_board_smoke SOURCES apps/board_main.cpp board/stm32f405/board.cpp
+                DEFINITIONS EXOLEG_FW_BOARD_SMOKE=1)
 set(sil_sources apps/sil_main.cpp board/sil/sil_board.cpp)
 exoleg_fw_image(exoleg_fw_sil SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW_INJECTION=0)
 exoleg_fw_image(exoleg_fw_sil_nan SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW_INJECTION=1)

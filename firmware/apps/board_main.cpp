@@ -1,10 +1,20 @@
 // exoleg firmware: the STM32F405 board image. Builds the patient's model at start-up (double,
 // once), casts it to float, and runs the loop core from the TIM3 interrupt at 1 kHz.
+#include <cstdint>
 #include <new>
 
 #include "board/stm32f405/board.hpp"
 #include "board/stm32f405/registers.hpp"
 #include "sil/session.hpp"
+
+#ifndef EXOLEG_FW_BOARD_SMOKE
+#define EXOLEG_FW_BOARD_SMOKE 0
+#endif
+#if EXOLEG_FW_BOARD_SMOKE
+// Smoke variant for QEMU: after kSmokeTicks interrupts, exit through semihosting with 0 if the
+// loop ran every one of them without a fault (proves the vector table, NVIC and TIM3 set-up).
+#include "board/sil/semihosting.hpp"
+#endif
 
 namespace {
 using namespace exoleg;
@@ -22,6 +32,18 @@ Loop* g_loop = nullptr;
 extern "C" void TIM3_IRQHandler() {
   reg::at(reg::kTim3 + reg::kTimSr) = 0u;  // clear UIF first (RM0090 sec. 18.4.5)
   if (g_loop != nullptr) g_loop->ISR_tick();
+#if EXOLEG_FW_BOARD_SMOKE
+  constexpr std::uint32_t kSmokeTicks = 100;
+  static std::uint32_t interrupts = 0;
+  if (++interrupts == kSmokeTicks) {
+    const bool ok = g_loop != nullptr && g_loop->status().mode == Mode::running &&
+                    g_loop->status().fault == 0 &&
+                    g_loop->status().tick == kSmokeTicks - 1;  // ticks 0..99
+    semihost::write(ok ? "board smoke: 100 TIM3 ticks, loop running\n"
+                       : "board smoke: loop not running\n");
+    semihost::exit(ok ? 0 : 1);
+  }
+#endif
 }
 
 int main() {

@@ -40,6 +40,14 @@ run_image exoleg_fw_sil_cpu_fault 33
 grep -q '^F cpu_fault torque_after_handler 0.000000 0.000000$' "$out/exoleg_fw_sil_cpu_fault.txt" ||
   { echo "FAIL: the CPU fault handler did not zero the torque" >&2; exit 1; }
 
+echo "-- firmware: board image smoke test (the loop in the TIM3 interrupt, 100 ticks)"
+# sleep=off: while the core waits in WFI, virtual time jumps to the next timer deadline.
+timeout 120 qemu-system-arm -M netduinoplus2 -display none -monitor none -serial none \
+  -semihosting-config enable=on,target=native -icount shift=0,sleep=off \
+  -kernel "$images/exoleg_fw_board_smoke.elf" 2>"$out/board_smoke.txt" ||
+  { cat "$out/board_smoke.txt" >&2; echo "FAIL: board smoke image" >&2; exit 1; }
+sed 's/^/   /' "$out/board_smoke.txt"
+
 echo "-- firmware: trace against the host (tolerances in docs/firmware.md)"
 # image, injection, expected exit code (the fault code; sil/session.hpp)
 for triple in "exoleg_fw_sil 0 0" "exoleg_fw_sil_nan 1 1" "exoleg_fw_sil_range 2 3" \
