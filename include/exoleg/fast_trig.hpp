@@ -4,9 +4,9 @@
 // and cos of one angle together: Cody-Waite reduction by multiples of pi/2 in three parts, then
 // the minimax polynomials of Cephes' sinf/cosf on [-pi/4, pi/4] (S. L. Moshier, "Methods and
 // Programs for Mathematical Functions", 1989, ch. 6; coefficients of cephes/single/sinf.c).
-// Accuracy: the polynomials are single-precision accurate (|error| < 2e-7 absolute against
-// double for |x| <= kFastTrigMaxArg, tested in tests/firmware/test_fast_trig.cpp), also when
-// Scalar is double: FastTrig is a float policy. Outside that range, and for NaN/infinity, it
+// Accuracy against double std::sin/std::cos for |x| <= kFastTrigMaxArg: in float within 2.5e-7
+// absolute (largest seen 9.2e-8), in double within 1e-7 (largest seen 2.7e-9): FastTrig is a
+// float policy (tests/firmware/test_fast_trig.cpp). Outside that range, and for NaN/infinity, it
 // falls back to std::sin/std::cos, so it is correct over the whole range of the scalar.
 #pragma once
 

@@ -60,8 +60,8 @@ class Line {
   }
   /// The line with its newline, NUL-terminated; the buffer restarts empty.
   const char* finish() noexcept {
-    buffer_[n_ < kSize - 1 ? n_ : kSize - 2] = '\n';
-    buffer_[(n_ < kSize - 1 ? n_ : kSize - 2) + 1] = '\0';
+    buffer_[n_] = '\n';  // put() keeps n_ <= kSize - 2: room for the newline and the NUL
+    buffer_[n_ + 1] = '\0';
     n_ = 0;
     return buffer_;
   }
