@@ -13,6 +13,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "firmware/ needs the ARM cross toolchain: cmake --preset firmware")
 endif()
 
+# The optimization and debug flags are this file's (-O2 -g), not a build type's: the firmware
+# preset leaves CMAKE_BUILD_TYPE empty.
 if(NOT TARGET exoleg::warnings)
   include("${PROJECT_SOURCE_DIR}/cmake/warnings.cmake")
 endif()
