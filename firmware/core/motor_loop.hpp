@@ -28,15 +28,29 @@
 
 namespace exoleg::fw {
 
+/// Loop settings in physical units; the per-tick coefficients follow from dt, so the same
+/// configuration works from 1 kHz (default) to 10 kHz.
 template <class Scalar>
 struct LoopConfig {
-  Scalar dt = Scalar(1e-3);              ///< tick period [s]: 1 kHz default, 0.1 ms (10 kHz) ok
-  Scalar velocity_alpha = Scalar(1);     ///< velocity low-pass coefficient (1 = raw difference)
-  Scalar effort_alpha = Scalar(0.0125);  ///< effort low-pass coefficient (~2 Hz at 1 kHz)
-  Scalar stuck_motion = Scalar(1e-4);    ///< EncoderMonitor threshold [rad per tick]
-  SafetyLimits<Scalar> safety{};         ///< the control layer's supervisor limits
+  Scalar dt = Scalar(1e-3);  ///< tick period [s]: 1e-3 (1 kHz, default) down to 1e-4 (10 kHz)
+  /// Velocity low-pass cut-off [Hz]; 0 = raw backward difference (default: the effort
+  /// estimator needs the raw difference's dt/2 lag).
+  Scalar velocity_cutoff = Scalar(0);
+  Scalar effort_cutoff = Scalar(2);  ///< effort low-pass cut-off [Hz]
+  Scalar stuck_speed = Scalar(0.1);  ///< EncoderMonitor: speed [rad/s] above which a repeated
+                                     ///< reading is a stuck encoder (> 2 counts per tick)
+  SafetyLimits<Scalar> safety{};     ///< the control layer's supervisor limits
   control::ReferenceLimits<Scalar> reference_limits{};  ///< soft limits of the reference
 };
+
+/// First-order low-pass coefficient of a cut-off fc [Hz] at period dt [s] (backward Euler:
+/// alpha = w dt / (1 + w dt), w = 2 pi fc); 1 (no filtering) for fc <= 0.
+template <class Scalar>
+Scalar lowpass_alpha(const Scalar& fc, const Scalar& dt) noexcept {
+  if (!(fc > Scalar(0))) return Scalar(1);
+  const Scalar wdt = Scalar(6.283185307179586) * fc * dt;
+  return wdt / (Scalar(1) + wdt);
+}
 
 template <class Context, class Controller, class Therapy, class Scalar, class Trig>
 class MotorLoop {
@@ -48,9 +62,10 @@ class MotorLoop {
       : ctx_(context),
         session_(controller, config.reference_limits, config.safety),
         therapy_(therapy),
-        encoder_(config.stuck_motion),
-        velocity_(config.dt, config.velocity_alpha),
-        effort_(DynamicsKernel<Scalar, Trig>::make(model), config.dt, config.effort_alpha),
+        encoder_(config.stuck_speed * config.dt),
+        velocity_(config.dt, lowpass_alpha(config.velocity_cutoff, config.dt)),
+        effort_(DynamicsKernel<Scalar, Trig>::make(model), config.dt,
+                lowpass_alpha(config.effort_cutoff, config.dt)),
         dt_(config.dt) {}
 
   /// One loop period; called from the loop-timer interrupt.

@@ -130,7 +130,6 @@ bool make_setup(Setup<Scalar, Trig>& out) noexcept {
   const LegModel<Scalar> model = built.value().template cast<Scalar>();
   LoopConfig<Scalar> config;
   config.dt = Scalar(1e-3);
-  config.stuck_motion = Scalar(1e-4);  // 0.1 rad/s at 1 kHz
   // The control layer's defaults: AAOS range of motion (seated) + 5 deg, speed limits,
   // tracking and saturation timers, zero safe torque; the motor limits of the model.
   config.safety.torque_limit = model.torque_limit;

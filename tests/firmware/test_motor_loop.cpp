@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "exoleg/integrators/rk4.hpp"
 #include "sil/session.hpp"
 
 using namespace exoleg;
@@ -179,7 +180,7 @@ TEST_CASE("A stuck encoder latches in the first tick that repeats a reading whil
   REQUIRE(sil::make_setup(setup));
   MockContext<float> ctx;
   MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
-  // Knee moving at 1 rad/s, well above stuck_motion / dt = 0.1 rad/s.
+  // Knee moving at 1 rad/s, well above stuck_speed = 0.1 rad/s.
   for (int k = 0; k < 50; ++k) {
     ctx.next = Vector2<float>(-1.5f + 1e-3f * static_cast<float>(k), 1.57f);
     loop.ISR_tick();
@@ -256,4 +257,43 @@ TEST_CASE(
         (inj == 0 ? 0 : static_cast<int>(sil::expected_fault(static_cast<sil::Injection>(inj)))));
     if (inj != 0) REQUIRE(f.fault_tick == sil::kInjectTick);
   }
+}
+
+TEST_CASE("The loop at 10 kHz: same configuration in physical units, same tracking",
+          "[firmware][loop]") {
+  // 2 s of the SIL therapy at dt = 0.1 ms on a leg integrated by the library in double; the
+  // loop in float with FastTrig and in double with StdTrig. Tracking within the SIL limits,
+  // no fault (in particular no false stuck-encoder fault: 0.1 rad/s is now 1e-5 rad a tick).
+  auto run = [](auto scalar_tag, auto trig_tag) {
+    using Scalar = decltype(scalar_tag);
+    using Trig = decltype(trig_tag);
+    sil::Setup<Scalar, Trig> setup;
+    REQUIRE(sil::make_setup(setup));
+    setup.config.dt = Scalar(1e-4);
+    const LegModel<double> leg = setup.model.template cast<double>();
+    sil::SilContext<Scalar> ctx;
+    sil::SessionLoop<Scalar, Trig> loop(ctx, setup.model, setup.controller, setup.therapy,
+                                        setup.config);
+    State<double> x = setup.x0.template cast<double>();
+    auto f = [&leg](double, const State<double>& s, const Vector2<double>& u) {
+      return state_derivative(leg, s, u);
+    };
+    double sq = 0.0;
+    const int ticks = 20000;
+    for (int k = 0; k < ticks; ++k) {
+      ctx.leg_angles = Vector2<Scalar>(static_cast<Scalar>(x(0)), static_cast<Scalar>(x(2)));
+      loop.ISR_tick();
+      REQUIRE(loop.status().mode == Mode::running);
+      const double e = static_cast<double>(loop.status().reference.q(0) - loop.status().q(0));
+      sq += e * e;
+      x = rk4_step(f, 0.0, x, ctx.torque.template cast<double>(), 1e-4);
+    }
+    return std::sqrt(sq / ticks);
+  };
+  const double rms_float = run(float{}, FastTrig{});
+  const double rms_double = run(double{}, StdTrig{});
+  INFO("RMS knee error float " << rms_float << " double " << rms_double);
+  REQUIRE(rms_float <= sil::kMaxRmsKneeError);
+  REQUIRE(rms_double <= sil::kMaxRmsKneeError);
+  REQUIRE(std::abs(rms_float - rms_double) <= 1e-4);
 }
