@@ -1,0 +1,154 @@
+// exoleg firmware: the portable motor-controller loop core.
+//
+// A template over its hardware context (the moteus pattern, STYLE.md): the exact code that the
+// board's loop-timer interrupt runs also compiles on the host, where tests instantiate it with
+// a mock context. Only board files touch registers. The context provides
+//   Vector2<Scalar> read_joint_angles() noexcept;          // encoders [theta1, theta2] [rad]
+//   void command_torque(const Vector2<Scalar>&) noexcept;  // to the current loop [N m]
+// the therapy `control::Reference<Scalar> at(std::uint32_t tick, const Scalar& dt)`, and the
+// controller is any control-layer controller (control/controllers.hpp: `update(x, ref, dt)`).
+//
+// Per tick (ISR_tick): read angles -> encoder check (stuck) -> velocity estimate -> effort
+// estimate (last tick's RK4 prediction against this reading) -> therapy reference ->
+// control::ControlSession::tick (reference limiter, controller with saturation, the control
+// layer's latched safety supervisor) -> torque command -> RK4 prediction of the next tick.
+// A fault latches (moteus: `status_.mode = kFault; status_.fault = code;`) and commands zero
+// torque in the same tick and every tick after, until `reset`. After a fault the firmware
+// commands exactly zero, whatever SafetyLimits::safe_damping says: the sensors that faulted
+// are not to be trusted for a damping torque.
+//
+// All memory is inside the object (static in the firmware), nothing allocates, nothing throws.
+#pragma once
+
+#include "core/effort_estimator.hpp"
+#include "core/encoder_monitor.hpp"
+#include "core/loop_types.hpp"
+#include "core/velocity_estimator.hpp"
+#include "exoleg/control/session.hpp"
+
+namespace exoleg::fw {
+
+/// Loop settings in physical units; the per-tick coefficients follow from dt, so the same
+/// configuration works from 1 kHz (default) to 10 kHz.
+template <class Scalar>
+struct LoopConfig {
+  Scalar dt = Scalar(1e-3);  ///< tick period [s]: 1e-3 (1 kHz, default) down to 1e-4 (10 kHz)
+  /// Velocity low-pass cut-off [Hz]; 0 = raw backward difference (default: the effort
+  /// estimator needs the raw difference's dt/2 lag).
+  Scalar velocity_cutoff = Scalar(0);
+  Scalar effort_cutoff = Scalar(2);  ///< effort low-pass cut-off [Hz]
+  Scalar stuck_speed = Scalar(0.1);  ///< EncoderMonitor: speed [rad/s] above which a repeated
+                                     ///< reading is a stuck encoder (> 2 counts per tick)
+  SafetyLimits<Scalar> safety{};     ///< the control layer's supervisor limits
+  control::ReferenceLimits<Scalar> reference_limits{};  ///< soft limits of the reference
+};
+
+/// First-order low-pass coefficient of a cut-off fc [Hz] at period dt [s] (backward Euler:
+/// alpha = w dt / (1 + w dt), w = 2 pi fc); 1 (no filtering) for fc <= 0.
+template <class Scalar>
+Scalar lowpass_alpha(const Scalar& fc, const Scalar& dt) noexcept {
+  if (!(fc > Scalar(0))) return Scalar(1);
+  const Scalar wdt = Scalar(6.283185307179586) * fc * dt;
+  return wdt / (Scalar(1) + wdt);
+}
+
+template <class Context, class Controller, class Therapy, class Scalar, class Trig>
+class MotorLoop {
+ public:
+  /// \param[in] model the patient's LegModel in the loop's scalar (cast from the double model
+  ///            built at start-up), for the RK4 prediction and the effort estimate
+  MotorLoop(Context& context, const LegModel<Scalar>& model, const Controller& controller,
+            const Therapy& therapy, const LoopConfig<Scalar>& config) noexcept
+      : ctx_(context),
+        session_(controller, config.reference_limits, config.safety),
+        therapy_(therapy),
+        encoder_(config.stuck_speed * config.dt),
+        velocity_(config.dt, lowpass_alpha(config.velocity_cutoff, config.dt)),
+        effort_(DynamicsKernel<Scalar, Trig>::make(model), config.dt,
+                lowpass_alpha(config.effort_cutoff, config.dt)),
+        dt_(config.dt) {}
+
+  /// One loop period; called from the loop-timer interrupt.
+  void ISR_tick() noexcept {
+    const Vector2<Scalar> q = ctx_.read_joint_angles();
+    status_.q = q;
+    status_.tick = tick_;
+    if (status_.mode == Mode::fault) {
+      command_zero();
+      ++tick_;
+      return;
+    }
+    if (have_prev_ && encoder_.stuck(q, q_prev_, velocity_.velocity(), dt_)) {
+      latch(code(FirmwareFault::encoder_stuck));
+      return;
+    }
+    if (!have_prev_) velocity_.reset(q);
+    const Vector2<Scalar> qd = velocity_.update(q);
+    status_.qd = qd;
+    status_.effort = effort_.update(qd);
+
+    const State<Scalar> x = make_state(q, qd);
+    const control::TickResult<Scalar> r = session_.tick(x, therapy_.at(tick_, dt_), dt_);
+    status_.reference = r.ref;
+    status_.clipped = r.clipped;
+    if (r.fault != Fault::none) {
+      latch(code(r.fault));
+      return;
+    }
+    // The supervisor checked the command; a last guard keeps anything non-finite off a motor.
+    if (!(r.torque(0) - r.torque(0) == Scalar(0) && r.torque(1) - r.torque(1) == Scalar(0))) {
+      latch(code(Fault::command_not_finite));
+      return;
+    }
+    ctx_.command_torque(r.torque);
+    status_.torque = r.torque;
+    status_.mode = Mode::running;
+
+    effort_.predict(x, r.torque);
+    q_prev_ = q;
+    have_prev_ = true;
+    ++tick_;
+  }
+
+  /// Clears a latched fault and restarts from rest (an operator action, never automatic).
+  void reset() noexcept {
+    status_ = TickStatus<Scalar>{};
+    session_.reset();
+    tick_ = 0;
+    have_prev_ = false;
+    effort_.reset();
+  }
+
+  [[nodiscard]] const TickStatus<Scalar>& status() const noexcept { return status_; }
+  [[nodiscard]] const EffortEstimator<Scalar, Trig>& effort_estimator() const noexcept {
+    return effort_;
+  }
+
+ private:
+  void command_zero() noexcept {
+    const Vector2<Scalar> zero = Vector2<Scalar>::Zero();
+    ctx_.command_torque(zero);
+    status_.torque = zero;
+  }
+  void latch(FaultCode fault) noexcept {
+    command_zero();  // the motors first
+    status_.mode = Mode::fault;
+    status_.fault = fault;
+    status_.fault_tick = tick_;
+    ++tick_;
+  }
+
+  Context& ctx_;
+  control::ControlSession<Scalar, Controller> session_;
+  Therapy therapy_;
+  EncoderMonitor<Scalar> encoder_;
+  VelocityEstimator<Scalar> velocity_;
+  EffortEstimator<Scalar, Trig> effort_;
+  Scalar dt_;
+  std::uint32_t tick_ = 0;
+  bool have_prev_ = false;
+  Vector2<Scalar> q_prev_ = Vector2<Scalar>::Zero();
+  TickStatus<Scalar> status_{};
+};
+
+}  // namespace exoleg::fw
