@@ -1,0 +1,66 @@
+// exoleg benchmarks: the shared model, sample states and the paper's release experiment.
+//
+// Every benchmark and every peer uses the same model: the paper's test-1 subject (1.90 m,
+// 90 kg, paper section 3) with the paper's exoskeleton hardware, friction b = 0.3 N m s/rad
+// and g = 9.8 m/s^2 (shared MODEL.md).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "exoleg/exoleg.hpp"
+
+namespace exoleg::bench {
+
+/// The paper's test-1 model in double (built once, then cast for float benchmarks).
+LegModel<double> paper_model();
+
+/// The release experiment of paper section 3: from the horizontal at rest, zero torque, 10 s.
+inline constexpr double kReleaseEnd = 10.0;  ///< [s]
+inline State<double> release_state() { return State<double>::Zero(); }
+
+/// A fixed set of (q, qd, tau) samples covering the working range, for timing and for the
+/// cross-checks against the peers (angles in one turn, speeds up to 10 rad/s, torques up to
+/// the 15 N m motor limit).
+struct Sample {
+  Vector2<double> q, qd, tau;
+};
+const std::vector<Sample>& samples();
+
+/// The tight reference of the release at t = 10 s: exoleg RK4 with h = 1e-5 s (10^6 steps;
+/// local error O(h^5), checked against Boost.Odeint's dopri5 at 1e-13 when the peers are built).
+const State<double>& release_reference();
+
+/// Error of a final state against the reference: max-norm over [rad, rad/s] components.
+double release_error(const State<double>& x);
+
+/// exoleg's RK4 release over `duration` [s] with step h [s].
+State<double> rk4_release(const LegModel<double>& m, double duration, double h);
+
+/// Run-time options of the benchmark executable (exoleg_bench --smoke ...).
+struct Options {
+  bool smoke = false;  ///< CI: shorter grids, fewer subjects
+};
+Options& options();
+
+/// A failed cross-check: prints what differs and exits the run with status 4, so a peer that
+/// disagrees with exoleg never produces a timing (and so never a meaningless ratio).
+[[noreturn]] void check_failed(const std::string& what);
+
+/// Relative agreement |a - b| <= tol * max(1, |a|, |b|), componentwise; reports the worst.
+void check_close(const std::string& what, const double* a, const double* b, int n, double tol);
+
+/// Registers a peer's check, run once before any timing (in registration order).
+using CheckFn = void (*)();
+int register_check(const char* name, CheckFn fn);
+void run_checks();
+
+/// Registers a loop of `n` calls of one operation for an instruction-count profile
+/// (`exoleg_bench --profile NAME N` under valgrind --tool=callgrind, see scripts/bench).
+using ProfileFn = void (*)(long n);
+int register_profile(const char* name, ProfileFn fn);
+/// Runs the named profile loop; false when no such name.
+bool run_profile(const std::string& name, long n);
+
+}  // namespace exoleg::bench

@@ -1,0 +1,205 @@
+// exoleg benchmarks: the library itself (dynamics, Jacobians, RK4) in float and double, the
+// RK4 release (work-precision and cost against simulated duration) and the batch sweep over
+// subjects on the machine's cores.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "bench_register.hpp"
+
+namespace exoleg::bench {
+namespace {
+
+template <class Scalar>
+struct SampleT {
+  Vector2<Scalar> q, qd, tau;
+};
+
+template <class Scalar>
+std::vector<SampleT<Scalar>> cast_samples() {
+  std::vector<SampleT<Scalar>> out;
+  for (const Sample& s : samples()) {
+    out.push_back({s.q.cast<Scalar>(), s.qd.cast<Scalar>(), s.tau.cast<Scalar>()});
+  }
+  return out;
+}
+
+// Every micro-benchmark cycles through the 64 samples and clobbers memory after each call, so
+// the compiler cannot hoist the model's coefficients out of the loop: each iteration costs
+// what one call from a control loop costs.
+template <class Scalar, class Op>
+void run_over_samples(benchmark::State& st, Op op) {
+  LegModel<Scalar> m = paper_model().cast<Scalar>();
+  const std::vector<SampleT<Scalar>> s = cast_samples<Scalar>();
+  benchmark::DoNotOptimize(&m);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    auto r = op(m, s[i]);
+    benchmark::DoNotOptimize(r);
+    benchmark::ClobberMemory();
+    i = (i + 1) % s.size();
+  }
+}
+
+template <class Scalar>
+void bm_mass_matrix(benchmark::State& st) {
+  run_over_samples<Scalar>(
+      st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) { return mass_matrix(m, x.q); });
+}
+
+template <class Scalar>
+void bm_forward_dynamics(benchmark::State& st) {
+  run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
+    return forward_dynamics(m, x.q, x.qd, x.tau);
+  });
+}
+
+template <class Scalar>
+void bm_inverse_dynamics(benchmark::State& st) {
+  // qdd taken from the sample's torque, so the input is a plausible acceleration.
+  run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
+    return inverse_dynamics(m, x.q, x.qd, x.tau);
+  });
+}
+
+template <class Scalar>
+void bm_state_jacobians(benchmark::State& st) {
+  run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
+    return state_jacobians(m, make_state(x.q, x.qd), x.tau);
+  });
+}
+
+template <class Scalar>
+void bm_rk4_step(benchmark::State& st) {
+  run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
+    const auto f = [&m](const Scalar& /*t*/, const State<Scalar>& s,
+                        const Vector2<Scalar>& u) noexcept { return state_derivative(m, s, u); };
+    return rk4_step(f, Scalar(0), make_state(x.q, x.qd), x.tau, Scalar(1e-3));
+  });
+}
+
+// The release over a given duration with a given RK4 step; reports the error at t = 10 s when
+// the duration is the paper's 10 s.
+void bm_rk4_release(benchmark::State& st, double duration, double h) {
+  const LegModel<double> m = paper_model();
+  for (auto _ : st) {
+    State<double> x = rk4_release(m, duration, h);
+    benchmark::DoNotOptimize(x);
+  }
+  st.counters["steps"] = static_cast<double>(std::lround(duration / h));
+  if (duration == kReleaseEnd) st.counters["error"] = release_error(rk4_release(m, duration, h));
+}
+
+// The subjects of the batch sweep: heights x masses over the adult range.
+std::vector<Subject<double>> sweep_subjects() {
+  const int n = options().smoke ? 4 : 16;
+  std::vector<Subject<double>> out;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      out.push_back({1.50 + 0.50 * i / (n - 1), 50.0 + 60.0 * j / (n - 1)});
+    }
+  }
+  return out;
+}
+
+// Each subject: build and validate its model, then the 10 s release with RK4 at 1 ms. The
+// subjects are split into `threads` contiguous blocks, one std::thread each.
+void bm_batch_sweep(benchmark::State& st, int threads) {
+  const std::vector<Subject<double>> subjects = sweep_subjects();
+  std::vector<double> sink(subjects.size());
+  auto work = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const LegModel<double> m = make_leg_model(subjects[k]);
+      sink[k] = rk4_release(m, kReleaseEnd, 1e-3)(0);
+    }
+  };
+  for (auto _ : st) {
+    std::vector<std::thread> pool;
+    const std::size_t n = subjects.size();
+    const auto t = static_cast<std::size_t>(threads);
+    for (std::size_t w = 1; w < t; ++w) pool.emplace_back(work, n * w / t, n * (w + 1) / t);
+    work(0, n / t);
+    for (std::thread& th : pool) th.join();
+    benchmark::DoNotOptimize(sink.data());
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(subjects.size()));
+  st.counters["subjects"] = static_cast<double>(subjects.size());
+  st.counters["threads"] = threads;
+}
+
+// Profile loops: the same work as the benchmark loops above, for callgrind.
+template <class Op>
+void profile_over_samples(long n, Op op) {
+  LegModel<double> m = paper_model();
+  const std::vector<SampleT<double>> s = cast_samples<double>();
+  benchmark::DoNotOptimize(&m);
+  for (long k = 0; k < n; ++k) {
+    auto r = op(m, s[static_cast<std::size_t>(k) % s.size()]);
+    benchmark::DoNotOptimize(r);
+    benchmark::ClobberMemory();
+  }
+}
+
+void profile_forward_dynamics(long n) {
+  profile_over_samples(n, [](const LegModel<double>& m, const SampleT<double>& x) {
+    return forward_dynamics(m, x.q, x.qd, x.tau);
+  });
+}
+
+void profile_rk4_step(long n) {
+  profile_over_samples(n, [](const LegModel<double>& m, const SampleT<double>& x) {
+    const auto f = [&m](double /*t*/, const State<double>& s, const Vector2<double>& u) noexcept {
+      return state_derivative(m, s, u);
+    };
+    return rk4_step(f, 0.0, make_state(x.q, x.qd), x.tau, 1e-3);
+  });
+}
+
+}  // namespace
+
+void register_core_benchmarks() {
+  register_profile("exoleg_forward_dynamics", profile_forward_dynamics);
+  register_profile("exoleg_rk4_step", profile_rk4_step);
+  benchmark::RegisterBenchmark("exoleg/mass_matrix/double", bm_mass_matrix<double>);
+  benchmark::RegisterBenchmark("exoleg/mass_matrix/float", bm_mass_matrix<float>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics/double", bm_forward_dynamics<double>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics/float", bm_forward_dynamics<float>);
+  benchmark::RegisterBenchmark("exoleg/inverse_dynamics/double", bm_inverse_dynamics<double>);
+  benchmark::RegisterBenchmark("exoleg/inverse_dynamics/float", bm_inverse_dynamics<float>);
+  benchmark::RegisterBenchmark("exoleg/state_jacobians/double", bm_state_jacobians<double>);
+  benchmark::RegisterBenchmark("exoleg/state_jacobians/float", bm_state_jacobians<float>);
+  benchmark::RegisterBenchmark("exoleg/rk4_step/double", bm_rk4_step<double>);
+  benchmark::RegisterBenchmark("exoleg/rk4_step/float", bm_rk4_step<float>);
+
+  // Work-precision of RK4 on the 10 s release: the step is the accuracy knob.
+  const std::vector<double> steps =
+      options().smoke ? std::vector<double>{1e-2, 1e-3}
+                      : std::vector<double>{5e-2, 2e-2, 1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4};
+  for (double h : steps) {
+    benchmark::RegisterBenchmark(("wp/exoleg_rk4/h=" + format_number(h)).c_str(), bm_rk4_release,
+                                 kReleaseEnd, h)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  // Cost against simulated duration (RK4 at 1 ms).
+  for (double duration : {1.0, 10.0, 100.0}) {
+    if (options().smoke && duration > 10.0) continue;
+    benchmark::RegisterBenchmark(("scaling/exoleg_rk4_1ms/T=" + format_number(duration)).c_str(),
+                                 bm_rk4_release, duration, 1e-3)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int threads = 1; threads <= cores; threads *= 2) {
+    benchmark::RegisterBenchmark(("batch/rk4_release/threads=" + std::to_string(threads)).c_str(),
+                                 bm_batch_sweep, threads)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace exoleg::bench

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# CI: the benchmark executable builds in Release and runs in smoke mode (short grids, no
+# peers), and the scipy script and the report generator run on its output, so none of them
+# rots. Takes a couple of minutes on 2 cores; the real run is scripts/bench.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+scripts/setup-deps core bench
+build=build/ci-bench
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEXOLEG_DEVELOPER_MODE=ON \
+  -DEXOLEG_WARNINGS_AS_ERRORS=ON -DEXOLEG_BENCH_PEERS=OFF >/dev/null
+cmake --build "$build" --target exoleg_bench -j2
+run="$(mktemp -d)"
+trap 'rm -rf "$run"' EXIT
+exe="$build/bench/exoleg_bench"
+"$exe" --write-model "$run/model.json"
+"$exe" --smoke --benchmark_min_time=0.01 --benchmark_repetitions=2 \
+  --benchmark_out="$run/gbench.json" --benchmark_out_format=json >/dev/null
+/usr/bin/python3 scripts/bench_scipy.py "$run/model.json" "$run/scipy.json" --smoke
+echo '{"date": "smoke", "commit": "smoke"}' >"$run/meta.json"
+/usr/bin/python3 scripts/bench_report.py "$run" "$run/out"
+/usr/bin/python3 - "$run/out/results.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+keys = {"forward_dynamics_vs_pinocchio_aba", "rk4_step_vs_mujoco_step", "cvode_vs_scipy_at_1e-8",
+        "best_vs_odeint_dopri5_worst"}
+missing = keys - set(r["ratios"])
+assert not missing, f"results.json lacks ratios {missing}"
+for name in ("exoleg/forward_dynamics/double", "exoleg/rk4_step/float", "wp/exoleg_rk4/h=0.001"):
+    assert r["benchmarks"][name]["median_s"] > 0, name
+print("bench smoke: 1 passed, 0 failed")
+PY
+test -s "$run/out/RESULTS.md"
