@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "bench_control.hpp"
 #include "bench_register.hpp"
 
 namespace {
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   if (!model_out.empty()) return write_model(model_out);
 
   exoleg::bench::register_core_benchmarks();
+  exoleg::bench::register_control_benchmarks();
 #ifdef EXOLEG_BENCH_WITH_ODEINT
   exoleg::bench::register_odeint_benchmarks();
 #endif
