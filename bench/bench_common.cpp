@@ -38,8 +38,11 @@ State<double> rk4_release(const LegModel<double>& m, double duration, double h) 
   return rk4_integrate(f, 0.0, release_state(), Vector2<double>::Zero().eval(), h, steps);
 }
 
+// The smoke run (CI, ctest in Debug) takes h = 1e-4 s: 10^5 steps, still below 1e-13 from the
+// h = 1e-5 reference (RK4's error scales as h^4), which the full run uses.
 const State<double>& release_reference() {
-  static const State<double> ref = rk4_release(paper_model(), kReleaseEnd, 1e-5);
+  static const State<double> ref =
+      rk4_release(paper_model(), kReleaseEnd, options().smoke ? 1e-4 : 1e-5);
   return ref;
 }
 

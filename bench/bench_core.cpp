@@ -92,6 +92,7 @@ void bm_rk4_release(benchmark::State& st, double duration, double h) {
     benchmark::DoNotOptimize(x);
   }
   st.counters["steps"] = static_cast<double>(std::lround(duration / h));
+  st.counters["rhs_evals"] = 4.0 * static_cast<double>(std::lround(duration / h));
   if (duration == kReleaseEnd) st.counters["error"] = release_error(rk4_release(m, duration, h));
 }
 
@@ -108,7 +109,9 @@ std::vector<Subject<double>> sweep_subjects() {
 }
 
 // Each subject: build and validate its model, then the 10 s release with RK4 at 1 ms. The
-// subjects are split into `threads` contiguous blocks, one std::thread each.
+// subjects are split into `threads` contiguous blocks, one std::thread each. Wall time is the
+// figure; the CPU time is that of the whole process (all threads), so CPU per subject shows the
+// work and wall per subject what the machine delivered under its load.
 void bm_batch_sweep(benchmark::State& st, int threads) {
   const std::vector<Subject<double>> subjects = sweep_subjects();
   std::vector<double> sink(subjects.size());
@@ -161,9 +164,18 @@ void profile_rk4_step(long n) {
   });
 }
 
+void profile_rk4_release(long n) {
+  const LegModel<double> m = paper_model();
+  for (long k = 0; k < n; ++k) {
+    State<double> x = rk4_release(m, kReleaseEnd, 1e-3);
+    benchmark::DoNotOptimize(x);
+  }
+}
+
 }  // namespace
 
 void register_core_benchmarks() {
+  register_profile("exoleg_rk4_release_1ms", profile_rk4_release);
   register_profile("exoleg_forward_dynamics", profile_forward_dynamics);
   register_profile("exoleg_rk4_step", profile_rk4_step);
   benchmark::RegisterBenchmark("exoleg/mass_matrix/double", bm_mass_matrix<double>);
@@ -197,6 +209,7 @@ void register_core_benchmarks() {
   for (int threads = 1; threads <= cores; threads *= 2) {
     benchmark::RegisterBenchmark(("batch/rk4_release/threads=" + std::to_string(threads)).c_str(),
                                  bm_batch_sweep, threads)
+        ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   }

@@ -63,10 +63,11 @@ void bm_cvode_release(benchmark::State& st, CvodeMethod method, double tol, doub
   if (duration == kReleaseEnd) st.counters["error"] = release_error(s.trajectory.state.back());
 }
 
-void profile_cvode_bdf(long n) {
+template <CvodeMethod Method>
+void profile_cvode(long n) {
   const LegModel<double> m = paper_model();
   for (long k = 0; k < n; ++k) {
-    Simulation<double> s = cvode_release(m, CvodeMethod::bdf, 1e-8, kReleaseEnd);
+    Simulation<double> s = cvode_release(m, Method, 1e-8, kReleaseEnd);
     benchmark::DoNotOptimize(s.trajectory.state.back());
   }
 }
@@ -75,7 +76,8 @@ void profile_cvode_bdf(long n) {
 
 void register_cvode_benchmarks() {
   register_check("exoleg CVODE BDF and Adams against the reference", check_cvode);
-  register_profile("exoleg_cvode_bdf_1e-8_release", profile_cvode_bdf);
+  register_profile("exoleg_cvode_bdf_1e-8_release", profile_cvode<CvodeMethod::bdf>);
+  register_profile("exoleg_cvode_adams_1e-8_release", profile_cvode<CvodeMethod::adams>);
   const std::vector<double> tols =
       options().smoke
           ? std::vector<double>{1e-6}

@@ -45,7 +45,8 @@ int write_model(const std::string& path) {
   j["release"] = {{"t_end", bench::kReleaseEnd},
                   {"x0", {0.0, 0.0, 0.0, 0.0}},
                   {"reference", {ref(0), ref(1), ref(2), ref(3)}},
-                  {"reference_method", "exoleg RK4, h = 1e-5 s"}};
+                  {"reference_method",
+                   bench::options().smoke ? "exoleg RK4, h = 1e-4 s" : "exoleg RK4, h = 1e-5 s"}};
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);

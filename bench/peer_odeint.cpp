@@ -37,6 +37,16 @@ struct RhsWithInput {
   }
 };
 
+// The same right-hand side, counting its evaluations (outside the timed loops only).
+struct CountingRhs {
+  Rhs rhs;
+  long* evals;
+  void operator()(const OdeState& x, OdeState& dxdt, double t) const noexcept {
+    ++*evals;
+    rhs(x, dxdt, t);
+  }
+};
+
 OdeState to_ode(const State<double>& x) { return {x(0), x(1), x(2), x(3)}; }
 State<double> from_ode(const OdeState& x) { return Eigen::Map<const State<double>>(x.data()); }
 
@@ -54,10 +64,11 @@ struct Dopri5Run {
   std::size_t steps;
 };
 
-Dopri5Run odeint_dopri5_release(const LegModel<double>& m, double tol) {
+template <class System>
+Dopri5Run odeint_dopri5_release(System system, double tol) {
   OdeState x = to_ode(release_state());
   const std::size_t steps = odeint::integrate_adaptive(
-      odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<OdeState>()), Rhs{&m}, x, 0.0,
+      odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<OdeState>()), system, x, 0.0,
       kReleaseEnd, 1e-4);
   return {from_ode(x), steps};
 }
@@ -76,7 +87,7 @@ void check_odeint() {
     check_close("odeint runge_kutta4 step vs exoleg rk4_step", ours.data(), y.data(), 4, 1e-12);
   }
   // An independent integrator confirms the tight reference used for every error figure.
-  const Dopri5Run tight = odeint_dopri5_release(m, 1e-13);
+  const Dopri5Run tight = odeint_dopri5_release(Rhs{&m}, 1e-13);
   check_close("odeint dopri5 (tol 1e-13) vs exoleg RK4 h=1e-5 reference at t=10 s",
               release_reference().data(), tight.x.data(), 4, 1e-9);
 }
@@ -103,24 +114,36 @@ void bm_odeint_rk4_release(benchmark::State& st, double h) {
     benchmark::DoNotOptimize(x);
   }
   st.counters["steps"] = std::round(kReleaseEnd / h);
+  st.counters["rhs_evals"] = 4.0 * std::round(kReleaseEnd / h);
   st.counters["error"] = release_error(odeint_rk4_release(m, kReleaseEnd, h));
 }
 
 void bm_odeint_dopri5_release(benchmark::State& st, double tol) {
   const LegModel<double> m = paper_model();
   for (auto _ : st) {
-    Dopri5Run r = odeint_dopri5_release(m, tol);
+    Dopri5Run r = odeint_dopri5_release(Rhs{&m}, tol);
     benchmark::DoNotOptimize(r.x);
   }
-  const Dopri5Run r = odeint_dopri5_release(m, tol);
+  long evals = 0;
+  const Dopri5Run r = odeint_dopri5_release(CountingRhs{Rhs{&m}, &evals}, tol);
   st.counters["steps"] = static_cast<double>(r.steps);
+  st.counters["rhs_evals"] = static_cast<double>(evals);
   st.counters["error"] = release_error(r.x);
+}
+
+void profile_dopri5_1e10(long n) {
+  const LegModel<double> m = paper_model();
+  for (long k = 0; k < n; ++k) {
+    Dopri5Run r = odeint_dopri5_release(Rhs{&m}, 1e-10);
+    benchmark::DoNotOptimize(r.x);
+  }
 }
 
 }  // namespace
 
 void register_odeint_benchmarks() {
   register_check("Boost.Odeint runge_kutta4 and runge_kutta_dopri5", check_odeint);
+  register_profile("odeint_dopri5_1e-10_release", profile_dopri5_1e10);
   benchmark::RegisterBenchmark("odeint/rk4_step/double", bm_odeint_rk4_step);
   benchmark::RegisterBenchmark("wp/odeint_rk4/h=0.001", bm_odeint_rk4_release, 1e-3)
       ->Unit(benchmark::kMicrosecond);

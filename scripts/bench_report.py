@@ -63,12 +63,14 @@ def collect_benchmarks(gbench):
         t = sorted(to_seconds(r["real_time" if real else "cpu_time"], r["time_unit"]) for r in reps)
         wall = sorted(to_seconds(r["real_time"], r["time_unit"]) for r in reps)
         q = statistics.quantiles(t, n=4) if len(t) >= 2 else [t[0], t[0], t[0]]
+        cpu = sorted(to_seconds(r["cpu_time"], r["time_unit"]) for r in reps)
         counters = {k: v for k, v in reps[0].items()
                     if k in ("error", "steps", "subjects", "threads", "items_per_second",
                              "rhs_evals", "jac_evals")}
         out[name.replace("/real_time", "")] = {
             "time_kind": kind, "median_s": statistics.median(t), "min_s": t[0], "max_s": t[-1],
             "q1_s": q[0], "q3_s": q[2], "wall_median_s": statistics.median(wall),
+            "cpu_median_s": statistics.median(cpu),
             "repetitions": len(t), "iterations": int(reps[0]["iterations"]), **counters,
         }
     return out
@@ -112,11 +114,11 @@ def wp_curves(bench, scipy):
         if m and "error" in b:
             curves.setdefault(m.group(1), []).append(
                 {"setting": m.group(2), "error": b["error"], "time_s": b["median_s"],
-                 "steps": b.get("steps")})
+                 "steps": b.get("steps"), "rhs_evals": b.get("rhs_evals")})
     for r in (scipy or {}).get("runs", []):
         curves.setdefault("scipy_" + r["method"], []).append(
             {"setting": f"tol={r['tol']:g}", "error": r["error"], "time_s": r["time_median_s"],
-             "steps": r["steps"]})
+             "steps": r["steps"], "rhs_evals": r["nfev"]})
     return curves
 
 
@@ -179,7 +181,10 @@ def callgrind_summary(run_dir):
                    if re.search(r"(^|[_ ])(sin|cos|sincos)(_fma|_avx2?|f)?$", f.split("(")[0]))
         out[name] = {"instructions_per_call": per_call, "trig_instructions_per_call": trig,
                      "top_functions": [{"function": f[:110], "instructions_per_call": c,
-                                        "share": c / per_call} for f, c in top]}
+                                        "share": c / per_call} for f, c in top],
+                     "all_functions": [{"function": f[:200], "instructions_per_call": c}
+                                       for f, c in sorted(per_fn.items(), key=lambda kv: -kv[1])
+                                       if c >= 1.0]}
     return out
 
 
@@ -275,7 +280,9 @@ def main(argv):
         if m:
             batch.append({"threads": int(m.group(2)), "subjects": int(b.get("subjects", 0)),
                           "wall_s": b["median_s"], "min_s": b["min_s"], "max_s": b["max_s"],
-                          "per_subject_s": b["median_s"] / max(1, b.get("subjects", 1))})
+                          "per_subject_s": b["median_s"] / max(1, b.get("subjects", 1)),
+                          "process_cpu_per_subject_s":
+                              b["cpu_median_s"] / max(1, b.get("subjects", 1))})
     if batch:
         t1 = next((x["wall_s"] for x in batch if x["threads"] == 1), None)
         for x in batch:
@@ -329,7 +336,8 @@ def analysis(r):
             po["trig_instructions_per_call"]
         return (f" callgrind: {ours_label} executes {io:.0f} instructions per call, "
                 f"{trig:.0f} of them ({trig / io * 100:.0f}%) inside libm's sin/cos; "
-                f"{theirs_label} executes {it:.0f}. The instruction ratio is {it / io:.1f}x; "
+                f"{theirs_label} executes {it:.0f} ({pt['trig_instructions_per_call']:.0f} of "
+                f"them in sin/cos too). The instruction ratio is {it / io:.1f}x; "
                 f"with the trigonometry as a floor, exoleg could not exceed {it / max(trig, 1):.0f}x "
                 f"in instructions even if everything else cost nothing.")
 
@@ -354,11 +362,33 @@ def analysis(r):
                    + profile_sentence("exoleg_rk4_step", "mujoco_mj_step", "exoleg rk4_step",
                                       "mj_step"))
     m = miss("cvode_vs_scipy_at_1e-8")
-    if m is None:
+    c = r["ratio_details"].get("cvode_vs_scipy_at_1e-8")
+    if m is None or not c:
         out.append("- CVODE vs scipy at 1e-8: not measured in this run (no CVODE benchmarks in "
                    "this build, or no scipy results).")
     else:
-        out.append(f"- CVODE vs scipy at 1e-8: {m}.")
+        method = c["cvode"].replace("exoleg_cvode_", "")
+        wp = next(p for p in r["work_precision"][c["cvode"]] if p["setting"] == "rtol=1e-08")
+        text = (f"- CVODE vs scipy at 1e-8: {m}. CVODE {method} at rtol 1e-8 takes "
+                f"{fmt_time(c['cvode_time_s'])} for {wp['steps']:.0f} steps "
+                f"({fmt_time(c['cvode_time_s'] / wp['steps'])} per step); "
+                f"{TARGETS['cvode_vs_scipy_at_1e-8']:.0f}x would need "
+                f"{fmt_time(c['scipy_time_s'] / TARGETS['cvode_vs_scipy_at_1e-8'])} per run.")
+        pc = prof.get(f"exoleg_cvode_{method}_1e-8_release")
+        if pc:
+            per_step = pc["instructions_per_call"] / wp["steps"]
+            ours = pc["trig_instructions_per_call"] + sum(
+                f["instructions_per_call"] for f in pc.get("all_functions", [])
+                if "exoleg::" in f["function"])
+            text += (f" callgrind: one run executes {pc['instructions_per_call'] / 1e6:.1f} M "
+                     f"instructions, {per_step:.0f} per step; exoleg's right-hand side and "
+                     f"Jacobian (functions in namespace exoleg plus libm's sin/cos) are "
+                     f"{ours / pc['instructions_per_call'] * 100:.0f}% of them, the rest is "
+                     "SUNDIALS' own work per step (N_Vector operations through function "
+                     "pointers, weighted norms, the dense LU solve, the Nordsieck history), "
+                     "which no change to the model can remove. scipy's time, on the other "
+                     "side, is mostly the Python call of the right-hand side.")
+        out.append(text)
     m = miss("best_vs_odeint_dopri5_worst")
     if m is None:
         out.append("- Best exoleg integrator vs odeint dopri5: not measured (no odeint results, or "
@@ -366,9 +396,35 @@ def analysis(r):
     else:
         rows = [x for x in r["ratio_details"]["best_vs_odeint_dopri5"] if x["ratio"] is not None]
         worst = min(rows, key=lambda x: x["ratio"])
-        out.append(f"- Best exoleg integrator vs odeint dopri5: {m}; the worst tolerance is "
-                   f"{worst['tol']:g} (dopri5 {fmt_time(worst['odeint_time_s'])}, "
-                   f"{worst['best_exoleg']} {fmt_time(worst['best_exoleg_time_s'])}).")
+        text = (f"- Best exoleg integrator vs odeint dopri5: {m}; the worst tolerance is "
+                f"{worst['tol']:g} (dopri5 {fmt_time(worst['odeint_time_s'])}, "
+                f"{worst['best_exoleg']} {fmt_time(worst['best_exoleg_time_s'])}).")
+        d5 = next((p for p in r["work_precision"].get("odeint_dopri5", [])
+                   if abs(float(p["setting"].split("=")[1]) - worst["tol"]) < 1e-3 * worst["tol"]),
+                  None)
+        rk = r["work_precision"].get("exoleg_rk4", [])
+        if d5 and d5.get("rhs_evals") and rk and worst["best_exoleg"] == "exoleg_rk4":
+            ev = time_at([(p["error"], p["rhs_evals"]) for p in rk if p.get("rhs_evals")],
+                         d5["error"])
+            if ev:
+                text += (f" dopri5 reaches {d5['error']:.2e} with {d5['rhs_evals']:.0f} "
+                         f"evaluations of the right-hand side; fixed-step RK4 (order 4, no "
+                         f"error control) needs about {ev:.0f} for the same error, "
+                         f"{ev / d5['rhs_evals']:.1f}x as many.")
+            p_rk, p_d5 = prof.get("exoleg_rk4_release_1ms"), prof.get("odeint_dopri5_1e-10_release")
+            d510 = next((p for p in r["work_precision"].get("odeint_dopri5", [])
+                         if p["setting"] == "tol=1e-10"), None)
+            if p_rk and p_d5 and d510 and d510.get("rhs_evals"):
+                text += (f" callgrind: exoleg's RK4 release at 1 ms executes "
+                         f"{p_rk['instructions_per_call'] / 40000:.0f} instructions per "
+                         f"evaluation, odeint's dopri5 at 1e-10 "
+                         f"{p_d5['instructions_per_call'] / d510['rhs_evals']:.0f} (step "
+                         "control included): the cost per evaluation is the same, the gap is "
+                         "the number of evaluations, i.e. the order of the method. exoleg has no "
+                         "adaptive explicit Runge-Kutta integrator; CVODE, its adaptive one, "
+                         "is the slower curve in the table (SUNDIALS' per-step overhead, see "
+                         "above).")
+        out.append(text)
     return out
 
 
@@ -386,7 +442,7 @@ def plot_wp(curves, path):
         import matplotlib.pyplot as plt
     except ImportError:
         return None
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    fig, ax = plt.subplots(figsize=(10, 5.5))
     for name in sorted(curves):
         c = sorted(curves[name], key=lambda p: p["error"])
         style = "-o" if name.startswith("exoleg") else ("--s" if name.startswith("odeint") else ":^")
@@ -396,7 +452,7 @@ def plot_wp(curves, path):
     ax.set_ylabel("run time of the 10 s release [ms] (median)")
     ax.set_title("Work-precision: paper's release, test 1 (1.90 m, 90 kg)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".png")
     os.close(fd)
@@ -432,7 +488,7 @@ def markdown(r, plot):
     L.append("")
     L += ["## Micro-benchmarks (one call)", "",
           "| benchmark | median | min .. max | reps |", "|---|---|---|---|"]
-    for name, b in r["benchmarks"].items():
+    for name, b in sorted(r["benchmarks"].items()):
         if name.startswith(("wp/", "scaling/", "batch/")):
             continue
         L.append(f"| `{name}` | {fmt_time(b['median_s'])} | {fmt_time(b['min_s'])} .. "
@@ -447,19 +503,22 @@ def markdown(r, plot):
           "against odeint dopri5 at 1e-13 before any timing). Tolerances are rtol = atol.", ""]
     if plot:
         L += [f"![work-precision]({plot})", ""]
-    L += ["| integrator | setting | error | time (median) | steps |", "|---|---|---|---|---|"]
+    L += ["| integrator | setting | error | time (median) | steps | rhs evaluations | time / "
+          "evaluation |", "|---|---|---|---|---|---|---|"]
     for name in sorted(r["work_precision"]):
         for p in sorted(r["work_precision"][name], key=lambda p: -p["error"]):
             steps = "" if p.get("steps") is None else f"{p['steps']:.0f}"
+            ev = p.get("rhs_evals")
+            per = "" if not ev else fmt_time(p["time_s"] / ev)
             L.append(f"| {name} | {p['setting']} | {p['error']:.2e} | {fmt_time(p['time_s'])} "
-                     f"| {steps} |")
+                     f"| {steps} | {'' if not ev else f'{ev:.0f}'} | {per} |")
     L += ["", "### Best exoleg integrator vs Boost.Odeint dopri5 at the accuracy dopri5 reaches",
           "", "Time of each exoleg integrator to reach dopri5's error, log-log interpolated on "
           "its work-precision curve (a fixed-step RK4 step chosen from the curve is a step a user "
           "would have to pick in advance).", "",
           "| dopri5 tol | dopri5 error | dopri5 time | best exoleg | its time | ratio |",
           "|---|---|---|---|---|---|"]
-    for x in d.get("best_vs_odeint_dopri5", []):
+    for x in sorted(d.get("best_vs_odeint_dopri5", []), key=lambda x: -x["tol"]):
         L.append(f"| {x['tol']:g} | {x['odeint_error']:.2e} | {fmt_time(x['odeint_time_s'])} | "
                  f"{x['best_exoleg'] or 'none reached'} | {fmt_time(x['best_exoleg_time_s'])} | "
                  f"{fmt_ratio(x['ratio'])} |")
@@ -480,16 +539,24 @@ def markdown(r, plot):
                  f"{fmt_time(x['time_per_simulated_s'])} |")
     L += ["", "### Batch sweep over subjects (heights 1.50..2.00 m x masses 50..110 kg; each: "
           "model + 10 s release, RK4 at 1 ms; std::thread)", "",
-          "| threads | subjects | wall (median) | min .. max | per subject | speed-up | per-core "
-          "efficiency |", "|---|---|---|---|---|---|---|"]
+          "| threads | subjects | wall (median) | min .. max | wall per subject | process CPU per "
+          "subject | wall speed-up | per-core efficiency |", "|---|---|---|---|---|---|---|---|"]
     for x in s["batch"]:
         L.append(f"| {x['threads']} | {x['subjects']} | {fmt_time(x['wall_s'])} | "
                  f"{fmt_time(x['min_s'])} .. {fmt_time(x['max_s'])} | "
-                 f"{fmt_time(x['per_subject_s'])} | {x['speedup']:.2f} | "
-                 f"{x['efficiency_per_core']:.2f} |")
-    L += ["", "On a box whose other core is busy with someone else's build, the 2-thread figure "
-          "measures the share of the second core this run got, not the code's parallel "
-          "efficiency (the subjects are independent: no shared state, no locks)."]
+                 f"{fmt_time(x['per_subject_s'])} | {fmt_time(x['process_cpu_per_subject_s'])} | "
+                 f"{x['speedup']:.2f} | {x['efficiency_per_core']:.2f} |")
+    L += ["", "Process CPU per subject is the work (all threads); wall per subject is what the "
+          "shared machine delivered. With the other engineers' builds on both cores, the "
+          "2-thread wall figure measures the share of the second core this run got, not the "
+          "code's parallel efficiency (the subjects are independent: no shared state, no locks); "
+          "equal CPU per subject for 1 and 2 threads shows the split itself costs nothing."]
+    for integ in sorted({x["integrator"] for x in s["duration"]}):
+        xs = {x["duration_s"]: x["time_s"] for x in s["duration"] if x["integrator"] == integ}
+        if 10.0 in xs and 100.0 in xs:
+            L.append(f"- {integ}: 100 s of simulation cost {xs[100.0] / xs[10.0]:.2f}x the 10 s "
+                     "run" + (" (linear: a fixed step)" if "rk4" in integ else
+                              " (sub-linear: once the leg has settled at rest, CVODE's steps grow)"))
     L += ["", "## Instruction counts (valgrind --tool=callgrind)", "",
           "Instructions per call from two runs of `exoleg_bench --profile NAME N` (N and 11 N "
           "calls; the difference removes start-up), and the functions with the largest share "

@@ -4,10 +4,10 @@
 # rots. Takes a couple of minutes on 2 cores; the real run is scripts/bench.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-scripts/setup-deps core bench
+scripts/setup-deps core sim bench
 build=build/ci-bench
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEXOLEG_DEVELOPER_MODE=ON \
-  -DEXOLEG_WARNINGS_AS_ERRORS=ON -DEXOLEG_BENCH_PEERS=OFF >/dev/null
+  -DEXOLEG_WARNINGS_AS_ERRORS=ON -DEXOLEG_WITH_SUNDIALS=ON -DEXOLEG_BENCH_PEERS=OFF >/dev/null
 cmake --build "$build" --target exoleg_bench -j2
 run="$(mktemp -d)"
 trap 'rm -rf "$run"' EXIT
