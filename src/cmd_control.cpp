@@ -14,6 +14,9 @@
 
 #include "cli_common.hpp"
 #include "exoleg/control/control.hpp"
+#if EXOLEG_CLI_WITH_CVODE
+#include "exoleg/integrators/cvode.hpp"
+#endif
 
 namespace exoleg::cli {
 namespace {
@@ -224,6 +227,33 @@ ReferenceSource parse_reference(const std::string& spec_in) {
   return src;
 }
 
+#if EXOLEG_CLI_WITH_CVODE
+/// The real leg integrated by CVODE (BDF, analytic Jacobian; integrators/cvode.hpp) over each
+/// controller period with the torque held. CVODE restarts at every sample: the held torque
+/// jumps there, and a multistep method must not step across a discontinuity of f.
+struct CvodePlant {
+  LegModeld model;
+  CvodeOptions options{};
+
+  [[nodiscard]] State<double> advance(const State<double>& x, const Eigen::Vector2d& tau, double t,
+                                      double dt) const {
+    SimulationProblem<double> p;
+    p.initial_state = x;
+    p.torque.constant = tau;
+    p.t_end = dt;
+    p.dt_out = dt;
+    const Simulation<double> s = simulate(model, p, options);
+    if (!s.ok() || s.trajectory.state.empty()) {
+      const std::string why = s.status == SimulationStatus::invalid_input
+                                  ? to_string(s.input_error)
+                                  : s.failure.flag_name + " " + s.failure.message;
+      throw RunFailure("CVODE failed on the sample at t = " + std::to_string(t) + " s: " + why);
+    }
+    return s.trajectory.state.back();
+  }
+};
+#endif
+
 /// Parsed options of the subcommand.
 struct ControlArgs {
   ModelArgs model;
@@ -238,6 +268,7 @@ struct ControlArgs {
   std::string initial;
   std::string rom;
   std::string safe_damping;
+  std::string plant;
 };
 
 struct Summary {
@@ -250,12 +281,12 @@ struct Summary {
   double fault_time = 0;
 };
 
-/// Runs the session with one controller type; writes the CSV rows to `csv`.
-template <class Controller>
-Summary simulate(const Controller& controller, const ReferenceSource& src,
-                 const control::ReferenceLimits<double>& ref_limits,
-                 const SafetyLimits<double>& safety, const control::Rk4Plant<double>& plant,
-                 const State<double>* initial, double dt, long ticks, std::ostream& csv) {
+/// Runs the session with one controller type on one plant; writes the CSV rows to `csv`.
+template <class Controller, class Plant>
+Summary run_session(const Controller& controller, const ReferenceSource& src,
+                    const control::ReferenceLimits<double>& ref_limits,
+                    const SafetyLimits<double>& safety, const Plant& plant,
+                    const State<double>* initial, double dt, long ticks, std::ostream& csv) {
   control::ControlSession<double, Controller> session(controller, ref_limits, safety);
   control::MirrorOptions<double> mo = src.mirror_options;
   mo.limits = ref_limits;
@@ -359,27 +390,48 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   if (has_initial) {
     initial = parse_vector4(a.initial, "--initial", "theta1,omega1,theta2,omega2");
   }
+  auto x0_ptr = [&]() -> const State<double>* { return has_initial ? &initial : nullptr; };
 
   const ReferenceSource src = parse_reference(a.reference);
-  const control::Rk4Plant<double> plant{real, static_cast<int>(sub)};
+#if EXOLEG_CLI_WITH_CVODE
+  const std::string plant_kind = a.plant.empty() ? "cvode" : a.plant;
+#else
+  const std::string plant_kind = a.plant.empty() ? "rk4" : a.plant;
+  if (plant_kind == "cvode")
+    throw UsageError("--plant cvode: this exoleg is built without SUNDIALS");
+#endif
+  if (plant_kind != "rk4" && plant_kind != "cvode") {
+    throw UsageError("--plant: '" + plant_kind + "' is not rk4 or cvode");
+  }
+  const control::Rk4Plant<double> rk4_plant{real, static_cast<int>(sub)};
+#if EXOLEG_CLI_WITH_CVODE
+  const CvodePlant cvode_plant{real, CvodeOptions{}};
+#endif
+  auto run = [&](const auto& controller, const SafetyLimits<double>& limits,
+                 std::ostream& csv_out) {
+#if EXOLEG_CLI_WITH_CVODE
+    if (plant_kind == "cvode") {
+      return run_session(controller, src, ref_limits, limits, cvode_plant, x0_ptr(), dt, ticks,
+                         csv_out);
+    }
+#endif
+    return run_session(controller, src, ref_limits, limits, rk4_plant, x0_ptr(), dt, ticks,
+                       csv_out);
+  };
 
   std::ostringstream csv;
   csv << "t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault\n";
   Summary s;
-  const State<double>* x0 = has_initial ? &initial : nullptr;
   const std::string& c = a.controller;
   if (c == "gravity") {
     // Gravity compensation does not track: the tracking-error check is off (docs/control.md).
     SafetyLimits<double> g = safety;
     g.check_tracking = false;
-    s = simulate(control::GravityCompensation<double>(believed), src, ref_limits, g, plant, x0, dt,
-                 ticks, csv);
+    s = run(control::GravityCompensation<double>(believed), g, csv);
   } else if (c == "pd-gravity") {
-    s = simulate(control::PdGravity<double>(believed), src, ref_limits, safety, plant, x0, dt,
-                 ticks, csv);
+    s = run(control::PdGravity<double>(believed), safety, csv);
   } else if (c == "computed-torque") {
-    s = simulate(control::ComputedTorque<double>(believed), src, ref_limits, safety, plant, x0, dt,
-                 ticks, csv);
+    s = run(control::ComputedTorque<double>(believed), safety, csv);
   } else if (c == "lqr") {
     // Operating point: the mean reference posture over the session (limited, at rest).
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -391,8 +443,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
     mean /= static_cast<double>(n + 1);
     const control::LqrDesign<double> d = control::design_lqr(believed, mean);
     if (!d.ok) throw RunFailure("LQR design failed: no stabilizing Riccati solution");
-    s = simulate(control::Lqr<double>(believed, d.K), src, ref_limits, safety, plant, x0, dt, ticks,
-                 csv);
+    s = run(control::Lqr<double>(believed, d.K), safety, csv);
   } else {
     throw UsageError("--controller: '" + c +
                      "' is not one of gravity, pd-gravity, computed-torque, lqr");
@@ -423,8 +474,11 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   std::ostringstream sum;
   sum << std::setprecision(4);
   sum << "exoleg control: controller " << c << ", reference " << src.description << ", " << rate
-      << " Hz for " << t_end << " s (plant: RK4, " << static_cast<int>(sub)
-      << " sub-steps per sample, zero-order hold)\n";
+      << " Hz for " << t_end << " s (plant: "
+      << (plant_kind == "cvode"
+              ? std::string("CVODE BDF, restarted every sample")
+              : "RK4, " + std::to_string(static_cast<int>(sub)) + " sub-steps per sample")
+      << ", zero-order hold)\n";
   sum << "  RMS tracking error: knee " << rad_to_deg(rms(0)) << " deg, ankle " << rad_to_deg(rms(1))
       << " deg" << (s.fault != Fault::none ? " (before the fault)" : "") << "\n";
   sum << "  peak torque: knee " << s.peak_torque(0) << " N m, ankle " << s.peak_torque(1)
@@ -461,8 +515,11 @@ void add_control_command(CLI::App& app, Action& action) {
   sub->add_option("--plant-mass", args->plant_mass,
                   "Mass of the real leg's subject [kg] if it differs from --mass");
   sub->add_option("--output", args->output, "Write the CSV to FILE instead of stdout");
+  sub->add_option("--plant", args->plant,
+                  "Integrator of the real leg: cvode (default when built with SUNDIALS: BDF, "
+                  "rtol 1e-8, restarted at every sample) or rk4 (fixed sub-steps)");
   sub->add_option("--substeps", args->substeps,
-                  "RK4 steps of the plant per controller sample (default 10)");
+                  "RK4 steps of the plant per controller sample with --plant rk4 (default 10)");
   sub->add_option("--initial", args->initial,
                   "Initial state theta1,omega1,theta2,omega2 [rad, rad/s] (default: the "
                   "reference at t = 0, at rest)");

@@ -153,6 +153,36 @@ TEST_CASE("exoleg control: mirroring a recorded master (model and clinical colum
   CHECK(worst <= 1e-6);  // the two encodings of the same recording give the same reference
 }
 
+#ifdef EXOLEG_TEST_WITH_CVODE
+TEST_CASE("exoleg control: the CVODE and RK4 plants give the same closed loop", "[cli][control]") {
+  // Two independent integrators of the same sampled loop (CVODE BDF at rtol 1e-8 restarted at
+  // every sample, RK4 with 10 sub-steps of 0.1 ms): their trajectories must agree.
+  std::string h;
+  for (const char* c : {"pd-gravity", "lqr"}) {
+    const std::vector<std::string> base = {"control",      "--height", "1.9",     "--mass", "90",
+                                           "--controller", c,          "--t-end", "2"};
+    std::vector<std::string> a = base;
+    a.insert(a.end(), {"--plant", "cvode"});
+    std::vector<std::string> b = base;
+    b.insert(b.end(), {"--plant", "rk4"});
+    const Run ra = run_cli(a);
+    const Run rb = run_cli(b);
+    REQUIRE(ra.status == 0);
+    REQUIRE(rb.status == 0);
+    CHECK(ra.err.find("CVODE") != std::string::npos);
+    const auto xa = parse_rows(ra.out, &h);
+    const auto xb = parse_rows(rb.out, &h);
+    REQUIRE(xa.size() == xb.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      worst = std::max({worst, std::abs(xa[i][1] - xb[i][1]), std::abs(xa[i][3] - xb[i][3])});
+    }
+    // Measured 1.6e-7 rad (10 s runs); bound 1e-5 rad.
+    CHECK(worst <= 1e-5);
+  }
+}
+#endif
+
 TEST_CASE("exoleg control: --output writes the file, stdout stays empty", "[cli][control]") {
   const std::string path = "exoleg_ctl_out_" + std::to_string(getpid()) + ".csv";
   const Run r = run_cli({"control", "--height", "1.75", "--mass", "70", "--controller", "lqr",
@@ -182,6 +212,7 @@ TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else
       {"--controller", "pd-gravity", "--rom", "90,10,20,50"},
       {"--controller", "pd-gravity", "--initial", "1,2,3"},
       {"--controller", "pd-gravity", "--substeps", "0.5"},
+      {"--controller", "pd-gravity", "--plant", "euler"},
   };
   for (const auto& extra : bad) {
     std::vector<std::string> args = {"control", "--height", "1.75", "--mass",
