@@ -364,6 +364,12 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   const double dt = 1 / rate;
   const long ticks = std::lround(t_end * rate);
   if (ticks < 1) throw UsageError("--t-end: shorter than one sample at --rate");
+  // The CSV is built in memory (about 130 bytes a row): bound it.
+  constexpr long kMaxSamples = 2000000;
+  if (ticks > kMaxSamples) {
+    throw UsageError("--t-end x --rate = " + std::to_string(ticks) + " samples; at most " +
+                     std::to_string(kMaxSamples) + " (shorten --t-end or lower --rate)");
+  }
 
   RangeOfMotion<double> rom;
   if (!a.rom.empty()) {

@@ -213,6 +213,7 @@ TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else
       {"--controller", "pd-gravity", "--initial", "1,2,3"},
       {"--controller", "pd-gravity", "--substeps", "0.5"},
       {"--controller", "pd-gravity", "--plant", "euler"},
+      {"--controller", "pd-gravity", "--rate", "100000", "--t-end", "3600"},
   };
   for (const auto& extra : bad) {
     std::vector<std::string> args = {"control", "--height", "1.75", "--mass",
