@@ -1,9 +1,18 @@
-// exoleg: umbrella header (everything but the optional CVODE backend).
+// exoleg: umbrella header of the core — subject model, LegModel, dynamics, Jacobians,
+// static equilibria and RK4. All of it is firmware-safe (fixed size, no allocation, builds
+// with -fno-exceptions).
+//
+// The other parts have headers of their own:
+//   exoleg/simulate.hpp               simulation API (desktop: std::vector trajectories)
+//   exoleg/integrators/cvode.hpp      SUNDIALS CVODE backend (CMake component exoleg::cvode)
+//   exoleg/control/control.hpp        controllers, references, clinical angles, safety
+//   exoleg/fast_trig.hpp, exoleg/dynamics_kernel.hpp   opt-in fast float path of the firmware
 #pragma once
 
-#include "exoleg/anthropometry.hpp"    // IWYU pragma: export
-#include "exoleg/config.hpp"           // IWYU pragma: export
-#include "exoleg/dynamics.hpp"         // IWYU pragma: export
-#include "exoleg/integrators/rk4.hpp"  // IWYU pragma: export
-#include "exoleg/leg_model.hpp"        // IWYU pragma: export
-#include "exoleg/linearize.hpp"        // IWYU pragma: export
+#include "exoleg/anthropometry.hpp"     // IWYU pragma: export
+#include "exoleg/config.hpp"            // IWYU pragma: export
+#include "exoleg/dynamics.hpp"          // IWYU pragma: export
+#include "exoleg/equilibrium.hpp"       // IWYU pragma: export
+#include "exoleg/integrators/rk4.hpp"   // IWYU pragma: export
+#include "exoleg/leg_model.hpp"         // IWYU pragma: export
+#include "exoleg/linearize.hpp"         // IWYU pragma: export
