@@ -7,8 +7,9 @@ profiles and a machine description).
 
 RUN_DIR holds gbench.json, scipy.json (optional), meta.json and callgrind/*.out (optional).
 Times: the median over repetitions of Google Benchmark's CPU time per iteration for the
-single-threaded benchmarks (the machine is shared: CPU time excludes the time this process
-waits for a core), wall time for the multi-threaded batch sweep and for scipy. Ratios are
+single-threaded benchmarks and for scipy (process CPU time: the machine is shared, and CPU
+time excludes the time a process waits for a core), wall time (and process CPU time) for the
+multi-threaded batch sweep. Ratios are
 peer time / exoleg time, both from the same run.
 """
 import json
@@ -67,7 +68,7 @@ def collect_benchmarks(gbench):
         counters = {k: v for k, v in reps[0].items()
                     if k in ("error", "steps", "subjects", "threads", "items_per_second",
                              "rhs_evals", "jac_evals")}
-        out[name.replace("/real_time", "")] = {
+        out[name.replace("/real_time", "").replace("/process_time", "")] = {
             "time_kind": kind, "median_s": statistics.median(t), "min_s": t[0], "max_s": t[-1],
             "q1_s": q[0], "q3_s": q[2], "wall_median_s": statistics.median(wall),
             "cpu_median_s": statistics.median(cpu),
@@ -153,7 +154,8 @@ def callgrind_functions(path):
             total = count
             continue
         fn = re.sub(r"\s*\[[^\]]*\]\s*$", "", m.group(2)).strip()
-        fn = fn.split(":", 1)[1] if ":" in fn and not fn.startswith("???") else fn
+        fn = fn[4:] if fn.startswith("???:") else fn
+        fn = fn.split(":", 1)[1] if re.match(r"^[\w./-]+\.\w+:", fn) else fn
         funcs[fn] = funcs.get(fn, 0) + count
     return total, funcs
 
@@ -295,7 +297,8 @@ def main(argv):
         "date": meta.get("date"), "commit": meta.get("commit"), "dirty": meta.get("dirty"),
         "machine": meta.get("machine"), "time_measure": {
             "single_thread": "median over repetitions of CPU time per iteration",
-            "batch": "median wall time per sweep", "scipy": "median wall time per solve"},
+            "batch": "median wall time per sweep (and process CPU time)",
+            "scipy": "median process CPU time per solve"},
         "ratios": ratios, "ratio_details": details, "targets": targets,
         "benchmarks": bench, "work_precision": curves,
         "scaling": {"duration": duration, "batch": batch},
@@ -304,6 +307,8 @@ def main(argv):
         {k: scipy[k] for k in ("python", "numpy", "scipy")},
     }
     results["analysis"] = analysis(results)
+    for p in profile.values():  # the full function lists were for the analysis only
+        p.pop("all_functions", None)
     os.makedirs(out_dir, exist_ok=True)
     plot = plot_wp(curves, os.path.join(out_dir, "work_precision.png"))
     write_atomic(os.path.join(out_dir, "results.json"), json.dumps(results, indent=1) + "\n")
@@ -339,7 +344,8 @@ def analysis(r):
                 f"{theirs_label} executes {it:.0f} ({pt['trig_instructions_per_call']:.0f} of "
                 f"them in sin/cos too). The instruction ratio is {it / io:.1f}x; "
                 f"with the trigonometry as a floor, exoleg could not exceed {it / max(trig, 1):.0f}x "
-                f"in instructions even if everything else cost nothing.")
+                f"in instructions even if everything else cost nothing. The lever left in "
+                f"exoleg is fewer libm calls (not measured here).")
 
     m = miss("forward_dynamics_vs_pinocchio_aba")
     if m:
@@ -386,8 +392,14 @@ def analysis(r):
                      f"{ours / pc['instructions_per_call'] * 100:.0f}% of them, the rest is "
                      "SUNDIALS' own work per step (N_Vector operations through function "
                      "pointers, weighted norms, the dense LU solve, the Nordsieck history), "
-                     "which no change to the model can remove. scipy's time, on the other "
-                     "side, is mostly the Python call of the right-hand side.")
+                     "which no change to the model can remove.")
+        sc = next((p for p in r["work_precision"].get(c["scipy_best"], [])
+                   if p["setting"] == "tol=1e-08" and p.get("rhs_evals")), None)
+        if sc:
+            text += (f" On the other side, {c['scipy_best']} at tol 1e-8 spends "
+                     f"{fmt_time(sc['time_s'] / sc['rhs_evals'])} per evaluation of its Python "
+                     f"right-hand side, all included ({sc['rhs_evals']:.0f} evaluations in "
+                     f"{fmt_time(sc['time_s'])}).")
         out.append(text)
     m = miss("best_vs_odeint_dopri5_worst")
     if m is None:
@@ -432,6 +444,7 @@ def write_atomic(path, text):
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
     with os.fdopen(fd, "w") as f:
         f.write(text)
+    os.chmod(tmp, 0o644)
     os.replace(tmp, path)
 
 
@@ -457,6 +470,7 @@ def plot_wp(curves, path):
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".png")
     os.close(fd)
     fig.savefig(tmp, dpi=110)
+    os.chmod(tmp, 0o644)
     os.replace(tmp, path)
     return os.path.basename(path)
 
@@ -473,9 +487,10 @@ def markdown(r, plot):
           f"compiler {m.get('compiler', '?')}; flags `{m.get('flags', '?')}` (no -march=native)",
           f"- load average at the start of the run: {m.get('loadavg', '?')}. **The machine is a "
           "shared 2-core box busy with other engineers' builds**: absolute times are noisy and "
-          "wall time is inflated by waiting for a core, so single-threaded figures are medians "
-          "of CPU time over repetitions (Google Benchmark, random interleaving), with the "
-          "spread given as min..max. Ratios are the stable figures.",
+          "wall time is inflated by waiting for a core, so single-threaded figures (scipy's "
+          "included) are medians of CPU time over repetitions (Google Benchmark with random "
+          "interleaving; scipy 3-5 solves each), with the spread given as min..max. Ratios are "
+          "the stable figures.",
           f"- repetitions: {m.get('repetitions', '?')}; Google Benchmark {m.get('gbench', '?')}; "
           f"Pinocchio {m.get('pinocchio', '?')}, MuJoCo {m.get('mujoco', '?')}, Boost "
           f"{m.get('boost', '?')}, scipy {(r.get('scipy_versions') or {}).get('scipy', '?')}", ""]

@@ -8,8 +8,10 @@ MODEL.json comes from `exoleg_bench --write-model`: the closed-form coefficients
 (exoleg/dynamics.hpp), the friction, sample states with exoleg's accelerations, and the tight
 reference state at t = 10 s. The right-hand side below is checked against those accelerations
 first; a mismatch exits with status 4 and no timing is written. Each (method, tolerance) is
-timed several times (wall clock, perf_counter); the median and the range are reported with the
-max-norm error of the state at t = 10 s against the reference. rtol = atol = tol everywhere, as
+timed several times; the median and the range of the process CPU time (time.process_time, the
+same measure as exoleg_bench's CPU time, so that waiting for a core on a shared machine does
+not count against either side) are reported, with the median wall time and the max-norm error
+of the state at t = 10 s against the reference. rtol = atol = tol everywhere, as
 for Boost.Odeint and CVODE in exoleg_bench. BDF and LSODA get no Jacobian (scipy's finite
 differences), as a scipy user would call them.
 """
@@ -92,13 +94,14 @@ def main(argv):
     runs = []
     for method, method_tols in methods.items():
         for tol in method_tols:
-            times = []
+            times, walls = [], []
             sol = None
             budget = time.perf_counter() + 20.0
             while len(times) < 5 and (len(times) < 3 or time.perf_counter() < budget):
-                start = time.perf_counter()
+                start, start_wall = time.process_time(), time.perf_counter()
                 sol = solve_ivp(rhs, (0.0, t_end), x0, method=method, rtol=tol, atol=tol)
-                times.append(time.perf_counter() - start)
+                times.append(time.process_time() - start)
+                walls.append(time.perf_counter() - start_wall)
                 if smoke:
                     break
             err = float(np.max(np.abs(sol.y[:, -1] - ref)))
@@ -106,7 +109,8 @@ def main(argv):
                 "method": method, "tol": tol, "success": bool(sol.success),
                 "error": err, "nfev": int(sol.nfev), "steps": int(sol.t.size - 1),
                 "time_median_s": statistics.median(times), "time_min_s": min(times),
-                "time_max_s": max(times), "repetitions": len(times),
+                "time_max_s": max(times), "wall_median_s": statistics.median(walls),
+                "repetitions": len(times),
             })
             print(f"bench_scipy: {method:6s} tol {tol:.0e}: error {err:.2e}, "
                   f"median {statistics.median(times) * 1e3:.2f} ms over {len(times)} runs",
