@@ -7,60 +7,21 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-extern char** environ;
+#include "cli_runner.hpp"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using CliRun = exoleg::test::CliResult;
+using exoleg::test::run_cli;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-/// Runs the built tool with stdout and stderr sent to files; returns exit status and both.
-CliRun run_cli(std::vector<std::string> args) {
-  static int counter = 0;
-  const std::string base =
-      "cli_simulate_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const std::string out_path = base + ".out";
-  const std::string err_path = base + ".err";
-  args.insert(args.begin(), EXOLEG_CLI_PATH);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  CliRun r;
-  REQUIRE(posix_spawn(&pid, EXOLEG_CLI_PATH, &fa, nullptr, argv.data(), environ) == 0);
-  posix_spawn_file_actions_destroy(&fa);
-  int ws = 0;
-  REQUIRE(waitpid(pid, &ws, 0) == pid);
-  r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  std::remove(out_path.c_str());
-  std::remove(err_path.c_str());
-  return r;
-}
+std::string slurp(const std::string& path) { return exoleg::test::read_file(path); }
 
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> v;

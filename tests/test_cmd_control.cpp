@@ -3,6 +3,8 @@
 // output file).
 #include <catch2/catch.hpp>
 
+#include "cli_runner.hpp"
+
 #ifdef EXOLEG_CLI_PATH
 #include <fcntl.h>
 #include <spawn.h>
@@ -17,52 +19,12 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
-
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Run = exoleg::test::CliResult;
+using exoleg::test::run_cli;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-Run run_cli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const std::string base =
-      "exoleg_ctl_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++);
-  const std::string out_path = base + ".out";
-  const std::string err_path = base + ".err";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all = {EXOLEG_CLI_PATH};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  Run r;
-  if (posix_spawn(&pid, EXOLEG_CLI_PATH, &fa, nullptr, argv.data(), environ) == 0) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  posix_spawn_file_actions_destroy(&fa);
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  std::remove(out_path.c_str());
-  std::remove(err_path.c_str());
-  return r;
-}
+std::string slurp(const std::string& path) { return exoleg::test::read_file(path); }
 
 std::vector<std::vector<double>> parse_rows(const std::string& csv, std::string* header) {
   std::istringstream in(csv);
