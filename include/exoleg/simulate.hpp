@@ -219,6 +219,36 @@ Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) 
   return detail::check_range("rk4_step", o.step, min_step > 1e-9 ? min_step : 1e-9, 1.0, "s");
 }
 
+namespace detail {
+
+/// The start every backend shares: validates the model, the problem and the backend's options
+/// (`validate(options, problem)`, found by argument-dependent lookup), names the method, and
+/// reserves one trajectory entry per output time. Returns the output times, or an empty list
+/// with `sim.status = invalid_input` and the error when an input is rejected.
+template <class Scalar, class Options>
+std::vector<Scalar> start_simulation(Simulation<Scalar>& sim, const LegModel<Scalar>& model,
+                                     const SimulationProblem<Scalar>& problem,
+                                     const Options& options, const char* method) {
+  sim.stats.method = method;
+  Error e = validate(model);
+  if (!e) e = validate(problem);
+  if (!e) e = validate(options, problem);
+  if (e) {
+    sim.status = SimulationStatus::invalid_input;
+    sim.input_error = e;
+    return {};
+  }
+  std::vector<Scalar> times = output_grid(problem);
+  Trajectory<Scalar>& out = sim.trajectory;
+  out.time.reserve(times.size());
+  out.state.reserve(times.size());
+  out.torque.reserve(times.size());
+  out.energy.reserve(times.size());
+  return times;
+}
+
+}  // namespace detail
+
 /// Simulates xdot = f(x, tau(t, x)) (the full nonlinear model, paper eq. 27 solved as a 2x2
 /// system) with fixed-step RK4, in float or double.
 /// Fails (status integrator_failure, flag_name "RK4_NONFINITE_STATE") if the state stops being
@@ -227,21 +257,9 @@ template <class Scalar>
 Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
                             const Rk4Options<Scalar>& options) {
   Simulation<Scalar> sim;
-  sim.stats.method = "rk4";
-  Error e = validate(model);
-  if (!e) e = validate(problem);
-  if (!e) e = validate(options, problem);
-  if (e) {
-    sim.status = SimulationStatus::invalid_input;
-    sim.input_error = e;
-    return sim;
-  }
-  const std::vector<Scalar> times = detail::output_grid(problem);
+  const std::vector<Scalar> times = detail::start_simulation(sim, model, problem, options, "rk4");
+  if (sim.status == SimulationStatus::invalid_input) return sim;
   Trajectory<Scalar>& out = sim.trajectory;
-  out.time.reserve(times.size());
-  out.state.reserve(times.size());
-  out.torque.reserve(times.size());
-  out.energy.reserve(times.size());
 
   const TorqueInput<Scalar>& torque = problem.torque;
   // The input argument of rk4_step is unused: the torque is part of the right-hand side.

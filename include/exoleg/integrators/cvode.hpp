@@ -228,21 +228,11 @@ inline void read_cvode_stats(void* mem, IntegratorStats& s) noexcept {
 inline Simulation<double> simulate(const LegModeld& model, const SimulationProblem<double>& problem,
                                    const CvodeOptions& options) {
   Simulation<double> sim;
-  sim.stats.method = options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams";
-  Error e = validate(model);
-  if (!e) e = validate(problem);
-  if (!e) e = validate(options, problem);
-  if (e) {
-    sim.status = SimulationStatus::invalid_input;
-    sim.input_error = e;
-    return sim;
-  }
-  const std::vector<double> times = detail::output_grid(problem);
+  const std::vector<double> times =
+      detail::start_simulation(sim, model, problem, options,
+                               options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams");
+  if (sim.status == SimulationStatus::invalid_input) return sim;
   Trajectory<double>& out = sim.trajectory;
-  out.time.reserve(times.size());
-  out.state.reserve(times.size());
-  out.torque.reserve(times.size());
-  out.energy.reserve(times.size());
 
   detail::CvodeUserData ud;
   ud.model = &model;
