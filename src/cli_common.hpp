@@ -76,5 +76,7 @@ nlohmann::json to_json(const Eigen::Matrix2d& m);
 /// Registration functions, one per subcommand (cmd_<name>.cpp).
 void add_params_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
+void add_linearize_command(CLI::App& app, Action& action);
+void add_equilibria_command(CLI::App& app, Action& action);
 
 }  // namespace exoleg::cli

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   Action action;
   add_params_command(app, action);
   add_eval_command(app, action);
+  add_linearize_command(app, action);
+  add_equilibria_command(app, action);
 
   try {
     app.parse(argc, argv);
