@@ -126,8 +126,8 @@ TEMPLATE_TEST_CASE("The leg is controllable and observable at rest, per input an
       const LinearAnalysis<S, 2> r = analyze(ss);
       CHECK(r.stable);
       // The Krylov matrices [b, Ab, A^2 b, A^3 b] grow like |lambda|^3: for a small subject
-      // (|lambda| ~ 30 rad/s) their condition number passes 1/(8 eps) in float and the rank
-      // test cannot decide. Where double says sigma_min/sigma_max > 1e-4 float must agree;
+      // (0.5 m / 5 kg: a foot mode at -452 1/s, cond(Co) ~ 3e10) they pass 1/(8 eps) in float and
+      // the rank test cannot decide. Where double says sigma_min/sigma_max > 1e-4 float must agree;
       // double must always find rank 4. The PBH test below decides in both.
       const LinearAnalysis<double, 2> rd = analyze(StateSpace<double, 2>{
           ss.A.template cast<double>(), ss.B.template cast<double>(), ss.C.template cast<double>(),
