@@ -79,5 +79,7 @@ void add_eval_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_reproduce_command(CLI::App& app, Action& action);
 void add_control_command(CLI::App& app, Action& action);
+void add_linearize_command(CLI::App& app, Action& action);
+void add_equilibria_command(CLI::App& app, Action& action);
 
 }  // namespace exoleg::cli

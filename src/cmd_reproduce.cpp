@@ -20,7 +20,7 @@
 #include <sstream>
 #include <vector>
 
-#include "exoleg/equilibrium.hpp"
+#include "exoleg/equilibria.hpp"
 #include "sim_output.hpp"
 
 extern char** environ;
@@ -118,7 +118,7 @@ RunSummary summarize(const LegModeld& m, const Vector2<double>& tau, const Traje
   const State<double>& xs = settle.state.back();
   s.settled = Vector2<double>(xs(0), xs(2)) * kDeg;
   s.settled_speed = Vector2<double>(xs(1), xs(3));
-  const Result<Vector2<double>> eq = static_equilibrium(m, tau);
+  const Result<Vector2<double>> eq = try_stable_equilibrium(m, tau);
   s.has_equilibrium = eq.ok();
   if (!eq.ok()) {
     s.no_equilibrium = eq.error();
@@ -262,7 +262,7 @@ std::string sweep_experiment(Context& ctx) {
          "eq. 30, tau2 = 0, 0.1, 0.3, 0.6, 0.8, 1, 1.2, 1.6, 1.8, 2 N m with tau1 = 0). The "
          "static equilibrium solves G(q) = tau: cos(theta1) = (tau1 - tau2)/g1, "
          "cos(theta1 + theta2) = tau2/g2, with both links below the horizontal (the minimum of "
-         "V - tau.q, include/exoleg/equilibrium.hpp); it exists only for |tau1 - tau2| <= g1 and "
+         "V - tau.q, include/exoleg/equilibria.hpp); it exists only for |tau1 - tau2| <= g1 and "
          "|tau2| <= g2. \"max Re(eig)\" is the largest real part of the eigenvalues of the exact "
          "linearization (state_jacobians) at that equilibrium: negative means asymptotically "
          "stable. Turns over the top are counted in whole turns of 360 deg.\n\n"
@@ -279,7 +279,7 @@ std::string sweep_experiment(Context& ctx) {
   } totals;
   for (const PaperTest& t : kTests) {
     const LegModeld m = paper_model(t);
-    const Vector2<double> bounds = equilibrium_torque_bounds(m);
+    const Vector2<double> bounds(coefficients(m).g1, coefficients(m).g2);
     const std::string tn = "test" + std::to_string(t.number);
     std::vector<RunSummary> knee;
     std::vector<RunSummary> ankle;

@@ -21,6 +21,8 @@ int run(int argc, char** argv) {
   add_simulate_command(app, action);
   add_reproduce_command(app, action);
   add_control_command(app, action);
+  add_linearize_command(app, action);
+  add_equilibria_command(app, action);
 
   try {
     app.parse(argc, argv);

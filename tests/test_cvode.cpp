@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "exoleg/equilibrium.hpp"
+#include "exoleg/equilibria.hpp"
 #include "test_support.hpp"
 
 using namespace exoleg;
@@ -147,14 +147,14 @@ TEST_CASE("The damped release settles at the hanging rest; constant torques at G
   CHECK(std::abs(x(2)) < 1e-6);
   CHECK(std::abs(x(1)) < 1e-6);
   CHECK(std::abs(x(3)) < 1e-6);
-  // Torques inside the bounds of equilibrium_torque_bounds (g1 = 19.07, g2 = 2.84 N m).
+  // Torques inside the equilibrium bounds (g1 = 19.07, g2 = 2.84 N m).
   const Vector2<double> torques[] = {{6.0, 0.0}, {14.0, 0.0}, {0.0, 1.2}, {0.0, 2.0}, {-5.0, 1.5}};
   for (const Vector2<double>& tau : torques) {
     SimulationProblem<double> p = release(200.0, 1.0);
     p.torque.constant = tau;
     const Simulation<double> s = simulate(m, p, CvodeOptions{});
     REQUIRE(s.ok());
-    const Result<Vector2<double>> q_eq = static_equilibrium(m, tau);
+    const Result<Vector2<double>> q_eq = try_stable_equilibrium(m, tau);
     REQUIRE(q_eq.ok());
     const State<double> xe = s.trajectory.state.back();
     // A link that went over the top ends a whole number of turns away.

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "exoleg/equilibrium.hpp"
+#include "exoleg/equilibria.hpp"
 #include "exoleg/simulate.hpp"
 #include "test_support.hpp"
 
@@ -124,11 +124,11 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
   test::Sampler<S> rnd;
   for (int i = 0; i < 300; ++i) {
     const LegModel<S> m = rnd.model();
-    const Vector2<S> bound = equilibrium_torque_bounds(m);
+    const Vector2<S> bound(coefficients(m).g1, coefficients(m).g2);
     const Vector2<S> tau(rnd.uniform(-0.95, 0.95) * bound(0) + rnd.uniform(-0.9, 0.9) * bound(1),
                          rnd.uniform(-0.9, 0.9) * bound(1));
     if (std::abs(tau(0) - tau(1)) > S(0.95) * bound(0)) continue;
-    const Result<Vector2<S>> r = static_equilibrium(m, tau);
+    const Result<Vector2<S>> r = try_stable_equilibrium(m, tau);
     REQUIRE(r.ok());
     const Vector2<S> q = r.value();
     const Vector2<S> G = gravity(m, q);
@@ -147,17 +147,17 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
   }
   // No torque: the hanging rest (MODEL.md item 6).
   const LegModel<S> m = test::paper_model<S>();
-  const Vector2<S> rest = static_equilibrium(m, Vector2<S>(Vector2<S>::Zero())).value();
+  const Vector2<S> rest = try_stable_equilibrium(m, Vector2<S>(Vector2<S>::Zero())).value();
   CHECK(std::abs(rest(0) + S(1.5707963)) < S(1e-6));
   CHECK(std::abs(rest(1)) < S(1e-6));
   // MODEL.md item 7: the largest ankle torque with an equilibrium is m2 lc2 g, about 2.84 N m
   // for test 1 (2.8373 printed after eq. 25).
-  CHECK(std::abs(equilibrium_torque_bounds(m)(1) - S(2.8373)) < S(0.0001));
-  const Result<Vector2<S>> over = static_equilibrium(m, Vector2<S>(S(0), S(2.85)));
+  CHECK(std::abs(coefficients(m).g2 - S(2.8373)) < S(0.0001));
+  const Result<Vector2<S>> over = try_stable_equilibrium(m, Vector2<S>(S(0), S(2.85)));
   CHECK(!over.ok());
   CHECK(std::string(over.error().field) == "ankle_torque");
-  CHECK(!static_equilibrium(m, Vector2<S>(S(19.1), S(0))).ok());
-  CHECK(!static_equilibrium(m, Vector2<S>(S(NAN), S(0))).ok());
+  CHECK(!try_stable_equilibrium(m, Vector2<S>(S(19.1), S(0))).ok());
+  CHECK(!try_stable_equilibrium(m, Vector2<S>(S(NAN), S(0))).ok());
 }
 
 TEST_CASE("RK4: the damped release settles at the hanging rest, energy never increasing",
