@@ -587,7 +587,7 @@ def markdown(r, plot):
     if r.get("firmware"):
         L.append("```json\n" + json.dumps(r["firmware"], indent=1) + "\n```")
     else:
-        L.append("Not available: the firmware issue (6) has not landed in this branch.")
+        L.append("Not available: scripts/firmware-report did not run (no ARM toolchain or QEMU).")
     L += ["", "## What limits the targets that are missed", ""]
     L += r.get("analysis", []) or ["See docs/benchmarks.md and the profile table above."]
     return "\n".join(L) + "\n"
