@@ -19,4 +19,8 @@ target_compile_options(
             -Wunused
             -Woverloaded-virtual
             -Wnull-dereference
-            $<$<BOOL:${EXOLEG_WARNINGS_AS_ERRORS}>:-Werror>)
+            $<$<BOOL:${EXOLEG_WARNINGS_AS_ERRORS}>:-Werror>
+            # GCC 12 at -O2/-O3 reports Eigen's fixed-size JacobiSVD (analysis.hpp) as "may be
+            # used uninitialized" inside emmintrin.h: a known false positive of the inliner.
+            # It stays a warning, not an error.
+            $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
