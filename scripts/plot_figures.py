@@ -6,8 +6,8 @@ Usage: /usr/bin/python3 plot_figures.py --data DIR --out DIR [--only N ...]
 Run with Debian's /usr/bin/python3 and python3-matplotlib (not a pyenv `python3`). Every
 figure in FIGURES whose CSV files all exist in --data is drawn as figure_NN.png in --out
 (written to a temporary file and renamed, so a failure never leaves a partial PNG); figures
-whose data are missing are skipped with a note on stderr. To add a figure (e.g. the linear
-model's figures 14-22), make `exoleg reproduce` write its CSV and add a Figure(...) entry.
+whose data are missing are skipped with a note on stderr. To add a figure, make
+`exoleg reproduce` write its CSV and add a Figure(...) entry.
 
 CSV format (exoleg simulate / reproduce): header t,theta1,omega1,theta2,omega2,tau1,tau2,energy
 in SI units and radians; a sweep file holds its runs one after the other (time restarts at 0).
@@ -109,6 +109,68 @@ def sweep(column: str, torque: str):
     return draw
 
 
+# The linear-model figures 14-22: deviations from the hanging rest (theta1 + 90 deg, theta2),
+# the exact linear model on the left, the paper-style one on the right, for the release the
+# nonlinear run faint behind both (the CSVs are [exact, paper, nonlinear]).
+LINEAR_PANELS = [(0, "exact linearization"), (1, "paper-style model (eq. 24/31)")]
+REST = {"theta1": -90.0, "theta2": 0.0, "omega1": 0.0, "omega2": 0.0}
+
+
+def deviation(run, column):
+    return [v - REST[column] for v in degrees(run[column])]
+
+
+def linear_release(kind: str):
+    """Positions, speeds or the phase plane of the release, one panel per linear model."""
+    def draw(f, data):
+        axes = f.subplots(1, 2, sharex=True, sharey=True)
+        nonlinear = data[2][0]
+        for ax, (k, name) in zip(axes, LINEAR_PANELS):
+            run = data[k][0]
+            for link, color in ((1, "C0"), (2, "C1")):
+                th, om = f"theta{link}", f"omega{link}"
+                if kind == "phase":
+                    x, y = deviation(run, th), deviation(run, om)
+                    xn, yn = deviation(nonlinear, th), deviation(nonlinear, om)
+                else:
+                    col = th if kind == "positions" else om
+                    x, y = run["t"], deviation(run, col)
+                    xn, yn = nonlinear["t"], deviation(nonlinear, col)
+                ax.plot(xn, yn, color=color, alpha=0.3, linewidth=0.8,
+                        label=f"link {link}, nonlinear")
+                ax.plot(x, y, color=color, label=f"link {link}, linear")
+            ax.set_title(name, fontsize="small")
+            if kind == "phase":
+                ax.set_xlabel("Position from rest [deg]")
+            else:
+                ax.set_xlabel("Time [s]")
+        axes[0].set_ylabel({"positions": "Position from rest [deg]",
+                            "speeds": "Speed [deg/s]",
+                            "phase": "Speed [deg/s]"}[kind])
+        axes[0].legend(fontsize="small")
+    return draw
+
+
+def linear_sweep(column: str, torque: str):
+    """One curve per torque, one panel per linear model. The nonlinear runs (some of which turn
+    over and would swamp the scale) are compared in report.md's tables instead."""
+    def draw(f, data):
+        axes = f.subplots(1, 2, sharex=True, sharey=True)
+        for ax, (k, name) in zip(axes, LINEAR_PANELS):
+            for i, run in enumerate(data[k]):
+                ax.plot(run["t"], deviation(run, column), color=f"C{i % 10}",
+                        label=f"{torque} = {run[torque][0]:g} N m")
+            ax.set_title(name, fontsize="small")
+            ax.set_xlabel("Time [s]")
+        axes[0].set_ylabel(f"{column} from rest [deg]")
+        axes[0].legend(fontsize="x-small", ncol=2)
+    return draw
+
+
+def linear_csvs(test: int, what: str) -> List[str]:
+    return [f"test{test}_linear_{what}_{m}.csv" for m in ("exact", "paper", "nonlinear")]
+
+
 @dataclass
 class Figure:
     number: int
@@ -135,8 +197,22 @@ FIGURES: List[Figure] = [
            "Link 1, test 3 position response (Non-linear)"),
     Figure(13, ["test3_ankle_sweep.csv"], sweep("theta2", "tau2"),
            "Link 2, test 3 position response (Non-linear)"),
-    # The linear model's figures 14-22 go here, e.g.
-    # Figure(14, ["test1_linear_release.csv"], positions, "Linear Model Position response"),
+    Figure(14, linear_csvs(1, "release"), linear_release("positions"),
+           "Linear Model Position response"),
+    Figure(15, linear_csvs(1, "release"), linear_release("speeds"), "Linear Model Speed response"),
+    Figure(16, linear_csvs(1, "release"), linear_release("phase"), "Linear model phase plane"),
+    Figure(17, linear_csvs(1, "knee_sweep"), linear_sweep("theta1", "tau1"),
+           "Link 1 position response (Linear)"),
+    Figure(18, linear_csvs(1, "ankle_sweep"), linear_sweep("theta2", "tau2"),
+           "Link 2 position response (Linear)"),
+    Figure(19, linear_csvs(2, "knee_sweep"), linear_sweep("theta1", "tau1"),
+           "Link 1, test 2 position response (Linear)"),
+    Figure(20, linear_csvs(2, "ankle_sweep"), linear_sweep("theta2", "tau2"),
+           "Link 2, test 2 position response (Linear)"),
+    Figure(21, linear_csvs(3, "knee_sweep"), linear_sweep("theta1", "tau1"),
+           "Link 1, test 3 position response (Linear)"),
+    Figure(22, linear_csvs(3, "ankle_sweep"), linear_sweep("theta2", "tau2"),
+           "Link 2, test 3 position response (Linear)"),
 ]
 
 
@@ -170,8 +246,12 @@ def main() -> int:
             data = [read_runs(path) for path in paths]
             f = plt.figure(figsize=(8, 5))
             fig.draw(f, data)
-            if len(f.axes) > 1:
-                f.set_size_inches(8, 8)
+            if len(f.axes) > 1:  # stacked panels are taller, side-by-side ones wider
+                stacked = len({round(ax.get_position().x0, 3) for ax in f.axes}) == 1
+                if stacked:
+                    f.set_size_inches(8, 8)
+                else:
+                    f.set_size_inches(12, 5)
             for ax in f.axes:
                 ax.grid(True, alpha=0.3)
             f.suptitle(f"Figure {fig.number}. {fig.title}\n({subject_of(fig.csvs)}; exoleg, "

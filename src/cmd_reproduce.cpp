@@ -1,7 +1,8 @@
-// exoleg reproduce: the paper's nonlinear experiments (section 3.2, figures 5-13) as CSV data,
-// PNG figures (scripts/plot_figures.py through /usr/bin/python3) and report.md.
+// exoleg reproduce: the paper's experiments (sections 3.2-3.3: the nonlinear model's figures
+// 5-13, the linear models' figures 14-22) as CSV data, PNG figures (scripts/plot_figures.py
+// through /usr/bin/python3) and report.md.
 //
-// Seam for more experiments (the linear model's figures 14-22): an experiment writes
+// Seam for more experiments: an experiment writes
 // `<name>.csv` files into the output directory and returns its report sections; the plot
 // script draws every figure whose CSV files exist. Add a function to `experiments()` below and
 // an entry to FIGURES in scripts/plot_figures.py.
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "exoleg/equilibria.hpp"
+#include "exoleg/linearize.hpp"
 #include "sim_output.hpp"
 
 extern char** environ;
@@ -341,16 +343,246 @@ std::string sweep_experiment(Context& ctx) {
   return rep.str();
 }
 
-/// The experiments of `exoleg reproduce`, in report order. The linear-model figures 14-22
-/// (issue 4) add their experiment here.
-std::vector<Experiment> experiments() { return {release_experiment, sweep_experiment}; }
+/// The three models the linear-model figures compare, in CSV-name order.
+enum class Plant { exact, paper, nonlinear };
+constexpr Plant kPlants[] = {Plant::exact, Plant::paper, Plant::nonlinear};
+
+const char* plant_name(Plant p) {
+  return p == Plant::exact ? "exact" : p == Plant::paper ? "paper" : "nonlinear";
+}
+
+/// The leg and its two linear models at the hanging rest (linearize.hpp).
+struct LinearModels {
+  LegModeld leg;
+  LinearDynamics<double> exact;
+  LinearDynamics<double> paper;
+  explicit LinearModels(const LegModeld& m)
+      : leg(m), exact(linearize_at_rest(m)), paper(paper_style_state_space(m)) {}
+  const LinearDynamics<double>* linear(Plant p) const {
+    return p == Plant::exact ? &exact : p == Plant::paper ? &paper : nullptr;
+  }
+};
+
+/// A run of one of the three models from the deviation dx0 = (a1, 0, a2, 0) [rad] from the
+/// hanging rest, with constant torque tau [N m].
+Simulation<double> run_from_rest(const LinearModels& lm, Plant plant, double a1, double a2,
+                                 const Vector2<double>& tau, const ReproduceConfig& cfg) {
+  SimulationProblem<double> p;
+  p.initial_state = hanging_rest<double>();
+  p.initial_state(0) += a1;
+  p.initial_state(2) += a2;
+  p.torque.constant = tau;
+  p.t_end = cfg.t_end;
+  p.dt_out = cfg.dt_out;
+  return run_simulation(lm.leg, p, cfg.integrator, lm.linear(plant));
+}
+
+/// The largest deviation of the angles of `a` from those of `b` over the run [rad].
+double max_angle_gap(const Trajectory<double>& a, const Trajectory<double>& b) {
+  double gap = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    gap = std::max(
+        {gap, std::abs(a.state[i](0) - b.state[i](0)), std::abs(a.state[i](2) - b.state[i](2))});
+  }
+  return gap;
+}
+
+/// The paper's linear-model experiments (section 3.3, Figures 14-22).
+std::string linear_experiment(Context& ctx) {
+  const ReproduceConfig& cfg = ctx.cfg;
+  constexpr double kStart = 90.0 / kDeg;  // theta1(0) = theta2(0) = 90 deg from the rest
+  std::ostringstream rep;
+  rep << "## Figures 14-22: the linear models\n\n"
+      << "**Paper (section 3.3):** the linear model of eq. 31, released from \"theta1(0) = "
+         "theta2(0) = 90 deg\" in its own reference (0 deg at the hanging rest), \"behaves as "
+         "expected following the dynamics of a double pendulum stabilizing at 0 deg\" (Figures "
+         "14-16); the torque vectors of eq. 29/30 applied to it move its steady state and the "
+         "\"nonlinearity which produced the uncontrolled increase\" is gone (Figures 17-22).\n\n"
+      << "**exoleg:** every run starts from the deviation (90, 0, 90, 0) deg, deg/s from the "
+         "hanging rest, i.e. theta1 = 0 (the shank horizontal) and theta2 = 90 deg, at rest, "
+         "and is made three times: with the **exact** linearization at the rest "
+         "(`linearize_at_rest`, the full Jacobian), with the **paper-style** model of eq. 24/31 "
+         "(`paper_style_state_space`: no inertial coupling, M11 frozen; the model's own "
+         "M11(0) and M22, MODEL.md item 5) and with the **nonlinear** model, all by the same "
+         "integrator (`simulate_linear` / `simulate`). The figures show the deviation from the "
+         "rest, as the paper's do: exact model left, paper-style right (Figures 14-16 draw the "
+         "nonlinear motion faintly behind both). Data "
+         "`testN_linear_release_{exact,paper,nonlinear}.csv` and "
+         "`testN_linear_{knee,ankle}_sweep_{exact,paper,nonlinear}.csv` (absolute angles, "
+         "as every CSV here; the energy column is the leg's T + V at each model's state).\n\n";
+
+  // Figures 14-16 and the release table: the three tests.
+  rep << "### Figures 14-16: release from 90 deg away from the rest (test 1)\n\n"
+      << "Figures `figure_14.png` (positions), `figure_15.png` (speeds), `figure_16.png` "
+         "(phase plane). Largest angle error of each linear model against the nonlinear run "
+         "over "
+      << fmt(cfg.t_end, 0) << " s:\n\n"
+      << "| test | exact: max error [deg] | paper-style: max error [deg] | theta1, theta2 at "
+      << fmt(cfg.t_end, 0) << " s, deviation [deg]: exact / paper-style / nonlinear |\n"
+      << "|---|---:|---:|---|\n";
+  std::vector<LinearModels> models;
+  for (const PaperTest& t : kTests) models.emplace_back(paper_model(t));
+  for (const PaperTest& t : kTests) {
+    const LinearModels& lm = models[static_cast<std::size_t>(t.number - 1)];
+    const std::string tn = "test" + std::to_string(t.number);
+    Trajectory<double> tr[3];
+    for (const Plant p : kPlants) {
+      tr[static_cast<int>(p)] =
+          run_from_rest(lm, p, kStart, kStart, Vector2<double>::Zero(), cfg).trajectory;
+      std::ostringstream csv;
+      csv << kTrajectoryHeader << "\n";
+      write_trajectory_csv(csv, tr[static_cast<int>(p)]);
+      ctx.write(tn + "_linear_release_" + plant_name(p) + ".csv", csv.str());
+    }
+    rep << "| " << t.number << " | " << fmt(max_angle_gap(tr[0], tr[2]) * kDeg, 1) << " | "
+        << fmt(max_angle_gap(tr[1], tr[2]) * kDeg, 1) << " | ";
+    for (int k = 0; k < 3; ++k) {
+      const State<double>& x = tr[k].state.back();
+      rep << (k ? " / " : "") << fmt(x(0) * kDeg + 90.0, 1) << ", " << fmt(x(2) * kDeg, 1);
+    }
+    rep << " |\n";
+  }
+  rep << "\nAll three motions decay towards the rest (0, 0), as the paper says (with b = 0.3 "
+         "N m s/rad they still swing at "
+      << fmt(cfg.t_end, 0)
+      << " s), but 90 deg is far "
+         "outside where either linear model describes the leg: the exact one has the leg's "
+         "modes at small amplitude and drifts in phase at large amplitude; the paper-style one "
+         "has other modes (no inertial coupling), so it is wrong at any amplitude (next "
+         "table).\n\n";
+
+  // How far from the rest each linear model stays valid.
+  const double amplitudes[] = {1, 2, 5, 10, 15, 20, 30, 45, 60, 90};
+  constexpr double kValid = 0.05;  // error at most 5 % of the amplitude
+  rep << "### How far from the rest the linear models hold\n\n"
+      << "Release from the deviation (a, 0, a, 0) with zero torque, " << fmt(cfg.t_end, 0)
+      << " s; largest angle error of each linear model against the nonlinear run, in degrees "
+         "and as a fraction of a. \"Valid\" below means an error of at most "
+      << fmt(100 * kValid, 0) << " % of a.\n\n"
+      << "| a [deg] | test 1 exact | test 1 paper-style | test 2 exact | test 2 paper-style | "
+         "test 3 exact | test 3 paper-style |\n"
+      << "|---:|---:|---:|---:|---:|---:|---:|\n";
+  double valid_up_to[3][2] = {{0, 0}, {0, 0}, {0, 0}};
+  bool still_valid[3][2] = {{true, true}, {true, true}, {true, true}};
+  for (const double a_deg : amplitudes) {
+    const double a = a_deg / kDeg;
+    rep << "| " << fmt(a_deg, 0);
+    for (int ti = 0; ti < 3; ++ti) {
+      const LinearModels& lm = models[static_cast<std::size_t>(ti)];
+      const Vector2<double> zero = Vector2<double>::Zero();
+      const Trajectory<double> nl = run_from_rest(lm, Plant::nonlinear, a, a, zero, cfg).trajectory;
+      for (int k = 0; k < 2; ++k) {
+        const Plant p = k == 0 ? Plant::exact : Plant::paper;
+        const double gap = max_angle_gap(run_from_rest(lm, p, a, a, zero, cfg).trajectory, nl);
+        rep << " | " << (gap * kDeg < 0.01 ? fmt(gap * kDeg, 4) : fmt(gap * kDeg, 2)) << " ("
+            << fmt(100 * gap / a, gap / a < 0.01 ? 2 : 0) << " %)";
+        if (still_valid[ti][k] && gap <= kValid * a) {
+          valid_up_to[ti][k] = a_deg;
+        } else {
+          still_valid[ti][k] = false;
+        }
+      }
+    }
+    rep << " |\n";
+  }
+  rep << "\n";
+  for (int ti = 0; ti < 3; ++ti) {
+    rep << "- test " << ti + 1
+        << ": the exact linear model is valid up to a = " << fmt(valid_up_to[ti][0], 0)
+        << " deg; the paper-style one "
+        << (valid_up_to[ti][1] > 0 ? "up to a = " + fmt(valid_up_to[ti][1], 0) + " deg"
+                                   : std::string("at none of these amplitudes"))
+        << ".\n";
+  }
+  rep << "\nThe exact model's error grows as a^3, not a^2: the mirror image theta1 -> -pi - "
+         "theta1, theta2 -> -theta2 maps motions onto motions, so the dynamics are odd about the "
+         "rest (docs/linearization.md). The paper-style model's error is of the order of the "
+         "amplitude itself at every amplitude: its modes are not the leg's, so its phase drifts "
+         "away within the run.\n\n";
+
+  // Figures 17-22: the torque sweeps applied to the linear models.
+  rep << "### Figures 17-22: the torque sweeps of eq. 29/30 applied to the linear models\n\n"
+      << "The same start as Figure 14; constant torque for the whole run. A linear model's "
+         "steady state is dq = K^-1 dtau with K = dG/dq at the rest (both linear models share "
+         "it: they differ only in the inertia); the leg's own is the static equilibrium "
+         "G(q) = tau (include/exoleg/equilibria.hpp), which exists only for |tau1 - tau2| <= g1 "
+         "and |tau2| <= g2. Angles below are deviations from the rest [deg] of the swept "
+         "joint.\n\n";
+  int figure = 17;
+  int without_equilibrium = 0;  // sweep torques at which the leg has no static equilibrium
+  for (const PaperTest& t : kTests) {
+    const LinearModels& lm = models[static_cast<std::size_t>(t.number - 1)];
+    const Matrix2<double> K = gravity_jacobian(lm.leg, Vector2<double>(-kPi / 2, 0.0));
+    const std::string tn = "test" + std::to_string(t.number);
+    for (int joint = 0; joint < 2; ++joint) {
+      const std::vector<double>& torques = joint == 0 ? kKneeTorques : kAnkleTorques;
+      const int link = joint == 0 ? 0 : 2;  // theta1 or theta2 in the state
+      const double rest = joint == 0 ? -90.0 : 0.0;
+      std::ostringstream csv[3];
+      for (std::ostringstream& c : csv) c << kTrajectoryHeader << "\n";
+      std::ostringstream table;
+      table << "| tau" << joint + 1 << " [N m] | linear steady state | leg's equilibrium | at "
+            << fmt(cfg.t_end, 0)
+            << " s: exact / paper-style / nonlinear | max error, exact / paper-style |\n"
+            << "|---:|---:|---:|---|---|\n";
+      for (const double value : torques) {
+        Vector2<double> tau = Vector2<double>::Zero();
+        tau(joint) = value;
+        Trajectory<double> tr[3];
+        for (const Plant p : kPlants) {
+          tr[static_cast<int>(p)] = run_from_rest(lm, p, kStart, kStart, tau, cfg).trajectory;
+          write_trajectory_csv(csv[static_cast<int>(p)], tr[static_cast<int>(p)]);
+        }
+        const Vector2<double> dq_lin = K.fullPivLu().solve(tau);
+        const Result<Vector2<double>> eq = try_stable_equilibrium(lm.leg, tau);
+        if (!eq.ok()) ++without_equilibrium;
+        table << "| " << fmt(value, 1) << " | " << fmt(dq_lin(joint) * kDeg, 1) << " | "
+              << (eq.ok() ? fmt(eq.value()(joint) * kDeg - rest, 1) : std::string("none")) << " | ";
+        for (int k = 0; k < 3; ++k) {
+          table << (k ? " / " : "") << fmt(tr[k].state.back()(link) * kDeg - rest, 1);
+        }
+        table << " | " << fmt(max_angle_gap(tr[0], tr[2]) * kDeg, 1) << " / "
+              << fmt(max_angle_gap(tr[1], tr[2]) * kDeg, 1) << " |\n";
+      }
+      const std::string kind = joint == 0 ? "knee" : "ankle";
+      for (const Plant p : kPlants) {
+        ctx.write(tn + "_linear_" + kind + "_sweep_" + plant_name(p) + ".csv",
+                  csv[static_cast<int>(p)].str());
+      }
+      rep << "#### Figure " << figure << ": " << kind << "-torque sweep, theta" << joint + 1
+          << " (test " << t.number << ": " << fmt(t.height, 2) << " m, " << fmt(t.mass, 0)
+          << " kg)\n\nFigure `figure_" << figure << ".png`.\n\n"
+          << table.str() << "\n";
+      ++figure;
+    }
+  }
+  rep << "An angle beyond 180 deg means the link turned over. Both linear models head, for "
+         "every torque, to the same steady state K^-1 dtau: a linear model cannot turn over, so "
+         "the \"uncontrolled increase\" is gone, as the "
+         "paper says. ";
+  if (without_equilibrium > 0) {
+    rep << "For the same reason the linear models also settle down for the " << without_equilibrium
+        << " sweep torques at which the leg has no static equilibrium at all (\"none\" above) "
+           "and keeps turning: there the linear steady state is an artefact. ";
+  }
+  rep << "Where the leg has an equilibrium, the linear steady state is close to it for small "
+         "torques and departs from it as the torque grows (the gravity torque is a sine, K its "
+         "slope at the rest).\n\n";
+  return rep.str();
+}
+
+/// The experiments of `exoleg reproduce`, in report order.
+std::vector<Experiment> experiments() {
+  return {release_experiment, sweep_experiment, linear_experiment};
+}
 
 std::string report_header(const ReproduceConfig& cfg) {
   std::ostringstream o;
   const IntegratorChoice& c = cfg.integrator;
-  o << "# exoleg reproduce: the paper's nonlinear-model experiments\n\n"
+  o << "# exoleg reproduce: the paper's experiments\n\n"
     << "Velandia, Tibaduiza, Anaya, \"Proposal of Novel Model for a 2 DOF Exoskeleton for "
-       "Lower-Limb Rehabilitation\", Robotics 2017, 6, 20, section 3.2, Figures 5-13. Written by "
+       "Lower-Limb Rehabilitation\", Robotics 2017, 6, 20, sections 3.2-3.3, Figures 5-22. Written "
+       "by "
        "`exoleg reproduce`; every number below comes from the simulations whose data are in this "
        "directory.\n\n"
     << "- Model: exoleg's Lagrangian model with the paper's parameters (Table 1, eq. 4-5, "
@@ -465,7 +697,7 @@ void reproduce(const ReproduceArgs& a, std::ostream& out) {
   ctx.write("report.md", report);
   if (!a.no_plots) {
     run_plot_script(a.python, script, cfg.out_dir);
-    for (int f = 5; f <= 13; ++f) {
+    for (int f = 5; f <= 22; ++f) {
       char name[32];
       std::snprintf(name, sizeof name, "figure_%02d.png", f);
       if (!fs::is_regular_file(cfg.out_dir + "/" + name)) {
@@ -482,8 +714,8 @@ void reproduce(const ReproduceArgs& a, std::ostream& out) {
 void add_reproduce_command(CLI::App& app, Action& action) {
   auto* sub = app.add_subcommand(
       "reproduce",
-      "Run the paper's nonlinear experiments (section 3.2) for tests 1-3 and write their CSV "
-      "data, figures 5-13 (PNG, matplotlib) and report.md into --out");
+      "Run the paper's experiments (sections 3.2-3.3: nonlinear and linear models) for tests "
+      "1-3 and write their CSV data, figures 5-22 (PNG, matplotlib) and report.md into --out");
   auto a = std::make_shared<ReproduceArgs>();
   sub->add_option("--out", a->out_dir, "Output directory (created if missing)")->required();
   sub->add_option("--python", a->python,

@@ -75,14 +75,18 @@ inline std::string simulation_option_of(const std::string& field) {
   return field;
 }
 
-/// Runs a simulation; throws UsageError for rejected input and RunFailure (exit 3) with the
-/// integrator's flag name, time reached and message when it stops early.
+/// Runs a simulation of the leg, or of the linear model `linear` when it is given; throws
+/// UsageError for rejected input and RunFailure (exit 3) with the integrator's flag name, time
+/// reached and message when it stops early.
 inline Simulation<double> run_simulation(const LegModeld& model,
                                          const SimulationProblem<double>& problem,
-                                         const IntegratorChoice& choice) {
+                                         const IntegratorChoice& choice,
+                                         const LinearDynamics<double>* linear = nullptr) {
   Simulation<double> sim;
   if (choice.name == "rk4") {
-    sim = simulate(model, problem, Rk4Options<double>{choice.rk4_step});
+    const Rk4Options<double> o{choice.rk4_step};
+    sim = linear != nullptr ? simulate_linear(model, *linear, problem, o)
+                            : simulate(model, problem, o);
   } else if (choice.name == "cvode-bdf" || choice.name == "cvode-adams") {
 #ifdef EXOLEG_CLI_WITH_CVODE
     CvodeOptions o;
@@ -91,7 +95,8 @@ inline Simulation<double> run_simulation(const LegModeld& model,
     o.atol = choice.atol;
     o.max_steps = choice.max_steps;
     o.initial_step = choice.initial_step;
-    sim = simulate(model, problem, o);
+    sim = linear != nullptr ? simulate_linear(model, *linear, problem, o)
+                            : simulate(model, problem, o);
 #else
     throw UsageError(
         "--integrator " + choice.name +

@@ -289,3 +289,29 @@ TEST_CASE("Lyapunov solve: a known scalar-block case", "[analysis]") {
   S.diagonal() << 1, -1, -2, -3;
   CHECK(!try_solve_lyapunov<double>(S, Q).ok());
 }
+
+TEST_CASE("The real embedding gives the singular values and rank of a complex matrix",
+          "[analysis]") {
+  // Against Eigen's complex JacobiSVD (complex<double>, whose packet loads are aligned), at
+  // random full-rank matrices and at matrices of rank 2 built as a product of 6x2 and 2x4.
+  using Complex = std::complex<double>;
+  for (int n = 0; n < 20; ++n) {
+    Eigen::Matrix<double, 6, 4> X = Eigen::Matrix<double, 6, 4>::Random();
+    Eigen::Matrix<double, 6, 4> Y = Eigen::Matrix<double, 6, 4>::Random();
+    const bool deficient = n % 2 == 1;
+    if (deficient) {
+      const Eigen::Matrix<Complex, 6, 2> L = Eigen::Matrix<Complex, 6, 2>::Random();
+      const Eigen::Matrix<Complex, 2, 4> R = Eigen::Matrix<Complex, 2, 4>::Random();
+      const Eigen::Matrix<Complex, 6, 4> P = L * R;
+      X = P.real();
+      Y = P.imag();
+    }
+    Eigen::Matrix<Complex, 6, 4> Z;
+    Z.real() = X;
+    Z.imag() = Y;
+    const Eigen::JacobiSVD<Eigen::Matrix<Complex, 6, 4>> svd(Z);
+    const RankInfo<double, 4> r = detail::complex_rank(X, Y);
+    CHECK((r.singular_values - svd.singularValues()).norm() <= 1e-12 * svd.singularValues()(0));
+    CHECK(r.rank == (deficient ? 2 : 4));
+  }
+}

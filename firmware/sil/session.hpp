@@ -102,9 +102,10 @@ Vector2<Scalar> patient_torque(const Scalar& t) noexcept {
   return Vector2<Scalar>(Scalar(0.8) * s1, Scalar(0.2) * s2);
 }
 
-/// A model with every field zero: only a placeholder until make_setup fills the real one.
+/// A model with every field zero: the default member value of Setup, which make_setup()
+/// overwrites whole with the patient's model before the loop starts.
 template <class Scalar>
-LegModel<Scalar> placeholder_model() noexcept {
+LegModel<Scalar> zero_model() noexcept {
   LegModel<Scalar> m{};
   m.friction.setZero();
   m.torque_limit.setZero();
@@ -115,9 +116,9 @@ LegModel<Scalar> placeholder_model() noexcept {
 /// height and mass (non-throwing), then cast to the loop's scalar.
 template <class Scalar, class Trig>
 struct Setup {
-  LegModel<Scalar> model = placeholder_model<Scalar>();
+  LegModel<Scalar> model = zero_model<Scalar>();
   LoopConfig<Scalar> config;
-  control::PdGravity<Scalar> controller{placeholder_model<Scalar>()};
+  control::PdGravity<Scalar> controller{zero_model<Scalar>()};
   KneeSineTherapy<Scalar, Trig> therapy;
   State<Scalar> x0;
 };

@@ -183,22 +183,54 @@ struct PbhMode {
   bool observable;
 };
 
+namespace detail {
+
+/// Numerical rank of the complex matrix X + iY (R x C), computed in real arithmetic from its
+/// real embedding [X, -Y; Y, X] (2R x 2C), whose singular values are those of X + iY, each
+/// twice (Horn & Johnson, Matrix Analysis, sec. 1.3 problem 29 / the "realification" of a
+/// complex matrix). Real arithmetic keeps Eigen's SSE complex<float> packet loads, which read
+/// an 8-byte double from a 4-byte-aligned std::complex<float> (undefined behaviour that
+/// UBSan reports), out of the float build. The tolerance is the one numerical_rank() would use
+/// on the R x C complex matrix; of each equal pair the smaller singular value is kept.
+template <class Scalar, int R, int C>
+RankInfo<Scalar, (R < C ? R : C)> complex_rank(const Eigen::Matrix<Scalar, R, C>& X,
+                                               const Eigen::Matrix<Scalar, R, C>& Y) noexcept {
+  constexpr int N = R < C ? R : C;
+  Eigen::Matrix<Scalar, 2 * R, 2 * C> real;
+  real << X, -Y, Y, X;
+  const RankInfo<Scalar, 2 * N> twice = numerical_rank(real);
+  RankInfo<Scalar, N> info;
+  for (int k = 0; k < N; ++k) info.singular_values(k) = twice.singular_values(2 * k + 1);
+  info.tolerance = default_rank_tolerance(R, C, twice.singular_values(0));
+  info.rank = 0;
+  for (int k = 0; k < N; ++k) {
+    if (info.singular_values(k) > info.tolerance) ++info.rank;
+  }
+  return info;
+}
+
+}  // namespace detail
+
 /// PBH test for the four eigenvalues of A (in the order of modes(A)).
 template <class Scalar, int NY>
 std::array<PbhMode<Scalar>, 4> pbh_test(const StateSpace<Scalar, NY>& ss) noexcept {
-  using Complex = std::complex<Scalar>;
   const Modes<Scalar> md = modes(ss.A);
   std::array<PbhMode<Scalar>, 4> out{};
   for (int i = 0; i < 4; ++i) {
-    const Complex l = md.eigenvalues(i);
-    const Eigen::Matrix<Complex, 4, 4> shifted =
-        Eigen::Matrix<Complex, 4, 4>::Identity() * l - ss.A.template cast<Complex>();
-    Eigen::Matrix<Complex, 4, 6> ctrl;
-    ctrl << shifted, ss.B.template cast<Complex>();
-    Eigen::Matrix<Complex, 4 + NY, 4> obs;
-    obs << shifted, ss.C.template cast<Complex>();
-    const auto rc = numerical_rank(ctrl);
-    const auto ro = numerical_rank(obs);
+    const std::complex<Scalar> l = md.eigenvalues(i);
+    // lambda I - A = (Re(lambda) I - A) + i Im(lambda) I.
+    const Matrix4<Scalar> shifted_re = Matrix4<Scalar>::Identity() * l.real() - ss.A;
+    const Matrix4<Scalar> shifted_im = Matrix4<Scalar>::Identity() * l.imag();
+    Eigen::Matrix<Scalar, 4, 6> ctrl_re;
+    Eigen::Matrix<Scalar, 4, 6> ctrl_im;
+    ctrl_re << shifted_re, ss.B;
+    ctrl_im << shifted_im, Eigen::Matrix<Scalar, 4, 2>::Zero();
+    Eigen::Matrix<Scalar, 4 + NY, 4> obs_re;
+    Eigen::Matrix<Scalar, 4 + NY, 4> obs_im;
+    obs_re << shifted_re, ss.C;
+    obs_im << shifted_im, Eigen::Matrix<Scalar, NY, 4>::Zero();
+    const auto rc = detail::complex_rank(ctrl_re, ctrl_im);
+    const auto ro = detail::complex_rank(obs_re, obs_im);
     PbhMode<Scalar>& p = out[static_cast<std::size_t>(i)];
     p.eigenvalue = l;
     p.controllability_sigma_min = rc.singular_values(3);

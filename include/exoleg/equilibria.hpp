@@ -94,6 +94,22 @@ Error check_equilibrium_torque(const LegModel<Scalar>& m, const Vector2<Scalar>&
   return detail::check_range("knee_torque", tau(0), t2 - g1, t2 + g1, "N m");
 }
 
+/// The equilibrium of one branch: shank_abs = acos((tau1 - tau2)/g1) and foot_abs =
+/// acos(tau2/g2) [rad], the cosines clamped against rounding at the limits (|tau2| = g2
+/// exactly, say), with the signs of theta1 (s1) and of theta1 + theta2 (sf), +-1.
+template <class Scalar>
+Vector2<Scalar> equilibrium_branch(const LegModel<Scalar>& m, const Vector2<Scalar>& tau,
+                                   const Scalar& s1, const Scalar& sf) noexcept {
+  using std::acos;
+  using std::max;
+  using std::min;
+  const DynamicsCoefficients<Scalar> k = coefficients(m);
+  const Scalar c_foot = max(Scalar(-1), min(Scalar(1), tau(1) / k.g2));
+  const Scalar c_shank = max(Scalar(-1), min(Scalar(1), (tau(0) - tau(1)) / k.g1));
+  const Scalar t1 = wrap_angle(s1 * acos(c_shank));
+  return Vector2<Scalar>(t1, wrap_angle(sf * acos(c_foot) - t1));
+}
+
 }  // namespace detail
 
 /// Every static equilibrium G(q) = tau with both angles in (-pi, pi], with its stability.
@@ -103,24 +119,16 @@ Error check_equilibrium_torque(const LegModel<Scalar>& m, const Vector2<Scalar>&
 template <class Scalar>
 Result<Equilibria<Scalar>> try_equilibria(const LegModel<Scalar>& m,
                                           const Vector2<Scalar>& tau) noexcept {
-  using std::acos;
-  using std::max;
-  using std::min;
   if (Error e = detail::check_equilibrium_torque(m, tau)) return e;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  // Clamp against rounding at the boundary (|tau2| = g2 exactly, say).
-  const Scalar c_foot = max(Scalar(-1), min(Scalar(1), tau(1) / k.g2));
-  const Scalar c_shank = max(Scalar(-1), min(Scalar(1), (tau(0) - tau(1)) / k.g1));
-  const Scalar foot_abs = acos(c_foot);    // theta1 + theta2, up to sign
-  const Scalar shank_abs = acos(c_shank);  // theta1, up to sign
   Equilibria<Scalar> out;
   out.torque = tau;
   // Order: the stable branch (both below, negative signs) first.
   const Scalar signs[2] = {Scalar(-1), Scalar(1)};
   for (const Scalar s1 : signs) {
     for (const Scalar sf : signs) {
-      const Scalar t1 = detail::wrap_angle(s1 * shank_abs);
-      const Scalar t2 = detail::wrap_angle(sf * foot_abs - t1);
+      const Vector2<Scalar> q = detail::equilibrium_branch(m, tau, s1, sf);
+      const Scalar t1 = q(0);
+      const Scalar t2 = q(1);
       bool duplicate = false;
       for (int i = 0; i < out.count; ++i) {
         const Vector2<Scalar>& a = out.branch[static_cast<std::size_t>(i)].angles;
@@ -144,15 +152,8 @@ Result<Equilibria<Scalar>> try_equilibria(const LegModel<Scalar>& m,
 template <class Scalar>
 Result<Vector2<Scalar>> try_stable_equilibrium(const LegModel<Scalar>& m,
                                                const Vector2<Scalar>& tau) noexcept {
-  using std::acos;
-  using std::max;
-  using std::min;
   if (Error e = detail::check_equilibrium_torque(m, tau)) return e;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  const Scalar c_foot = max(Scalar(-1), min(Scalar(1), tau(1) / k.g2));
-  const Scalar c_shank = max(Scalar(-1), min(Scalar(1), (tau(0) - tau(1)) / k.g1));
-  const Scalar t1 = detail::wrap_angle(-acos(c_shank));
-  return Vector2<Scalar>(t1, detail::wrap_angle(-acos(c_foot) - t1));
+  return detail::equilibrium_branch(m, tau, Scalar(-1), Scalar(-1));
 }
 
 #if EXOLEG_HAS_EXCEPTIONS

@@ -222,22 +222,32 @@ StateSpace<Scalar, NY> paper_style_state_space(const LegModel<Scalar>& m) noexce
 }
 
 /// Right-hand side of the linear model in deviation coordinates, d(dx)/dt = xdot0 + A dx + B du,
-/// in the form integrators/rk4.hpp takes: f(t, dx, du). Holds a copy of the matrices, so it
+/// in the form integrators/rk4.hpp takes: f(t, dx, du); and the same model in absolute
+/// coordinates, derivative(x, u) = xdot0 + A (x - x0) + B (u - u0), which simulate_linear()
+/// (simulate.hpp, integrators/cvode.hpp) integrates. Holds a copy of the matrices, so it
 /// outlives the StateSpace it came from. Allocation-free, noexcept.
 template <class Scalar>
 struct LinearDynamics {
   Matrix4<Scalar> A;
   Matrix42<Scalar> B;
   State<Scalar> xdot0;
+  State<Scalar> x0;    ///< operating state [rad, rad/s, rad, rad/s]
+  Vector2<Scalar> u0;  ///< operating torque [N m]
 
   template <int NY>
   explicit LinearDynamics(const StateSpace<Scalar, NY>& ss) noexcept
-      : A(ss.A), B(ss.B), xdot0(ss.xdot0) {}
+      : A(ss.A), B(ss.B), xdot0(ss.xdot0), x0(ss.x0), u0(ss.u0) {}
 
   /// \param[in] dx deviation from x0 [rad, rad/s, rad, rad/s]; du deviation from u0 [N m]
   State<Scalar> operator()(const Scalar& /*t*/, const State<Scalar>& dx,
                            const Vector2<Scalar>& du) const noexcept {
     return State<Scalar>(xdot0 + A * dx + B * du);
+  }
+
+  /// \param[in] x state [rad, rad/s, rad, rad/s]; u torque [N m]
+  /// \return the linear model's xdot [rad/s, rad/s^2, rad/s, rad/s^2]
+  State<Scalar> derivative(const State<Scalar>& x, const Vector2<Scalar>& u) const noexcept {
+    return State<Scalar>(xdot0 + A * (x - x0) + B * (u - u0));
   }
 };
 

@@ -3,6 +3,8 @@
 //   SimulationProblem (initial state, torque input, end time, output times)
 //     -> simulate(model, problem, Rk4Options)      this header, fixed-step RK4, float or double
 //     -> simulate(model, problem, CvodeOptions)    integrators/cvode.hpp, SUNDIALS CVODE, double
+//     -> simulate_linear(model, linear, problem, Rk4Options | CvodeOptions): the same for a
+//        linear model (linearize.hpp's LinearDynamics), in absolute coordinates
 //     -> Simulation (status, trajectory of times/states/torques/energy, integrator statistics)
 //
 // This is the desktop API (it allocates the trajectory and holds the torque law in a
@@ -21,6 +23,7 @@
 #include "exoleg/config.hpp"
 #include "exoleg/dynamics.hpp"
 #include "exoleg/integrators/rk4.hpp"
+#include "exoleg/linearize.hpp"
 
 namespace exoleg {
 
@@ -221,6 +224,16 @@ Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) 
 
 namespace detail {
 
+/// A run that did not start: status invalid_input with the error.
+template <class Scalar>
+Simulation<Scalar> rejected(const Error& e, const char* method) {
+  Simulation<Scalar> sim;
+  sim.stats.method = method;
+  sim.status = SimulationStatus::invalid_input;
+  sim.input_error = e;
+  return sim;
+}
+
 /// The start every backend shares: validates the model, the problem and the backend's options
 /// (`validate(options, problem)`, found by argument-dependent lookup), names the method, and
 /// reserves one trajectory entry per output time. Returns the output times, or an empty list
@@ -249,13 +262,32 @@ std::vector<Scalar> start_simulation(Simulation<Scalar>& sim, const LegModel<Sca
 
 }  // namespace detail
 
-/// Simulates xdot = f(x, tau(t, x)) (the full nonlinear model, paper eq. 27 solved as a 2x2
-/// system) with fixed-step RK4, in float or double.
-/// Fails (status integrator_failure, flag_name "RK4_NONFINITE_STATE") if the state stops being
-/// finite, e.g. because a torque law returned NaN; the failure names the last good time.
+inline constexpr double kMaxLinearModelEntry = 1e12;  ///< |entry| of A, B, xdot0, x0, u0
+
+/// Checks a linear model before it is simulated: every entry of A, B, xdot0, x0 and u0 finite
+/// and of magnitude at most 1e12 (mixed SI units). Field "linear_model".
 template <class Scalar>
-Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
-                            const Rk4Options<Scalar>& options) {
+Error validate(const LinearDynamics<Scalar>& l) noexcept {
+  const Scalar* blocks[] = {l.A.data(), l.B.data(), l.xdot0.data(), l.x0.data(), l.u0.data()};
+  const int sizes[] = {16, 8, 4, 4, 2};
+  for (int b = 0; b < 5; ++b) {
+    for (int i = 0; i < sizes[b]; ++i) {
+      if (Error e = detail::check_range("linear_model", blocks[b][i], -kMaxLinearModelEntry,
+                                        kMaxLinearModelEntry, ""))
+        return e;
+    }
+  }
+  return Error{};
+}
+
+namespace detail {
+
+/// The RK4 loop both simulate() and simulate_linear() run: `derivative(x, tau)` is the plant's
+/// xdot; `model` validates the problem and gives the energy column.
+template <class Scalar, class Derivative>
+Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative& derivative,
+                                const SimulationProblem<Scalar>& problem,
+                                const Rk4Options<Scalar>& options) {
   Simulation<Scalar> sim;
   const std::vector<Scalar> times = detail::start_simulation(sim, model, problem, options, "rk4");
   if (sim.status == SimulationStatus::invalid_input) return sim;
@@ -263,8 +295,8 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
 
   const TorqueInput<Scalar>& torque = problem.torque;
   // The input argument of rk4_step is unused: the torque is part of the right-hand side.
-  auto rhs = [&model, &torque](Scalar t, const State<Scalar>& x, const Vector2<Scalar>&) {
-    return state_derivative(model, x, torque.at(t, x));
+  auto rhs = [&derivative, &torque](Scalar t, const State<Scalar>& x, const Vector2<Scalar>&) {
+    return derivative(x, torque.at(t, x));
   };
   const Vector2<Scalar> unused = Vector2<Scalar>::Zero();
   Scalar t = Scalar(0);
@@ -303,6 +335,43 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
   sim.stats.rhs_evals = 4 * sim.stats.steps;
   sim.stats.t_reached = static_cast<double>(t);
   return sim;
+}
+
+}  // namespace detail
+
+/// Simulates xdot = f(x, tau(t, x)) (the full nonlinear model, paper eq. 27 solved as a 2x2
+/// system) with fixed-step RK4, in float or double.
+/// Fails (status integrator_failure, flag_name "RK4_NONFINITE_STATE") if the state stops being
+/// finite, e.g. because a torque law returned NaN; the failure names the last good time.
+template <class Scalar>
+Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
+                            const Rk4Options<Scalar>& options) {
+  return detail::simulate_rk4(
+      model,
+      [&model](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
+        return state_derivative(model, x, tau);
+      },
+      problem, options);
+}
+
+/// Simulates a linear model, xdot = xdot0 + A (x - x0) + B (tau(t, x) - u0) (LinearDynamics of
+/// linearize.hpp: the exact linearization or the paper-style one), with fixed-step RK4. States,
+/// torques and output times are absolute, as for simulate(); `model` is the leg the linear
+/// model approximates: the problem is validated against it, and the energy column is its
+/// T + V [J] at the linear model's state (so that it shows how far the linear motion is from
+/// one the leg could make). A linear model that is not finite is rejected (validate() above).
+template <class Scalar>
+Simulation<Scalar> simulate_linear(const LegModel<Scalar>& model,
+                                   const LinearDynamics<Scalar>& linear,
+                                   const SimulationProblem<Scalar>& problem,
+                                   const Rk4Options<Scalar>& options) {
+  if (Error e = validate(linear)) return detail::rejected<Scalar>(e, "rk4");
+  return detail::simulate_rk4(
+      model,
+      [&linear](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
+        return linear.derivative(x, tau);
+      },
+      problem, options);
 }
 
 #if EXOLEG_HAS_EXCEPTIONS

@@ -65,12 +65,4 @@ if [ "$rc" -ne 2 ] || [ -s "$tmp/out" ]; then
   echo "equilibria beyond the limit torque: expected exit 2 and no stdout, got $rc" >&2
   exit 1
 fi
-echo "-- lin: linear-model validity (scripts/lin/linear_validity.cpp)"
-c++ -O2 -std=c++17 -Iinclude -isystem /usr/include/eigen3 scripts/lin/linear_validity.cpp \
-  -o "$tmp/validity"
-"$tmp/validity" | tee "$tmp/validity.txt"
-# At 1 deg the exact model must track the nonlinear one to 0.01 deg, the paper-style one not.
-sed 's/([^)]*)//g' "$tmp/validity.txt" |
-  awk '$1 == "1" { seen = 1; if (!($2 < 0.01 && $3 > $2)) { print "linear validity check failed"; exit 1 } }
-       END { if (!seen) { print "linear validity: no 1 deg row"; exit 1 } }'
 echo "-- lin: all checks passed"

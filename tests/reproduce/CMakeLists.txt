@@ -1,5 +1,5 @@
-# `exoleg reproduce` end to end: data, figures 5-13 and report.md. Several seconds (63 CVODE
-# runs and matplotlib), so under its own label: `ctest -L reproduce` / `ctest -LE reproduce`.
+# `exoleg reproduce` end to end: data, figures 5-22 and report.md. About ten seconds (some 400
+# simulations and matplotlib), so under its own label: `ctest -L reproduce` / `ctest -LE reproduce`.
 if(TARGET exoleg_cli)
   add_test(NAME "reproduce: writes every data file, figure and report"
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_reproduce.sh" "$<TARGET_FILE:exoleg_cli>"

@@ -107,6 +107,8 @@ inline std::string cvode_flag_name(int flag) {
 /// What the C callbacks need; they never let an exception cross into C.
 struct CvodeUserData {
   const LegModeld* model = nullptr;
+  /// When set, the plant is this linear model (simulate_linear) instead of `model`.
+  const LinearDynamics<double>* linear = nullptr;
   const TorqueInput<double>* torque = nullptr;
   std::string callback_error;  ///< why a callback failed unrecoverably
   std::string last_message;    ///< CVODE's last error message (from the error handler)
@@ -136,7 +138,8 @@ inline int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noe
     ud->callback_error = "the torque law returned a non-finite torque at t = " + seconds_text(t);
     return -1;
   }
-  const State<double> xd = state_derivative(*ud->model, x, tau);
+  const State<double> xd =
+      ud->linear != nullptr ? ud->linear->derivative(x, tau) : state_derivative(*ud->model, x, tau);
   if (!all_finite(xd)) return 1;
   double* out = N_VGetArrayPointer(ydot);
   for (int i = 0; i < 4; ++i) out[i] = xd(i);
@@ -169,12 +172,19 @@ inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac
   try {
     const TorqueInput<double>& torque = *ud->torque;
     const Vector2<double> tau = torque.at(t, x);
-    const StateJacobians<double> J = state_jacobians(*ud->model, x, tau);
-    A = J.A;
+    Matrix42<double> B;
+    if (ud->linear != nullptr) {  // the linear model's Jacobian is its A
+      A = ud->linear->A;
+      B = ud->linear->B;
+    } else {
+      const StateJacobians<double> J = state_jacobians(*ud->model, x, tau);
+      A = J.A;
+      B = J.B;
+    }
     if (torque.law) {
       const Matrix24<double> dtau =
           torque.jacobian ? torque.jacobian(t, x) : torque_law_jacobian_fd(torque, t, x);
-      A += J.B * dtau;
+      A += B * dtau;
     }
   } catch (const std::exception& e) {
     ud->callback_error = std::string("the torque law threw: ") + e.what();
@@ -218,15 +228,11 @@ inline void read_cvode_stats(void* mem, IntegratorStats& s) noexcept {
   if (CVodeGetCurrentTime(mem, &r) == CV_SUCCESS) s.t_reached = r;
 }
 
-}  // namespace detail
-
-/// Simulates the full nonlinear model with CVODE (BDF or Adams, dense Newton matrix from the
-/// analytic Jacobian). Never throws on a CVODE failure: the result has status
-/// integrator_failure with CVODE's flag name (CV_TOO_MUCH_WORK, CV_TOO_MUCH_ACC, CV_ERR_FAILURE,
-/// CV_CONV_FAILURE, CV_RHSFUNC_FAIL, ...), the time reached and CVODE's message; the trajectory
-/// then holds only the outputs before the failure. Use require_complete() for the throwing form.
-inline Simulation<double> simulate(const LegModeld& model, const SimulationProblem<double>& problem,
-                                   const CvodeOptions& options) {
+/// The CVODE run both simulate() and simulate_linear() make; `linear` null: the nonlinear leg.
+inline Simulation<double> simulate_cvode(const LegModeld& model,
+                                         const LinearDynamics<double>* linear,
+                                         const SimulationProblem<double>& problem,
+                                         const CvodeOptions& options) {
   Simulation<double> sim;
   const std::vector<double> times =
       detail::start_simulation(sim, model, problem, options,
@@ -236,6 +242,7 @@ inline Simulation<double> simulate(const LegModeld& model, const SimulationProbl
 
   detail::CvodeUserData ud;
   ud.model = &model;
+  ud.linear = linear;
   ud.torque = &problem.torque;
 
   auto fail = [&sim, &ud](int flag, const std::string& what, double t) {
@@ -323,6 +330,33 @@ inline Simulation<double> simulate(const LegModeld& model, const SimulationProbl
   detail::read_cvode_stats(cv, sim.stats);
   if (sim.ok()) sim.stats.t_reached = t;
   return sim;
+}
+
+}  // namespace detail
+
+/// Simulates the full nonlinear model with CVODE (BDF or Adams, dense Newton matrix from the
+/// analytic Jacobian). Never throws on a CVODE failure: the result has status
+/// integrator_failure with CVODE's flag name (CV_TOO_MUCH_WORK, CV_TOO_MUCH_ACC, CV_ERR_FAILURE,
+/// CV_CONV_FAILURE, CV_RHSFUNC_FAIL, ...), the time reached and CVODE's message; the trajectory
+/// then holds only the outputs before the failure. Use require_complete() for the throwing form.
+inline Simulation<double> simulate(const LegModeld& model, const SimulationProblem<double>& problem,
+                                   const CvodeOptions& options) {
+  return detail::simulate_cvode(model, nullptr, problem, options);
+}
+
+/// The linear model `linear` (LinearDynamics: xdot = xdot0 + A (x - x0) + B (tau - u0)) with
+/// CVODE; its Newton matrix is A itself. Absolute states and torques, validation against
+/// `model` and the energy column (the leg's T + V at the linear state) as in the RK4
+/// simulate_linear() of simulate.hpp; failures as for simulate().
+inline Simulation<double> simulate_linear(const LegModeld& model,
+                                          const LinearDynamics<double>& linear,
+                                          const SimulationProblem<double>& problem,
+                                          const CvodeOptions& options) {
+  if (Error e = validate(linear)) {
+    return detail::rejected<double>(
+        e, options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams");
+  }
+  return detail::simulate_cvode(model, &linear, problem, options);
 }
 
 }  // namespace exoleg
