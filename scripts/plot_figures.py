@@ -201,18 +201,12 @@ FIGURES: List[Figure] = [
            "Linear Model Position response"),
     Figure(15, linear_csvs(1, "release"), linear_release("speeds"), "Linear Model Speed response"),
     Figure(16, linear_csvs(1, "release"), linear_release("phase"), "Linear model phase plane"),
-    Figure(17, linear_csvs(1, "knee_sweep"), linear_sweep("theta1", "tau1"),
-           "Link 1 position response (Linear)"),
-    Figure(18, linear_csvs(1, "ankle_sweep"), linear_sweep("theta2", "tau2"),
-           "Link 2 position response (Linear)"),
-    Figure(19, linear_csvs(2, "knee_sweep"), linear_sweep("theta1", "tau1"),
-           "Link 1, test 2 position response (Linear)"),
-    Figure(20, linear_csvs(2, "ankle_sweep"), linear_sweep("theta2", "tau2"),
-           "Link 2, test 2 position response (Linear)"),
-    Figure(21, linear_csvs(3, "knee_sweep"), linear_sweep("theta1", "tau1"),
-           "Link 1, test 3 position response (Linear)"),
-    Figure(22, linear_csvs(3, "ankle_sweep"), linear_sweep("theta2", "tau2"),
-           "Link 2, test 3 position response (Linear)"),
+] + [
+    # Figures 17-22: knee sweep (link 1) then ankle sweep (link 2), for tests 1, 2, 3.
+    Figure(17 + 2 * (test - 1) + link - 1, linear_csvs(test, f"{joint}_sweep"),
+           linear_sweep(f"theta{link}", f"tau{link}"),
+           f"Link {link}{'' if test == 1 else f', test {test}'} position response (Linear)")
+    for test in (1, 2, 3) for link, joint in ((1, "knee"), (2, "ankle"))
 ]
 
 
