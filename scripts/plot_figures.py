@@ -52,24 +52,22 @@ def degrees(values: List[float]) -> List[float]:
     return [v * DEG for v in values]
 
 
-def positions(f, data):
-    ax = f.subplots()
-    run = data[0][0]
-    ax.plot(run["t"], degrees(run["theta1"]), label="theta1 (link 1, shank)")
-    ax.plot(run["t"], degrees(run["theta2"]), label="theta2 (link 2, foot)")
-    ax.set_xlabel("Time [s]")
-    ax.set_ylabel("Position [deg]")
-    ax.legend()
+def time_series(column: str, quantity: str, unit: str):
+    """Both links' angle (column "theta") or speed ("omega") against time, in degrees."""
+    def draw(f, data):
+        ax = f.subplots()
+        run = data[0][0]
+        for link, segment in ((1, "shank"), (2, "foot")):
+            ax.plot(run["t"], degrees(run[f"{column}{link}"]),
+                    label=f"{column}{link} (link {link}, {segment})")
+        ax.set_xlabel("Time [s]")
+        ax.set_ylabel(f"{quantity} [{unit}]")
+        ax.legend()
+    return draw
 
 
-def speeds(f, data):
-    ax = f.subplots()
-    run = data[0][0]
-    ax.plot(run["t"], degrees(run["omega1"]), label="omega1 (link 1, shank)")
-    ax.plot(run["t"], degrees(run["omega2"]), label="omega2 (link 2, foot)")
-    ax.set_xlabel("Time [s]")
-    ax.set_ylabel("Speed [deg/s]")
-    ax.legend()
+positions = time_series("theta", "Position", "deg")
+speeds = time_series("omega", "Speed", "deg/s")
 
 
 def phase_plane(f, data):

@@ -119,21 +119,28 @@ inline State<double> state_of(N_Vector y) noexcept {
   return State<double>(p[0], p[1], p[2], p[3]);
 }
 
+/// Runs `body` (which calls the user's torque law) so that no exception crosses into C: an
+/// exception is kept in ud->callback_error and makes this return false.
+template <class Body>
+bool guarded_torque_call(CvodeUserData* ud, const Body& body) noexcept {
+  try {
+    body();
+    return true;
+  } catch (const std::exception& e) {
+    ud->callback_error = std::string("the torque law threw: ") + e.what();
+  } catch (...) {
+    ud->callback_error = "the torque law threw an unknown exception";
+  }
+  return false;
+}
+
 /// xdot = f(t, x). Returns 0, 1 (recoverable: a non-finite derivative, CVODE retries with a
 /// smaller step) or -1 (unrecoverable: the torque law threw or returned a non-finite torque).
 inline int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
   auto* ud = static_cast<CvodeUserData*>(user_data);
   const State<double> x = state_of(y);
   Vector2<double> tau;
-  try {
-    tau = ud->torque->at(t, x);
-  } catch (const std::exception& e) {
-    ud->callback_error = std::string("the torque law threw: ") + e.what();
-    return -1;
-  } catch (...) {
-    ud->callback_error = "the torque law threw an unknown exception";
-    return -1;
-  }
+  if (!guarded_torque_call(ud, [&] { tau = ud->torque->at(t, x); })) return -1;
   if (!std::isfinite(tau(0)) || !std::isfinite(tau(1))) {
     ud->callback_error = "the torque law returned a non-finite torque at t = " + seconds_text(t);
     return -1;
@@ -169,7 +176,7 @@ inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac
   auto* ud = static_cast<CvodeUserData*>(user_data);
   const State<double> x = state_of(y);
   Matrix4<double> A;
-  try {
+  const bool ok = guarded_torque_call(ud, [&] {
     const TorqueInput<double>& torque = *ud->torque;
     const Vector2<double> tau = torque.at(t, x);
     Matrix42<double> B;
@@ -186,13 +193,8 @@ inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac
           torque.jacobian ? torque.jacobian(t, x) : torque_law_jacobian_fd(torque, t, x);
       A += B * dtau;
     }
-  } catch (const std::exception& e) {
-    ud->callback_error = std::string("the torque law threw: ") + e.what();
-    return -1;
-  } catch (...) {
-    ud->callback_error = "the torque law threw an unknown exception";
-    return -1;
-  }
+  });
+  if (!ok) return -1;
   if (!A.allFinite()) return 1;
   for (sunindextype j = 0; j < 4; ++j) {
     realtype* column = SUNDenseMatrix_Column(jac, j);
