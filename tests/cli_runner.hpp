@@ -36,10 +36,19 @@ inline CliResult run_cli(const std::vector<std::string>& args) {
   (void)args;
   return {};
 #else
+  // mkstemp templates: the XXXXXX become a unique suffix.
   char out_path[] = "/tmp/exoleg_cli_out_XXXXXX";
   char err_path[] = "/tmp/exoleg_cli_err_XXXXXX";
   const int out_fd = mkstemp(out_path);
   const int err_fd = mkstemp(err_path);
+  if (out_fd < 0 || err_fd < 0) {  // status -1: the tool did not run
+    for (const int fd : {out_fd, err_fd}) {
+      if (fd >= 0) close(fd);
+    }
+    if (out_fd >= 0) std::remove(out_path);
+    if (err_fd >= 0) std::remove(err_path);
+    return CliResult{-1, "", "run_cli: mkstemp failed for the output files"};
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out_fd, 1);

@@ -1,71 +1,23 @@
 // `exoleg linearize` and `exoleg equilibria` run as a user runs them: the JSON keys the issue
 // fixes, the numbers against the library computed here, and bad input (exit 2, one line on
 // stderr, nothing on stdout).
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../cli_runner.hpp"
 #include "exoleg/exoleg.hpp"
-
-extern char** environ;
 
 namespace {
 
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Run = exoleg::test::CliResult;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-/// Runs the built tool with arguments, stdout and stderr to temporary files.
 Run run(const std::vector<std::string>& args) {
-  char out_name[] = "/tmp/exoleg_lin_cli_outXXXXXX";
-  char err_name[] = "/tmp/exoleg_lin_cli_errXXXXXX";
-  const int out_fd = mkstemp(out_name);
-  const int err_fd = mkstemp(err_name);
-  REQUIRE(out_fd >= 0);
-  REQUIRE(err_fd >= 0);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out_fd, 1);
-  posix_spawn_file_actions_adddup2(&fa, err_fd, 2);
-  std::vector<std::string> argv_s = {EXOLEG_CLI_PATH};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, EXOLEG_CLI_PATH, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
-  int wstatus = 0;
-  waitpid(pid, &wstatus, 0);
-  close(out_fd);
-  close(err_fd);
-  Run r;
-  r.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-  r.out = slurp(out_name);
-  r.err = slurp(err_name);
-  std::remove(out_name);
-  std::remove(err_name);
+  Run r = exoleg::test::run_cli(args);
+  REQUIRE(r.status != -1);  // the tool ran and exited normally
   return r;
 }
 
