@@ -7,6 +7,7 @@ project(
   LANGUAGES CXX)
 
 include(cmake/prelude.cmake)
+include(cmake/ccache.cmake)
 
 # ---- Options ----
 # Tests, benchmarks and tools only when developing exoleg itself (cmake-init's pattern): a parent

@@ -2,7 +2,7 @@
 //
 // Every benchmark and every peer uses the same model: the paper's test-1 subject (1.90 m,
 // 90 kg, paper section 3) with the paper's exoskeleton hardware, friction b = 0.3 N m s/rad
-// and g = 9.8 m/s^2 (shared MODEL.md).
+// and g = 9.8 m/s^2 (docs/model.md).
 #pragma once
 
 #include <array>

@@ -9,8 +9,8 @@
 
 #include "bench_common.hpp"
 #include "bench_register.hpp"
-#include "exoleg/integrators/cvode.hpp"
-#include "exoleg/simulate.hpp"
+#include "exoleg/sim/cvode.hpp"
+#include "exoleg/sim/simulate.hpp"
 
 namespace exoleg::bench {
 namespace {

@@ -1,5 +1,5 @@
 # Cross toolchain for the knee/ankle BLDC controller board: STM32F405 (Cortex-M4F, single-
-# precision FPU). Compiler and CPU flags only (STYLE.md): the linker script, build type and
+# precision FPU). Compiler and CPU flags only: the linker script, build type and
 # warnings belong to firmware/CMakeLists.txt.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)

@@ -1,7 +1,7 @@
 # Optional components of exoleg. Included by the top-level CMakeLists.txt (OPTIONAL), before
 # install-rules.cmake.
 #
-# exoleg::cvode: the SUNDIALS CVODE backend of simulate() (include/exoleg/integrators/cvode.hpp),
+# exoleg::cvode: the SUNDIALS CVODE backend of simulate() (include/exoleg/sim/cvode.hpp),
 # header-only like the rest, linking SUNDIALS 6.4's CVODE, serial vector, dense matrix and dense
 # linear solver. Off unless EXOLEG_WITH_SUNDIALS (the dev and release presets turn it on); the
 # core package configures, builds and installs without SUNDIALS.

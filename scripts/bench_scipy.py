@@ -5,7 +5,7 @@ release, with the same model as exoleg_bench.
     /usr/bin/python3 scripts/bench_scipy.py MODEL.json OUT.json [--smoke]
 
 MODEL.json comes from `exoleg_bench --write-model`: the closed-form coefficients of M, c and G
-(exoleg/dynamics.hpp), the friction, sample states with exoleg's accelerations, and the tight
+(exoleg/dynamics/dynamics.hpp), the friction, sample states with exoleg's accelerations, and the tight
 reference state at t = 10 s. The right-hand side below is checked against those accelerations
 first; a mismatch exits with status 4 and no timing is written. Each (method, tolerance) is
 timed several times; the median and the range of the process CPU time (time.process_time, the

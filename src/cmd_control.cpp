@@ -15,13 +15,16 @@
 #include "cli_common.hpp"
 #include "exoleg/control/control.hpp"
 #if EXOLEG_CLI_WITH_CVODE
-#include "exoleg/integrators/cvode.hpp"
+#include "exoleg/sim/cvode.hpp"
 #endif
 
 namespace exoleg::cli {
 namespace {
 
+using control::Fault;
 using control::Reference;
+using control::SafetyLimits;
+using control::fault_name;
 
 constexpr const char* kReferenceHelp =
     "Therapy reference, clinical degrees and seconds (knee = flexion, ankle = dorsiflexion):\n"
@@ -200,7 +203,7 @@ ReferenceSource parse_reference(const std::string& spec_in) {
     // flexion = knee + amp cos(w t): theta1 = -flexion, so a negative knee amplitude.
     s.amplitude = Eigen::Vector2d(-deg_to_rad(knee_amp), deg_to_rad(ankle_amp));
     s.frequency = Eigen::Vector2d::Constant(1 / period);
-    s.phase = Eigen::Vector2d::Constant(detail::kPi / 2);
+    s.phase = Eigen::Vector2d::Constant(kPi / 2);
     src.sample = [s](double t) { return s.sample(t); };
   } else if (kind == "minjerk") {
     const Params p = parse_params(
@@ -228,7 +231,7 @@ ReferenceSource parse_reference(const std::string& spec_in) {
 }
 
 #if EXOLEG_CLI_WITH_CVODE
-/// The real leg integrated by CVODE (BDF, analytic Jacobian; integrators/cvode.hpp) over each
+/// The real leg integrated by CVODE (BDF, analytic Jacobian; sim/cvode.hpp) over each
 /// controller period with the torque held. CVODE restarts at every sample: the held torque
 /// jumps there, and a multistep method must not step across a discontinuity of f.
 struct CvodePlant {

@@ -1,5 +1,5 @@
 // exoleg equilibria: every static equilibrium G(q) = tau for constant torques, its stability,
-// and the ankle torque beyond which none exists (include/exoleg/equilibria.hpp).
+// and the ankle torque beyond which none exists (include/exoleg/linear/equilibria.hpp).
 #include <cstdio>
 #include <iomanip>
 #include <memory>

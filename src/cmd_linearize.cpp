@@ -1,6 +1,6 @@
 // exoleg linearize: the state-space model A, B, C, D at an operating point (exact Jacobian, or
 // the paper-style approximation of eq. 24/31), with its modes, controllability and
-// observability (include/exoleg/linearize.hpp, analysis.hpp).
+// observability (include/exoleg/linear/linearize.hpp, analysis.hpp).
 #include <iomanip>
 #include <memory>
 #include <ostream>

@@ -21,8 +21,8 @@
 #include <sstream>
 #include <vector>
 
-#include "exoleg/equilibria.hpp"
-#include "exoleg/linearize.hpp"
+#include "exoleg/linear/equilibria.hpp"
+#include "exoleg/linear/linearize.hpp"
 #include "sim_output.hpp"
 
 extern char** environ;
@@ -245,7 +245,7 @@ std::string release_experiment(Context& ctx) {
         << " |\n";
   }
   rep << "\nWithout torque the only stable equilibrium is the hanging rest (theta1, theta2) = "
-         "(-90, 0) deg (MODEL.md item 6; the upright (90, 0) deg is unstable), and every run above "
+         "(-90, 0) deg (docs/model.md, erratum 6; the upright (90, 0) deg is unstable), and every run above "
          "ends there, as the paper describes. With b = 0.3 N m s/rad the decay is slow: the "
          "paper's 10-s window shows a motion that is still swinging (the columns at 10 s and the "
          "settling time). In the phase plane (Figure 7) the shank spirals into (-90 deg, 0) and "
@@ -264,7 +264,7 @@ std::string sweep_experiment(Context& ctx) {
          "eq. 30, tau2 = 0, 0.1, 0.3, 0.6, 0.8, 1, 1.2, 1.6, 1.8, 2 N m with tau1 = 0). The "
          "static equilibrium solves G(q) = tau: cos(theta1) = (tau1 - tau2)/g1, "
          "cos(theta1 + theta2) = tau2/g2, with both links below the horizontal (the minimum of "
-         "V - tau.q, include/exoleg/equilibria.hpp); it exists only for |tau1 - tau2| <= g1 and "
+         "V - tau.q, include/exoleg/linear/equilibria.hpp); it exists only for |tau1 - tau2| <= g1 and "
          "|tau2| <= g2. \"max Re(eig)\" is the largest real part of the eigenvalues of the exact "
          "linearization (state_jacobians) at that equilibrium: negative means asymptotically "
          "stable. Turns over the top are counted in whole turns of 360 deg.\n\n"
@@ -329,7 +329,7 @@ std::string sweep_experiment(Context& ctx) {
       << totals.with_equilibrium << " have a static equilibrium and " << totals.settled
       << " of those end at it after " << fmt(cfg.settle_time, 0) << " s (" << totals.turned
       << " after a link went over the top). The paper's ankle \"instability after 1.2 N m\" "
-         "(test 1, MODEL.md item 7) is not a property of the physics: with the correct equations a "
+         "(test 1, docs/model.md, erratum 7) is not a property of the physics: with the correct equations a "
          "constant ankle "
          "torque below g2 = m2 lc2 g (2.84 N m for test 1) has a stable equilibrium (positive "
          "definite Hessian of V - tau.q, eigenvalues of the exact linearization in the left "
@@ -338,7 +338,7 @@ std::string sweep_experiment(Context& ctx) {
          "knee torques above g1 (tests 2 and 3, which have the smaller g1) have no equilibrium "
          "and drive the shank round and round: these are the runs whose angles grow without "
          "bound in Figures 10 and 12. exoleg does not simulate the paper's erroneous equations "
-         "(MODEL.md items 2-3: the Coriolis term of eq. 20 and the element-wise inverse of "
+         "(docs/model.md, errata 2-3: the Coriolis term of eq. 20 and the element-wise inverse of "
          "eq. 28); they may be what produced the paper's Figure 9.\n\n";
   return rep.str();
 }
@@ -403,7 +403,7 @@ std::string linear_experiment(Context& ctx) {
          "and is made three times: with the **exact** linearization at the rest "
          "(`linearize_at_rest`, the full Jacobian), with the **paper-style** model of eq. 24/31 "
          "(`paper_style_state_space`: no inertial coupling, M11 frozen; the model's own "
-         "M11(0) and M22, MODEL.md item 5) and with the **nonlinear** model, all by the same "
+         "M11(0) and M22, docs/model.md, erratum 5) and with the **nonlinear** model, all by the same "
          "integrator (`simulate_linear` / `simulate`). The figures show the deviation from the "
          "rest, as the paper's do: exact model left, paper-style right (Figures 14-16 draw the "
          "nonlinear motion faintly behind both). Data "
@@ -505,7 +505,7 @@ std::string linear_experiment(Context& ctx) {
       << "The same start as Figure 14; constant torque for the whole run. A linear model's "
          "steady state is dq = K^-1 dtau with K = dG/dq at the rest (both linear models share "
          "it: they differ only in the inertia); the leg's own is the static equilibrium "
-         "G(q) = tau (include/exoleg/equilibria.hpp), which exists only for |tau1 - tau2| <= g1 "
+         "G(q) = tau (include/exoleg/linear/equilibria.hpp), which exists only for |tau1 - tau2| <= g1 "
          "and |tau2| <= g2. Angles below are deviations from the rest [deg] of the swept "
          "joint.\n\n";
   int figure = 17;
@@ -587,10 +587,10 @@ std::string report_header(const ReproduceConfig& cfg) {
        "directory.\n\n"
     << "- Model: exoleg's Lagrangian model with the paper's parameters (Table 1, eq. 4-5, "
        "exoskeleton hardware 0.13 kg on the shank and 0.70 kg on the foot, b1 = b2 = "
-       "0.3 N m s/rad, g = 9.8 m/s^2), with the paper's errors corrected (MODEL.md items 1-3: "
+       "0.3 N m s/rad, g = 9.8 m/s^2), with the paper's errors corrected (docs/model.md, errata 1-3: "
        "friction on the velocity, the Lagrangian Coriolis terms, a 2x2 solve for the "
        "accelerations). Its foot inertia follows eq. 5 (M22 = 0.0566 kg m^2 for test 1, not the "
-       "printed 0.0616, MODEL.md item 4).\n"
+       "printed 0.0616, docs/model.md, erratum 4).\n"
     << "- Angles as in the paper's Figure 3: theta1 from the horizontal, theta2 relative to the "
        "shank; the leg hangs at (-90, 0) deg.\n"
     << "- Integrator: " << c.name;

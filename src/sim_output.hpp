@@ -13,9 +13,9 @@
 #include <string>
 
 #include "cli_common.hpp"
-#include "exoleg/simulate.hpp"
+#include "exoleg/sim/simulate.hpp"
 #ifdef EXOLEG_CLI_WITH_CVODE
-#include "exoleg/integrators/cvode.hpp"
+#include "exoleg/sim/cvode.hpp"
 #endif
 
 namespace exoleg::cli {

@@ -1,25 +1,58 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Unit tests: every test_*.cpp in this folder goes into one Catch2 executable.
-file(GLOB EXOLEG_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
-add_executable(exoleg_tests ${EXOLEG_TEST_SOURCES})
-target_link_libraries(exoleg_tests PRIVATE exoleg::exoleg exoleg::warnings Catch2::Catch2WithMain)
-if(TARGET exoleg::cvode)
-  target_link_libraries(exoleg_tests PRIVATE exoleg::cvode)
-  target_compile_definitions(exoleg_tests PRIVATE EXOLEG_TEST_WITH_CVODE=1)
-endif()
+# The unit suite, grouped as the library is (README, "Layout"): one Catch2 program per folder,
+# so that the groups compile in parallel and a change rebuilds only its group.
+#   model/ dynamics/ linear/ sim/ control/   the library, layer by layer
+#   cli/                                     the built `exoleg` tool, end to end
+#   noalloc/                                 the no-allocation proofs (replaced operator new)
+#   noexceptions/  firmware/  package/       the firmware's flags, its host tests, consumers
+function(exoleg_add_test_group group)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${group}/test_*.cpp")
+  set(target "exoleg_${group}_tests")
+  add_executable(${target} ${sources} ${ARGN})
+  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE exoleg::exoleg exoleg::warnings Catch2::Catch2WithMain)
+  if(TARGET exoleg::cvode)
+    target_link_libraries(${target} PRIVATE exoleg::cvode)
+    target_compile_definitions(${target} PRIVATE EXOLEG_TEST_WITH_CVODE=1)
+  endif()
+  catch_discover_tests(${target} TEST_PREFIX "${group}: ")
+  set(EXOLEG_LAST_TEST_TARGET ${target} PARENT_SCOPE)
+endfunction()
+
+foreach(group model dynamics linear sim control)
+  exoleg_add_test_group(${group})
+endforeach()
+
+# The no-allocation proofs: one program, with the counting operator new linked in once.
+exoleg_add_test_group(noalloc support/counting_allocator.cpp)
+
 if(TARGET exoleg_cli)
   find_package(nlohmann_json 3.10 CONFIG REQUIRED)
-  target_link_libraries(exoleg_tests PRIVATE nlohmann_json::nlohmann_json)
-  target_compile_definitions(exoleg_tests PRIVATE "EXOLEG_CLI_PATH=\"$<TARGET_FILE:exoleg_cli>\"")
-  add_dependencies(exoleg_tests exoleg_cli)
-endif()
-catch_discover_tests(exoleg_tests)
+  exoleg_add_test_group(cli)
+  target_link_libraries(exoleg_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(exoleg_cli_tests
+                             PRIVATE "EXOLEG_CLI_PATH=\"$<TARGET_FILE:exoleg_cli>\"")
+  add_dependencies(exoleg_cli_tests exoleg_cli)
 
-# Further test programs, each in a sub-folder with its own CMakeLists.txt (noalloc/, ...).
-file(GLOB EXOLEG_TEST_SUBDIRS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt")
-foreach(list_file IN LISTS EXOLEG_TEST_SUBDIRS)
-  get_filename_component(dir "${list_file}" DIRECTORY)
-  add_subdirectory("${dir}")
-endforeach()
+  # `exoleg reproduce` end to end: data, figures 5-22 and report.md. About ten seconds (some
+  # 400 simulations and matplotlib), so under its own label: `ctest -L reproduce`.
+  set(name "cli: reproduce writes every data file, figure and report")
+  add_test(NAME "${name}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_reproduce.sh"
+                                  "$<TARGET_FILE:exoleg_cli>" "${CMAKE_CURRENT_BINARY_DIR}/reproduce")
+  set_tests_properties("${name}" PROPERTIES LABELS "reproduce;slow" TIMEOUT 600)
+endif()
+
+add_subdirectory(noexceptions)
+add_subdirectory(firmware)
+
+# The dependency rules of the layout (README, "Layout"), from the #include lines, and a
+# self-test that shows the check reports each broken rule.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME "structure: the layout's dependency rules hold"
+         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/structure/check_layout.py"
+                 "${PROJECT_SOURCE_DIR}")
+add_test(NAME "structure: the layout check reports every broken rule"
+         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/structure/check_layout.py"
+                 --self-test)

@@ -6,7 +6,7 @@
 
 #include "board/sil/sil_board.hpp"
 #include "board/stm32f405/cycle_counter.hpp"
-#include "sil/session.hpp"
+#include "apps/session_setup.hpp"
 
 namespace {
 using namespace exoleg;

@@ -5,7 +5,7 @@
 
 #include "board/stm32f405/board.hpp"
 #include "board/stm32f405/registers.hpp"
-#include "sil/session.hpp"
+#include "apps/session_setup.hpp"
 
 #ifndef EXOLEG_FW_BOARD_SMOKE
 #define EXOLEG_FW_BOARD_SMOKE 0

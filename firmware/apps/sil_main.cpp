@@ -1,13 +1,13 @@
 // exoleg firmware: the SIL image. A 10 s knee therapy session on the virtual patient, run by
 // the portable loop core in float with the fast trigonometry; a compact trace every 10 ms and a
 // summary through semihosting; the exit code says whether the run met its limits or which
-// fault latched (sil/session.hpp). Built once per injection (EXOLEG_FW_INJECTION 0..3) and once
+// fault latched (apps/session_setup.hpp). Built once per injection (EXOLEG_FW_INJECTION 0..3) and once
 // with EXOLEG_FW_CPU_FAULT (a UsageFault in the middle of the session).
 #include <cstdint>
 
 #include "board/sil/sil_board.hpp"
 #include "board/stm32f405/cycle_counter.hpp"
-#include "sil/session.hpp"
+#include "apps/session_setup.hpp"
 
 #ifndef EXOLEG_FW_INJECTION
 #define EXOLEG_FW_INJECTION 0

@@ -10,7 +10,7 @@
 // starts from it, so both sides carry the same lag and it cancels to first order.
 #pragma once
 
-#include "exoleg/dynamics_kernel.hpp"
+#include "exoleg/dynamics/kernel.hpp"
 
 namespace exoleg::fw {
 

@@ -1,6 +1,6 @@
 // exoleg firmware: the encoder check the control layer's supervisor cannot make.
 //
-// exoleg::SafetySupervisor (safety.hpp) checks every state for finiteness, range of motion and
+// exoleg::control::SafetySupervisor (control/safety.hpp) checks every state for finiteness, range of motion and
 // speed, the reference and the command. What it cannot see from one state is an encoder that
 // stopped updating: a reading bit-identical to the previous one while the previous velocity
 // estimate says the joint moved more than `stuck_motion` in one tick. The leg cannot stop
@@ -8,7 +8,7 @@
 // data), and the velocity estimate that would follow (zero) is false.
 #pragma once
 
-#include "exoleg/dynamics.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::fw {
 

@@ -3,14 +3,16 @@
 
 #include <cstdint>
 
+#include "exoleg/control/safety.hpp"
 #include "exoleg/control/types.hpp"
-#include "exoleg/safety.hpp"
 
 namespace exoleg::fw {
 
 /// A fault code as the firmware reports it (SIL exit code, telemetry): 1..11 are the control
-/// layer's exoleg::Fault (safety.hpp, same numbers); from 32 on, the firmware's own faults.
+/// layer's exoleg::control::Fault (control/safety.hpp, same numbers); from 32 on, the firmware's own faults.
 using FaultCode = std::uint8_t;
+using control::Fault;
+using control::SafetyLimits;
 
 /// Faults only the firmware can see (sensor and CPU level).
 enum class FirmwareFault : std::uint8_t {

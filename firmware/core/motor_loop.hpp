@@ -1,6 +1,6 @@
 // exoleg firmware: the portable motor-controller loop core.
 //
-// A template over its hardware context (the moteus pattern, STYLE.md): the exact code that the
+// A template over its hardware context (the moteus pattern): the exact code that the
 // board's loop-timer interrupt runs also compiles on the host, where tests instantiate it with
 // a mock context. Only board files touch registers. The context provides
 //   Vector2<Scalar> read_joint_angles() noexcept;          // encoders [theta1, theta2] [rad]

@@ -1,7 +1,7 @@
 // exoleg firmware: joint velocity from successive angle readings.
 #pragma once
 
-#include "exoleg/dynamics.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::fw {
 

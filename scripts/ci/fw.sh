@@ -49,7 +49,7 @@ timeout 120 qemu-system-arm -M netduinoplus2 -display none -monitor none -serial
 sed 's/^/   /' "$out/board_smoke.txt"
 
 echo "-- firmware: trace against the host (tolerances in docs/firmware.md)"
-# image, injection, expected exit code (the fault code; sil/session.hpp)
+# image, injection, expected exit code (the fault code; apps/session_setup.hpp)
 for triple in "exoleg_fw_sil 0 0" "exoleg_fw_sil_nan 1 1" "exoleg_fw_sil_range 2 3" \
               "exoleg_fw_sil_stuck 3 32"; do
   set -- $triple

@@ -12,9 +12,9 @@ trap 'rm -rf "$tmp"' EXIT
 
 echo "-- lin: headers build as float firmware code (-fno-exceptions -fno-rtti)"
 cat >"$tmp/fw.cpp" <<'CPP'
-#include "exoleg/analysis.hpp"
-#include "exoleg/equilibria.hpp"
-#include "exoleg/linearize.hpp"
+#include "exoleg/linear/analysis.hpp"
+#include "exoleg/linear/equilibria.hpp"
+#include "exoleg/linear/linearize.hpp"
 float probe(const exoleg::LegModel<float>& m) noexcept {
   const auto ss = exoleg::linearize_at_rest(m);
   const auto r = exoleg::analyze(ss);

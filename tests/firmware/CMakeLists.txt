@@ -20,7 +20,7 @@ target_link_libraries(exoleg_fw_host_reference PRIVATE exoleg::exoleg exoleg::wa
 target_compile_options(exoleg_fw_host_reference PRIVATE -O2)
 add_test(NAME "firmware: host reference session meets its limits"
          COMMAND exoleg_fw_host_reference 0)
-# Injection -> fault code (sil/session.hpp): NaN -> 1, out of range -> 3, stuck -> 32.
+# Injection -> fault code (apps/session_setup.hpp): NaN -> 1, out of range -> 3, stuck -> 32.
 foreach(pair "1;1" "2;3" "3;32")
   list(GET pair 0 injection)
   list(GET pair 1 fault)

@@ -1,4 +1,4 @@
-// The SIL therapy session (firmware/sil/session.hpp) computed on the host in double by the
+// The SIL therapy session (firmware/apps/session_setup.hpp) computed on the host in double by the
 // library: the same loop core instantiated in double with std::sin/std::cos, and the virtual
 // leg integrated by exoleg::rk4_step over exoleg::state_derivative. Prints the trace and
 // summary in the SIL image's format; exit code as the SIL image's.
@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "exoleg/dynamics.hpp"
-#include "exoleg/integrators/rk4.hpp"
-#include "sil/session.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
+#include "exoleg/sim/rk4.hpp"
+#include "apps/session_setup.hpp"
 
 int main(int argc, char** argv) {
   using namespace exoleg;

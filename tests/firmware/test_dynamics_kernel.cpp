@@ -2,8 +2,8 @@
 // the library's forward_dynamics and rk4_step over state_derivative.
 #include <catch2/catch.hpp>
 
-#include "exoleg/dynamics_kernel.hpp"
-#include "test_support.hpp"
+#include "exoleg/dynamics/kernel.hpp"
+#include "support/test_support.hpp"
 
 using namespace exoleg;
 

@@ -4,8 +4,8 @@
 
 #include "core/effort_estimator.hpp"
 #include "core/velocity_estimator.hpp"
-#include "exoleg/integrators/rk4.hpp"
-#include "test_support.hpp"
+#include "exoleg/sim/rk4.hpp"
+#include "support/test_support.hpp"
 
 using namespace exoleg;
 using namespace exoleg::fw;

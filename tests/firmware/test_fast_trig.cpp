@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "exoleg/fast_trig.hpp"
+#include "exoleg/dynamics/fast_trig.hpp"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <random>
 
-#include "exoleg/integrators/rk4.hpp"
-#include "sil/session.hpp"
+#include "exoleg/sim/rk4.hpp"
+#include "apps/session_setup.hpp"
 
 using namespace exoleg;
 using namespace exoleg::fw;

@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "exoleg/dynamics.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::fw::board {
 

@@ -10,7 +10,7 @@
 #pragma once
 
 #include "exoleg/control/session.hpp"
-#include "exoleg/integrators/rk4.hpp"
+#include "exoleg/sim/rk4.hpp"
 
 namespace exoleg::control {
 

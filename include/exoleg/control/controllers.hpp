@@ -130,7 +130,7 @@ struct ComputedTorqueGains {
 /// Computed torque / inverse dynamics control (Spong et al. sec. 9.4):
 ///   tau = M(q) (qdd_ref + Kp (q_ref - q) + Kd (qd_ref - qd)) + c(q, qd) + G(q) + B qd
 /// with M, c, G, B of the believed model (paper eq. 18-20 with the Lagrangian Coriolis term,
-/// MODEL.md item 2). With an exact model and no saturation the closed loop is linear and
+/// docs/model.md, erratum 2). With an exact model and no saturation the closed loop is linear and
 /// decoupled.
 template <class Scalar>
 class ComputedTorque {

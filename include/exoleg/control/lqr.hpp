@@ -2,7 +2,7 @@
 //
 // The plant is linearized at a static equilibrium x0 = [q0(0), 0, q0(1), 0] held by the
 // torque u0 = G(q0) with the *exact* Jacobians of linearize.hpp (state_jacobians; not the
-// paper's eq. 24, which drops M12, MODEL.md item 5). The gain K = R^-1 B'P comes from the
+// paper's eq. 24, which drops M12, docs/model.md, erratum 5). The gain K = R^-1 B'P comes from the
 // stabilizing CARE solution (care.hpp), minimizing integral(dx'Q dx + du'R du) dt
 // (Anderson & Moore, "Optimal Control: Linear Quadratic Methods", 1990, ch. 3).
 //
@@ -13,7 +13,7 @@
 
 #include "exoleg/control/care.hpp"
 #include "exoleg/control/types.hpp"
-#include "exoleg/linearize.hpp"
+#include "exoleg/linear/linearize.hpp"
 
 namespace exoleg::control {
 

@@ -17,7 +17,7 @@
 
 #include <cstdint>
 
-#include "exoleg/clinical.hpp"
+#include "exoleg/model/clinical.hpp"
 #include "exoleg/control/types.hpp"
 
 namespace exoleg::control {
@@ -72,7 +72,7 @@ struct Sinusoid {
     using std::sin;
     Reference<Scalar> r;
     for (int i = 0; i < 2; ++i) {
-      const Scalar w = Scalar(2.0 * detail::kPi) * frequency(i);
+      const Scalar w = Scalar(2.0 * kPi) * frequency(i);
       const Scalar a = w * t + phase(i);
       r.q(i) = center(i) + amplitude(i) * sin(a);
       r.qd(i) = amplitude(i) * w * cos(a);
@@ -184,7 +184,7 @@ struct MirrorOptions {
   /// Scale of the master's motion about `pivot`, per joint (1 = same amplitude).
   Vector2<Scalar> scale = Vector2<Scalar>::Ones();
   /// Pivot of the scaling [rad] (default: the seated rest, knee 90 deg flexion, ankle neutral).
-  Vector2<Scalar> pivot = Vector2<Scalar>(-Scalar(detail::kPi / 2.0), Scalar(detail::kPi / 2.0));
+  Vector2<Scalar> pivot = Vector2<Scalar>(-Scalar(kPi / 2.0), Scalar(kPi / 2.0));
   /// Range and rate limits applied to every output.
   ReferenceLimits<Scalar> limits{};
 };
@@ -208,7 +208,7 @@ class MirrorReference {
       bad.ref.q = master_q;
       return bad;
     }
-    const Scalar wc = Scalar(2.0 * detail::kPi) * options_.cutoff;
+    const Scalar wc = Scalar(2.0 * kPi) * options_.cutoff;
     if (!initialized_) {
       filtered_ = master_q;
       initialized_ = true;

@@ -15,7 +15,7 @@
 
 #include "exoleg/control/reference.hpp"
 #include "exoleg/control/types.hpp"
-#include "exoleg/safety.hpp"
+#include "exoleg/control/safety.hpp"
 
 namespace exoleg::control {
 

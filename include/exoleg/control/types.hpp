@@ -7,11 +7,11 @@
 
 #include <cstdint>
 
-#include "exoleg/dynamics.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::control {
 
-/// A joint-space reference at one instant, in model angles (MODEL.md).
+/// A joint-space reference at one instant, in model angles (docs/model.md).
 template <class Scalar>
 struct Reference {
   Vector2<Scalar> q = Vector2<Scalar>::Zero();    ///< angles [theta1, theta2] [rad]

@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "exoleg/exoleg.hpp"
-#include "exoleg/integrators/cvode.hpp"
-#include "exoleg/simulate.hpp"
+#include "exoleg/sim/cvode.hpp"
+#include "exoleg/sim/simulate.hpp"
 
 int main() {
   using namespace exoleg;

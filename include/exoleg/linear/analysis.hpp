@@ -1,0 +1,368 @@
+// exoleg: analysis of a linear(ized) model xdot = A x + B u, y = C x (linearize.hpp).
+//
+// Modes (eigenvalues, natural frequencies, damping ratios), the controllability and
+// observability matrices of the paper's section 4 (eq. 34-35) and their numerical rank, the
+// per-input / per-output matrices (the paper's Co1, Co2, O1, O2), the Popov-Belevitch-Hautus
+// test per eigenvalue, and the Gramians from a continuous Lyapunov equation when A is stable.
+// References: Chen, "Linear System Theory and Design", 3rd ed., sec. 6.2 (controllability,
+// Gramians, PBH), sec. 5.4 (Lyapunov equation); Golub & Van Loan, "Matrix Computations",
+// 4th ed., sec. 2.4.8 and 5.4.1 (numerical rank from the SVD).
+//
+// Everything is fixed size. Eigen's EigenSolver and JacobiSVD on fixed-size matrices, and the
+// fixed 16x16 LU of the Lyapunov solve, do not allocate (tests/noalloc/test_noalloc_linear.cpp). Real scalars only
+// (float, double): eigenvalue and singular-value decompositions are not differentiable here.
+#pragma once
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <array>
+#include <complex>
+#include <limits>
+
+#include "exoleg/linear/linearize.hpp"
+
+namespace exoleg {
+
+template <class Scalar>
+using ComplexVector4 = Eigen::Matrix<std::complex<Scalar>, 4, 1>;
+
+/// The modes of A: eigenvalues, sorted by natural frequency, then by imaginary part.
+template <class Scalar>
+struct Modes {
+  ComplexVector4<Scalar> eigenvalues;  ///< lambda_i [1/s]
+  Vector4<Scalar> natural_frequency;   ///< wn_i = |lambda_i| [rad/s]
+  /// zeta_i = -Re(lambda_i) / |lambda_i| (= -cos(arg lambda_i), MATLAB's `damp` convention,
+  /// which gives -1 for lambda = 0); < 0 for an unstable mode.
+  Vector4<Scalar> damping_ratio;
+};
+
+/// Eigenvalues of A with their natural frequencies and damping ratios.
+template <class Scalar>
+Modes<Scalar> modes(const Matrix4<Scalar>& A) noexcept {
+  using std::abs;
+  const Eigen::EigenSolver<Matrix4<Scalar>> es(A, /*computeEigenvectors=*/false);
+  std::array<std::complex<Scalar>, 4> ev;
+  for (int i = 0; i < 4; ++i) ev[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+  std::sort(ev.begin(), ev.end(), [](const std::complex<Scalar>& a, const std::complex<Scalar>& b) {
+    const Scalar ra = abs(a);
+    const Scalar rb = abs(b);
+    if (ra != rb) return ra < rb;
+    return a.imag() < b.imag();
+  });
+  Modes<Scalar> md;
+  for (int i = 0; i < 4; ++i) {
+    const std::complex<Scalar> l = ev[static_cast<std::size_t>(i)];
+    const Scalar wn = abs(l);
+    md.eigenvalues(i) = l;
+    md.natural_frequency(i) = wn;
+    md.damping_ratio(i) = wn > Scalar(0) ? -l.real() / wn : Scalar(-1);
+  }
+  return md;
+}
+
+/// Largest real part of the eigenvalues of A [1/s] (the spectral abscissa).
+template <class Scalar>
+Scalar spectral_abscissa(const Matrix4<Scalar>& A) noexcept {
+  const Eigen::EigenSolver<Matrix4<Scalar>> es(A, false);
+  return es.eigenvalues().real().maxCoeff();
+}
+
+/// Margin below which a real part counts as zero: sqrt(eps) max(1, max |lambda|). A frictionless
+/// leg has purely imaginary modes that a 4x4 eigensolver returns with real parts of order
+/// eps |A|; this keeps them from being called stable.
+template <class Scalar>
+Scalar stability_margin(const Modes<Scalar>& md) noexcept {
+  using std::sqrt;
+  return sqrt(std::numeric_limits<Scalar>::epsilon()) *
+         std::max(Scalar(1), md.natural_frequency.maxCoeff());
+}
+
+/// Asymptotically stable: every eigenvalue has Re(lambda) < -stability_margin.
+template <class Scalar>
+bool is_stable(const Modes<Scalar>& md) noexcept {
+  return md.eigenvalues.real().maxCoeff() < -stability_margin(md);
+}
+
+/// Controllability matrix Co = [B, AB, A^2 B, A^3 B] (4 x 8) (paper eq. 34, Chen eq. 6.2).
+template <class Scalar, int NU>
+Eigen::Matrix<Scalar, 4, 4 * NU> controllability_matrix(
+    const Matrix4<Scalar>& A, const Eigen::Matrix<Scalar, 4, NU>& B) noexcept {
+  Eigen::Matrix<Scalar, 4, 4 * NU> Co;
+  Eigen::Matrix<Scalar, 4, NU> block = B;
+  for (int k = 0; k < 4; ++k) {
+    Co.template middleCols<NU>(k * NU) = block;
+    block = (A * block).eval();
+  }
+  return Co;
+}
+
+/// Observability matrix O = [C; CA; CA^2; CA^3] (4 NY x 4) (paper eq. 35, Chen eq. 6.21).
+template <class Scalar, int NY>
+Eigen::Matrix<Scalar, 4 * NY, 4> observability_matrix(
+    const Matrix4<Scalar>& A, const Eigen::Matrix<Scalar, NY, 4>& C) noexcept {
+  Eigen::Matrix<Scalar, 4 * NY, 4> O;
+  Eigen::Matrix<Scalar, NY, 4> block = C;
+  for (int k = 0; k < 4; ++k) {
+    O.template middleRows<NY>(k * NY) = block;
+    block = (block * A).eval();
+  }
+  return O;
+}
+
+/// Controllability matrix of input j alone, [b_j, A b_j, A^2 b_j, A^3 b_j] (4 x 4): the
+/// paper's Co1 (j = 0, knee torque) and Co2 (j = 1, ankle torque) of section 4.
+template <class Scalar>
+Matrix4<Scalar> input_controllability_matrix(const Matrix4<Scalar>& A, const Matrix42<Scalar>& B,
+                                             int j) noexcept {
+  return controllability_matrix<Scalar, 1>(A, B.col(j));
+}
+
+/// Observability matrix of output i alone, [c_i; c_i A; c_i A^2; c_i A^3] (4 x 4): the paper's
+/// O1 (theta1) and O2 (theta2) of section 4 when C holds the angles.
+template <class Scalar, int NY>
+Matrix4<Scalar> output_observability_matrix(const Matrix4<Scalar>& A,
+                                            const Eigen::Matrix<Scalar, NY, 4>& C, int i) noexcept {
+  return observability_matrix<Scalar, 1>(A, C.row(i));
+}
+
+/// Singular values and numerical rank of a fixed-size matrix.
+template <class Scalar, int N>
+struct RankInfo {
+  Eigen::Matrix<Scalar, N, 1> singular_values;  ///< sigma_1 >= ... >= sigma_N >= 0
+  Scalar tolerance;                             ///< singular values above it count
+  int rank;                                     ///< number of singular values > tolerance
+};
+
+/// The default rank tolerance max(rows, cols) * eps * sigma_max: the convention of MATLAB's
+/// `rank` and NumPy's `matrix_rank` (Golub & Van Loan sec. 5.4.1); it treats as zero what
+/// rounding in the matrix itself cannot tell from zero.
+template <class Scalar>
+Scalar default_rank_tolerance(int rows, int cols, const Scalar& sigma_max) noexcept {
+  return static_cast<Scalar>(std::max(rows, cols)) * std::numeric_limits<Scalar>::epsilon() *
+         sigma_max;
+}
+
+/// Singular values (JacobiSVD) and the numerical rank of M.
+/// \param[in] tolerance threshold on the singular values; negative: default_rank_tolerance
+template <class Derived>
+RankInfo<typename Eigen::NumTraits<typename Derived::Scalar>::Real,
+         (Derived::RowsAtCompileTime < Derived::ColsAtCompileTime ? Derived::RowsAtCompileTime
+                                                                  : Derived::ColsAtCompileTime)>
+numerical_rank(const Eigen::MatrixBase<Derived>& M,
+               typename Eigen::NumTraits<typename Derived::Scalar>::Real tolerance =
+                   typename Eigen::NumTraits<typename Derived::Scalar>::Real(-1)) noexcept {
+  using Real = typename Eigen::NumTraits<typename Derived::Scalar>::Real;
+  constexpr int R = Derived::RowsAtCompileTime;
+  constexpr int C = Derived::ColsAtCompileTime;
+  constexpr int N = R < C ? R : C;
+  static_assert(R > 0 && C > 0, "numerical_rank takes fixed-size matrices");
+  using Plain = Eigen::Matrix<typename Derived::Scalar, R, C>;
+  const Eigen::JacobiSVD<Plain> svd{Plain(M)};
+  RankInfo<Real, N> info;
+  info.singular_values = svd.singularValues();
+  info.tolerance =
+      tolerance >= Real(0) ? tolerance : default_rank_tolerance(R, C, info.singular_values(0));
+  info.rank = 0;
+  for (int i = 0; i < N; ++i) {
+    if (info.singular_values(i) > info.tolerance) ++info.rank;
+  }
+  return info;
+}
+
+/// The Popov-Belevitch-Hautus test at one eigenvalue lambda of A (Chen Theorem 6.1 (4) and
+/// 6.O1 (4)): the mode is controllable iff [lambda I - A, B] has rank 4, observable iff
+/// [lambda I - A; C] has rank 4. The smallest singular values say how close to losing it.
+template <class Scalar>
+struct PbhMode {
+  std::complex<Scalar> eigenvalue;
+  Scalar controllability_sigma_min;  ///< smallest singular value of [lambda I - A, B]
+  Scalar observability_sigma_min;    ///< smallest singular value of [lambda I - A; C]
+  bool controllable;
+  bool observable;
+};
+
+namespace detail {
+
+/// Numerical rank of the complex matrix X + iY (R x C), computed in real arithmetic from its
+/// real embedding [X, -Y; Y, X] (2R x 2C), whose singular values are those of X + iY, each
+/// twice (Horn & Johnson, Matrix Analysis, sec. 1.3 problem 29 / the "realification" of a
+/// complex matrix). Real arithmetic keeps Eigen's SSE complex<float> packet loads, which read
+/// an 8-byte double from a 4-byte-aligned std::complex<float> (undefined behaviour that
+/// UBSan reports), out of the float build. The tolerance is the one numerical_rank() would use
+/// on the R x C complex matrix; of each equal pair the smaller singular value is kept.
+template <class Scalar, int R, int C>
+RankInfo<Scalar, (R < C ? R : C)> complex_rank(const Eigen::Matrix<Scalar, R, C>& X,
+                                               const Eigen::Matrix<Scalar, R, C>& Y) noexcept {
+  constexpr int N = R < C ? R : C;
+  Eigen::Matrix<Scalar, 2 * R, 2 * C> real;
+  real << X, -Y, Y, X;
+  const RankInfo<Scalar, 2 * N> twice = numerical_rank(real);
+  RankInfo<Scalar, N> info;
+  for (int k = 0; k < N; ++k) info.singular_values(k) = twice.singular_values(2 * k + 1);
+  info.tolerance = default_rank_tolerance(R, C, twice.singular_values(0));
+  info.rank = 0;
+  for (int k = 0; k < N; ++k) {
+    if (info.singular_values(k) > info.tolerance) ++info.rank;
+  }
+  return info;
+}
+
+}  // namespace detail
+
+/// PBH test for the four eigenvalues of A (in the order of modes(A)).
+template <class Scalar, int NY>
+std::array<PbhMode<Scalar>, 4> pbh_test(const StateSpace<Scalar, NY>& ss) noexcept {
+  const Modes<Scalar> md = modes(ss.A);
+  std::array<PbhMode<Scalar>, 4> out{};
+  for (int i = 0; i < 4; ++i) {
+    const std::complex<Scalar> l = md.eigenvalues(i);
+    // lambda I - A = (Re(lambda) I - A) + i Im(lambda) I.
+    const Matrix4<Scalar> shifted_re = Matrix4<Scalar>::Identity() * l.real() - ss.A;
+    const Matrix4<Scalar> shifted_im = Matrix4<Scalar>::Identity() * l.imag();
+    Eigen::Matrix<Scalar, 4, 6> ctrl_re;
+    Eigen::Matrix<Scalar, 4, 6> ctrl_im;
+    ctrl_re << shifted_re, ss.B;
+    ctrl_im << shifted_im, Eigen::Matrix<Scalar, 4, 2>::Zero();
+    Eigen::Matrix<Scalar, 4 + NY, 4> obs_re;
+    Eigen::Matrix<Scalar, 4 + NY, 4> obs_im;
+    obs_re << shifted_re, ss.C;
+    obs_im << shifted_im, Eigen::Matrix<Scalar, NY, 4>::Zero();
+    const auto rc = detail::complex_rank(ctrl_re, ctrl_im);
+    const auto ro = detail::complex_rank(obs_re, obs_im);
+    PbhMode<Scalar>& p = out[static_cast<std::size_t>(i)];
+    p.eigenvalue = l;
+    p.controllability_sigma_min = rc.singular_values(3);
+    p.observability_sigma_min = ro.singular_values(3);
+    p.controllable = rc.rank == 4;
+    p.observable = ro.rank == 4;
+  }
+  return out;
+}
+
+/// Solves the continuous Lyapunov equation A X + X A' + Q = 0 for X (4 x 4), which has a unique
+/// solution when no two eigenvalues of A sum to zero, and X = int_0^inf e^(At) Q e^(A't) dt
+/// when A is stable (Chen sec. 5.4). Written as the 16 x 16 Kronecker system
+/// (I (x) A + A (x) I) vec(X) = -vec(Q) and solved with a full-pivoting LU (fixed size, no
+/// allocation); the result is symmetrized for a symmetric Q.
+/// \return X, or an error (field "lyapunov_singular") when A has eigenvalues summing to ~0.
+template <class Scalar>
+Result<Matrix4<Scalar>> try_solve_lyapunov(const Matrix4<Scalar>& A,
+                                           const Matrix4<Scalar>& Q) noexcept {
+  using Matrix16 = Eigen::Matrix<Scalar, 16, 16>;
+  using Vector16 = Eigen::Matrix<Scalar, 16, 1>;
+  Matrix16 K = Matrix16::Zero();
+  // vec is column-major: vec(X)(4 j + i) = X(i, j). (A X)(i, j) = sum_k A(i, k) X(k, j);
+  // (X A')(i, j) = sum_k X(i, k) A(j, k).
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 4; ++k) {
+        K(4 * j + i, 4 * j + k) += A(i, k);
+        K(4 * j + i, 4 * k + i) += A(j, k);
+      }
+    }
+  }
+  Vector16 q;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) q(4 * j + i) = -Q(i, j);
+  const Eigen::FullPivLU<Matrix16> lu(K);
+  // Relative pivot threshold of the LU: the Kronecker sum is singular iff lambda_i + lambda_j
+  // = 0 for some pair.
+  if (!lu.isInvertible()) {
+    return Error{Errc::out_of_range, "lyapunov_singular", 0.0, 0.0, 0.0, ""};
+  }
+  const Vector16 v = lu.solve(q);
+  Matrix4<Scalar> X;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) X(i, j) = v(4 * j + i);
+  if (Q.isApprox(Q.transpose())) X = (Scalar(0.5) * (X + X.transpose())).eval();
+  return X;
+}
+
+/// Error returned by the Gramians for an A that is not asymptotically stable: the field
+/// "max_real_eigenvalue" with its value [1/s], allowed below zero.
+template <class Scalar>
+Error unstable_error(const Modes<Scalar>& md) noexcept {
+  return Error{Errc::out_of_range,
+               "max_real_eigenvalue",
+               static_cast<double>(md.eigenvalues.real().maxCoeff()),
+               -std::numeric_limits<double>::infinity(),
+               -static_cast<double>(stability_margin(md)),
+               "1/s"};
+}
+
+/// Controllability Gramian Wc = int_0^inf e^(At) B B' e^(A't) dt, the solution of
+/// A Wc + Wc A' + B B' = 0 (Chen eq. 6.6); exists only for a stable A.
+template <class Scalar, int NU>
+Result<Matrix4<Scalar>> try_controllability_gramian(
+    const Matrix4<Scalar>& A, const Eigen::Matrix<Scalar, 4, NU>& B) noexcept {
+  const Modes<Scalar> md = modes(A);
+  if (!is_stable(md)) return unstable_error(md);
+  return try_solve_lyapunov<Scalar>(A, Matrix4<Scalar>(B * B.transpose()));
+}
+
+/// Observability Gramian Wo = int_0^inf e^(A't) C' C e^(At) dt, the solution of
+/// A' Wo + Wo A + C' C = 0 (Chen eq. 6.27); exists only for a stable A.
+template <class Scalar, int NY>
+Result<Matrix4<Scalar>> try_observability_gramian(const Matrix4<Scalar>& A,
+                                                  const Eigen::Matrix<Scalar, NY, 4>& C) noexcept {
+  const Modes<Scalar> md = modes(A);
+  if (!is_stable(md)) return unstable_error(md);
+  return try_solve_lyapunov<Scalar>(Matrix4<Scalar>(A.transpose()),
+                                    Matrix4<Scalar>(C.transpose() * C));
+}
+
+/// Everything the paper's section 4 asks of a linear model, and more, in one value.
+template <class Scalar, int NY>
+struct LinearAnalysis {
+  Modes<Scalar> modes;
+  bool stable;                                     ///< is_stable(modes)
+  Eigen::Matrix<Scalar, 4, 8> controllability;     ///< [B AB A^2B A^3B]
+  RankInfo<Scalar, 4> controllability_rank;        ///< full rank 4: controllable
+  Eigen::Matrix<Scalar, 4 * NY, 4> observability;  ///< [C; CA; CA^2; CA^3]
+  RankInfo<Scalar, 4> observability_rank;          ///< full rank 4: observable
+  std::array<RankInfo<Scalar, 4>, 2> input_rank;   ///< rank of Co1 (knee), Co2 (ankle)
+  std::array<RankInfo<Scalar, 4>, static_cast<std::size_t>(NY)>
+      output_rank;                          ///< rank of O1, O2 (, ...)
+  std::array<PbhMode<Scalar>, 4> pbh;       ///< PBH test per eigenvalue
+  bool has_gramians;                        ///< true when A is stable
+  Matrix4<Scalar> controllability_gramian;  ///< valid if has_gramians
+  Matrix4<Scalar> observability_gramian;    ///< valid if has_gramians
+};
+
+/// Analysis of a state-space model (see the members of LinearAnalysis).
+template <class Scalar, int NY>
+LinearAnalysis<Scalar, NY> analyze(const StateSpace<Scalar, NY>& ss) noexcept {
+  LinearAnalysis<Scalar, NY> r;
+  r.modes = modes(ss.A);
+  r.stable = is_stable(r.modes);
+  r.controllability = controllability_matrix<Scalar, 2>(ss.A, ss.B);
+  r.controllability_rank = numerical_rank(r.controllability);
+  r.observability = observability_matrix<Scalar, NY>(ss.A, ss.C);
+  r.observability_rank = numerical_rank(r.observability);
+  for (int j = 0; j < 2; ++j) {
+    r.input_rank[static_cast<std::size_t>(j)] =
+        numerical_rank(input_controllability_matrix(ss.A, ss.B, j));
+  }
+  for (int i = 0; i < NY; ++i) {
+    r.output_rank[static_cast<std::size_t>(i)] =
+        numerical_rank(output_observability_matrix<Scalar, NY>(ss.A, ss.C, i));
+  }
+  r.pbh = pbh_test(ss);
+  r.has_gramians = false;
+  r.controllability_gramian.setZero();
+  r.observability_gramian.setZero();
+  if (r.stable) {
+    const Result<Matrix4<Scalar>> wc = try_controllability_gramian<Scalar, 2>(ss.A, ss.B);
+    const Result<Matrix4<Scalar>> wo = try_observability_gramian<Scalar, NY>(ss.A, ss.C);
+    if (wc.ok() && wo.ok()) {
+      r.has_gramians = true;
+      r.controllability_gramian = wc.value();
+      r.observability_gramian = wo.value();
+    }
+  }
+  return r;
+}
+
+}  // namespace exoleg

@@ -1,0 +1,167 @@
+// exoleg: static equilibria of the leg under constant joint torques, and their stability.
+//
+// At rest (qd = qdd = 0) the equations of motion reduce to G(q) = tau (paper eq. 18-20), i.e.
+//   g2 cos(t1 + t2) = tau2,     g1 cos t1 + g2 cos(t1 + t2) = tau1,
+// with g1 = (m1 lc1 + m2 L1) g and g2 = m2 lc2 g (dynamics.hpp). So cos(t1 + t2) = tau2 / g2 and
+// cos t1 = (tau1 - tau2) / g1: two branches for the foot's absolute angle and two for the
+// shank, at most four equilibria in one turn of each joint. None exists when |tau2| > g2 (the
+// foot turns over: the paper's "unstable after 1.2 N m" is, with the correct model, m2 lc2 g =
+// 2.84 N m for test 1, docs/model.md, erratum 7) or |tau1 - tau2| > g1.
+//
+// Stability from the eigenvalues of the exact linearization A at (q, 0, tau); with positive
+// friction it agrees with the gravity stiffness dG/dq being positive definite, which holds only
+// on the branch with both links below their joints (sin t1 < 0, sin(t1 + t2) < 0).
+#pragma once
+
+#include <array>
+
+#include "exoleg/linear/analysis.hpp"
+#include "exoleg/linear/linearize.hpp"
+
+namespace exoleg {
+
+/// One static equilibrium q* with G(q*) = tau, and the modes of the linearization there.
+template <class Scalar>
+struct Equilibrium {
+  Vector2<Scalar> angles;              ///< [theta1, theta2] in (-pi, pi] [rad]
+  ComplexVector4<Scalar> eigenvalues;  ///< of A at (q*, 0, tau), as modes() sorts them [1/s]
+  bool stable;                         ///< asymptotically stable (is_stable)
+};
+
+/// All equilibria for one torque (at most four; `count` of them are valid).
+template <class Scalar>
+struct Equilibria {
+  Vector2<Scalar> torque;                       ///< [tau1, tau2] [N m]
+  std::array<Equilibrium<Scalar>, 4> branch{};  ///< valid entries: [0, count)
+  int count = 0;
+};
+
+/// The interval of ankle torques [N m] for which a static equilibrium exists at a given knee
+/// torque: tau2 in [max(-g2, tau1 - g1), min(g2, tau1 + g1)]; empty (`exists` false) when
+/// |tau1| > g1 + g2.
+template <class Scalar>
+struct AnkleTorqueRange {
+  Scalar min;
+  Scalar max;  ///< the ankle torque beyond which no static equilibrium exists
+  bool exists;
+};
+
+/// The ankle torques that admit a static equilibrium for knee torque tau1 [N m].
+template <class Scalar>
+AnkleTorqueRange<Scalar> ankle_torque_range(const LegModel<Scalar>& m,
+                                            const Scalar& knee_torque) noexcept {
+  using std::max;
+  using std::min;
+  const DynamicsCoefficients<Scalar> k = coefficients(m);
+  AnkleTorqueRange<Scalar> r;
+  r.min = max(-k.g2, knee_torque - k.g1);
+  r.max = min(k.g2, knee_torque + k.g1);
+  r.exists = r.min <= r.max;
+  return r;
+}
+
+/// The largest ankle torque [N m] with a static equilibrium at knee torque tau1: m2 lc2 g
+/// whenever |tau1| <= g1 - g2 (2.84 N m for test 1 at tau1 = 0, docs/model.md, erratum 7).
+template <class Scalar>
+Scalar max_ankle_torque(const LegModel<Scalar>& m, const Scalar& knee_torque) noexcept {
+  return ankle_torque_range(m, knee_torque).max;
+}
+
+namespace detail {
+
+/// Wraps an angle into (-pi, pi] [rad].
+template <class Scalar>
+Scalar wrap_angle(Scalar a) noexcept {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  const Scalar pi = Scalar(3.14159265358979323846);
+  if (a > -pi && a <= pi) return a;
+  a = atan2(sin(a), cos(a));
+  return a == -pi ? pi : a;
+}
+
+/// Rejects torques for which G(q) = tau has no solution.
+template <class Scalar>
+Error check_equilibrium_torque(const LegModel<Scalar>& m, const Vector2<Scalar>& tau) noexcept {
+  if (Error e = detail::check_range("knee_torque", tau(0), -1e300, 1e300, "N m")) return e;
+  if (Error e = detail::check_range("ankle_torque", tau(1), -1e300, 1e300, "N m")) return e;
+  const DynamicsCoefficients<Scalar> k = coefficients(m);
+  const double g1 = static_cast<double>(k.g1);
+  const double g2 = static_cast<double>(k.g2);
+  if (Error e = detail::check_range("ankle_torque", tau(1), -g2, g2, "N m")) return e;
+  const double t2 = static_cast<double>(tau(1));
+  return detail::check_range("knee_torque", tau(0), t2 - g1, t2 + g1, "N m");
+}
+
+/// The equilibrium of one branch: shank_abs = acos((tau1 - tau2)/g1) and foot_abs =
+/// acos(tau2/g2) [rad], the cosines clamped against rounding at the limits (|tau2| = g2
+/// exactly, say), with the signs of theta1 (s1) and of theta1 + theta2 (sf), +-1.
+template <class Scalar>
+Vector2<Scalar> equilibrium_branch(const LegModel<Scalar>& m, const Vector2<Scalar>& tau,
+                                   const Scalar& s1, const Scalar& sf) noexcept {
+  using std::acos;
+  using std::max;
+  using std::min;
+  const DynamicsCoefficients<Scalar> k = coefficients(m);
+  const Scalar c_foot = max(Scalar(-1), min(Scalar(1), tau(1) / k.g2));
+  const Scalar c_shank = max(Scalar(-1), min(Scalar(1), (tau(0) - tau(1)) / k.g1));
+  const Scalar t1 = wrap_angle(s1 * acos(c_shank));
+  return Vector2<Scalar>(t1, wrap_angle(sf * acos(c_foot) - t1));
+}
+
+}  // namespace detail
+
+/// Every static equilibrium G(q) = tau with both angles in (-pi, pi], with its stability.
+/// \param[in] tau constant torques [knee, ankle] [N m]
+/// \return the equilibria, or an error naming the torque that admits none and its allowed
+///         interval ("ankle_torque" in [-g2, g2], then "knee_torque" in [tau2 - g1, tau2 + g1])
+template <class Scalar>
+Result<Equilibria<Scalar>> try_equilibria(const LegModel<Scalar>& m,
+                                          const Vector2<Scalar>& tau) noexcept {
+  if (Error e = detail::check_equilibrium_torque(m, tau)) return e;
+  Equilibria<Scalar> out;
+  out.torque = tau;
+  // Order: the stable branch (both below, negative signs) first.
+  const Scalar signs[2] = {Scalar(-1), Scalar(1)};
+  for (const Scalar s1 : signs) {
+    for (const Scalar sf : signs) {
+      const Vector2<Scalar> q = detail::equilibrium_branch(m, tau, s1, sf);
+      const Scalar t1 = q(0);
+      const Scalar t2 = q(1);
+      bool duplicate = false;
+      for (int i = 0; i < out.count; ++i) {
+        const Vector2<Scalar>& a = out.branch[static_cast<std::size_t>(i)].angles;
+        duplicate = duplicate || (a(0) == t1 && a(1) == t2);
+      }
+      if (duplicate) continue;
+      Equilibrium<Scalar>& e = out.branch[static_cast<std::size_t>(out.count++)];
+      e.angles = Vector2<Scalar>(t1, t2);
+      const State<Scalar> x = make_state(e.angles, Vector2<Scalar>::Zero().eval());
+      const Modes<Scalar> md = modes(state_jacobians(m, x, tau).A);
+      e.eigenvalues = md.eigenvalues;
+      e.stable = is_stable(md);
+    }
+  }
+  return out;
+}
+
+/// The equilibrium that continues the hanging rest (both links below their joints:
+/// theta1 = -acos((tau1 - tau2)/g1), theta1 + theta2 = -acos(tau2/g2)); asymptotically stable
+/// whenever friction is positive and the torque is strictly inside the limits.
+template <class Scalar>
+Result<Vector2<Scalar>> try_stable_equilibrium(const LegModel<Scalar>& m,
+                                               const Vector2<Scalar>& tau) noexcept {
+  if (Error e = detail::check_equilibrium_torque(m, tau)) return e;
+  return detail::equilibrium_branch(m, tau, Scalar(-1), Scalar(-1));
+}
+
+#if EXOLEG_HAS_EXCEPTIONS
+/// All equilibria for tau; throws InvalidInput when none exists.
+template <class Scalar>
+Equilibria<Scalar> equilibria(const LegModel<Scalar>& m, const Vector2<Scalar>& tau) {
+  return value_or_throw(try_equilibria(m, tau));
+}
+#endif
+
+}  // namespace exoleg

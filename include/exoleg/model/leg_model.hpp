@@ -1,0 +1,152 @@
+// exoleg: LegModel, the constant parameters of the 2-DOF knee/ankle model.
+//
+// Separates constant parameters (this file) from the algorithms (dynamics.hpp), as
+// Pinocchio's Model/Data split. Build it once in double from a subject, then `cast<float>()`
+// it for the firmware.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "exoleg/model/anthropometry.hpp"
+
+namespace exoleg {
+
+/// Model-level options with the paper's values as defaults (paper section 3.1).
+template <class Scalar>
+struct ModelOptions {
+  ExoHardware<Scalar> hardware{};
+  Scalar friction_knee = Scalar(0.3);     ///< viscous friction b1 [N m s/rad], allowed [0, 100]
+  Scalar friction_ankle = Scalar(0.3);    ///< viscous friction b2 [N m s/rad], allowed [0, 100]
+  Scalar gravity = Scalar(9.8);           ///< gravitational acceleration g [m/s^2], allowed [0, 30]
+  Scalar torque_limit_knee = Scalar(15);  ///< motor peak torque, knee [N m], allowed (0, 500]
+  Scalar torque_limit_ankle = Scalar(15);  ///< motor peak torque, ankle [N m], allowed (0, 500]
+};
+
+inline constexpr double kMaxFriction = 100.0;     ///< [N m s/rad]
+inline constexpr double kMaxGravity = 30.0;       ///< [m/s^2]
+inline constexpr double kMaxTorqueLimit = 500.0;  ///< [N m]
+
+/// One rigid link as the dynamics sees it.
+template <class Scalar>
+struct Link {
+  Scalar length;   ///< joint-to-joint length [m]
+  Scalar mass;     ///< total mass [kg]
+  Scalar com;      ///< centre-of-mass distance from the proximal joint, along the link [m]
+  Scalar inertia;  ///< moment of inertia about the centre of mass, out of plane [kg m^2]
+};
+
+/// The 2-DOF sagittal-plane leg: shank (link 1, about the knee) and foot (link 2, about the
+/// ankle). Knee fixed at the origin; theta1 absolute from +x, counter-clockwise; theta2
+/// relative to the shank; gravity along -y (docs/model.md, paper Figure 3).
+///
+/// Invariant: lengths, masses and inertias positive and finite; friction, gravity >= 0;
+/// torque limits > 0. `try_make_leg_model` enforces it; direct aggregate construction is the
+/// caller's responsibility (`validate(model)` checks it).
+template <class Scalar>
+struct LegModel {
+  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+
+  Link<Scalar> shank;    ///< link 1
+  Link<Scalar> foot;     ///< link 2
+  Vector2 friction;      ///< viscous friction [b1, b2] [N m s/rad]
+  Scalar gravity;        ///< g [m/s^2]
+  Vector2 torque_limit;  ///< peak motor torque [knee, ankle] [N m]
+
+  /// The same model in another scalar type (e.g. double -> float for the firmware).
+  template <class Other>
+  [[nodiscard]] LegModel<Other> cast() const noexcept {
+    auto link = [](const Link<Scalar>& l) {
+      return Link<Other>{static_cast<Other>(l.length), static_cast<Other>(l.mass),
+                         static_cast<Other>(l.com), static_cast<Other>(l.inertia)};
+    };
+    LegModel<Other> m{};
+    m.shank = link(shank);
+    m.foot = link(foot);
+    m.friction = friction.template cast<Other>();
+    m.gravity = static_cast<Other>(gravity);
+    m.torque_limit = torque_limit.template cast<Other>();
+    return m;
+  }
+};
+
+using LegModeld = LegModel<double>;
+using LegModelf = LegModel<float>;
+
+/// Checks model options; a default (falsy) Error when valid.
+template <class Scalar>
+Error validate(const ModelOptions<Scalar>& o) noexcept {
+  if (Error e = validate(o.hardware)) return e;
+  if (Error e =
+          detail::check_range("friction_knee", o.friction_knee, 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e =
+          detail::check_range("friction_ankle", o.friction_ankle, 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e = detail::check_range("gravity", o.gravity, 0.0, kMaxGravity, "m/s^2")) return e;
+  // A torque limit of exactly 0 would make every controller output zero: require > 0.
+  if (Error e = detail::check_range("torque_limit_knee", o.torque_limit_knee, 1e-9, kMaxTorqueLimit,
+                                    "N m"))
+    return e;
+  return detail::check_range("torque_limit_ankle", o.torque_limit_ankle, 1e-9, kMaxTorqueLimit,
+                             "N m");
+}
+
+/// Checks the class invariant of a model built by hand.
+template <class Scalar>
+Error validate(const LegModel<Scalar>& m) noexcept {
+  const Link<Scalar>* links[2] = {&m.shank, &m.foot};
+  const char* names[2][4] = {{"shank.length", "shank.mass", "shank.com", "shank.inertia"},
+                             {"foot.length", "foot.mass", "foot.com", "foot.inertia"}};
+  for (int i = 0; i < 2; ++i) {
+    const Link<Scalar>& l = *links[i];
+    if (Error e = detail::check_range(names[i][0], l.length, 1e-6, 10.0, "m")) return e;
+    if (Error e = detail::check_range(names[i][1], l.mass, 1e-6, 1000.0, "kg")) return e;
+    if (Error e = detail::check_range(names[i][2], l.com, 0.0, static_cast<double>(l.length), "m"))
+      return e;
+    if (Error e = detail::check_range(names[i][3], l.inertia, 0.0, 1000.0, "kg m^2")) return e;
+  }
+  if (Error e = detail::check_range("friction_knee", m.friction(0), 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e =
+          detail::check_range("friction_ankle", m.friction(1), 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e = detail::check_range("gravity", m.gravity, 0.0, kMaxGravity, "m/s^2")) return e;
+  if (Error e =
+          detail::check_range("torque_limit_knee", m.torque_limit(0), 1e-9, kMaxTorqueLimit, "N m"))
+    return e;
+  return detail::check_range("torque_limit_ankle", m.torque_limit(1), 1e-9, kMaxTorqueLimit, "N m");
+}
+
+/// The model of given segment parameters (the hardware in `a` is already in the link masses).
+template <class Scalar>
+LegModel<Scalar> make_leg_model_unchecked(const Anthropometry<Scalar>& a,
+                                          const ModelOptions<Scalar>& o) noexcept {
+  LegModel<Scalar> m{};
+  m.shank = Link<Scalar>{a.shank.length, a.shank.mass, a.shank.com, a.shank.inertia};
+  m.foot = Link<Scalar>{a.foot.length, a.foot.mass, a.foot.com, a.foot.inertia};
+  m.friction << o.friction_knee, o.friction_ankle;
+  m.gravity = o.gravity;
+  m.torque_limit << o.torque_limit_knee, o.torque_limit_ankle;
+  return m;
+}
+
+/// The model of a subject with the given options, or the first input error (non-throwing).
+template <class Scalar>
+Result<LegModel<Scalar>> try_make_leg_model(
+    const Subject<Scalar>& s, const ModelOptions<Scalar>& o = ModelOptions<Scalar>{}) noexcept {
+  if (Error e = validate(o)) return e;
+  const Result<Anthropometry<Scalar>> a = try_anthropometry(s, o.hardware);
+  if (!a.ok()) return a.error();
+  return make_leg_model_unchecked(a.value(), o);
+}
+
+#if EXOLEG_HAS_EXCEPTIONS
+/// The model of a subject; throws InvalidInput naming the field, its value and allowed range.
+template <class Scalar>
+LegModel<Scalar> make_leg_model(const Subject<Scalar>& s,
+                                const ModelOptions<Scalar>& o = ModelOptions<Scalar>{}) {
+  return value_or_throw(try_make_leg_model(s, o));
+}
+#endif
+
+}  // namespace exoleg

@@ -1,0 +1,364 @@
+// exoleg: the SUNDIALS CVODE backend of simulate() (component exoleg::cvode, SUNDIALS 6.4).
+//
+// CVODE's variable-order, variable-step BDF method (the family of MATLAB's ode15s, which the
+// paper used) or Adams-Moulton method, with a dense Newton matrix built from the analytic
+// Jacobian of the model (state_jacobians(...).A, linearize.hpp), never finite differences of
+// the right-hand side. Outputs come from CVODE's interpolant (CV_NORMAL mode), so output times
+// do not shorten the internal steps. References: Hindmarsh et al., "SUNDIALS: Suite of
+// nonlinear and differential/algebraic equation solvers", ACM TOMS 31 (2005); the CVODE 6.4
+// user guide (sec. 4.5 "User-callable functions").
+//
+// Desktop only (double, allocates, uses SUNDIALS): the only header of exoleg that includes
+// SUNDIALS. Every SUNDIALS object is owned by a unique_ptr with the matching destructor.
+#pragma once
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <string>
+#include <type_traits>
+
+#include "exoleg/linear/linearize.hpp"
+#include "exoleg/sim/simulate.hpp"
+
+static_assert(std::is_same_v<realtype, double>, "exoleg::cvode needs SUNDIALS built for double");
+
+namespace exoleg {
+
+/// CVODE's linear multistep family.
+enum class CvodeMethod : std::uint8_t {
+  bdf,    ///< backward differentiation formulas, orders 1-5 (stiff problems; ode15s-like)
+  adams,  ///< Adams-Moulton, orders 1-12 (non-stiff problems)
+};
+
+/// Options of a CVODE run.
+struct CvodeOptions {
+  CvodeMethod method = CvodeMethod::bdf;
+  double rtol = 1e-8;   ///< relative tolerance, allowed [0, 0.1]
+  double atol = 1e-10;  ///< absolute tolerance [rad, rad/s], allowed (0, 1]
+  /// Budget of internal steps for the whole run, allowed [1, 1e9]. (CVODE's own mxstep counts
+  /// the steps towards one output time; exoleg sets it to what is left of this budget before
+  /// each output, so a run stops with CV_TOO_MUCH_WORK once `max_steps` steps are spent.)
+  long max_steps = 1000000;
+  double initial_step = 0.0;  ///< first step [s]; 0: CVODE estimates it. Allowed [0, t_end]
+  double max_step = 0.0;      ///< largest step [s]; 0: no limit. Allowed [0, t_end]
+};
+
+/// Checks CVODE options against a (valid) problem. Fields: "rtol", "atol", "max_steps",
+/// "initial_step", "max_step".
+inline Error validate(const CvodeOptions& o, const SimulationProblem<double>& p) noexcept {
+  if (Error e = detail::check_range("rtol", o.rtol, 0.0, 0.1, "")) return e;
+  if (Error e = detail::check_range("atol", o.atol, std::numeric_limits<double>::min(), 1.0, ""))
+    return e;
+  if (o.max_steps < 1 || o.max_steps > 1000000000L) {
+    return Error{Errc::out_of_range, "max_steps", static_cast<double>(o.max_steps), 1.0, 1e9, ""};
+  }
+  if (Error e = detail::check_range("initial_step", o.initial_step, 0.0, p.t_end, "s")) return e;
+  return detail::check_range("max_step", o.max_step, 0.0, p.t_end, "s");
+}
+
+namespace detail {
+
+struct CvodeContextDeleter {
+  void operator()(SUNContext c) const noexcept { SUNContext_Free(&c); }
+};
+struct CvodeVectorDeleter {
+  void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
+};
+struct CvodeMatrixDeleter {
+  void operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
+};
+struct CvodeSolverDeleter {
+  void operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+};
+struct CvodeMemoryDeleter {
+  void operator()(void* mem) const noexcept { CVodeFree(&mem); }
+};
+using CvodeContext = std::unique_ptr<std::remove_pointer_t<SUNContext>, CvodeContextDeleter>;
+using CvodeVector = std::unique_ptr<std::remove_pointer_t<N_Vector>, CvodeVectorDeleter>;
+using CvodeMatrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, CvodeMatrixDeleter>;
+using CvodeSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, CvodeSolverDeleter>;
+using CvodeMemory = std::unique_ptr<void, CvodeMemoryDeleter>;
+
+inline std::string seconds_text(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", t);
+  return buf;
+}
+
+/// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"); CVodeGetReturnFlagName mallocs it.
+inline std::string cvode_flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  if (name == nullptr) return "CV_FLAG_" + std::to_string(flag);
+  std::string s(name);
+  std::free(name);  // NOLINT(cppcoreguidelines-no-malloc): allocated by SUNDIALS with malloc
+  return s;
+}
+
+/// What the C callbacks need; they never let an exception cross into C.
+struct CvodeUserData {
+  const LegModeld* model = nullptr;
+  /// When set, the plant is this linear model (simulate_linear) instead of `model`.
+  const LinearDynamics<double>* linear = nullptr;
+  const TorqueInput<double>* torque = nullptr;
+  std::string callback_error;  ///< why a callback failed unrecoverably
+  std::string last_message;    ///< CVODE's last error message (from the error handler)
+};
+
+inline State<double> state_of(N_Vector y) noexcept {
+  const double* p = N_VGetArrayPointer(y);
+  return State<double>(p[0], p[1], p[2], p[3]);
+}
+
+/// Runs `body` (which calls the user's torque law) so that no exception crosses into C: an
+/// exception is kept in ud->callback_error and makes this return false.
+template <class Body>
+bool guarded_torque_call(CvodeUserData* ud, const Body& body) noexcept {
+  try {
+    body();
+    return true;
+  } catch (const std::exception& e) {
+    ud->callback_error = std::string("the torque law threw: ") + e.what();
+  } catch (...) {
+    ud->callback_error = "the torque law threw an unknown exception";
+  }
+  return false;
+}
+
+/// xdot = f(t, x). Returns 0, 1 (recoverable: a non-finite derivative, CVODE retries with a
+/// smaller step) or -1 (unrecoverable: the torque law threw or returned a non-finite torque).
+inline int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+  auto* ud = static_cast<CvodeUserData*>(user_data);
+  const State<double> x = state_of(y);
+  Vector2<double> tau;
+  if (!guarded_torque_call(ud, [&] { tau = ud->torque->at(t, x); })) return -1;
+  if (!std::isfinite(tau(0)) || !std::isfinite(tau(1))) {
+    ud->callback_error = "the torque law returned a non-finite torque at t = " + seconds_text(t);
+    return -1;
+  }
+  const State<double> xd =
+      ud->linear != nullptr ? ud->linear->derivative(x, tau) : state_derivative(*ud->model, x, tau);
+  if (!all_finite(xd)) return 1;
+  double* out = N_VGetArrayPointer(ydot);
+  for (int i = 0; i < 4; ++i) out[i] = xd(i);
+  return 0;
+}
+
+/// d tau / dx of a torque law by central differences (only when no analytic one is given).
+inline Matrix24<double> torque_law_jacobian_fd(const TorqueInput<double>& torque, double t,
+                                               const State<double>& x) {
+  Matrix24<double> J;
+  const double base = std::cbrt(std::numeric_limits<double>::epsilon());
+  for (int j = 0; j < 4; ++j) {
+    const double h = base * (std::abs(x(j)) > 1.0 ? std::abs(x(j)) : 1.0);
+    State<double> xp = x;
+    State<double> xm = x;
+    xp(j) += h;
+    xm(j) -= h;
+    J.col(j) = (torque.at(t, xp) - torque.at(t, xm)) / (2.0 * h);
+  }
+  return J;
+}
+
+/// Dense Jacobian df/dx = A(x, tau) + B(x) d tau/dx (chain rule; the second term only for a
+/// torque law), from the analytic state_jacobians().
+inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
+                          N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
+  auto* ud = static_cast<CvodeUserData*>(user_data);
+  const State<double> x = state_of(y);
+  Matrix4<double> A;
+  const bool ok = guarded_torque_call(ud, [&] {
+    const TorqueInput<double>& torque = *ud->torque;
+    const Vector2<double> tau = torque.at(t, x);
+    Matrix42<double> B;
+    if (ud->linear != nullptr) {  // the linear model's Jacobian is its A
+      A = ud->linear->A;
+      B = ud->linear->B;
+    } else {
+      const StateJacobians<double> J = state_jacobians(*ud->model, x, tau);
+      A = J.A;
+      B = J.B;
+    }
+    if (torque.law) {
+      const Matrix24<double> dtau =
+          torque.jacobian ? torque.jacobian(t, x) : torque_law_jacobian_fd(torque, t, x);
+      A += B * dtau;
+    }
+  });
+  if (!ok) return -1;
+  if (!A.allFinite()) return 1;
+  for (sunindextype j = 0; j < 4; ++j) {
+    realtype* column = SUNDenseMatrix_Column(jac, j);
+    for (sunindextype i = 0; i < 4; ++i) column[i] = A(static_cast<int>(i), static_cast<int>(j));
+  }
+  return 0;
+}
+
+/// Keeps CVODE's error messages (instead of printing them on stderr); ignores its warnings.
+inline void cvode_error_handler(int error_code, const char* /*module*/, const char* function,
+                                char* msg, void* user_data) noexcept {
+  if (error_code == CV_WARNING || user_data == nullptr) return;
+  auto* ud = static_cast<CvodeUserData*>(user_data);
+  try {
+    ud->last_message =
+        std::string(function != nullptr ? function : "CVODE") + ": " + (msg != nullptr ? msg : "");
+  } catch (...) {  // out of memory while copying a message: keep the previous one
+  }
+}
+
+inline void read_cvode_stats(void* mem, IntegratorStats& s) noexcept {
+  long v = 0;
+  if (CVodeGetNumSteps(mem, &v) == CV_SUCCESS) s.steps = v;
+  if (CVodeGetNumRhsEvals(mem, &v) == CV_SUCCESS) s.rhs_evals = v;
+  if (CVodeGetNumJacEvals(mem, &v) == CV_SUCCESS) s.jacobian_evals = v;
+  if (CVodeGetNumLinRhsEvals(mem, &v) == CV_SUCCESS) s.fd_jacobian_rhs_evals = v;
+  if (CVodeGetNumLinSolvSetups(mem, &v) == CV_SUCCESS) s.linear_setups = v;
+  if (CVodeGetNumErrTestFails(mem, &v) == CV_SUCCESS) s.error_test_failures = v;
+  if (CVodeGetNumNonlinSolvIters(mem, &v) == CV_SUCCESS) s.nonlinear_iterations = v;
+  if (CVodeGetNumNonlinSolvConvFails(mem, &v) == CV_SUCCESS) s.nonlinear_failures = v;
+  realtype r = 0.0;
+  if (CVodeGetLastStep(mem, &r) == CV_SUCCESS) s.last_step = r;
+  if (CVodeGetCurrentTime(mem, &r) == CV_SUCCESS) s.t_reached = r;
+}
+
+/// The CVODE run both simulate() and simulate_linear() make; `linear` null: the nonlinear leg.
+inline Simulation<double> simulate_cvode(const LegModeld& model,
+                                         const LinearDynamics<double>* linear,
+                                         const SimulationProblem<double>& problem,
+                                         const CvodeOptions& options) {
+  Simulation<double> sim;
+  const std::vector<double> times =
+      detail::start_simulation(sim, model, problem, options,
+                               options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams");
+  if (sim.status == SimulationStatus::invalid_input) return sim;
+  Trajectory<double>& out = sim.trajectory;
+
+  detail::CvodeUserData ud;
+  ud.model = &model;
+  ud.linear = linear;
+  ud.torque = &problem.torque;
+
+  auto fail = [&sim, &ud](int flag, const std::string& what, double t) {
+    sim.status = SimulationStatus::integrator_failure;
+    sim.failure.flag = flag;
+    sim.failure.flag_name = detail::cvode_flag_name(flag);
+    sim.failure.t_reached = t;
+    std::string msg = !ud.callback_error.empty() ? ud.callback_error : ud.last_message;
+    sim.failure.message = msg.empty() ? what : what + ": " + msg;
+  };
+
+  SUNContext raw_ctx = nullptr;
+  if (SUNContext_Create(nullptr, &raw_ctx) != 0 || raw_ctx == nullptr) {
+    fail(CV_MEM_FAIL, "SUNContext_Create failed", 0.0);
+    return sim;
+  }
+  const detail::CvodeContext ctx(raw_ctx);
+  const detail::CvodeVector y(N_VNew_Serial(4, ctx.get()));
+  const detail::CvodeMatrix jac(SUNDenseMatrix(4, 4, ctx.get()));
+  const detail::CvodeMemory mem(
+      CVodeCreate(options.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, ctx.get()));
+  if (!y || !jac || !mem) {
+    fail(CV_MEM_FAIL, "allocating the CVODE vector, matrix or memory failed", 0.0);
+    return sim;
+  }
+  const detail::CvodeSolver solver(SUNLinSol_Dense(y.get(), jac.get(), ctx.get()));
+  if (!solver) {
+    fail(CV_MEM_FAIL, "SUNLinSol_Dense failed", 0.0);
+    return sim;
+  }
+  double* y0 = N_VGetArrayPointer(y.get());
+  for (int i = 0; i < 4; ++i) y0[i] = problem.initial_state(i);
+
+  void* cv = mem.get();
+  // Each setup call is checked; the first failing one names itself in the message.
+  const struct {
+    const char* name;
+    int flag;
+  } setup[] = {
+      {"CVodeSetErrHandlerFn", CVodeSetErrHandlerFn(cv, detail::cvode_error_handler, &ud)},
+      {"CVodeInit", CVodeInit(cv, detail::cvode_rhs, 0.0, y.get())},
+      {"CVodeSStolerances", CVodeSStolerances(cv, options.rtol, options.atol)},
+      {"CVodeSetUserData", CVodeSetUserData(cv, &ud)},
+      {"CVodeSetLinearSolver", CVodeSetLinearSolver(cv, solver.get(), jac.get())},
+      {"CVodeSetJacFn", CVodeSetJacFn(cv, detail::cvode_jacobian)},
+      {"CVodeSetStopTime", CVodeSetStopTime(cv, problem.t_end)},
+      {"CVodeSetInitStep", CVodeSetInitStep(cv, options.initial_step)},
+      {"CVodeSetMaxStep", CVodeSetMaxStep(cv, options.max_step)},
+  };
+  for (const auto& s : setup) {
+    if (s.flag != CV_SUCCESS) {
+      fail(s.flag, std::string(s.name) + " failed", 0.0);
+      return sim;
+    }
+  }
+
+  State<double> x = problem.initial_state;
+  double t = 0.0;
+  for (const double t_out : times) {
+    if (t_out > t) {
+      long steps = 0;
+      CVodeGetNumSteps(cv, &steps);
+      const long left = options.max_steps - steps;
+      if (left <= 0) {
+        fail(CV_TOO_MUCH_WORK,
+             "the budget of max_steps = " + std::to_string(options.max_steps) +
+                 " internal steps is used up before t_out = " + detail::seconds_text(t_out),
+             t);
+        break;
+      }
+      CVodeSetMaxNumSteps(cv, left);
+      double t_ret = t;
+      const int flag = CVode(cv, t_out, y.get(), &t_ret, CV_NORMAL);
+      if (flag < 0) {
+        double t_cur = t;
+        CVodeGetCurrentTime(cv, &t_cur);
+        fail(flag, "CVode stopped before t_out = " + detail::seconds_text(t_out), t_cur);
+        break;
+      }
+      x = detail::state_of(y.get());
+      t = t_out;  // CV_NORMAL interpolates to t_out exactly (CVODE returns t_ret == t_out)
+    }
+    detail::record(out, model, t, x, problem.torque.at(t, x));
+  }
+  detail::read_cvode_stats(cv, sim.stats);
+  if (sim.ok()) sim.stats.t_reached = t;
+  return sim;
+}
+
+}  // namespace detail
+
+/// Simulates the full nonlinear model with CVODE (BDF or Adams, dense Newton matrix from the
+/// analytic Jacobian). Never throws on a CVODE failure: the result has status
+/// integrator_failure with CVODE's flag name (CV_TOO_MUCH_WORK, CV_TOO_MUCH_ACC, CV_ERR_FAILURE,
+/// CV_CONV_FAILURE, CV_RHSFUNC_FAIL, ...), the time reached and CVODE's message; the trajectory
+/// then holds only the outputs before the failure. Use require_complete() for the throwing form.
+inline Simulation<double> simulate(const LegModeld& model, const SimulationProblem<double>& problem,
+                                   const CvodeOptions& options) {
+  return detail::simulate_cvode(model, nullptr, problem, options);
+}
+
+/// The linear model `linear` (LinearDynamics: xdot = xdot0 + A (x - x0) + B (tau - u0)) with
+/// CVODE; its Newton matrix is A itself. Absolute states and torques, validation against
+/// `model` and the energy column (the leg's T + V at the linear state) as in the RK4
+/// simulate_linear() of simulate.hpp; failures as for simulate().
+inline Simulation<double> simulate_linear(const LegModeld& model,
+                                          const LinearDynamics<double>& linear,
+                                          const SimulationProblem<double>& problem,
+                                          const CvodeOptions& options) {
+  if (Error e = validate(linear)) {
+    return detail::rejected<double>(
+        e, options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams");
+  }
+  return detail::simulate_cvode(model, &linear, problem, options);
+}
+
+}  // namespace exoleg

@@ -1,0 +1,406 @@
+// exoleg: simulation of the leg over time, one interface for every integrator.
+//
+//   SimulationProblem (initial state, torque input, end time, output times)
+//     -> simulate(model, problem, Rk4Options)      this header, fixed-step RK4, float or double
+//     -> simulate(model, problem, CvodeOptions)    sim/cvode.hpp, SUNDIALS CVODE, double
+//     -> simulate_linear(model, linear, problem, Rk4Options | CvodeOptions): the same for a
+//        linear model (linearize.hpp's LinearDynamics), in absolute coordinates
+//     -> Simulation (status, trajectory of times/states/torques/energy, integrator statistics)
+//
+// This is the desktop API (it allocates the trajectory and holds the torque law in a
+// std::function); what a control loop calls is rk4_step() in sim/rk4.hpp. Nothing here
+// depends on SUNDIALS.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "exoleg/core/config.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
+#include "exoleg/sim/rk4.hpp"
+#include "exoleg/linear/linearize.hpp"
+
+namespace exoleg {
+
+template <class Scalar>
+using Matrix24 = Eigen::Matrix<Scalar, 2, 4>;
+
+/// A torque law tau(t, x) [N m] of time [s] and state [rad, rad/s, rad, rad/s].
+template <class Scalar>
+using TorqueLaw = std::function<Vector2<Scalar>(Scalar, const State<Scalar>&)>;
+
+/// Its Jacobian d tau / dx [N m/rad, N m s/rad] (2x4, state order), for CVODE's Newton matrix.
+template <class Scalar>
+using TorqueLawJacobian = std::function<Matrix24<Scalar>(Scalar, const State<Scalar>&)>;
+
+/// The joint torques [knee, ankle] [N m] applied during a simulation: a constant, or a law of
+/// time and state (a controller). The law is evaluated wherever the integrator evaluates the
+/// right-hand side (continuous time, not sampled); a sampled controller is simulated with
+/// rk4_step() and a zero-order hold instead.
+template <class Scalar>
+struct TorqueInput {
+  Vector2<Scalar> constant = Vector2<Scalar>::Zero();  ///< used when `law` is empty [N m]
+  TorqueLaw<Scalar> law;                               ///< replaces `constant` when set
+  /// d law / dx. Only CVODE uses it (in its Newton iteration, so it affects the cost, not the
+  /// accuracy); when `law` is set and this is empty, CVODE differentiates `law` numerically.
+  TorqueLawJacobian<Scalar> jacobian;
+
+  /// The torque at time t [s] and state x.
+  [[nodiscard]] Vector2<Scalar> at(Scalar t, const State<Scalar>& x) const {
+    return law ? law(t, x) : constant;
+  }
+};
+
+/// What to simulate. Time starts at 0.
+template <class Scalar>
+struct SimulationProblem {
+  State<Scalar> initial_state = State<Scalar>::Zero();  ///< x(0) [rad, rad/s, rad, rad/s]
+  TorqueInput<Scalar> torque{};
+  Scalar t_end = Scalar(10);     ///< end time [s], allowed (0, 1e6]
+  Scalar dt_out = Scalar(0.01);  ///< output step [s]: outputs at 0, dt, 2 dt, ..., t_end
+  /// When not empty, replaces dt_out: the output times [s], strictly increasing, in [0, t_end].
+  std::vector<Scalar> output_times;
+};
+
+/// Fixed-step RK4 (Hairer, Norsett, Wanner I, Table 1.2).
+template <class Scalar>
+struct Rk4Options {
+  /// Largest step [s]. Each output interval is split into the fewest equal steps of at most
+  /// this size, so that every output time is hit exactly (no interpolation).
+  Scalar step = Scalar(0.001);
+};
+
+/// Statistics of one run (the CVODE names in brackets; RK4 fills steps, rhs_evals, last_step).
+struct IntegratorStats {
+  long steps = 0;                  ///< internal steps taken [CVodeGetNumSteps]
+  long rhs_evals = 0;              ///< right-hand-side evaluations [CVodeGetNumRhsEvals]
+  long jacobian_evals = 0;         ///< analytic Jacobian evaluations [CVodeGetNumJacEvals]
+  long fd_jacobian_rhs_evals = 0;  ///< rhs calls for finite-difference Jacobians (0 when the
+                                   ///< analytic Jacobian is used) [CVodeGetNumLinRhsEvals]
+  long linear_setups = 0;          ///< Newton matrix factorizations [CVodeGetNumLinSolvSetups]
+  long error_test_failures = 0;    ///< local error test failures [CVodeGetNumErrTestFails]
+  long nonlinear_iterations = 0;   ///< Newton iterations [CVodeGetNumNonlinSolvIters]
+  long nonlinear_failures = 0;     ///< Newton convergence failures [CVodeGetNumNonlinSolvConvFails]
+  double last_step = 0.0;          ///< size of the last step taken [s]
+  double t_reached = 0.0;          ///< time the integrator got to [s]
+  const char* method = "";         ///< "rk4", "cvode-bdf" or "cvode-adams"
+};
+
+/// The samples of a trajectory, one per output time, all vectors of the same length.
+template <class Scalar>
+struct Trajectory {
+  std::vector<Scalar> time;             ///< [s]
+  std::vector<State<Scalar>> state;     ///< [rad, rad/s, rad, rad/s]
+  std::vector<Vector2<Scalar>> torque;  ///< applied [knee, ankle] torque [N m]
+  std::vector<Scalar> energy;           ///< total mechanical energy T + V [J]
+
+  [[nodiscard]] std::size_t size() const noexcept { return time.size(); }
+};
+
+/// How a run ended.
+enum class SimulationStatus : std::uint8_t {
+  complete = 0,            ///< every output time was reached
+  invalid_input = 1,       ///< the problem or options were rejected (see Simulation::input_error)
+  integrator_failure = 2,  ///< the integrator stopped early (see Simulation::failure)
+};
+
+/// Why an integrator stopped early.
+struct IntegratorFailure {
+  int flag = 0;            ///< the integrator's return flag (CVODE's CV_... value; RK4: -1)
+  std::string flag_name;   ///< e.g. "CV_TOO_MUCH_WORK", "RK4_NONFINITE_STATE"
+  double t_reached = 0.0;  ///< time reached when it stopped [s]
+  std::string message;     ///< the integrator's own explanation
+};
+
+/// The result of simulate(). Invariant: when `status != complete` the trajectory holds only
+/// the outputs reached before the failure (possibly none) and must not be used as a result.
+template <class Scalar>
+struct Simulation {
+  SimulationStatus status = SimulationStatus::complete;
+  Error input_error{};          ///< set when status == invalid_input
+  IntegratorFailure failure{};  ///< set when status == integrator_failure
+  Trajectory<Scalar> trajectory;
+  IntegratorStats stats;
+
+  [[nodiscard]] bool ok() const noexcept { return status == SimulationStatus::complete; }
+};
+
+inline constexpr double kMaxSimulationTime = 1e6;   ///< [s]
+inline constexpr double kMaxOutputPoints = 1e6;     ///< outputs per run (memory: ~64 B each)
+inline constexpr double kMaxRk4Steps = 1e8;         ///< RK4 steps per run (time bound)
+inline constexpr double kMaxStateMagnitude = 1e6;   ///< |angle| [rad], |speed| [rad/s]
+inline constexpr double kMaxTorqueMagnitude = 1e4;  ///< |constant torque| [N m]
+
+namespace detail {
+
+/// The output times of a problem (validated first).
+template <class Scalar>
+std::vector<Scalar> output_grid(const SimulationProblem<Scalar>& p) {
+  if (!p.output_times.empty()) return p.output_times;
+  // n intervals: the last one may be shorter so that t_end itself is an output. The relative
+  // slack keeps t_end = n dt (up to rounding) from adding a zero-length last interval.
+  const Scalar ratio = p.t_end / p.dt_out;
+  const Scalar slack = ratio * Scalar(16) * std::numeric_limits<Scalar>::epsilon();
+  const long n = static_cast<long>(std::ceil(ratio - slack));
+  std::vector<Scalar> t;
+  t.reserve(static_cast<std::size_t>(n) + 1);
+  for (long k = 0; k < n; ++k) t.push_back(static_cast<Scalar>(k) * p.dt_out);
+  t.push_back(p.t_end);
+  return t;
+}
+
+template <class Scalar>
+void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const State<Scalar>& x,
+            const Vector2<Scalar>& tau) {
+  out.time.push_back(t);
+  out.state.push_back(x);
+  out.torque.push_back(tau);
+  out.energy.push_back(total_energy(m, angles(x), velocities(x)));
+}
+
+template <class Scalar>
+bool all_finite(const State<Scalar>& x) noexcept {
+  using std::isfinite;
+  return isfinite(x(0)) && isfinite(x(1)) && isfinite(x(2)) && isfinite(x(3));
+}
+
+}  // namespace detail
+
+/// Checks a problem; a default (falsy) Error when it is valid. Fields: "initial_state",
+/// "torque", "t_end", "dt_out", "output_times".
+template <class Scalar>
+Error validate(const SimulationProblem<Scalar>& p) noexcept {
+  for (int i = 0; i < 4; ++i) {
+    if (Error e = detail::check_range("initial_state", p.initial_state(i), -kMaxStateMagnitude,
+                                      kMaxStateMagnitude, "rad, rad/s"))
+      return e;
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (Error e = detail::check_range("torque", p.torque.constant(i), -kMaxTorqueMagnitude,
+                                      kMaxTorqueMagnitude, "N m"))
+      return e;
+  }
+  if (Error e = detail::check_range("t_end", p.t_end, 1e-9, kMaxSimulationTime, "s")) return e;
+  const double t_end = static_cast<double>(p.t_end);
+  if (p.output_times.empty()) {
+    const double min_dt = t_end / kMaxOutputPoints;
+    if (Error e =
+            detail::check_range("dt_out", p.dt_out, min_dt > 1e-9 ? min_dt : 1e-9, t_end, "s"))
+      return e;
+  } else {
+    if (static_cast<double>(p.output_times.size()) > kMaxOutputPoints) {
+      return Error{
+          Errc::out_of_range, "output_times", static_cast<double>(p.output_times.size()), 1.0,
+          kMaxOutputPoints,   "points"};
+    }
+    double previous = -1.0;  // the first time may be 0
+    for (const Scalar& ts : p.output_times) {
+      const double t = static_cast<double>(ts);
+      // Strictly increasing inside [0, t_end]: the allowed interval of each time starts just
+      // after the previous one.
+      const double lo = previous < 0.0 ? 0.0 : previous;
+      if (Error e = detail::check_range("output_times", ts, lo, t_end, "s")) return e;
+      if (previous >= 0.0 && t <= previous) {
+        return Error{Errc::out_of_range, "output_times", t, previous, t_end, "s"};
+      }
+      previous = t;
+    }
+  }
+  return Error{};
+}
+
+/// Checks RK4 options against a (valid) problem. Field: "rk4_step", allowed
+/// [max(1e-9, t_end / 1e8), 1] s.
+template <class Scalar>
+Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
+  const double min_step = static_cast<double>(p.t_end) / kMaxRk4Steps;
+  return detail::check_range("rk4_step", o.step, min_step > 1e-9 ? min_step : 1e-9, 1.0, "s");
+}
+
+namespace detail {
+
+/// A run that did not start: status invalid_input with the error.
+template <class Scalar>
+Simulation<Scalar> rejected(const Error& e, const char* method) {
+  Simulation<Scalar> sim;
+  sim.stats.method = method;
+  sim.status = SimulationStatus::invalid_input;
+  sim.input_error = e;
+  return sim;
+}
+
+/// The start every backend shares: validates the model, the problem and the backend's options
+/// (`validate(options, problem)`, found by argument-dependent lookup), names the method, and
+/// reserves one trajectory entry per output time. Returns the output times, or an empty list
+/// with `sim.status = invalid_input` and the error when an input is rejected.
+template <class Scalar, class Options>
+std::vector<Scalar> start_simulation(Simulation<Scalar>& sim, const LegModel<Scalar>& model,
+                                     const SimulationProblem<Scalar>& problem,
+                                     const Options& options, const char* method) {
+  sim.stats.method = method;
+  Error e = validate(model);
+  if (!e) e = validate(problem);
+  if (!e) e = validate(options, problem);
+  if (e) {
+    sim.status = SimulationStatus::invalid_input;
+    sim.input_error = e;
+    return {};
+  }
+  std::vector<Scalar> times = output_grid(problem);
+  Trajectory<Scalar>& out = sim.trajectory;
+  out.time.reserve(times.size());
+  out.state.reserve(times.size());
+  out.torque.reserve(times.size());
+  out.energy.reserve(times.size());
+  return times;
+}
+
+}  // namespace detail
+
+inline constexpr double kMaxLinearModelEntry = 1e12;  ///< |entry| of A, B, xdot0, x0, u0
+
+/// Checks a linear model before it is simulated: every entry of A, B, xdot0, x0 and u0 finite
+/// and of magnitude at most 1e12 (mixed SI units). Field "linear_model".
+template <class Scalar>
+Error validate(const LinearDynamics<Scalar>& l) noexcept {
+  const Scalar* blocks[] = {l.A.data(), l.B.data(), l.xdot0.data(), l.x0.data(), l.u0.data()};
+  const int sizes[] = {16, 8, 4, 4, 2};
+  for (int b = 0; b < 5; ++b) {
+    for (int i = 0; i < sizes[b]; ++i) {
+      if (Error e = detail::check_range("linear_model", blocks[b][i], -kMaxLinearModelEntry,
+                                        kMaxLinearModelEntry, ""))
+        return e;
+    }
+  }
+  return Error{};
+}
+
+namespace detail {
+
+/// The RK4 loop both simulate() and simulate_linear() run: `derivative(x, tau)` is the plant's
+/// xdot; `model` validates the problem and gives the energy column.
+template <class Scalar, class Derivative>
+Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative& derivative,
+                                const SimulationProblem<Scalar>& problem,
+                                const Rk4Options<Scalar>& options) {
+  Simulation<Scalar> sim;
+  const std::vector<Scalar> times = detail::start_simulation(sim, model, problem, options, "rk4");
+  if (sim.status == SimulationStatus::invalid_input) return sim;
+  Trajectory<Scalar>& out = sim.trajectory;
+
+  const TorqueInput<Scalar>& torque = problem.torque;
+  // The input argument of rk4_step is unused: the torque is part of the right-hand side.
+  auto rhs = [&derivative, &torque](Scalar t, const State<Scalar>& x, const Vector2<Scalar>&) {
+    return derivative(x, torque.at(t, x));
+  };
+  const Vector2<Scalar> unused = Vector2<Scalar>::Zero();
+  Scalar t = Scalar(0);
+  State<Scalar> x = problem.initial_state;
+  for (const Scalar t_out : times) {
+    const Scalar interval = t_out - t;
+    if (interval > Scalar(0)) {
+      const Scalar ratio = interval / options.step;
+      const Scalar slack = ratio * Scalar(16) * std::numeric_limits<Scalar>::epsilon();
+      long n = static_cast<long>(std::ceil(ratio - slack));
+      if (n < 1) n = 1;
+      const Scalar h = interval / static_cast<Scalar>(n);
+      State<Scalar> next = x;
+      for (long i = 0; i < n; ++i) {
+        next = rk4_step(rhs, t + static_cast<Scalar>(i) * h, next, unused, h);
+      }
+      sim.stats.steps += n;
+      sim.stats.last_step = static_cast<double>(h);
+      if (!detail::all_finite(next)) {
+        sim.status = SimulationStatus::integrator_failure;
+        sim.failure.flag = -1;
+        sim.failure.flag_name = "RK4_NONFINITE_STATE";
+        sim.failure.t_reached = static_cast<double>(t);
+        char interval_text[96];
+        std::snprintf(interval_text, sizeof interval_text, "between t = %.6g s and t = %.6g s",
+                      static_cast<double>(t), static_cast<double>(t_out));
+        sim.failure.message = std::string("the state became NaN or infinite ") + interval_text +
+                              " (a non-finite torque, or a diverging motion)";
+        break;
+      }
+      x = next;
+      t = t_out;
+    }
+    detail::record(out, model, t, x, torque.at(t, x));
+  }
+  sim.stats.rhs_evals = 4 * sim.stats.steps;
+  sim.stats.t_reached = static_cast<double>(t);
+  return sim;
+}
+
+}  // namespace detail
+
+/// Simulates xdot = f(x, tau(t, x)) (the full nonlinear model, paper eq. 27 solved as a 2x2
+/// system) with fixed-step RK4, in float or double.
+/// Fails (status integrator_failure, flag_name "RK4_NONFINITE_STATE") if the state stops being
+/// finite, e.g. because a torque law returned NaN; the failure names the last good time.
+template <class Scalar>
+Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
+                            const Rk4Options<Scalar>& options) {
+  return detail::simulate_rk4(
+      model,
+      [&model](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
+        return state_derivative(model, x, tau);
+      },
+      problem, options);
+}
+
+/// Simulates a linear model, xdot = xdot0 + A (x - x0) + B (tau(t, x) - u0) (LinearDynamics of
+/// linearize.hpp: the exact linearization or the paper-style one), with fixed-step RK4. States,
+/// torques and output times are absolute, as for simulate(); `model` is the leg the linear
+/// model approximates: the problem is validated against it, and the energy column is its
+/// T + V [J] at the linear model's state (so that it shows how far the linear motion is from
+/// one the leg could make). A linear model that is not finite is rejected (validate() above).
+template <class Scalar>
+Simulation<Scalar> simulate_linear(const LegModel<Scalar>& model,
+                                   const LinearDynamics<Scalar>& linear,
+                                   const SimulationProblem<Scalar>& problem,
+                                   const Rk4Options<Scalar>& options) {
+  if (Error e = validate(linear)) return detail::rejected<Scalar>(e, "rk4");
+  return detail::simulate_rk4(
+      model,
+      [&linear](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
+        return linear.derivative(x, tau);
+      },
+      problem, options);
+}
+
+#if EXOLEG_HAS_EXCEPTIONS
+/// One readable line for an integrator failure: "CV_TOO_MUCH_WORK at t = 0.01 s: ...".
+inline std::string to_string(const IntegratorFailure& f) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.6g", f.t_reached);
+  return f.flag_name + " at t = " + t + " s: " + f.message;
+}
+
+/// Thrown by require_complete() when an integrator stopped early.
+class IntegrationError : public std::runtime_error {
+ public:
+  explicit IntegrationError(IntegratorFailure f)
+      : std::runtime_error("integration failed: " + to_string(f)), failure_(std::move(f)) {}
+  [[nodiscard]] const IntegratorFailure& failure() const noexcept { return failure_; }
+
+ private:
+  IntegratorFailure failure_;
+};
+
+/// Throws InvalidInput (rejected problem) or IntegrationError (early stop) unless the run is
+/// complete; returns the simulation otherwise.
+template <class Scalar>
+Simulation<Scalar> require_complete(Simulation<Scalar> sim) {
+  if (sim.status == SimulationStatus::invalid_input) throw InvalidInput(sim.input_error);
+  if (sim.status == SimulationStatus::integrator_failure) throw IntegrationError(sim.failure);
+  return sim;
+}
+#endif
+
+}  // namespace exoleg

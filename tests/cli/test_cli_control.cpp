@@ -1,0 +1,193 @@
+// `exoleg control` run as a program: every controller's default session, the CSV contract,
+// mirroring from a file, and bad input (exit 2, one line on stderr, nothing on stdout, no
+// output file).
+#include <catch2/catch.hpp>
+
+#include "support/cli_runner.hpp"
+
+#ifdef EXOLEG_CLI_PATH
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Run = exoleg::test::CliResult;
+using exoleg::test::run_cli;
+
+std::string slurp(const std::string& path) { return exoleg::test::read_file(path); }
+
+std::vector<std::vector<double>> parse_rows(const std::string& csv, std::string* header) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  *header = line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const char* kHeader = "t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault";
+
+}  // namespace
+
+TEST_CASE("exoleg control: every controller runs its default session", "[cli][control]") {
+  for (const char* c : {"gravity", "pd-gravity", "computed-torque", "lqr"}) {
+    INFO(c);
+    const Run r = run_cli({"control", "--height", "1.75", "--mass", "70", "--controller", c,
+                           "--t-end", "2", "--substeps", "4"});
+    REQUIRE(r.status == 0);
+    std::string header;
+    const auto rows = parse_rows(r.out, &header);
+    CHECK(header == kHeader);
+    REQUIRE(rows.size() == 2001);
+    double worst_tau = 0;
+    double worst_error = 0;
+    for (const auto& row : rows) {
+      REQUIRE(row.size() == 11);
+      CHECK(row[10] == 0);  // no fault
+      worst_tau = std::max({worst_tau, std::abs(row[7]), std::abs(row[8])});
+      worst_error = std::max({worst_error, std::abs(row[5] - row[1]), std::abs(row[6] - row[3])});
+    }
+    CHECK(worst_tau <= 15);
+    CHECK(rows.back()[0] == Approx(2.0));
+    CHECK(r.err.find("RMS tracking error") != std::string::npos);
+    CHECK(r.err.find("faults: none") != std::string::npos);
+    // The tracking controllers follow the default sine to better than 1 deg.
+    if (std::string(c) != "gravity") CHECK(worst_error <= 3.14159 / 180);
+  }
+}
+
+TEST_CASE("exoleg control: mirroring a recorded master (model and clinical columns)",
+          "[cli][control]") {
+  const std::string model_csv = "exoleg_ctl_master_" + std::to_string(getpid()) + ".csv";
+  const std::string clinical_csv = "exoleg_ctl_master_clin_" + std::to_string(getpid()) + ".csv";
+  {
+    std::ofstream m(model_csv);
+    std::ofstream c(clinical_csv);
+    m.precision(15);
+    c.precision(15);
+    m << "t,theta1,theta2\n";
+    c << "t,knee_flexion_deg,ankle_dorsiflexion_deg\n";
+    for (int k = 0; k <= 200; ++k) {
+      const double t = 0.01 * k;
+      const double knee = 80 + 10 * std::sin(2 * t);
+      const double ankle = 5 * std::sin(2 * t);
+      m << t << "," << -knee * 3.14159265358979 / 180 << ","
+        << (90 + ankle) * 3.14159265358979 / 180 << "\n";
+      c << t << "," << knee << "," << ankle << "\n";
+    }
+  }
+  const Run a =
+      run_cli({"control", "--height", "1.75", "--mass", "70", "--controller", "computed-torque",
+               "--t-end", "2", "--substeps", "2", "--reference", "mirror:" + model_csv});
+  const Run b = run_cli({"control", "--height", "1.75", "--mass", "70", "--controller",
+                         "computed-torque", "--t-end", "2", "--substeps", "2", "--reference",
+                         "mirror:" + clinical_csv + ",cutoff=2"});
+  std::remove(model_csv.c_str());
+  std::remove(clinical_csv.c_str());
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  std::string h;
+  const auto ra = parse_rows(a.out, &h);
+  const auto rb = parse_rows(b.out, &h);
+  REQUIRE(ra.size() == rb.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    worst = std::max(worst, std::abs(ra[i][5] - rb[i][5]));
+    CHECK(ra[i][10] == 0);
+  }
+  CHECK(worst <= 1e-6);  // the two encodings of the same recording give the same reference
+}
+
+#ifdef EXOLEG_TEST_WITH_CVODE
+TEST_CASE("exoleg control: the CVODE and RK4 plants give the same closed loop", "[cli][control]") {
+  // Two independent integrators of the same sampled loop (CVODE BDF at rtol 1e-8 restarted at
+  // every sample, RK4 with 10 sub-steps of 0.1 ms): their trajectories must agree.
+  std::string h;
+  for (const char* c : {"pd-gravity", "lqr"}) {
+    const std::vector<std::string> base = {"control",      "--height", "1.9",     "--mass", "90",
+                                           "--controller", c,          "--t-end", "2"};
+    std::vector<std::string> a = base;
+    a.insert(a.end(), {"--plant", "cvode"});
+    std::vector<std::string> b = base;
+    b.insert(b.end(), {"--plant", "rk4"});
+    const Run ra = run_cli(a);
+    const Run rb = run_cli(b);
+    REQUIRE(ra.status == 0);
+    REQUIRE(rb.status == 0);
+    CHECK(ra.err.find("CVODE") != std::string::npos);
+    const auto xa = parse_rows(ra.out, &h);
+    const auto xb = parse_rows(rb.out, &h);
+    REQUIRE(xa.size() == xb.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      worst = std::max({worst, std::abs(xa[i][1] - xb[i][1]), std::abs(xa[i][3] - xb[i][3])});
+    }
+    // Measured 1.6e-7 rad (10 s runs); bound 1e-5 rad.
+    CHECK(worst <= 1e-5);
+  }
+}
+#endif
+
+TEST_CASE("exoleg control: --output writes the file, stdout stays empty", "[cli][control]") {
+  const std::string path = "exoleg_ctl_out_" + std::to_string(getpid()) + ".csv";
+  const Run r = run_cli({"control", "--height", "1.75", "--mass", "70", "--controller", "lqr",
+                         "--t-end", "0.5", "--output", path});
+  CHECK(r.status == 0);
+  CHECK(r.out.empty());
+  const std::string file = slurp(path);
+  std::remove(path.c_str());
+  CHECK(file.rfind(std::string(kHeader) + "\n", 0) == 0);
+}
+
+TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else",
+          "[cli][control]") {
+  const std::string path = "exoleg_ctl_bad_" + std::to_string(getpid()) + ".csv";
+  const std::vector<std::vector<std::string>> bad = {
+      {"--controller", "foo"},
+      {"--controller", "lqr", "--reference", "sine:knee=200"},
+      {"--controller", "lqr", "--reference", "sine:speed=3"},
+      {"--controller", "lqr", "--reference", "sine:period=nan"},
+      {"--controller", "lqr", "--reference", "walk"},
+      {"--controller", "lqr", "--reference", "mirror:/nonexistent/master.csv"},
+      {"--controller", "lqr", "--reference", "mirror:"},
+      {"--controller", "pd-gravity", "--rate", "0"},
+      {"--controller", "pd-gravity", "--t-end", "-1"},
+      {"--controller", "pd-gravity", "--plant-mass", "1000"},
+      {"--controller", "pd-gravity", "--rom", "0,135,20"},
+      {"--controller", "pd-gravity", "--rom", "90,10,20,50"},
+      {"--controller", "pd-gravity", "--initial", "1,2,3"},
+      {"--controller", "pd-gravity", "--substeps", "0.5"},
+      {"--controller", "pd-gravity", "--plant", "euler"},
+      {"--controller", "pd-gravity", "--rate", "100000", "--t-end", "3600"},
+  };
+  for (const auto& extra : bad) {
+    std::vector<std::string> args = {"control", "--height", "1.75", "--mass",
+                                     "70",      "--output", path};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Run r = run_cli(args);
+    INFO(extra.back());
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(std::ifstream(path).good() == false);
+  }
+}
+
+#endif

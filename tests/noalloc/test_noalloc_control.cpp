@@ -1,0 +1,65 @@
+// No heap allocation in anything the control loop calls (every controller, the limiter, the
+// references, mirroring, the supervisor, the session tick, the RK4 plant) nor in the LQR
+// design: Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) and a replaced global operator new.
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <new>
+
+#include "exoleg/control/control.hpp"
+
+#include "support/counting_allocator.hpp"
+
+using namespace exoleg;
+using namespace exoleg::control;
+
+TEMPLATE_TEST_CASE("Controllers, references, supervisor and session do not allocate", "[noalloc]",
+                   float, double) {
+  using S = TestType;
+  const LegModel<S> m = make_leg_model<double>(Subject<double>{1.9, 90}).template cast<S>();
+  const Vector2<S> rest = from_clinical(ClinicalAngles<S>{deg_to_rad(S(80)), S(0)});
+  S sink = S(0);
+
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    const LqrDesign<S> d = design_lqr(m, rest);  // includes the CARE (matrix sign function)
+    GravityCompensation<S> g(m, true);
+    PdGains<S> gains;
+    gains.ki = Vector2<S>(S(10), S(1));
+    PdGravity<S> pd(m, gains);
+    ComputedTorque<S> ct(m);
+    Lqr<S> lqr(m, d.K);
+    Sinusoid<S> sine{rest, Vector2<S>(S(0.2), S(0.1)), Vector2<S>(S(0.3), S(0.3)),
+                     Vector2<S>::Zero()};
+    MinimumJerk<S> mj{rest, Vector2<S>(rest + Vector2<S>(S(0.3), S(0.1))), S(0), S(1)};
+    MirrorReference<S> mirror;
+    ControlSession<S, PdGravity<S>> session(pd, ReferenceLimits<S>{}, SafetyLimits<S>{});
+    const Rk4Plant<S> plant{m, 4};
+    State<S> x = make_state(rest, Vector2<S>(Vector2<S>::Zero()));
+    for (int k = 0; k < 200; ++k) {
+      const S t = S(k) * S(0.001);
+      const Reference<S> r = sine.sample(t);
+      sink += g.update(x, r, S(0.001)).torque.sum() + pd.update(x, r, S(0.001)).torque.sum() +
+              ct.update(x, mj.sample(t), S(0.001)).torque.sum() +
+              lqr.update(x, r, S(0.001)).torque.sum();
+      sink += mirror.update(angles(x), S(0.001)).ref.q.sum();
+      const TickResult<S> tick = session.tick(x, r, S(0.001));
+      x = plant.advance(x, tick.torque, t, S(0.001));
+    }
+    sink += x.sum() + d.P.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(std::isfinite(static_cast<double>(sink)));
+}
+
+TEST_CASE("The allocation counter of this program sees an allocation", "[noalloc]") {
+  const long before = g_allocations.load();
+  auto* p = new int(3);
+  const long after = g_allocations.load();
+  delete p;
+  CHECK(after == before + 1);
+}

@@ -1,0 +1,179 @@
+// Simulation API with the RK4 backend (no SUNDIALS): convergence order, output times, input
+// validation, the static equilibria of G(q) = tau and the settling of the damped motion.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "exoleg/linear/equilibria.hpp"
+#include "exoleg/sim/simulate.hpp"
+#include "support/test_support.hpp"
+
+using namespace exoleg;
+
+namespace {
+
+template <class S>
+State<S> rk4_final_state(const LegModel<S>& m, S t_end, S step) {
+  SimulationProblem<S> p;  // the paper's release from the horizontal
+  p.t_end = t_end;
+  p.dt_out = t_end;
+  const Simulation<S> sim = simulate(m, p, Rk4Options<S>{step});
+  REQUIRE(sim.ok());
+  return sim.trajectory.state.back();
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("RK4 is 4th order: halving the step divides the error by about 16",
+                   "[simulate][rk4]", float, double) {
+  using S = TestType;
+  const LegModel<S> m = test::paper_model<S>();
+  // Self-convergence (Hairer-Norsett-Wanner I, sec. II.4): with x_h = x + C h^4,
+  // (x_h - x_{h/2}) / (x_{h/2} - x_{h/4}) = 16. The CVODE test compares against a reference.
+  // Float rounding (~1e-7 per step) limits how small h can be.
+  const S h = std::is_same_v<S, float> ? S(0.04) : S(0.02);
+  const State<S> x1 = rk4_final_state(m, S(1), h);
+  const State<S> x2 = rk4_final_state(m, S(1), h / S(2));
+  const State<S> x4 = rk4_final_state(m, S(1), h / S(4));
+  const S ratio = (x1 - x2).norm() / (x2 - x4).norm();
+  INFO("ratio " << ratio);
+  CHECK(ratio > S(13));
+  CHECK(ratio < S(20));
+}
+
+TEST_CASE("Output times: dt_out grid ends at t_end, explicit times are hit exactly", "[simulate]") {
+  const LegModeld m = test::paper_model<double>();
+  SimulationProblem<double> p;
+  p.t_end = 1.0;
+  p.dt_out = 0.3;
+  const Simulation<double> a = simulate(m, p, Rk4Options<double>{1e-3});
+  REQUIRE(a.ok());
+  REQUIRE(a.trajectory.size() == 5);  // 0, 0.3, 0.6, 0.9, 1.0
+  CHECK(a.trajectory.time[3] == Approx(0.9));
+  CHECK(a.trajectory.time.back() == 1.0);
+  // The same motion sampled at other times agrees where the times coincide.
+  p.output_times = {0.25, 0.6, 1.0};
+  const Simulation<double> b = simulate(m, p, Rk4Options<double>{1e-3});
+  REQUIRE(b.ok());
+  REQUIRE(b.trajectory.size() == 3);
+  CHECK((b.trajectory.state[1] - a.trajectory.state[2]).norm() < 1e-9);
+  CHECK((b.trajectory.state[2] - a.trajectory.state[4]).norm() < 1e-9);
+  // Energy and torque columns belong to their state.
+  CHECK(b.trajectory.energy[2] ==
+        total_energy(m, angles(b.trajectory.state[2]), velocities(b.trajectory.state[2])));
+  CHECK(a.stats.steps == 1000);
+  CHECK(a.stats.rhs_evals == 4000);
+}
+
+TEST_CASE("Rejected problems name the field, the value and the allowed range", "[simulate]") {
+  const LegModeld m = test::paper_model<double>();
+  auto field_of = [&m](const SimulationProblem<double>& p, double step = 1e-3) {
+    const Simulation<double> s = simulate(m, p, Rk4Options<double>{step});
+    CHECK(s.status == SimulationStatus::invalid_input);
+    CHECK(s.trajectory.size() == 0);
+    return std::string(s.input_error.field);
+  };
+  SimulationProblem<double> p;
+  p.t_end = -1;
+  CHECK(field_of(p) == "t_end");
+  p = {};
+  p.dt_out = 0;
+  CHECK(field_of(p) == "dt_out");
+  p = {};
+  p.initial_state(2) = std::nan("");
+  CHECK(field_of(p) == "initial_state");
+  p = {};
+  p.torque.constant(0) = INFINITY;
+  CHECK(field_of(p) == "torque");
+  p = {};
+  p.output_times = {0.5, 0.4};
+  CHECK(field_of(p) == "output_times");
+  p.output_times = {0.5, 11};
+  CHECK(field_of(p) == "output_times");
+  p = {};
+  CHECK(field_of(p, 0.0) == "rk4_step");
+  CHECK(field_of(p, 2.0) == "rk4_step");
+#if EXOLEG_HAS_EXCEPTIONS
+  p = {};
+  p.t_end = 0;
+  CHECK_THROWS_AS(require_complete(simulate(m, p, Rk4Options<double>{})), InvalidInput);
+#endif
+}
+
+TEST_CASE("RK4 reports a non-finite state instead of returning NaN", "[simulate][rk4]") {
+  const LegModeld m = test::paper_model<double>();
+  SimulationProblem<double> p;
+  p.t_end = 1.0;
+  p.dt_out = 0.1;
+  p.torque.law = [](double t, const State<double>&) {
+    return Vector2<double>(t > 0.45 ? std::nan("") : 0.0, 0.0);
+  };
+  const Simulation<double> s = simulate(m, p, Rk4Options<double>{1e-3});
+  CHECK(s.status == SimulationStatus::integrator_failure);
+  CHECK(s.failure.flag_name == "RK4_NONFINITE_STATE");
+  CHECK(s.failure.t_reached == Approx(0.4));
+  CHECK(s.trajectory.size() == 5);  // 0 ... 0.4, all finite
+  for (const State<double>& x : s.trajectory.state) CHECK(x.allFinite());
+#if EXOLEG_HAS_EXCEPTIONS
+  CHECK_THROWS_AS(require_complete(s), IntegrationError);
+#endif
+}
+
+TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of V - tau.q",
+                   "[equilibrium]", float, double) {
+  using S = TestType;
+  test::Sampler<S> rnd;
+  for (int i = 0; i < 300; ++i) {
+    const LegModel<S> m = rnd.model();
+    const Vector2<S> bound(coefficients(m).g1, coefficients(m).g2);
+    const Vector2<S> tau(rnd.uniform(-0.95, 0.95) * bound(0) + rnd.uniform(-0.9, 0.9) * bound(1),
+                         rnd.uniform(-0.9, 0.9) * bound(1));
+    if (std::abs(tau(0) - tau(1)) > S(0.95) * bound(0)) continue;
+    const Result<Vector2<S>> r = try_stable_equilibrium(m, tau);
+    REQUIRE(r.ok());
+    const Vector2<S> q = r.value();
+    const Vector2<S> G = gravity(m, q);
+    CHECK(test::near(G(0), tau(0), S(50) * test::tol<S>()));
+    CHECK(test::near(G(1), tau(1), S(50) * test::tol<S>()));
+    // A strict local minimum of V - tau.q: higher at every nearby point (in double only;
+    // float cannot resolve the second-order rise).
+    if constexpr (std::is_same_v<S, double>) {
+      const double e0 = potential_energy(m, q) - tau.dot(q);
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * 3.14159265358979 / 4;
+        const Vector2<S> dq(1e-3 * std::cos(a), 1e-3 * std::sin(a));
+        CHECK(potential_energy(m, Vector2<S>(q + dq)) - tau.dot(q + dq) > e0);
+      }
+    }
+  }
+  // No torque: the hanging rest (docs/model.md, erratum 6).
+  const LegModel<S> m = test::paper_model<S>();
+  const Vector2<S> rest = try_stable_equilibrium(m, Vector2<S>(Vector2<S>::Zero())).value();
+  CHECK(std::abs(rest(0) + S(1.5707963)) < S(1e-6));
+  CHECK(std::abs(rest(1)) < S(1e-6));
+  // docs/model.md, erratum 7: the largest ankle torque with an equilibrium is m2 lc2 g, about 2.84 N m
+  // for test 1 (2.8373 printed after eq. 25).
+  CHECK(std::abs(coefficients(m).g2 - S(2.8373)) < S(0.0001));
+  const Result<Vector2<S>> over = try_stable_equilibrium(m, Vector2<S>(S(0), S(2.85)));
+  CHECK(!over.ok());
+  CHECK(std::string(over.error().field) == "ankle_torque");
+  CHECK(!try_stable_equilibrium(m, Vector2<S>(S(19.1), S(0))).ok());
+  CHECK(!try_stable_equilibrium(m, Vector2<S>(S(NAN), S(0))).ok());
+}
+
+TEST_CASE("RK4: the damped release settles at the hanging rest, energy never increasing",
+          "[simulate][rk4][energy]") {
+  const LegModeld m = test::paper_model<double>();
+  SimulationProblem<double> p;
+  p.t_end = 150;
+  p.dt_out = 0.05;
+  const Simulation<double> s = simulate(m, p, Rk4Options<double>{2e-3});
+  REQUIRE(s.ok());
+  const State<double> x = s.trajectory.state.back();
+  CHECK(std::abs(x(0) + 1.5707963267948966) < 1e-4);
+  CHECK(std::abs(x(2)) < 1e-4);
+  CHECK(std::abs(x(1)) < 1e-4);
+  CHECK(std::abs(x(3)) < 1e-4);
+  // dE/dt = -qd.B.qd <= 0: energy never rises by more than RK4's local error.
+  const std::vector<double>& E = s.trajectory.energy;
+  for (std::size_t i = 1; i < E.size(); ++i) CHECK(E[i] <= E[i - 1] + 1e-9);
+}
