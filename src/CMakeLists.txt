@@ -1,26 +1,41 @@
-# The `exoleg` command-line tool (desktop, double precision).
+# The `exoleg` command-line tool (desktop, double precision): a thin layer over the library.
+#   common/     errors and exit codes, strict number parsing (and its CLI11 validator), the one
+#               map from library Error fields to options, the model options of every command
+#   io/         the one atomic file writer, JSON helpers, trajectory CSV
+#   commands/   one file per subcommand (params, eval, simulate, linearize, equilibria,
+#               control + its --reference parser) and the integrator chosen by name
+#   reproduce/  `exoleg reproduce`: runs exoleg/paper/experiments.hpp, writes the data,
+#               report.md (report_*.cpp: the prose) and the figures (plot.cpp: the one process
+#               the tool starts)
+#   main.cpp    registers the subcommands and turns errors into exit codes
+# Everything but main.cpp is the static library exoleg_cli_lib, which the tool and the CLI
+# tests (tests/cli) link.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 
-# Each subcommand lives in its own cmd_<name>.cpp and registers itself in main.cpp.
-file(GLOB EXOLEG_CLI_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
-add_executable(exoleg_cli main.cpp cli_common.cpp ${EXOLEG_CLI_COMMANDS})
-set_target_properties(exoleg_cli PROPERTIES OUTPUT_NAME exoleg)
-target_link_libraries(exoleg_cli PRIVATE exoleg::exoleg exoleg::warnings CLI11::CLI11
-                                         nlohmann_json::nlohmann_json)
+file(GLOB_RECURSE EXOLEG_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/reproduce/*.cpp")
+add_library(exoleg_cli_lib STATIC ${EXOLEG_CLI_SOURCES})
+target_include_directories(exoleg_cli_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(exoleg_cli_lib PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE exoleg::warnings)
 if(TARGET exoleg::cvode)
-  target_link_libraries(exoleg_cli PRIVATE exoleg::cvode)
-  target_compile_definitions(exoleg_cli PRIVATE EXOLEG_CLI_WITH_CVODE=1)
+  target_link_libraries(exoleg_cli_lib PUBLIC exoleg::cvode)
+  target_compile_definitions(exoleg_cli_lib PUBLIC EXOLEG_CLI_WITH_CVODE=1)
 endif()
 # `exoleg reproduce` draws its figures with scripts/plot_figures.py: the source tree's copy for
 # a build-tree tool, the installed one (share/exoleg) otherwise.
-target_compile_definitions(
-  exoleg_cli PRIVATE "EXOLEG_PLOT_SCRIPT=\"${PROJECT_SOURCE_DIR}/scripts/plot_figures.py\"")
+set_property(
+  SOURCE "${CMAKE_CURRENT_SOURCE_DIR}/reproduce/plot.cpp" APPEND
+  PROPERTY COMPILE_DEFINITIONS "EXOLEG_PLOT_SCRIPT=\"${PROJECT_SOURCE_DIR}/scripts/plot_figures.py\"")
+
+add_executable(exoleg_cli main.cpp)
+set_target_properties(exoleg_cli PROPERTIES OUTPUT_NAME exoleg)
+target_link_libraries(exoleg_cli PRIVATE exoleg_cli_lib exoleg::warnings)
+
 if(EXOLEG_INSTALL)
   install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/plot_figures.py"
           DESTINATION "${CMAKE_INSTALL_DATADIR}/exoleg")
-endif()
-
-if(EXOLEG_INSTALL)
   install(TARGETS exoleg_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()

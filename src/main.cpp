@@ -3,7 +3,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "cli_common.hpp"
+#include "common/cli.hpp"
 
 namespace {
 

@@ -31,7 +31,8 @@ exoleg_add_test_group(noalloc support/counting_allocator.cpp)
 if(TARGET exoleg_cli)
   find_package(nlohmann_json 3.10 CONFIG REQUIRED)
   exoleg_add_test_group(cli)
-  target_link_libraries(exoleg_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  # The tool's own functions (the error-field map, the atomic writer, ...) are tested directly.
+  target_link_libraries(exoleg_cli_tests PRIVATE exoleg_cli_lib)
   target_compile_definitions(exoleg_cli_tests
                              PRIVATE "EXOLEG_CLI_PATH=\"$<TARGET_FILE:exoleg_cli>\"")
   add_dependencies(exoleg_cli_tests exoleg_cli)

@@ -156,6 +156,66 @@ TEST_CASE("exoleg control: --output writes the file, stdout stays empty", "[cli]
   CHECK(file.rfind(std::string(kHeader) + "\n", 0) == 0);
 }
 
+TEST_CASE("exoleg control: after a fault the output is what the summary says",
+          "[cli][control][safety]") {
+  // Tick 0 starts at 10 rad/s at the knee (above the 360 deg/s limit): knee_overspeed latches
+  // at once. From then on the supervisor outputs sat(-D qd) (control/safety.hpp): with
+  // --safe-damping the damping torque, saturated at the 15 N m limit; without it zero.
+  const std::vector<std::string> base = {"control",    "--height",  "1.75",          "--mass",
+                                         "70",         "--t-end",   "1",             "--controller",
+                                         "pd-gravity", "--initial", "-1.5708,10,1.7453,0",
+                                         "--plant",    "rk4"};
+  const double D = 4;  // [N m s/rad]
+  std::vector<std::string> damped = base;
+  damped.insert(damped.end(), {"--safe-damping", "4,4"});
+  for (const bool with_damping : {true, false}) {
+    INFO("--safe-damping " << (with_damping ? "4,4" : "(none)"));
+    const Run r = run_cli(with_damping ? damped : base);
+    REQUIRE(r.status == 0);
+    CHECK(r.err.find("fault: 5 knee_overspeed latched at t = 0 s") != std::string::npos);
+    if (with_damping) {
+      CHECK(r.err.find("damping torque -D qd") != std::string::npos);
+      CHECK(r.err.find("saturated") != std::string::npos);
+      CHECK(r.err.find("zero torque") == std::string::npos);
+    } else {
+      CHECK(r.err.find("zero torque from then on") != std::string::npos);
+    }
+    std::string h;
+    const auto rows = parse_rows(r.out, &h);
+    REQUIRE(rows.size() == 1001);
+    long saturated = 0;
+    long unsaturated = 0;
+    for (const auto& row : rows) {
+      REQUIRE(row[10] == 5);  // latched from tick 0 on
+      for (int j = 0; j < 2; ++j) {
+        const double qd = row[j == 0 ? 2 : 4];
+        const double tau = row[7 + j];
+        if (!with_damping) {
+          CHECK(tau == 0);
+          continue;
+        }
+        const double expected = std::max(-15.0, std::min(15.0, -D * qd));
+        CHECK(tau == Approx(expected).margin(1e-6));
+        (std::abs(expected) == 15.0 ? saturated : unsaturated) += 1;
+      }
+    }
+    // Both branches of sat(-D qd) occur: the damping is not the zero torque and it saturates.
+    if (with_damping) {
+      CHECK(saturated > 0);
+      CHECK(unsaturated > 0);
+    }
+  }
+}
+
+TEST_CASE("exoleg control: the real leg's options are named in its errors", "[cli][control]") {
+  const Run r = run_cli({"control", "--height", "1.75", "--mass", "70", "--controller", "lqr",
+                         "--plant-height", "3"});
+  CHECK(r.status == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err.rfind("exoleg: --plant-height = 3", 0) == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+}
+
 TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else",
           "[cli][control]") {
   const std::string path = "exoleg_ctl_bad_" + std::to_string(getpid()) + ".csv";
@@ -176,6 +236,15 @@ TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else
       {"--controller", "pd-gravity", "--substeps", "0.5"},
       {"--controller", "pd-gravity", "--plant", "euler"},
       {"--controller", "pd-gravity", "--rate", "100000", "--t-end", "3600"},
+      {"--controller", "pd-gravity", "--rate", "100001"},
+      {"--controller", "pd-gravity", "--rate", "nan"},
+      {"--controller", "pd-gravity", "--rate", "fast"},
+      {"--controller", "pd-gravity", "--t-end", "inf"},
+      {"--controller", "pd-gravity", "--t-end", "3601"},
+      {"--controller", "pd-gravity", "--substeps", "0"},
+      {"--controller", "pd-gravity", "--substeps", "1001"},
+      {"--controller", "pd-gravity", "--safe-damping", "1,-1"},
+      {"--controller", "pd-gravity", "--plant-height", "x"},
   };
   for (const auto& extra : bad) {
     std::vector<std::string> args = {"control", "--height", "1.75", "--mass",
@@ -186,6 +255,9 @@ TEST_CASE("exoleg control: bad input is exit 2, one line on stderr, nothing else
     CHECK(r.status == 2);
     CHECK(r.out.empty());
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    // The line names the option that was wrong.
+    const std::string& option = extra[extra.size() - 2];
+    CHECK(r.err.find(option) != std::string::npos);
     CHECK(std::ifstream(path).good() == false);
   }
 }

@@ -26,6 +26,7 @@
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "exoleg/linear/linearize.hpp"
 #include "exoleg/sim/simulate.hpp"
@@ -360,5 +361,39 @@ inline Simulation<double> simulate_linear(const LegModeld& model,
   }
   return detail::simulate_cvode(model, &linear, problem, options);
 }
+
+/// The real leg of a sampled closed loop (sim/plant.hpp, control/closed_loop.hpp) integrated
+/// by CVODE over each controller period with the torque held. CVODE restarts at every sample:
+/// the held torque jumps there, and a multistep method must not step across a discontinuity
+/// of the right-hand side (CVODE 6.4 user guide, sec. 2.4 "Advice on controlling
+/// discontinuities"). Desktop only: it allocates and is not noexcept.
+struct CvodePlant {
+  explicit CvodePlant(const LegModeld& real_leg, const CvodeOptions& cvode_options = {})
+      : model(real_leg), options(cvode_options) {}
+
+  LegModeld model;         ///< the *real* leg
+  CvodeOptions options;    ///< tolerances and method of every restart
+
+  /// The state at t + dt [rad, rad/s] from x at t with tau [N m] held. When CVODE fails or
+  /// rejects the step the result is not finite (run_closed_loop_checked stops there) and
+  /// `failure` holds the run that failed: its status, input_error or failure (flag name,
+  /// message), with failure.t_reached relative to the start of the period.
+  [[nodiscard]] State<double> advance(const State<double>& x, const Vector2<double>& tau,
+                                      double /*t*/, double dt) const {
+    SimulationProblem<double> p;
+    p.initial_state = x;
+    p.torque.constant = tau;
+    p.t_end = dt;
+    p.dt_out = dt;
+    Simulation<double> s = simulate(model, p, options);
+    if (!s.ok() || s.trajectory.state.empty()) {
+      failure = std::move(s);
+      return State<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return s.trajectory.state.back();
+  }
+
+  mutable Simulation<double> failure{};  ///< the last failed period (status complete: none)
+};
 
 }  // namespace exoleg

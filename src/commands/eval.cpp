@@ -3,7 +3,8 @@
 #include <memory>
 #include <ostream>
 
-#include "cli_common.hpp"
+#include "common/cli.hpp"
+#include "io/json.hpp"
 
 namespace exoleg::cli {
 
@@ -35,11 +36,11 @@ void add_eval_command(CLI::App& app, Action& action) {
       const double T = kinetic_energy(m, q, qd);
       const double V = potential_energy(m, q);
       if (*json) {
-        const nlohmann::json j = {{"M", to_json(M)},
-                                  {"coriolis", to_json(c)},
-                                  {"gravity", to_json(G)},
-                                  {"friction", to_json(F)},
-                                  {"acceleration", to_json(qdd)},
+        const nlohmann::json j = {{"M", matrix_json(M)},
+                                  {"coriolis", vector_json(c)},
+                                  {"gravity", vector_json(G)},
+                                  {"friction", vector_json(F)},
+                                  {"acceleration", vector_json(qdd)},
                                   {"energy", {{"kinetic", T}, {"potential", V}}}};
         out << j.dump(2) << "\n";
         return;

@@ -3,7 +3,8 @@
 #include <memory>
 #include <ostream>
 
-#include "cli_common.hpp"
+#include "common/cli.hpp"
+#include "io/json.hpp"
 
 namespace exoleg::cli {
 namespace {
@@ -93,9 +94,9 @@ void add_params_command(CLI::App& app, Action& action) {
             {"mass", a.thigh.mass},
             {"radius_proximal", a.thigh.radius_proximal},
             {"radius_distal", a.thigh.radius_distal}}},
-          {"friction", to_json(m.friction)},
+          {"friction", vector_json(m.friction)},
           {"gravity", m.gravity},
-          {"torque_limit", to_json(m.torque_limit)},
+          {"torque_limit", vector_json(m.torque_limit)},
           {"coefficients",
            {{"k1", k.k1},
             {"k2", k.k2},

@@ -5,7 +5,8 @@
 #include <memory>
 #include <ostream>
 
-#include "lin_common.hpp"
+#include "commands/lin_common.hpp"
+#include "io/json.hpp"
 
 namespace exoleg::cli {
 
@@ -80,18 +81,18 @@ void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
         {"state_order", {"theta1", "omega1", "theta2", "omega2"}},
         {"input_order", {"tau1", "tau2"}},
         {"operating_point",
-         {{"state", to_json(Eigen::Vector4d(ss.x0))}, {"torque", to_json(ss.u0)}}},
-        {"A", lin::matrix_json(ss.A)},
-        {"B", lin::matrix_json(ss.B)},
-        {"C", lin::matrix_json(ss.C)},
-        {"D", lin::matrix_json(ss.D)},
-        {"eigenvalues", lin::eigenvalues_json(r.modes.eigenvalues)},
+         {{"state", vector_json(Eigen::Vector4d(ss.x0))}, {"torque", vector_json(ss.u0)}}},
+        {"A", matrix_json(ss.A)},
+        {"B", matrix_json(ss.B)},
+        {"C", matrix_json(ss.C)},
+        {"D", matrix_json(ss.D)},
+        {"eigenvalues", complex_json(r.modes.eigenvalues)},
         {"controllability",
          {{"rank", r.controllability_rank.rank},
-          {"singular_values", lin::vector_json(r.controllability_rank.singular_values)}}},
+          {"singular_values", vector_json(r.controllability_rank.singular_values)}}},
         {"observability",
          {{"rank", r.observability_rank.rank},
-          {"singular_values", lin::vector_json(r.observability_rank.singular_values)}}}};
+          {"singular_values", vector_json(r.observability_rank.singular_values)}}}};
     out << j.dump(2) << "\n";
     return;
   }

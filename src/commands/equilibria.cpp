@@ -5,7 +5,8 @@
 #include <memory>
 #include <ostream>
 
-#include "lin_common.hpp"
+#include "commands/lin_common.hpp"
+#include "io/json.hpp"
 
 namespace exoleg::cli {
 
@@ -55,12 +56,12 @@ void add_equilibria_command(CLI::App& app, Action& action) {
         nlohmann::json list = nlohmann::json::array();
         for (int i = 0; i < eq.count; ++i) {
           const Equilibrium<double>& e = eq.branch[static_cast<std::size_t>(i)];
-          list.push_back({{"angles", to_json(e.angles)},
+          list.push_back({{"angles", vector_json(e.angles)},
                           {"stable", e.stable},
-                          {"eigenvalues", lin::eigenvalues_json(e.eigenvalues)}});
+                          {"eigenvalues", complex_json(e.eigenvalues)}});
         }
         const nlohmann::json j = {
-            {"torque", to_json(tau)}, {"equilibria", list}, {"max_ankle_torque", range.max}};
+            {"torque", vector_json(tau)}, {"equilibria", list}, {"max_ankle_torque", range.max}};
         out << j.dump(2) << "\n";
         return;
       }

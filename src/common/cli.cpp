@@ -1,4 +1,4 @@
-#include "cli_common.hpp"
+#include "common/cli.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -68,27 +68,66 @@ void ModelArgs::add_to(CLI::App& sub) {
                  "Motor peak torque knee,ankle [N m] (default 15,15)");
 }
 
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          (void)parse_number(text, "");
+        } catch (const UsageError& e) {
+          return std::string(e.what()).substr(2);  // without the empty option's ": "
+        }
+        return {};
+      },
+      "NUMBER");
+}
+
+namespace {
+/// Library Error::field names -> the options a user typed: the model (model/leg_model.hpp,
+/// model/anthropometry.hpp) and the simulation (sim/simulate.hpp, sim/cvode.hpp).
+const std::map<std::string, std::string> kOptionOfField = {
+    {"height", "--height"},
+    {"mass", "--mass"},
+    {"exo_mass_shank", "--exo-mass-shank"},
+    {"exo_mass_foot", "--exo-mass-foot"},
+    {"friction_knee", "--friction (b1)"},
+    {"friction_ankle", "--friction (b2)"},
+    {"gravity", "--gravity"},
+    {"torque_limit_knee", "--torque-limit (knee)"},
+    {"torque_limit_ankle", "--torque-limit (ankle)"},
+    {"initial_state", "--state"},
+    {"torque", "--torque"},
+    {"t_end", "--t-end"},
+    {"dt_out", "--dt-out"},
+    {"rk4_step", "--rk4-step"},
+    {"rtol", "--rtol"},
+    {"atol", "--atol"},
+    {"max_steps", "--max-steps"},
+    {"initial_step", "--initial-step"},
+};
+}  // namespace
+
+std::string option_of_field(const std::string& field) {
+  const auto it = kOptionOfField.find(field);
+  return it == kOptionOfField.end() ? field : it->second;
+}
+
 std::string describe(const Error& e) {
-  // Library field names -> the options a user typed.
-  static const std::map<std::string, std::string> option_of = {
-      {"height", "--height"},
-      {"mass", "--mass"},
-      {"exo_mass_shank", "--exo-mass-shank"},
-      {"exo_mass_foot", "--exo-mass-foot"},
-      {"friction_knee", "--friction (b1)"},
-      {"friction_ankle", "--friction (b2)"},
-      {"gravity", "--gravity"},
-      {"torque_limit_knee", "--torque-limit (knee)"},
-      {"torque_limit_ankle", "--torque-limit (ankle)"},
-  };
   Error named = e;
-  const auto it = option_of.find(e.field);
-  if (it != option_of.end()) named.field = it->second.c_str();
+  const std::string option = option_of_field(e.field == nullptr ? "" : e.field);
+  named.field = option.c_str();
+  return to_string(named);
+}
+
+std::string ModelArgs::describe(const Error& e) const {
+  const std::string field = e.field == nullptr ? "" : e.field;
+  if (field != "height" && field != "mass") return cli::describe(e);
+  Error named = e;
+  named.field = field == "height" ? height_option.c_str() : mass_option.c_str();
   return to_string(named);
 }
 
 Subject<double> ModelArgs::subject() const {
-  const Subject<double> s{parse_number(height, "--height"), parse_number(mass, "--mass")};
+  const Subject<double> s{parse_number(height, height_option), parse_number(mass, mass_option)};
   if (const Error e = validate(s)) throw UsageError(describe(e));
   return s;
 }
@@ -124,17 +163,6 @@ LegModeld ModelArgs::model() const {
   const Result<LegModeld> m = try_make_leg_model(subject(), options());
   if (!m.ok()) throw UsageError(describe(m.error()));
   return m.value();
-}
-
-nlohmann::json to_json(const Eigen::Vector2d& v) { return nlohmann::json::array({v(0), v(1)}); }
-
-nlohmann::json to_json(const Eigen::Vector4d& v) {
-  return nlohmann::json::array({v(0), v(1), v(2), v(3)});
-}
-
-nlohmann::json to_json(const Eigen::Matrix2d& m) {
-  return nlohmann::json::array(
-      {nlohmann::json::array({m(0, 0), m(0, 1)}), nlohmann::json::array({m(1, 0), m(1, 1)})});
 }
 
 }  // namespace exoleg::cli

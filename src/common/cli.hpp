@@ -1,12 +1,13 @@
-// exoleg CLI: what every subcommand shares — strict parsing of numbers and vectors, the model
-// options (subject and overrides), and the error types that main() turns into exit codes.
+// exoleg CLI: what every subcommand shares — strict parsing of numbers and vectors (and the
+// CLI11 validator that applies it to typed options), the one map from the library's error
+// fields to the options a user typed, the model options (subject and overrides), and the error
+// types that main() turns into exit codes.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <functional>
 #include <iosfwd>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,8 +44,24 @@ Eigen::Vector2d parse_vector2(const std::string& text, const std::string& option
 Eigen::Vector4d parse_vector4(const std::string& text, const std::string& option,
                               const std::string& meaning);
 
+/// A CLI11 validator for typed numeric options: the text must be one finite number, as
+/// parse_number() requires (CLI11 itself would accept "nan", "inf" and "1e999").
+CLI::Validator finite_number();
+
+/// The CLI option a library Error::field (e.g. "height", "friction_knee", "rtol") was given
+/// by (e.g. "--height", "--friction (b1)", "--rtol"); the field itself if it has none.
+/// The one such map of the tool: see kOptionOfField in cli.cpp.
+std::string option_of_field(const std::string& field);
+
+/// An exoleg::Error as a one-line message that names the CLI option (option_of_field).
+std::string describe(const Error& e);
+
 /// The subject and model overrides shared by every subcommand that builds a model.
 struct ModelArgs {
+  /// The options of the subject: "--height" and "--mass", or e.g. "--plant-height" and
+  /// "--plant-mass" for the real leg of `exoleg control` (its messages then name those).
+  std::string height_option = "--height";
+  std::string mass_option = "--mass";
   std::string height;
   std::string mass;
   std::string exo_mass_shank;
@@ -63,17 +80,11 @@ struct ModelArgs {
   [[nodiscard]] Anthropometry<double> anthropometry() const;
   /// The model; throws UsageError.
   [[nodiscard]] LegModeld model() const;
+  /// describe(e), with the subject's fields named by height_option and mass_option.
+  [[nodiscard]] std::string describe(const Error& e) const;
 };
 
-/// An exoleg::Error as a one-line message that names the CLI option (e.g. "--height").
-std::string describe(const Error& e);
-
-/// JSON helpers: Eigen vectors as arrays, matrices as nested arrays (rows first).
-nlohmann::json to_json(const Eigen::Vector2d& v);
-nlohmann::json to_json(const Eigen::Vector4d& v);
-nlohmann::json to_json(const Eigen::Matrix2d& m);
-
-/// Registration functions, one per subcommand (cmd_<name>.cpp).
+/// Registration functions, one per subcommand (commands/<name>.cpp, reproduce/command.cpp).
 void add_params_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);

@@ -1,0 +1,38 @@
+// exoleg: the "real leg" of a sampled closed loop — a plant that advances the leg over one
+// controller period with the torque held (zero-order hold, as on the motor board).
+//
+// A plant is any type with
+//   State<Scalar> advance(const State<Scalar>& x, const Vector2<Scalar>& tau,
+//                         const Scalar& t, const Scalar& dt) const
+// returning the state at t + dt (a non-finite state when it cannot: run_closed_loop_checked,
+// control/closed_loop.hpp, stops there). Two plants ship: Rk4Plant (this file: fixed RK4
+// sub-steps, allocation-free and noexcept, float or double, the firmware's) and CvodePlant
+// (sim/cvode.hpp: adaptive BDF, double, desktop only).
+#pragma once
+
+#include "exoleg/dynamics/dynamics.hpp"
+#include "exoleg/sim/rk4.hpp"
+
+namespace exoleg {
+
+/// The real leg integrated by fixed-step RK4 (Hairer, Norsett, Wanner, sec. II.1) with
+/// `substeps` steps per controller period and the torque held (zero-order hold).
+template <class Scalar>
+struct Rk4Plant {
+  LegModel<Scalar> model;  ///< the *real* leg (may differ from the controller's model)
+  int substeps = 10;       ///< RK4 steps per controller sample (>= 1)
+
+  /// \param[in] x state at t [rad, rad/s]; tau torque held over the period [N m];
+  /// \param[in] t start of the period [s]; dt its length [s]. \return the state at t + dt
+  State<Scalar> advance(const State<Scalar>& x, const Vector2<Scalar>& tau, const Scalar& t,
+                        const Scalar& dt) const noexcept {
+    const LegModel<Scalar>& m = model;
+    const int n = substeps < 1 ? 1 : substeps;
+    auto f = [&m](const Scalar&, const State<Scalar>& s, const Vector2<Scalar>& u) noexcept {
+      return state_derivative(m, s, u);
+    };
+    return rk4_integrate(f, t, x, tau, Scalar(dt / Scalar(n)), n);
+  }
+};
+
+}  // namespace exoleg

@@ -1,0 +1,209 @@
+#include "commands/control_reference.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace exoleg::cli {
+
+const char* const kReferenceHelp =
+    "Therapy reference, clinical degrees and seconds (knee = flexion, ankle = dorsiflexion):\n"
+    "  sine[:knee=75,knee-amp=15,ankle=0,ankle-amp=10,period=4]\n"
+    "      flexion(t) = knee + knee-amp cos(2 pi t / period), likewise the ankle\n"
+    "      (the default session: knee 60..90 deg, ankle -10..10 deg, 4 s cycles)\n"
+    "  minjerk[:knee-from=90,knee-to=60,ankle-from=0,ankle-to=10,start=0.5,duration=3]\n"
+    "      minimum-jerk move (Flash & Hogan 1985), held before and after\n"
+    "  mirror:FILE.csv[,cutoff=2,knee-scale=1,ankle-scale=1]\n"
+    "      master-slave mirroring of a recorded healthy leg: CSV with a header naming the\n"
+    "      columns t and theta1,theta2 [s, rad] (or knee_flexion_deg,ankle_dorsiflexion_deg);\n"
+    "      linear interpolation, low-pass cutoff [Hz], scale about knee 90 / ankle 0 deg";
+
+namespace {
+
+/// key=value pairs of a reference specification.
+using Params = std::map<std::string, std::string>;
+
+Params parse_params(const std::string& text, const std::string& kind,
+                    const std::vector<std::string>& allowed, std::string* first_positional) {
+  Params p;
+  std::size_t start = 0;
+  bool first = true;
+  while (start <= text.size() && !text.empty()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t eq = item.find('=');
+    if (first && first_positional != nullptr) {
+      if (eq != std::string::npos || item.empty()) {
+        throw UsageError("--reference " + kind + ": expected a file name first, got '" + item +
+                         "'");
+      }
+      *first_positional = item;
+    } else {
+      if (eq == std::string::npos || eq == 0) {
+        throw UsageError("--reference " + kind + ": expected key=value, got '" + item + "'");
+      }
+      const std::string key = item.substr(0, eq);
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw UsageError("--reference " + kind + ": unknown key '" + key + "' (allowed: " + list +
+                         ")");
+      }
+      if (p.count(key) != 0) {
+        throw UsageError("--reference " + kind + ": key '" + key + "' given twice");
+      }
+      p[key] = item.substr(eq + 1);
+    }
+    first = false;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (first_positional != nullptr && first_positional->empty()) {
+    throw UsageError("--reference " + kind + ": missing FILE.csv");
+  }
+  return p;
+}
+
+double param(const Params& p, const std::string& key, double fallback, double min, double max,
+             const std::string& kind) {
+  const auto it = p.find(key);
+  if (it == p.end()) return fallback;
+  const double v = parse_number(it->second, "--reference " + kind + " " + key);
+  if (v < min || v > max) {
+    std::ostringstream s;
+    s << "--reference " << kind << ": " << key << " = " << v << " is out of range; allowed: ["
+      << min << ", " << max << "]";
+    throw UsageError(s.str());
+  }
+  return v;
+}
+
+Eigen::Vector2d seated_deg(double knee_flexion, double dorsiflexion) {
+  return from_clinical(ClinicalAngles<double>{deg_to_rad(knee_flexion), deg_to_rad(dorsiflexion)});
+}
+
+}  // namespace
+
+Eigen::Vector2d Recording::at(double time) const {
+  if (time <= t.front()) return q.front();
+  if (time >= t.back()) return q.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), time);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double a = (time - t[i - 1]) / (t[i] - t[i - 1]);
+  return (1 - a) * q[i - 1] + a * q[i];
+}
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> f;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string item = line.substr(start, comma == std::string::npos ? comma : comma - start);
+    while (!item.empty() && (item.back() == '\r' || item.back() == ' ')) item.pop_back();
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    f.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return f;
+}
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("--reference mirror: cannot open '" + path + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw UsageError("--reference mirror: '" + path + "' is empty");
+  const std::vector<std::string> header = split_csv_line(line);
+  auto column = [&](const std::string& name) -> int {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int ct = column("t");
+  int c1 = column("theta1");
+  int c2 = column("theta2");
+  bool clinical = false;
+  if (c1 < 0 || c2 < 0) {
+    c1 = column("knee_flexion_deg");
+    c2 = column("ankle_dorsiflexion_deg");
+    clinical = true;
+  }
+  if (ct < 0 || c1 < 0 || c2 < 0) {
+    throw UsageError("--reference mirror: '" + path +
+                     "' needs a header with columns t,theta1,theta2 or "
+                     "t,knee_flexion_deg,ankle_dorsiflexion_deg");
+  }
+  Recording r;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> f = split_csv_line(line);
+    const std::size_t need = static_cast<std::size_t>(std::max(ct, std::max(c1, c2)));
+    const std::string where = "--reference mirror: " + path + " line " + std::to_string(row);
+    if (f.size() <= need) throw UsageError(where + ": too few columns");
+    const double t = parse_number(f[static_cast<std::size_t>(ct)], where);
+    const double a = parse_number(f[static_cast<std::size_t>(c1)], where);
+    const double b = parse_number(f[static_cast<std::size_t>(c2)], where);
+    if (!r.t.empty() && !(t > r.t.back())) throw UsageError(where + ": t must increase");
+    r.t.push_back(t);
+    r.q.push_back(clinical ? seated_deg(a, b) : Eigen::Vector2d(a, b));
+  }
+  if (r.t.size() < 2) throw UsageError("--reference mirror: '" + path + "' has fewer than 2 rows");
+  return r;
+}
+
+}  // namespace
+
+ReferenceSource parse_reference(const std::string& spec_in) {
+  const std::string spec = spec_in.empty() ? "sine" : spec_in;
+  const std::size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  ReferenceSource src;
+  src.description = spec;
+  if (kind == "sine") {
+    const Params p =
+        parse_params(rest, kind, {"knee", "knee-amp", "ankle", "ankle-amp", "period"}, nullptr);
+    const double knee = param(p, "knee", 75, -30, 180, kind);
+    const double knee_amp = param(p, "knee-amp", 15, 0, 180, kind);
+    const double ankle = param(p, "ankle", 0, -90, 90, kind);
+    const double ankle_amp = param(p, "ankle-amp", 10, 0, 90, kind);
+    const double period = param(p, "period", 4, 0.05, 3600, kind);
+    control::Sinusoid<double> s;
+    s.center = seated_deg(knee, ankle);
+    // flexion = knee + amp cos(w t): theta1 = -flexion, so a negative knee amplitude.
+    s.amplitude = Eigen::Vector2d(-deg_to_rad(knee_amp), deg_to_rad(ankle_amp));
+    s.frequency = Eigen::Vector2d::Constant(1 / period);
+    s.phase = Eigen::Vector2d::Constant(kPi / 2);
+    src.sample = [s](double t) { return s.sample(t); };
+  } else if (kind == "minjerk") {
+    const Params p = parse_params(
+        rest, kind, {"knee-from", "knee-to", "ankle-from", "ankle-to", "start", "duration"},
+        nullptr);
+    control::MinimumJerk<double> m;
+    m.from = seated_deg(param(p, "knee-from", 90, -30, 180, kind),
+                        param(p, "ankle-from", 0, -90, 90, kind));
+    m.to = seated_deg(param(p, "knee-to", 60, -30, 180, kind),
+                      param(p, "ankle-to", 10, -90, 90, kind));
+    m.start = param(p, "start", 0.5, 0, 3600, kind);
+    m.duration = param(p, "duration", 3, 0.01, 3600, kind);
+    src.sample = [m](double t) { return m.sample(t); };
+  } else if (kind == "mirror") {
+    std::string file;
+    const Params p = parse_params(rest, kind, {"cutoff", "knee-scale", "ankle-scale"}, &file);
+    src.mirror_options.cutoff = param(p, "cutoff", 2, 0.01, 1000, kind);
+    src.mirror_options.scale = Eigen::Vector2d(param(p, "knee-scale", 1, 0, 10, kind),
+                                               param(p, "ankle-scale", 1, 0, 10, kind));
+    src.recording = std::make_shared<Recording>(read_recording(file));
+  } else {
+    throw UsageError("--reference: unknown kind '" + kind + "' (sine, minjerk or mirror:FILE.csv)");
+  }
+  return src;
+}
+
+
+}  // namespace exoleg::cli

@@ -1,0 +1,21 @@
+// exoleg CLI: trajectories as CSV (SI units, radians), the format of `simulate` and of
+// every data file `reproduce` writes.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "exoleg/sim/simulate.hpp"
+
+namespace exoleg::cli {
+
+/// The CSV header of a trajectory.
+inline constexpr const char* kTrajectoryHeader = "t,theta1,omega1,theta2,omega2,tau1,tau2,energy";
+
+/// One CSV row per output time (no header).
+void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr);
+
+/// The header line and the rows of one or more trajectories, one after the other.
+std::string trajectory_csv(const Trajectory<double>& tr);
+
+}  // namespace exoleg::cli
