@@ -147,8 +147,10 @@ struct Sweep {
   std::vector<SweepRun> runs;     ///< in the order of the torque vector
 };
 
-/// Where one run ends up against the leg's static equilibrium for its torque.
-inline void classify(const LegModeld& m, SweepRun& r) {
+/// Where one run ends up against the leg's static equilibrium for its torque. (A template, so
+/// that a file that only reads the results does not compile the eigensolver.)
+template <class Leg>
+void classify(const Leg& m, SweepRun& r) {
   const Result<Vector2<double>> eq = try_stable_equilibrium(m, r.tau);
   r.has_equilibrium = eq.ok();
   if (!eq.ok()) {
