@@ -54,8 +54,10 @@ std::string plant_failure(const Rk4Plant<double>&) { return "the state became no
 #if EXOLEG_CLI_WITH_CVODE
 std::string plant_failure(const CvodePlant& p) {
   const Simulation<double>& s = p.failure;
-  if (s.status == SimulationStatus::invalid_input) return "CVODE rejected the sample: " + describe(s.input_error);
-  if (s.status == SimulationStatus::integrator_failure) return "CVODE failed: " + to_string(s.failure);
+  if (s.status == SimulationStatus::invalid_input)
+    return "CVODE rejected the sample: " + describe(s.input_error);
+  if (s.status == SimulationStatus::integrator_failure)
+    return "CVODE failed: " + to_string(s.failure);
   return "the state became non-finite";
 }
 #endif

@@ -205,5 +205,4 @@ ReferenceSource parse_reference(const std::string& spec_in) {
   return src;
 }
 
-
 }  // namespace exoleg::cli

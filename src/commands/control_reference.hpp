@@ -17,8 +17,8 @@ extern const char* const kReferenceHelp;
 
 /// A recorded master trajectory, linearly interpolated.
 struct Recording {
-  std::vector<double> t;              ///< [s], increasing
-  std::vector<Eigen::Vector2d> q;     ///< model angles [rad]
+  std::vector<double> t;           ///< [s], increasing
+  std::vector<Eigen::Vector2d> q;  ///< model angles [rad]
   [[nodiscard]] Eigen::Vector2d at(double time) const;
 };
 

@@ -12,10 +12,10 @@ using control::Fault;
 void record(double t, const State<double>& x, const control::TickResult<double>& r, Summary& s,
             std::string& csv) {
   char line[512];
-  const int n = std::snprintf(
-      line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", t, x(0), x(1),
-      x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0), r.torque(1), r.clipped != 0 ? 1 : 0,
-      static_cast<int>(r.fault));
+  const int n =
+      std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", t,
+                    x(0), x(1), x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0), r.torque(1),
+                    r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
   csv.append(line, static_cast<std::size_t>(n));
   if (r.fault == Fault::none) {
     s.sum_sq += (r.ref.q - angles(x)).cwiseAbs2();
@@ -34,9 +34,9 @@ void record(double t, const State<double>& x, const control::TickResult<double>&
 std::string safe_output_text(const control::SafetyLimits<double>& safety) {
   if (safety.safe_damping.isZero()) return "zero torque from then on";
   std::ostringstream o;
-  o << std::setprecision(4) << "from then on the damping torque -D qd with D = "
-    << safety.safe_damping(0) << ", " << safety.safe_damping(1)
-    << " N m s/rad, saturated at the torque limit";
+  o << std::setprecision(4)
+    << "from then on the damping torque -D qd with D = " << safety.safe_damping(0) << ", "
+    << safety.safe_damping(1) << " N m s/rad, saturated at the torque limit";
   return o.str();
 }
 
@@ -46,8 +46,8 @@ std::string summary_text(const Summary& s, const std::string& what, double rate,
       (s.sum_sq / static_cast<double>(std::max<long>(s.samples, 1))).cwiseSqrt();
   std::ostringstream sum;
   sum << std::setprecision(4);
-  sum << "exoleg control: " << what << ", " << rate << " Hz for " << t_end << " s (plant: "
-      << plant << ", zero-order hold)\n";
+  sum << "exoleg control: " << what << ", " << rate << " Hz for " << t_end << " s (plant: " << plant
+      << ", zero-order hold)\n";
   sum << "  RMS tracking error: knee " << rad_to_deg(rms(0)) << " deg, ankle " << rad_to_deg(rms(1))
       << " deg" << (s.fault != Fault::none ? " (before the fault)" : "") << "\n";
   sum << "  peak torque: knee " << s.peak_torque(0) << " N m, ankle " << s.peak_torque(1)

@@ -25,8 +25,9 @@ void check_integrator_name(const std::string& name) {
   }
 #ifndef EXOLEG_CLI_WITH_CVODE
   if (name != "rk4") {
-    throw UsageError("--integrator " + name +
-                     ": this exoleg was built without SUNDIALS (EXOLEG_WITH_SUNDIALS=OFF); use rk4");
+    throw UsageError(
+        "--integrator " + name +
+        ": this exoleg was built without SUNDIALS (EXOLEG_WITH_SUNDIALS=OFF); use rk4");
   }
 #endif
 }

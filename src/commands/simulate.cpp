@@ -64,8 +64,8 @@ void add_simulate_command(CLI::App& app, Action& action) {
   sub->add_option("--dt-out", a->dt_out, "Output step [s]")
       ->check(finite_number())
       ->default_val(kDefaultDtOut);
-  sub->add_option("--integrator", c.name, std::string(kIntegratorNames) + " (default " +
-                                              kDefaultIntegrator + ")");
+  sub->add_option("--integrator", c.name,
+                  std::string(kIntegratorNames) + " (default " + kDefaultIntegrator + ")");
   sub->add_option("--rk4-step", c.rk4_step, "Largest RK4 step [s]")
       ->check(finite_number())
       ->capture_default_str();

@@ -20,7 +20,8 @@ std::string linear_report(const std::vector<paper::LinearRelease>& release,
          "and is made three times: with the **exact** linearization at the rest "
          "(`linearize_at_rest`, the full Jacobian), with the **paper-style** model of eq. 24/31 "
          "(`paper_style_state_space`: no inertial coupling, M11 frozen; the model's own "
-         "M11(0) and M22, docs/model.md, erratum 5) and with the **nonlinear** model, all by the same "
+         "M11(0) and M22, docs/model.md, erratum 5) and with the **nonlinear** model, all by the "
+         "same "
          "integrator (`simulate_linear` / `simulate`). The figures show the deviation from the "
          "rest, as the paper's do: exact model left, paper-style right (Figures 14-16 draw the "
          "nonlinear motion faintly behind both). Data "
@@ -40,8 +41,8 @@ std::string linear_report(const std::vector<paper::LinearRelease>& release,
   for (const paper::LinearRelease& lr : release) {
     const paper::PaperTest& t = lr.test;
     const paper::ThreeRuns& tr = lr.runs;
-    rep << "| " << t.number << " | " << fmt(paper::max_angle_gap(tr[0], tr[2]) * kDegPerRad, 1) << " | "
-        << fmt(paper::max_angle_gap(tr[1], tr[2]) * kDegPerRad, 1) << " | ";
+    rep << "| " << t.number << " | " << fmt(paper::max_angle_gap(tr[0], tr[2]) * kDegPerRad, 1)
+        << " | " << fmt(paper::max_angle_gap(tr[1], tr[2]) * kDegPerRad, 1) << " | ";
     for (std::size_t k = 0; k < 3; ++k) {
       const Vector2<double> d =
           (angles(tr[k].state.back()) - angles(hanging_rest<double>())) * kDegPerRad;
@@ -73,7 +74,8 @@ std::string linear_report(const std::vector<paper::LinearRelease>& release,
     for (std::size_t ti = 0; ti < 3; ++ti) {
       for (std::size_t k = 0; k < 2; ++k) {
         const double gap = validity.gap[i][ti][k];
-        rep << " | " << (gap * kDegPerRad < 0.01 ? fmt(gap * kDegPerRad, 4) : fmt(gap * kDegPerRad, 2))
+        rep << " | "
+            << (gap * kDegPerRad < 0.01 ? fmt(gap * kDegPerRad, 4) : fmt(gap * kDegPerRad, 2))
             << " (" << fmt(100 * gap / a, gap / a < 0.01 ? 2 : 0) << " %)";
       }
     }
@@ -87,7 +89,7 @@ std::string linear_report(const std::vector<paper::LinearRelease>& release,
         << ": the exact linear model is valid up to a = " << fmt(exact_deg, 0)
         << " deg; the paper-style one "
         << (paper_deg > 0 ? "up to a = " + fmt(paper_deg, 0) + " deg"
-                                   : std::string("at none of these amplitudes"))
+                          : std::string("at none of these amplitudes"))
         << ".\n";
   }
   rep << "\nThe exact model's error grows as a^3, not a^2: the mirror image theta1 -> -pi - "
@@ -101,7 +103,8 @@ std::string linear_report(const std::vector<paper::LinearRelease>& release,
       << "The same start as Figure 14; constant torque for the whole run. A linear model's "
          "steady state is dq = K^-1 dtau with K = dG/dq at the rest (both linear models share "
          "it: they differ only in the inertia); the leg's own is the static equilibrium "
-         "G(q) = tau (include/exoleg/linear/equilibria.hpp), which exists only for |tau1 - tau2| <= g1 "
+         "G(q) = tau (include/exoleg/linear/equilibria.hpp), which exists only for |tau1 - tau2| "
+         "<= g1 "
          "and |tau2| <= g2. Angles below are deviations from the rest [deg] of the swept "
          "joint.\n\n";
   int figure = 17;

@@ -22,11 +22,13 @@ std::string sweep_table(const std::vector<paper::SweepRun>& runs, int link, doub
     << " s [deg] | static equilibrium theta1, theta2 [deg] | max Re(eig) at it [1/s] | outcome |\n";
   o << "|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const paper::SweepRun& r : runs) {
-    o << "| " << fmt(r.tau(0), 1) << " | " << fmt(r.tau(1), 1) << " | " << fmt(angles(r.figure.state.back())(link) * kDegPerRad, 1)
-      << " | " << fmt(r.swing_last_s(link) * kDegPerRad, 1) << " | " << fmt(angles(r.settled)(link) * kDegPerRad, 1) << " | ";
+    o << "| " << fmt(r.tau(0), 1) << " | " << fmt(r.tau(1), 1) << " | "
+      << fmt(angles(r.figure.state.back())(link) * kDegPerRad, 1) << " | "
+      << fmt(r.swing_last_s(link) * kDegPerRad, 1) << " | "
+      << fmt(angles(r.settled)(link) * kDegPerRad, 1) << " | ";
     if (r.has_equilibrium) {
-      o << fmt(r.equilibrium(0) * kDegPerRad, 1) << ", " << fmt(r.equilibrium(1) * kDegPerRad, 1) << " | "
-        << fmt(r.max_real_eig, 3) << " | ";
+      o << fmt(r.equilibrium(0) * kDegPerRad, 1) << ", " << fmt(r.equilibrium(1) * kDegPerRad, 1)
+        << " | " << fmt(r.max_real_eig, 3) << " | ";
       if (r.settled_at_equilibrium) {
         o << "settles at the equilibrium" << turns_text(r.shank_turns, "the shank")
           << turns_text(r.foot_turns, "the foot");
@@ -35,8 +37,7 @@ std::string sweep_table(const std::vector<paper::SweepRun>& runs, int link, doub
       }
     } else {
       o << "none (" << (link == 0 ? "|tau1 - tau2| > g1" : "|tau2| > g2")
-        << ") | - | keeps turning (" << fmt(velocities(r.settled)(link), 2)
-        << " rad/s at the end)";
+        << ") | - | keeps turning (" << fmt(velocities(r.settled)(link), 2) << " rad/s at the end)";
     }
     o << " |\n";
   }
@@ -56,7 +57,8 @@ std::string report_header(const ReproduceConfig& cfg) {
        "directory.\n\n"
     << "- Model: exoleg's Lagrangian model with the paper's parameters (Table 1, eq. 4-5, "
        "exoskeleton hardware 0.13 kg on the shank and 0.70 kg on the foot, b1 = b2 = "
-       "0.3 N m s/rad, g = 9.8 m/s^2), with the paper's errors corrected (docs/model.md, errata 1-3: "
+       "0.3 N m s/rad, g = 9.8 m/s^2), with the paper's errors corrected (docs/model.md, errata "
+       "1-3: "
        "friction on the velocity, the Lagrangian Coriolis terms, a 2x2 solve for the "
        "accelerations). Its foot inertia follows eq. 5 (M22 = 0.0566 kg m^2 for test 1, not the "
        "printed 0.0616, docs/model.md, erratum 4).\n"
@@ -104,7 +106,8 @@ std::string release_report(const std::vector<paper::ReleaseRun>& runs, const pap
         << " |\n";
   }
   rep << "\nWithout torque the only stable equilibrium is the hanging rest (theta1, theta2) = "
-         "(-90, 0) deg (docs/model.md, erratum 6; the upright (90, 0) deg is unstable), and every run above "
+         "(-90, 0) deg (docs/model.md, erratum 6; the upright (90, 0) deg is unstable), and every "
+         "run above "
          "ends there, as the paper describes. With b = 0.3 N m s/rad the decay is slow: the "
          "paper's 10-s window shows a motion that is still swinging (the columns at 10 s and the "
          "settling time). In the phase plane (Figure 7) the shank spirals into (-90 deg, 0) and "
@@ -121,7 +124,8 @@ std::string sweep_report(const std::vector<paper::Sweep>& sweeps, const paper::T
          "eq. 30, tau2 = 0, 0.1, 0.3, 0.6, 0.8, 1, 1.2, 1.6, 1.8, 2 N m with tau1 = 0). The "
          "static equilibrium solves G(q) = tau: cos(theta1) = (tau1 - tau2)/g1, "
          "cos(theta1 + theta2) = tau2/g2, with both links below the horizontal (the minimum of "
-         "V - tau.q, include/exoleg/linear/equilibria.hpp); it exists only for |tau1 - tau2| <= g1 and "
+         "V - tau.q, include/exoleg/linear/equilibria.hpp); it exists only for |tau1 - tau2| <= g1 "
+         "and "
          "|tau2| <= g2. \"max Re(eig)\" is the largest real part of the eigenvalues of the exact "
          "linearization (state_jacobians) at that equilibrium: negative means asymptotically "
          "stable. Turns over the top are counted in whole turns of 360 deg.\n\n"
@@ -184,7 +188,8 @@ std::string sweep_report(const std::vector<paper::Sweep>& sweeps, const paper::T
       << totals.with_equilibrium << " have a static equilibrium and " << totals.settled
       << " of those end at it after " << fmt(cfg.settle_time, 0) << " s (" << totals.turned
       << " after a link went over the top). The paper's ankle \"instability after 1.2 N m\" "
-         "(test 1, docs/model.md, erratum 7) is not a property of the physics: with the correct equations a "
+         "(test 1, docs/model.md, erratum 7) is not a property of the physics: with the correct "
+         "equations a "
          "constant ankle "
          "torque below g2 = m2 lc2 g (2.84 N m for test 1) has a stable equilibrium (positive "
          "definite Hessian of V - tau.q, eigenvalues of the exact linearization in the left "

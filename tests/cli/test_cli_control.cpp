@@ -161,10 +161,19 @@ TEST_CASE("exoleg control: after a fault the output is what the summary says",
   // Tick 0 starts at 10 rad/s at the knee (above the 360 deg/s limit): knee_overspeed latches
   // at once. From then on the supervisor outputs sat(-D qd) (control/safety.hpp): with
   // --safe-damping the damping torque, saturated at the 15 N m limit; without it zero.
-  const std::vector<std::string> base = {"control",    "--height",  "1.75",          "--mass",
-                                         "70",         "--t-end",   "1",             "--controller",
-                                         "pd-gravity", "--initial", "-1.5708,10,1.7453,0",
-                                         "--plant",    "rk4"};
+  const std::vector<std::string> base = {"control",
+                                         "--height",
+                                         "1.75",
+                                         "--mass",
+                                         "70",
+                                         "--t-end",
+                                         "1",
+                                         "--controller",
+                                         "pd-gravity",
+                                         "--initial",
+                                         "-1.5708,10,1.7453,0",
+                                         "--plant",
+                                         "rk4"};
   const double D = 4;  // [N m s/rad]
   std::vector<std::string> damped = base;
   damped.insert(damped.end(), {"--safe-damping", "4,4"});

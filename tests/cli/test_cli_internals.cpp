@@ -104,8 +104,7 @@ TEST_CASE("finite_number: the validator of typed options is parse_number's rule"
   }
 }
 
-TEST_CASE("write_file_atomically: the whole file or none, no temporary left",
-          "[cli][internals]") {
+TEST_CASE("write_file_atomically: the whole file or none, no temporary left", "[cli][internals]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("exoleg_atomic_" + std::to_string(getpid()));
   fs::remove_all(dir);

@@ -118,6 +118,15 @@ TEST_CASE("exoleg simulate: bad options exit 2 with one line naming the option",
       {{"--integrator", "euler"}, "--integrator"},
       {{"--rk4-step", "0", "--integrator", "rk4"}, "--rk4-step"},
       {{"--max-steps", "2.5"}, "--max-steps"},
+      // The typed options (CLI11 with the finite-number validator) keep parse_number's rule.
+      {{"--t-end", "nan"}, "--t-end"},
+      {{"--dt-out", "inf"}, "--dt-out"},
+      {{"--rtol", "1e999"}, "--rtol"},
+      {{"--atol", "x"}, "--atol"},
+      {{"--rk4-step", "1,2", "--integrator", "rk4"}, "--rk4-step"},
+      {{"--initial-step", "-1"}, "--initial-step"},
+      {{"--max-steps", "many"}, "--max-steps"},
+      {{"--max-steps", "0"}, "--max-steps"},
   };
   for (const auto& [extra, option] : cases) {
     const CliRun r = run_cli(simulate_args(extra));

@@ -35,7 +35,7 @@ template <class Plant>
 std::vector<State<double>> session_on(const Plant& plant, long ticks, ClosedLoopRun<double>* run) {
   const LegModel<double> m = make_leg_model<double>(Subject<double>{1.75, 70});
   ControlSession<double, PdGravity<double>> session(PdGravity<double>(m), ReferenceLimits<double>{},
-                                                   SafetyLimits<double>{});
+                                                    SafetyLimits<double>{});
   const Vector2<double> start =
       from_clinical(ClinicalAngles<double>{deg_to_rad(90.0), deg_to_rad(0.0)});
   const Vector2<double> goal =
@@ -60,8 +60,8 @@ TEST_CASE("run_closed_loop_checked: stops at the first non-finite plant state",
   ClosedLoopRun<double> run;
   const std::vector<State<double>> seen = session_on(plant, 100, &run);
   CHECK_FALSE(run.finite);
-  CHECK(run.ticks == 8);       // ticks 0..7 ran; the advance of tick 7 failed
-  CHECK(seen.size() == 8);     // the observer saw every tick that ran, none after
+  CHECK(run.ticks == 8);    // ticks 0..7 ran; the advance of tick 7 failed
+  CHECK(seen.size() == 8);  // the observer saw every tick that ran, none after
   CHECK_FALSE(all_finite(run.x));
 
   const Rk4Plant<double> good{m, 4};
@@ -93,7 +93,8 @@ TEST_CASE("run_closed_loop_checked: the CVODE and RK4 plants give the same close
   CHECK((angles(xr.back()) - angles(xr.front())).cwiseAbs().maxCoeff() > deg_to_rad(5.0));
 }
 
-TEST_CASE("run_closed_loop_checked: a failing CvodePlant stops the loop", "[control][closed_loop]") {
+TEST_CASE("run_closed_loop_checked: a failing CvodePlant stops the loop",
+          "[control][closed_loop]") {
   const LegModel<double> m = make_leg_model<double>(Subject<double>{1.75, 70});
   CvodeOptions starved;
   starved.max_steps = 1;

@@ -23,11 +23,11 @@ State<S> hold(const Plant& plant, State<S> x, const Vector2<S>& tau, S dt, int p
 
 }  // namespace
 
-TEST_CASE("Rk4Plant: at the hanging rest with no torque the leg stays at rest",
-          "[sim][plant]") {
+TEST_CASE("Rk4Plant: at the hanging rest with no torque the leg stays at rest", "[sim][plant]") {
   // The hanging rest is an equilibrium of the leg (docs/model.md, erratum 6): G = 0, qd = 0.
   const LegModel<double> m = make_leg_model<double>(Subject<double>{1.75, 70});
-  const State<double> rest = make_state<double>(Vector2<double>(-kHalfPi, 0.0), Vector2<double>::Zero());
+  const State<double> rest =
+      make_state<double>(Vector2<double>(-kHalfPi, 0.0), Vector2<double>::Zero());
   const Rk4Plant<double> plant{m, 4};
   const State<double> x = hold(plant, rest, Vector2<double>::Zero().eval(), 0.001, 1000);
   CHECK((x - rest).cwiseAbs().maxCoeff() < 1e-12);
@@ -85,7 +85,8 @@ TEST_CASE("CvodePlant: a failed period gives a non-finite state and says why", "
   CvodeOptions bad;
   bad.rtol = -1;  // rejected input, not a failure of the integrator
   const CvodePlant rejected{m, bad};
-  CHECK_FALSE(all_finite(rejected.advance(State<double>::Zero(), Vector2<double>::Zero(), 0, 0.01)));
+  CHECK_FALSE(
+      all_finite(rejected.advance(State<double>::Zero(), Vector2<double>::Zero(), 0, 0.01)));
   CHECK(rejected.failure.status == SimulationStatus::invalid_input);
   CHECK(std::string(rejected.failure.input_error.field) == "rtol");
 }

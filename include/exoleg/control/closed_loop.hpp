@@ -20,9 +20,9 @@ using exoleg::Rk4Plant;  // its home is sim/plant.hpp; control::Rk4Plant keeps w
 template <class Scalar>
 struct ClosedLoopRun {
   State<Scalar> x = State<Scalar>::Zero();  ///< the last state [rad, rad/s]
-  long ticks = 0;        ///< controller samples run (each: tick, observer, plant advance)
-  bool finite = true;    ///< false: the plant returned a non-finite state (a failed plant
-                         ///< step, e.g. CvodePlant); `x` is that state and the run stopped
+  long ticks = 0;      ///< controller samples run (each: tick, observer, plant advance)
+  bool finite = true;  ///< false: the plant returned a non-finite state (a failed plant
+                       ///< step, e.g. CvodePlant); `x` is that state and the run stopped
 };
 
 /// Runs up to `ticks` controller samples from state x0 at t = 0: each tick the session

@@ -53,9 +53,9 @@ inline LegModeld paper_model(const PaperTest& t) {
 
 /// Times of the experiments.
 struct Timing {
-  double t_end = 10.0;            ///< the paper's figures span 10 s
-  double dt_out = 0.01;           ///< output step of the figure runs [s]
-  double settle_time = 60.0;      ///< a longer run to find where each motion ends up [s]
+  double t_end = 10.0;              ///< the paper's figures span 10 s
+  double dt_out = 0.01;             ///< output step of the figure runs [s]
+  double settle_time = 60.0;        ///< a longer run to find where each motion ends up [s]
   double release_settle_dt = 0.01;  ///< output step of the release's settling runs [s]
   double sweep_settle_dt = 0.1;     ///< output step of the sweeps' settling runs [s]
 };
@@ -80,9 +80,9 @@ Trajectory<double> run(Sim&& sim, const LegModeld& m, const State<double>& x0,
 
 struct ReleaseRun {
   PaperTest test{};
-  Trajectory<double> figure;          ///< the figure run: 0..t_end every dt_out
-  Vector2<double> peak_speed{0, 0};   ///< max |omega1|, |omega2| over the figure run [rad/s]
-  State<double> settled;              ///< the state at the end of the settling run
+  Trajectory<double> figure;         ///< the figure run: 0..t_end every dt_out
+  Vector2<double> peak_speed{0, 0};  ///< max |omega1|, |omega2| over the figure run [rad/s]
+  State<double> settled;             ///< the state at the end of the settling run
   /// Last time of the settling run at which |theta - hanging rest| >= 1 deg in either joint
   /// [s] (-1: never); `settled_within` says whether that is before its end.
   double last_outside_1deg = -1.0;
@@ -124,10 +124,11 @@ std::vector<ReleaseRun> release_test(Sim&& figure_sim, SettleSim&& settle_sim,
 
 /// One constant-torque run and where it ends up.
 struct SweepRun {
-  Vector2<double> tau{0, 0};          ///< [N m]
-  Trajectory<double> figure;          ///< 0..t_end every dt_out
-  Vector2<double> swing_last_s{0, 0}; ///< half peak-to-peak of the angles over the last second [rad]
-  State<double> settled;              ///< the state at the end of the settling run
+  Vector2<double> tau{0, 0};  ///< [N m]
+  Trajectory<double> figure;  ///< 0..t_end every dt_out
+  Vector2<double> swing_last_s{0,
+                               0};  ///< half peak-to-peak of the angles over the last second [rad]
+  State<double> settled;            ///< the state at the end of the settling run
   /// The stable static equilibrium G(q) = tau (linear/equilibria.hpp), if there is one.
   bool has_equilibrium = false;
   Error no_equilibrium{};             ///< why there is none
@@ -141,10 +142,10 @@ struct SweepRun {
 
 struct Sweep {
   PaperTest test{};
-  int joint = 0;                  ///< 0: knee torques (eq. 29), 1: ankle torques (eq. 30)
-  double g1 = 0.0;                ///< the largest static knee torque |tau1 - tau2| [N m]
-  double g2 = 0.0;                ///< the largest static ankle torque |tau2| [N m]
-  std::vector<SweepRun> runs;     ///< in the order of the torque vector
+  int joint = 0;               ///< 0: knee torques (eq. 29), 1: ankle torques (eq. 30)
+  double g1 = 0.0;             ///< the largest static knee torque |tau1 - tau2| [N m]
+  double g2 = 0.0;             ///< the largest static ankle torque |tau2| [N m]
+  std::vector<SweepRun> runs;  ///< in the order of the torque vector
 };
 
 /// Where one run ends up against the leg's static equilibrium for its torque. (A template, so
@@ -168,8 +169,8 @@ void classify(const Leg& m, SweepRun& r) {
       (diff - kTwoPi * Vector2<double>(static_cast<double>(r.shank_turns),
                                        static_cast<double>(r.foot_turns))) *
       kDegPerRad;
-  r.settled_at_equilibrium = rest_err.cwiseAbs().maxCoeff() < 0.5 &&
-                             velocities(r.settled).cwiseAbs().maxCoeff() < 1e-2;
+  r.settled_at_equilibrium =
+      rest_err.cwiseAbs().maxCoeff() < 0.5 && velocities(r.settled).cwiseAbs().maxCoeff() < 1e-2;
 }
 
 /// For each test, the knee sweep (eq. 29) then the ankle sweep (eq. 30): Figures 8-13.
@@ -188,8 +189,8 @@ std::vector<Sweep> torque_sweeps(Sim&& figure_sim, SettleSim&& settle_sim,
       for (const double value : joint == 0 ? kKneeTorques : kAnkleTorques) {
         SweepRun r;
         r.tau(joint) = value;
-        r.figure = detail::run(figure_sim, m, State<double>::Zero(), r.tau, timing.t_end,
-                               timing.dt_out);
+        r.figure =
+            detail::run(figure_sim, m, State<double>::Zero(), r.tau, timing.t_end, timing.dt_out);
         Vector2<double> lo = Vector2<double>::Constant(1e300);
         Vector2<double> hi = Vector2<double>::Constant(-1e300);
         for (std::size_t i = 0; i < r.figure.size(); ++i) {
@@ -215,8 +216,8 @@ std::vector<Sweep> torque_sweeps(Sim&& figure_sim, SettleSim&& settle_sim,
 
 /// The three models the linear-model figures compare.
 enum class LinearPlant : int { exact = 0, paper = 1, nonlinear = 2 };
-inline constexpr std::array<LinearPlant, 3> kLinearPlants = {
-    LinearPlant::exact, LinearPlant::paper, LinearPlant::nonlinear};
+inline constexpr std::array<LinearPlant, 3> kLinearPlants = {LinearPlant::exact, LinearPlant::paper,
+                                                             LinearPlant::nonlinear};
 inline const char* name(LinearPlant p) {
   return p == LinearPlant::exact ? "exact" : p == LinearPlant::paper ? "paper" : "nonlinear";
 }
@@ -273,8 +274,8 @@ std::vector<LinearRelease> linear_release(Sim&& sim, const Timing& timing = {}) 
     LinearRelease r;
     r.test = t;
     for (const LinearPlant p : kLinearPlants) {
-      r.runs[static_cast<std::size_t>(p)] = run_from_rest(
-          sim, lm, p, kLinearStart, kLinearStart, Vector2<double>::Zero(), timing);
+      r.runs[static_cast<std::size_t>(p)] =
+          run_from_rest(sim, lm, p, kLinearStart, kLinearStart, Vector2<double>::Zero(), timing);
     }
     out.push_back(std::move(r));
   }

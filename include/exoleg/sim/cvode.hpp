@@ -371,8 +371,8 @@ struct CvodePlant {
   explicit CvodePlant(const LegModeld& real_leg, const CvodeOptions& cvode_options = {})
       : model(real_leg), options(cvode_options) {}
 
-  LegModeld model;         ///< the *real* leg
-  CvodeOptions options;    ///< tolerances and method of every restart
+  LegModeld model;       ///< the *real* leg
+  CvodeOptions options;  ///< tolerances and method of every restart
 
   /// The state at t + dt [rad, rad/s] from x at t with tau [N m] held. When CVODE fails or
   /// rejects the step the result is not finite (run_closed_loop_checked stops there) and
