@@ -15,7 +15,6 @@ using namespace exoleg;
 
 namespace {
 
-constexpr double kHalfPi = 1.5707963267948966;
 
 SimulationProblem<double> release(double t_end, double dt_out) {
   SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
