@@ -196,7 +196,7 @@ TEST_CASE("exoleg control: after a fault the output is what the summary says",
     long unsaturated = 0;
     for (const auto& row : rows) {
       REQUIRE(row[10] == 5);  // latched from tick 0 on
-      for (int j = 0; j < 2; ++j) {
+      for (std::size_t j = 0; j < 2; ++j) {
         const double qd = row[j == 0 ? 2 : 4];
         const double tau = row[7 + j];
         if (!with_damping) {

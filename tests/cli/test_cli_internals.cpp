@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/cli.hpp"
+#include "exoleg/sim/simulate.hpp"
 #include "io/atomic_file.hpp"
 
 using namespace exoleg;
