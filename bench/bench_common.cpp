@@ -15,7 +15,7 @@ const std::vector<Sample>& samples() {
   static const std::vector<Sample> s = [] {
     std::vector<Sample> out;
     std::mt19937 rng(20170620u);
-    std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
     std::uniform_real_distribution<double> speed(-10.0, 10.0);
     std::uniform_real_distribution<double> torque(-15.0, 15.0);
     for (int i = 0; i < 64; ++i) {

@@ -19,8 +19,9 @@ template <class Scalar>
 void bm_control_tick(benchmark::State& st) {
   using namespace exoleg::control;
   const LegModel<Scalar> m = paper_model().cast<Scalar>();
-  // Seated set point: knee 60 deg of flexion, ankle at right angles (docs/model.md, "Clinical angles").
-  const Vector2<double> q_ref(-60.0 * 3.14159265358979 / 180.0, 90.0 * 3.14159265358979 / 180.0);
+  // Seated set point: knee 60 deg of flexion, ankle at right angles (docs/model.md, "Clinical
+  // angles").
+  const Vector2<double> q_ref(-60.0 * kRadPerDeg, 90.0 * kRadPerDeg);
   const Reference<Scalar> ref = set_point<Scalar>(q_ref.cast<Scalar>());
   std::mt19937 rng(7u);
   std::uniform_real_distribution<double> angle(-0.05, 0.05);  // [rad], within 3 deg

@@ -450,9 +450,9 @@ void run_control(const ControlArgs& a, std::ostream& out) {
       mean += joint_limits(rom).clamp(src.recording ? src.recording->at(t) : src.sample(t).q);
     }
     mean /= static_cast<double>(n + 1);
-    const control::LqrDesign<double> d = control::design_lqr(believed, mean);
-    if (!d.ok) throw RunFailure("LQR design failed: no stabilizing Riccati solution");
-    s = run(control::Lqr<double>(believed, d.K), safety, csv);
+    const Result<control::LqrDesign<double>> d = control::design_lqr(believed, mean);
+    if (!d.ok()) throw RunFailure("LQR design failed: no stabilizing Riccati solution");
+    s = run(control::Lqr<double>(believed, d.value().K), safety, csv);
   } else {
     throw UsageError("--controller: '" + c +
                      "' is not one of gravity, pd-gravity, computed-torque, lqr");

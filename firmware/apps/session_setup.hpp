@@ -24,7 +24,6 @@ inline constexpr std::uint32_t kTicks = 10000;       ///< 10 s at 1 kHz
 inline constexpr std::uint32_t kTraceEvery = 10;     ///< trace every 10 ms
 inline constexpr std::uint32_t kInjectTick = 3000;   ///< faults injected at t = 3 s (knee fastest)
 inline constexpr std::uint32_t kSettleTicks = 1000;  ///< effort error measured after 1 s
-inline constexpr double kPi = 3.14159265358979323846;
 
 /// Limits the nominal session must meet to exit 0.
 inline constexpr double kMaxRmsKneeError = 0.05;    ///< [rad] (2.9 deg)

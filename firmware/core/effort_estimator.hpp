@@ -40,11 +40,9 @@ class EffortEstimator {
     if (!have_prediction_) return effort_;
     const Vector2<Scalar> dv(qd(0) - x_pred_(1), qd(1) - x_pred_(3));
     const Scalar c2 = cos_theta2_of(x_from_);
-    const DynamicsCoefficients<Scalar>& k = dyn_.coef;
-    const Scalar m11 = k.k1 + k.k2 * c2;
-    const Scalar m12 = k.k3 + k.k4 * c2;
-    const Vector2<Scalar> raw((m11 * dv(0) + m12 * dv(1)) * inv_dt_,
-                              (m12 * dv(0) + k.k5 * dv(1)) * inv_dt_);
+    const Matrix2<Scalar> M = mass_matrix_cos(dyn_.coef, c2);
+    const Vector2<Scalar> raw((M(0, 0) * dv(0) + M(0, 1) * dv(1)) * inv_dt_,
+                              (M(1, 0) * dv(0) + M(1, 1) * dv(1)) * inv_dt_);
     effort_ += alpha_ * (raw - effort_);
     return effort_;
   }

@@ -25,6 +25,7 @@
 #include "core/loop_types.hpp"
 #include "core/velocity_estimator.hpp"
 #include "exoleg/control/session.hpp"
+#include "exoleg/core/constants.hpp"
 
 namespace exoleg::fw {
 
@@ -48,7 +49,7 @@ struct LoopConfig {
 template <class Scalar>
 Scalar lowpass_alpha(const Scalar& fc, const Scalar& dt) noexcept {
   if (!(fc > Scalar(0))) return Scalar(1);
-  const Scalar wdt = Scalar(6.283185307179586) * fc * dt;
+  const Scalar wdt = Scalar(kTwoPi) * fc * dt;
   return wdt / (Scalar(1) + wdt);
 }
 
@@ -96,7 +97,7 @@ class MotorLoop {
       return;
     }
     // The supervisor checked the command; a last guard keeps anything non-finite off a motor.
-    if (!(r.torque(0) - r.torque(0) == Scalar(0) && r.torque(1) - r.torque(1) == Scalar(0))) {
+    if (!all_finite(r.torque)) {
       latch(code(Fault::command_not_finite));
       return;
     }

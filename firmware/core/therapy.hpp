@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "exoleg/control/types.hpp"
+#include "exoleg/core/constants.hpp"
 
 namespace exoleg::fw {
 
@@ -25,7 +26,7 @@ struct KneeSineTherapy {
 
   /// The reference at tick `tick` of period dt [s].
   [[nodiscard]] control::Reference<Scalar> at(std::uint32_t tick, const Scalar& dt) const noexcept {
-    const Scalar w = Scalar(6.283185307179586) * frequency;
+    const Scalar w = Scalar(kTwoPi) * frequency;
     // Period in ticks; a frequency of 0 (or a period beyond 2^31 ticks) means no wrapping.
     const Scalar period_ticks = Scalar(1) / (frequency * dt) + Scalar(0.5);
     const std::uint32_t period = period_ticks >= Scalar(1) && period_ticks < Scalar(2147483648.0)

@@ -9,14 +9,15 @@
 //   exoleg/dynamics/kernel.hpp       the firmware's dynamics kernel and trigonometry policies
 #pragma once
 
-#include "exoleg/core/config.hpp"           // IWYU pragma: export
-#include "exoleg/core/constants.hpp"        // IWYU pragma: export
-#include "exoleg/core/types.hpp"            // IWYU pragma: export
-#include "exoleg/dynamics/dynamics.hpp"     // IWYU pragma: export
-#include "exoleg/linear/analysis.hpp"       // IWYU pragma: export
-#include "exoleg/linear/equilibria.hpp"     // IWYU pragma: export
-#include "exoleg/linear/linearize.hpp"      // IWYU pragma: export
-#include "exoleg/model/anthropometry.hpp"   // IWYU pragma: export
-#include "exoleg/model/clinical.hpp"        // IWYU pragma: export
-#include "exoleg/model/leg_model.hpp"       // IWYU pragma: export
-#include "exoleg/sim/rk4.hpp"               // IWYU pragma: export
+#include "exoleg/core/config.hpp"            // IWYU pragma: export
+#include "exoleg/core/constants.hpp"         // IWYU pragma: export
+#include "exoleg/core/types.hpp"             // IWYU pragma: export
+#include "exoleg/dynamics/coefficients.hpp"  // IWYU pragma: export
+#include "exoleg/dynamics/dynamics.hpp"      // IWYU pragma: export
+#include "exoleg/linear/analysis.hpp"        // IWYU pragma: export
+#include "exoleg/linear/equilibria.hpp"      // IWYU pragma: export
+#include "exoleg/linear/linearize.hpp"       // IWYU pragma: export
+#include "exoleg/model/anthropometry.hpp"    // IWYU pragma: export
+#include "exoleg/model/clinical.hpp"         // IWYU pragma: export
+#include "exoleg/model/leg_model.hpp"        // IWYU pragma: export
+#include "exoleg/sim/rk4.hpp"                // IWYU pragma: export

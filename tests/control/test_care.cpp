@@ -14,22 +14,76 @@ TEST_CASE("Scalar CARE against its closed form", "[care]") {
   // a p + p a - p^2 b^2 / r + q = 0  ->  p = r (a + sqrt(a^2 + b^2 q / r)) / b^2.
   for (const double a : {-2.0, 0.0, 3.0}) {
     const double b = 0.7, q = 5.0, r = 0.3;
-    const CareSolution<double, 1> s =
+    const Result<CareSolution<double, 1>> s =
         solve_care<double, 1, 1>(Eigen::Matrix<double, 1, 1>(a), Eigen::Matrix<double, 1, 1>(b),
                                  Eigen::Matrix<double, 1, 1>(q), Eigen::Matrix<double, 1, 1>(r));
-    REQUIRE(s.ok);
-    CHECK(s.P(0, 0) == Approx(r * (a + std::sqrt(a * a + b * b * q / r)) / (b * b)).epsilon(1e-12));
+    REQUIRE(s.ok());
+    CHECK(s.value().P(0, 0) ==
+          Approx(r * (a + std::sqrt(a * a + b * b * q / r)) / (b * b)).epsilon(1e-12));
   }
 }
 
-TEST_CASE("No stabilizing solution for an unstabilizable pair", "[care]") {
+TEMPLATE_TEST_CASE("No stabilizing solution for an unstabilizable pair", "[care]", float, double) {
+  using S = TestType;
   // An unstable mode (eigenvalue +1) that the input cannot reach.
+  Eigen::Matrix<S, 2, 2> A;
+  A << S(1), S(0), S(0), S(-1);
+  const Eigen::Matrix<S, 2, 1> B(S(0), S(1));
+  const Result<CareSolution<S, 2>> s =
+      solve_care<S, 2, 1>(A, B, Eigen::Matrix<S, 2, 2>::Identity(), Eigen::Matrix<S, 1, 1>(S(1)));
+  REQUIRE(!s.ok());
+  CHECK(s.error().code == Errc::not_stabilizable);
+  CHECK(std::string(s.error().field) == "care");
+  CHECK(to_string(s.error()) ==
+        "care failed: no stabilizing solution (the pair (A, B) is not stabilizable, or a mode on "
+        "the imaginary axis is not observable through Q)");
+}
+
+TEST_CASE("Kleinman's iteration from a gain that is not stabilizing fails with an Error",
+          "[care]") {
+  // A = diag(1, -1), B = [1; 0]: K0 = 0 leaves A - B K0 = A with eigenvalues +1 and -1, which
+  // sum to zero: the first Lyapunov system is singular.
   Eigen::Matrix2d A;
   A << 1, 0, 0, -1;
+  const Eigen::Vector2d B(1, 0);
+  const Result<CareSolution<double, 2>> s = solve_care_kleinman<double, 2, 1>(
+      A, B, Eigen::Matrix2d::Identity(), Eigen::Matrix<double, 1, 1>(1.0),
+      Eigen::Matrix<double, 1, 2>::Zero());
+  REQUIRE(!s.ok());
+  CHECK(s.error().code == Errc::singular);
+  CHECK(to_string(s.error()) == "care_kleinman failed: the linear system is singular");
+  // One iteration is not enough to converge from a stabilizing gain: not_converged, with the
+  // count in the message.
+  const Result<CareSolution<double, 2>> one = solve_care_kleinman<double, 2, 1>(
+      A, B, Eigen::Matrix2d::Identity(), Eigen::Matrix<double, 1, 1>(1.0),
+      Eigen::Matrix<double, 1, 2>(3.0, 0.0), 1);
+  REQUIRE(!one.ok());
+  CHECK(one.error().code == Errc::not_converged);
+  CHECK(to_string(one.error()) ==
+        "care_kleinman failed: the iteration did not converge in 1 iterations");
+}
+
+TEST_CASE("The CARE that does not converge in its iteration budget says so", "[care]") {
+  Eigen::Matrix2d A;
+  A << 0, 1, 2, -1;
   const Eigen::Vector2d B(0, 1);
-  const CareSolution<double, 2> s =
-      solve_care<double, 2, 1>(A, B, Eigen::Matrix2d::Identity(), Eigen::Matrix<double, 1, 1>(1.0));
-  CHECK(!s.ok);
+  const Result<CareSolution<double, 2>> s = solve_care<double, 2, 1>(
+      A, B, Eigen::Matrix2d::Identity(), Eigen::Matrix<double, 1, 1>(1.0), 1);
+  REQUIRE(!s.ok());
+  CHECK(s.error().code == Errc::not_converged);
+  CHECK(s.error().value == 1.0);
+  CHECK(to_string(s.error()) == "care failed: the iteration did not converge in 1 iterations");
+}
+
+TEST_CASE("LQR with a singular input weight reports the CARE's Error", "[care]") {
+  // The CARE needs R^-1 (in B R^-1 B'): with R = 0 it is a singular system.
+  const LegModeld m = make_leg_model<double>(Subject<double>{1.75, 70});
+  LqrWeights<double> w;
+  w.R.setZero();
+  const Result<LqrDesign<double>> d = design_lqr(m, Vector2<double>(-kPi / 2, 0), w);
+  REQUIRE(!d.ok());
+  CHECK(d.error().code == Errc::singular);
+  CHECK(to_string(d.error()) == "care failed: the linear system is singular");
 }
 
 TEMPLATE_TEST_CASE("LQR of the exact linear model: residual, stability, Kleinman", "[care]", float,
@@ -46,8 +100,9 @@ TEMPLATE_TEST_CASE("LQR of the exact linear model: residual, stability, Kleinman
                : from_clinical(ClinicalAngles<double>{deg_to_rad(rnd.uniform(20, 130)),
                                                       deg_to_rad(rnd.uniform(-45, 15))});
     const LegModel<S> m = md.cast<S>();
-    const LqrDesign<S> d = design_lqr(m, Vector2<S>(q0.cast<S>()));
-    REQUIRE(d.ok);
+    const Result<LqrDesign<S>> design = design_lqr(m, Vector2<S>(q0.cast<S>()));
+    REQUIRE(design.ok());
+    const LqrDesign<S>& d = design.value();
     const Matrix4<double> A = d.A.template cast<double>();
     const Matrix42<double> B = d.B.template cast<double>();
     const Matrix4<double> P = d.P.template cast<double>();
@@ -68,10 +123,11 @@ TEMPLATE_TEST_CASE("LQR of the exact linear model: residual, stability, Kleinman
     Eigen::Matrix<double, 2, 4> K0;
     K0 << 1000, 100, 0, 0, 0, 0, 100, 10;
     REQUIRE(Eigen::EigenSolver<Matrix4<double>>(A - B * K0).eigenvalues().real().maxCoeff() < 0);
-    const CareSolution<double, 4> kl = solve_care_kleinman<double, 4, 2>(A, B, w.Q, w.R, K0);
-    REQUIRE(kl.ok);
+    const Result<CareSolution<double, 4>> kl =
+        solve_care_kleinman<double, 4, 2>(A, B, w.Q, w.R, K0);
+    REQUIRE(kl.ok());
     const double agree = std::is_same_v<S, float> ? 1e-3 : 1e-9;
-    CHECK((kl.P - P).norm() <= agree * P.norm());
+    CHECK((kl.value().P - P).norm() <= agree * P.norm());
   }
 }
 
@@ -80,6 +136,14 @@ TEST_CASE("Lyapunov solver against its definition", "[care]") {
   F << -1, 2, 0, 0.5, 0, -3, 1, 0, 0.2, 0, -2, 1, 0, 0, -0.3, -1;
   Matrix4<double> S = Matrix4<double>::Identity();
   S(0, 2) = S(2, 0) = 0.3;
-  const Matrix4<double> X = solve_lyapunov<double, 4>(F, S);
-  CHECK((F.transpose() * X + X * F + S).norm() <= 1e-12);
+  const Result<Matrix4<double>> X = solve_lyapunov<double, 4>(F, S);
+  REQUIRE(X.ok());
+  CHECK((F.transpose() * X.value() + X.value() * F + S).norm() <= 1e-12);
+  // F with eigenvalues +1 and -1 (and -2, -3): lambda_i + lambda_j = 0, singular.
+  Matrix4<double> G = Matrix4<double>::Zero();
+  G.diagonal() << 1, -1, -2, -3;
+  const Result<Matrix4<double>> none = solve_lyapunov<double, 4>(G, S);
+  REQUIRE(!none.ok());
+  CHECK(none.error().code == Errc::singular);
+  CHECK(to_string(none.error()) == "lyapunov failed: the linear system is singular");
 }

@@ -171,11 +171,11 @@ TEMPLATE_TEST_CASE("LQR stabilizes the hanging rest from a 20-degree disturbance
   using S = TestType;
   const LegModel<double> md = subject_model<double>(1.90, 90);
   const Vector2<double> rest(-kPi / 2, 0);
-  const LqrDesign<double> d = design_lqr(md, rest);
-  REQUIRE(d.ok);
+  const Result<LqrDesign<double>> d = design_lqr(md, rest);
+  REQUIRE(d.ok());
   // The design is done in double and the gain cast, as for the firmware.
   const LegModel<S> m = md.cast<S>();
-  Lqr<S> lqr(m, d.K.cast<S>());
+  Lqr<S> lqr(m, d.value().K.cast<S>());
   const S twenty = deg_to_rad(S(20));
   const Vector2<S> rest_s = rest.cast<S>();
   for (const double sign : {1.0, -1.0}) {
@@ -216,7 +216,9 @@ TEST_CASE("The torque limit holds for an unreachable set point, for every contro
   const State<S> x0 = make_state(seated<S>(120, -40), Vector2<S>(Vector2<S>::Zero()));
   PdGravity<S> pd(m);
   ComputedTorque<S> ct(m);
-  Lqr<S> lqr(m, design_lqr(m, seated<S>(90, 0)).K);
+  const Result<LqrDesign<S>> design = design_lqr(m, seated<S>(90, 0));
+  REQUIRE(design.ok());
+  Lqr<S> lqr(m, design.value().K);
   GravityCompensation<S> g(m, true);
   auto ref = [&](S) { return set_point(goal); };
   run(pd, m, x0, ref, 2.0);  // each run CHECKs |tau_i| <= limit_i on every tick

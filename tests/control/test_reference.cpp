@@ -84,7 +84,7 @@ TEMPLATE_TEST_CASE("Minimum jerk: end points, derivatives, peak speed 15/8 D/T",
 
 TEST_CASE("Sinusoid: derivatives against finite differences", "[reference]") {
   Sinusoid<double> s{Vector2<double>(-1.3, 1.6), Vector2<double>(0.3, 0.2),
-                     Vector2<double>(0.25, 0.5), Vector2<double>(-1.5707963, 0.3)};
+                     Vector2<double>(0.25, 0.5), Vector2<double>(-kHalfPi, 0.3)};
   const double h = 1e-5;
   for (const double t : {0.0, 0.37, 1.9, 3.3}) {
     const Vector2<double> fd = (s.sample(t + h).q - s.sample(t - h).q) / (2 * h);
@@ -154,8 +154,7 @@ TEST_CASE("Mirroring follows a recorded master trajectory within its limits", "[
   double worst_follow = 0;
   for (std::size_t k = 0; k < master.size(); ++k) {
     const LimitedReference<double> r = mirror.update(master[k], dt);
-    for (int s = 0; s < 10; ++s)
-      slow += (dt / 10) * 2 * kPi * o.cutoff * (master[k] - slow);
+    for (int s = 0; s < 10; ++s) slow += (dt / 10) * 2 * kPi * o.cutoff * (master[k] - slow);
     CHECK(box.contains(r.ref.q, 1e-12));
     if (k > 0) {
       CHECK(std::abs(r.ref.q(0) - previous(0)) <= o.limits.max_velocity(0) * dt * (1 + 1e-12));

@@ -196,7 +196,7 @@ TEMPLATE_TEST_CASE("Energy: T = 1/2 qd' M qd >= 0 and the hanging rest is the mi
   using S = TestType;
   test::Sampler<S> rnd;
   const LegModel<S> m = test::paper_model<S>();
-  const Vector2<S> rest(S(-1.5707963267948966), S(0));
+  const Vector2<S> rest(S(-kHalfPi), S(0));
   const S v_rest = potential_energy(m, rest);
   // V at rest = -(g1 + g2), the lowest point of both centres of mass.
   const DynamicsCoefficients<S> k = coefficients(m);

@@ -74,3 +74,21 @@ TEST_CASE("Anchored RK4 stages equal fresh trigonometry (double, FastTrig vs Std
     for (int j = 0; j < 4; ++j) REQUIRE(test::near(a(j), b(j), 1e-6));
   }
 }
+
+TEMPLATE_TEST_CASE("DynamicsKernel from base parameters equals the kernel of the model",
+                   "[firmware][kernel]", float, double) {
+  // The firmware's kernel takes the coefficient object: built from identified base parameters
+  // that equal the model's, it must step exactly as the kernel made from the model.
+  using S = TestType;
+  test::Sampler<double> s;
+  const LegModel<S> m = test::paper_model<S>();
+  const Result<DynamicsCoefficients<S>> k = try_make_coefficients(base_parameters(coefficients(m)));
+  REQUIRE(k.ok());
+  const auto from_model = DynamicsKernel<S, FastTrig>::make(m);
+  const auto from_base = DynamicsKernel<S, FastTrig>::make(k.value());
+  for (int i = 0; i < 1000; ++i) {
+    const State<S> x = make_state(s.angles(), s.speeds()).template cast<S>();
+    const Vector2<S> tau = s.torques().template cast<S>();
+    REQUIRE(from_model.rk4_step(x, tau, S(1e-3)) == from_base.rk4_step(x, tau, S(1e-3)));
+  }
+}

@@ -34,7 +34,7 @@ Vector2<double> estimate(const Vector2<double>& patient, int ticks) {
     const Vector2<Scalar> qd = velocity.update(q);
     out = effort.update(qd).template cast<double>();
     // The motor: gravity compensation plus a PD towards a set point that moves slowly.
-    const double target = -1.4 + 0.3 * std::sin(2.0 * 3.14159265358979 * 0.3 * k * dt);
+    const double target = -1.4 + 0.3 * std::sin(kTwoPi * 0.3 * k * dt);
     const Vector2<double> qv = angles(x);
     const Vector2<double> tau =
         gravity(md, qv) +

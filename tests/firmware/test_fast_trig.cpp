@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "exoleg/core/constants.hpp"
 #include "exoleg/dynamics/fast_trig.hpp"
 
 namespace {
@@ -50,7 +51,7 @@ TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 81
   Worst worst;
   const int n = 4000000;
   for (int i = 0; i <= n; ++i) {
-    check_against_double(static_cast<float>(-2 * M_PI + 4 * M_PI * i / n), worst);
+    check_against_double(static_cast<float>(-exoleg::kTwoPi + 2 * exoleg::kTwoPi * i / n), worst);
   }
   std::mt19937 rng(7u);
   std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <complex>
 
-#include "exoleg/linear/analysis.hpp"
 #include "exoleg/exoleg.hpp"
+#include "exoleg/linear/analysis.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
@@ -261,7 +261,7 @@ TEMPLATE_TEST_CASE("Gramians solve the Lyapunov equation and equal the time inte
 TEST_CASE("Gramians are refused for an unstable A", "[analysis]") {
   const LegModeld m = test::paper_model<double>();
   // Upright (both links above the knee), held by its own gravity torque: unstable.
-  const Eigen::Vector2d q(1.5707963267948966, 0.0);
+  const Eigen::Vector2d q(kHalfPi, 0.0);
   const StateSpace<double, 2> up =
       linearize(m, make_state(q, Eigen::Vector2d::Zero().eval()), gravity(m, q));
   const Result<Matrix4<double>> wc = try_controllability_gramian<double, 2>(up.A, up.B);
@@ -287,7 +287,11 @@ TEST_CASE("Lyapunov solve: a known scalar-block case", "[analysis]") {
   // A with eigenvalues +1 and -1: lambda_i + lambda_j = 0, no unique solution.
   Matrix4<double> S = Matrix4<double>::Zero();
   S.diagonal() << 1, -1, -2, -3;
-  CHECK(!try_solve_lyapunov<double>(S, Q).ok());
+  const Result<Matrix4<double>> none = try_solve_lyapunov<double>(S, Q);
+  REQUIRE(!none.ok());
+  CHECK(none.error().code == Errc::singular);
+  CHECK(std::string(none.error().field) == "lyapunov");
+  CHECK(to_string(none.error()) == "lyapunov failed: the linear system is singular");
 }
 
 TEST_CASE("The real embedding gives the singular values and rank of a complex matrix",

@@ -1,11 +1,11 @@
 // Static equilibria: every branch solves G(q) = tau, stability from eig(A) agrees with the
-// gravity stiffness being positive definite, the limit torque m2 lc2 g (docs/model.md, erratum 7), and
-// long damped simulations settle where the equilibria say (and do not when none exists).
+// gravity stiffness being positive definite, the limit torque m2 lc2 g (docs/model.md, erratum 7),
+// and long damped simulations settle where the equilibria say (and do not when none exists).
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "exoleg/linear/equilibria.hpp"
 #include "exoleg/exoleg.hpp"
+#include "exoleg/linear/equilibria.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
@@ -31,10 +31,10 @@ TEMPLATE_TEST_CASE("Every equilibrium branch solves G(q) = tau; stability as the
       const Vector2<S> G = gravity(m, e.angles);
       CHECK(std::abs(G(0) - tau(0)) <= S(10) * test::tol<S>() * (k.g1 + k.g2));
       CHECK(std::abs(G(1) - tau(1)) <= S(10) * test::tol<S>() * (k.g1 + k.g2));
-      CHECK(e.angles(0) > S(-3.14159265));
-      CHECK(e.angles(0) <= S(3.14159266));
-      CHECK(e.angles(1) > S(-3.14159265));
-      CHECK(e.angles(1) <= S(3.14159266));
+      CHECK(e.angles(0) > S(-kPi));
+      CHECK(e.angles(0) <= S(kPi));
+      CHECK(e.angles(1) > S(-kPi));
+      CHECK(e.angles(1) <= S(kPi));
       // Independent criterion: a strict minimum of V(q) - tau.q, i.e. dG/dq positive definite.
       const Matrix2<S> K = gravity_jacobian(m, e.angles);
       const bool minimum = K(0, 0) > S(0) && K.determinant() > S(0);
@@ -60,7 +60,7 @@ TEST_CASE("Zero torque: the four classical equilibria of the double pendulum", "
   const LegModeld m = test::paper_model<double>();
   const Equilibria<double> eq = equilibria(m, Eigen::Vector2d::Zero().eval());
   REQUIRE(eq.count == 4);
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   // Hanging (stable), foot up, all up, shank up / foot down.
   const Eigen::Vector2d expected[4] = {{-pi / 2, 0}, {-pi / 2, pi}, {pi / 2, pi}, {pi / 2, 0}};
   for (int i = 0; i < 4; ++i) {
@@ -73,8 +73,8 @@ TEST_CASE("Zero torque: the four classical equilibria of the double pendulum", "
   CHECK((eq.branch[0].eigenvalues - md.eigenvalues).norm() < 1e-12);
 }
 
-TEMPLATE_TEST_CASE("Limit ankle torque m2 lc2 g (docs/model.md, erratum 7)", "[equilibria][paper]", float,
-                   double) {
+TEMPLATE_TEST_CASE("Limit ankle torque m2 lc2 g (docs/model.md, erratum 7)", "[equilibria][paper]",
+                   float, double) {
   using S = TestType;
   const LegModel<S> m = test::paper_model<S>();
   // m2 lc2 g: the gravity coefficient 2.8373 printed after eq. 25 (test 1), not the paper's

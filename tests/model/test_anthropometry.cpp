@@ -41,7 +41,7 @@ TEMPLATE_TEST_CASE("The cone radii give back the segment mass (eq. 2-3)", "[anth
     const Anthropometry<S> a = anthropometry(s);
     // Frustum volume pi h (R^2 + R r + r^2) / 3 times the density is the segment mass.
     auto mass_of = [&](S h, S R, S r) {
-      return a.density * S(3.14159265358979) * h * (R * R + R * r + r * r) / S(3);
+      return a.density * S(kPi) * h * (R * R + R * r + r * r) / S(3);
     };
     CHECK(mass_of(a.shank.length, a.shank.radius_proximal, a.shank.radius_distal) ==
           Approx(a.shank.segment_mass).epsilon(1e-5));
@@ -54,18 +54,18 @@ TEST_CASE("Eq. 5 against the cylinder and against numerical integration", "[anth
   // a = r/R = 1 is a solid cylinder of radius R: I = m (R^2/4 + h^2/12) (any mechanics text),
   // with R from m = rho pi R^2 h.
   const double m = 3.0, rho = 1050.0, h = 0.4;
-  const double R = std::sqrt(m / (rho * M_PI * h));
+  const double R = std::sqrt(m / (rho * kPi * h));
   CHECK(cone_inertia(m, rho, h, 1.0) == Approx(m * (R * R / 4 + h * h / 12)).epsilon(1e-12));
 
   // A frustum with a = 0.6: integrate thin discs dI = dm (r(z)^2/4 + (z - zc)^2) numerically.
   const double a = 0.6;
-  const double Rr = std::sqrt(3 * m / (rho * M_PI * h * (1 + a + a * a)));  // proximal radius
+  const double Rr = std::sqrt(3 * m / (rho * kPi * h * (1 + a + a * a)));  // proximal radius
   const int n = 200000;
   double mass = 0, first = 0;
   for (int i = 0; i < n; ++i) {
     const double z = (i + 0.5) * h / n;
     const double r = Rr * (1 - (1 - a) * z / h);
-    const double dm = rho * M_PI * r * r * h / n;
+    const double dm = rho * kPi * r * r * h / n;
     mass += dm;
     first += dm * z;
   }
@@ -74,7 +74,7 @@ TEST_CASE("Eq. 5 against the cylinder and against numerical integration", "[anth
   for (int i = 0; i < n; ++i) {
     const double z = (i + 0.5) * h / n;
     const double r = Rr * (1 - (1 - a) * z / h);
-    const double dm = rho * M_PI * r * r * h / n;
+    const double dm = rho * kPi * r * r * h / n;
     inertia += dm * (r * r / 4 + (z - zc) * (z - zc));
   }
   CHECK(mass == Approx(m).epsilon(1e-8));

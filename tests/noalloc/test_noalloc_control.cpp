@@ -5,6 +5,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #include "exoleg/control/control.hpp"
@@ -24,7 +25,10 @@ TEMPLATE_TEST_CASE("Controllers, references, supervisor and session do not alloc
   const long before = g_allocations.load();
   Eigen::internal::set_is_malloc_allowed(false);
   {
-    const LqrDesign<S> d = design_lqr(m, rest);  // includes the CARE (matrix sign function)
+    // Includes the CARE (matrix sign function); from the coefficients, as the firmware would.
+    const Result<LqrDesign<S>> design = design_lqr(coefficients(m), rest);
+    const LqrDesign<S>& d = design.value();
+    if (!design.ok()) sink = std::numeric_limits<S>::quiet_NaN();  // fails the check below
     GravityCompensation<S> g(m, true);
     PdGains<S> gains;
     gains.ki = Vector2<S>(S(10), S(1));

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "exoleg/dynamics/kernel.hpp"
 #include "exoleg/exoleg.hpp"
 
 #include "support/counting_allocator.hpp"
@@ -32,6 +33,18 @@ TEMPLATE_TEST_CASE("Dynamics, Jacobians and RK4 do not allocate", "[noalloc]", f
     x = rk4_step([&m](S, const State<S>& s,
                       const Vector2<S>& u) noexcept { return state_derivative(m, s, u); },
                  S(0), x, tau, S(0.001));
+    // The coefficient path: built from the model and from base parameters, then every
+    // function that takes it, and the kernel's anchored step.
+    const DynamicsCoefficients<S> k = coefficients(m);
+    const Result<DynamicsCoefficients<S>> kb = try_make_coefficients(base_parameters(k));
+    const DynamicsCoefficients<S>& kv = kb.value();
+    const Vector2<S> qdd_k = forward_dynamics(kv, q, qd, tau);
+    const StateJacobians<S> Jk = state_jacobians(kv, x, tau);
+    sink += qdd_k.sum() + inverse_dynamics(kv, q, qd, qdd_k).sum() + Jk.A.sum() +
+            total_energy(kv, q, qd) + gravity(kv, q).sum() + linearize<4>(kv, x, tau).A.sum() +
+            (kb.ok() ? S(0) : S(1e30));
+    const DynamicsKernel<S, FastTrig> kernel = DynamicsKernel<S, FastTrig>::make(kv);
+    sink += kernel.rk4_step(x, tau, S(0.001)).sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_allocations.load();

@@ -15,8 +15,6 @@ using namespace exoleg;
 
 namespace {
 
-constexpr double kHalfPi = 1.5707963267948966;
-
 SimulationProblem<double> release(double t_end, double dt_out) {
   SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
   p.t_end = t_end;
@@ -159,7 +157,7 @@ TEST_CASE("The damped release settles at the hanging rest; constant torques at G
     const State<double> xe = s.trajectory.state.back();
     // A link that went over the top ends a whole number of turns away.
     const Vector2<double> d = angles(xe) - q_eq.value();
-    const double two_pi = 4.0 * kHalfPi;
+    const double two_pi = kTwoPi;
     INFO("tau = " << tau.transpose() << ", settled " << angles(xe).transpose() << ", q* "
                   << q_eq.value().transpose());
     CHECK(std::abs(d(0) - two_pi * std::round(d(0) / two_pi)) < 1e-5);

@@ -139,7 +139,7 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
     if constexpr (std::is_same_v<S, double>) {
       const double e0 = potential_energy(m, q) - tau.dot(q);
       for (int k = 0; k < 8; ++k) {
-        const double a = k * 3.14159265358979 / 4;
+        const double a = k * kPi / 4;
         const Vector2<S> dq(1e-3 * std::cos(a), 1e-3 * std::sin(a));
         CHECK(potential_energy(m, Vector2<S>(q + dq)) - tau.dot(q + dq) > e0);
       }
@@ -148,10 +148,10 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
   // No torque: the hanging rest (docs/model.md, erratum 6).
   const LegModel<S> m = test::paper_model<S>();
   const Vector2<S> rest = try_stable_equilibrium(m, Vector2<S>(Vector2<S>::Zero())).value();
-  CHECK(std::abs(rest(0) + S(1.5707963)) < S(1e-6));
+  CHECK(std::abs(rest(0) + S(kHalfPi)) < S(1e-6));
   CHECK(std::abs(rest(1)) < S(1e-6));
-  // docs/model.md, erratum 7: the largest ankle torque with an equilibrium is m2 lc2 g, about 2.84 N m
-  // for test 1 (2.8373 printed after eq. 25).
+  // docs/model.md, erratum 7: the largest ankle torque with an equilibrium is m2 lc2 g, about 2.84
+  // N m for test 1 (2.8373 printed after eq. 25).
   CHECK(std::abs(coefficients(m).g2 - S(2.8373)) < S(0.0001));
   const Result<Vector2<S>> over = try_stable_equilibrium(m, Vector2<S>(S(0), S(2.85)));
   CHECK(!over.ok());
@@ -169,7 +169,7 @@ TEST_CASE("RK4: the damped release settles at the hanging rest, energy never inc
   const Simulation<double> s = simulate(m, p, Rk4Options<double>{2e-3});
   REQUIRE(s.ok());
   const State<double> x = s.trajectory.state.back();
-  CHECK(std::abs(x(0) + 1.5707963267948966) < 1e-4);
+  CHECK(std::abs(x(0) + kHalfPi) < 1e-4);
   CHECK(std::abs(x(2)) < 1e-4);
   CHECK(std::abs(x(1)) < 1e-4);
   CHECK(std::abs(x(3)) < 1e-4);

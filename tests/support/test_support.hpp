@@ -42,7 +42,7 @@ struct Sampler {
   Scalar uniform(double lo, double hi) {
     return static_cast<Scalar>(std::uniform_real_distribution<double>(lo, hi)(rng));
   }
-  Vector2<Scalar> angles() { return {uniform(-3.14159, 3.14159), uniform(-3.14159, 3.14159)}; }
+  Vector2<Scalar> angles() { return {uniform(-kPi, kPi), uniform(-kPi, kPi)}; }
   Vector2<Scalar> speeds() { return {uniform(-10, 10), uniform(-10, 10)}; }
   Vector2<Scalar> torques() { return {uniform(-15, 15), uniform(-15, 15)}; }
   /// A random subject in the human range, with random hardware.

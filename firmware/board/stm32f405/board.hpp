@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "exoleg/core/constants.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::fw::board {
@@ -30,7 +31,8 @@ struct Stm32Context {
   Vector2<float> zero_angle = Vector2<float>::Zero();  ///< angle at count 0 [rad]
 
   Vector2<float> read_joint_angles() noexcept {
-    constexpr float kRadPerCount = 6.28318530718f / static_cast<float>(kEncoderCountsPerTurn);
+    constexpr float kRadPerCount =
+        static_cast<float>(kTwoPi) / static_cast<float>(kEncoderCountsPerTurn);
     return Vector2<float>(
         zero_angle(0) + kRadPerCount * static_cast<float>(g_encoder_counts.counts[0]),
         zero_angle(1) + kRadPerCount * static_cast<float>(g_encoder_counts.counts[1]));

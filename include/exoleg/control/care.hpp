@@ -17,14 +17,17 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
+#include "exoleg/core/config.hpp"
+#include "exoleg/core/types.hpp"
+
 namespace exoleg::control {
 
-/// Outcome of a Riccati solve. `ok` false means no stabilizing solution was found (e.g. (A, B)
-/// not stabilizable, or no convergence in max_iterations); P is then meaningless.
+/// A stabilizing Riccati solution. The solvers return it in a Result: its Error (field "care"
+/// or "care_kleinman") says why there is none: Errc::not_stabilizable (e.g. (A, B) not
+/// stabilizable), Errc::not_converged (no convergence in max_iterations), Errc::singular.
 template <class Scalar, int N>
 struct CareSolution {
   Eigen::Matrix<Scalar, N, N> P = Eigen::Matrix<Scalar, N, N>::Zero();
-  bool ok = false;
   int iterations = 0;
 };
 
@@ -48,11 +51,11 @@ Eigen::Matrix<Scalar, N, N> care_residual(const Eigen::Matrix<Scalar, N, N>& A,
 /// (least squares by column-pivoting Householder QR), then is symmetrized.
 /// \param[in] Q state weight, symmetric >= 0; R input weight, symmetric > 0
 template <class Scalar, int N, int M>
-CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
-                                   const Eigen::Matrix<Scalar, N, M>& B,
-                                   const Eigen::Matrix<Scalar, N, N>& Q,
-                                   const Eigen::Matrix<Scalar, M, M>& R,
-                                   int max_iterations = 100) noexcept {
+Result<CareSolution<Scalar, N>> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
+                                           const Eigen::Matrix<Scalar, N, M>& B,
+                                           const Eigen::Matrix<Scalar, N, N>& Q,
+                                           const Eigen::Matrix<Scalar, M, M>& R,
+                                           int max_iterations = 100) noexcept {
   using std::abs;
   using std::exp;
   using std::log;
@@ -62,6 +65,7 @@ CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
   CareSolution<Scalar, N> out;
 
   const MatN G = B * R.partialPivLu().solve(B.transpose());
+  if (!all_finite(G)) return detail::computation_error("care", Errc::singular);  // R singular
   Mat2N Z;
   Z.template topLeftCorner<N, N>() = A;
   Z.template topRightCorner<N, N>() = -G;
@@ -78,7 +82,9 @@ CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
     Scalar log_det = Scalar(0);
     for (int i = 0; i < 2 * N; ++i) log_det += log(abs(lu.matrixLU()(i, i)));
     // Singular Z: H has an eigenvalue on the imaginary axis (no stabilizing solution).
-    if (!(log_det > -Eigen::NumTraits<Scalar>::highest())) return out;
+    if (!(log_det > -Eigen::NumTraits<Scalar>::highest())) {
+      return detail::computation_error("care", Errc::not_stabilizable);
+    }
     // Scaling only while far from convergence; plain Newton at the end converges quadratically.
     const Scalar c = k < 10 ? exp(-log_det / Scalar(2 * N)) : Scalar(1);
     const Mat2N Zinv = lu.inverse();
@@ -87,7 +93,9 @@ CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
     const Scalar size = next.cwiseAbs().colwise().sum().maxCoeff();
     Z = next;
     out.iterations = k + 1;
-    if (!(change == change)) return out;
+    if (!is_finite(change)) {
+      return detail::computation_error("care", Errc::not_converged, out.iterations);
+    }
     // Converged, or stagnated at rounding level (float) after getting close.
     if (change <= tol * size || (change <= loose * size && change >= previous_change)) {
       converged = true;
@@ -95,7 +103,7 @@ CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
     }
     previous_change = change;
   }
-  if (!converged) return out;
+  if (!converged) return detail::computation_error("care", Errc::not_converged, out.iterations);
 
   const MatN I = MatN::Identity();
   Eigen::Matrix<Scalar, 2 * N, N> lhs;
@@ -105,19 +113,22 @@ CareSolution<Scalar, N> solve_care(const Eigen::Matrix<Scalar, N, N>& A,
   rhs.template topRows<N>() = -(Z.template topLeftCorner<N, N>() + I);
   rhs.template bottomRows<N>() = -Z.template bottomLeftCorner<N, N>();
   const Eigen::ColPivHouseholderQR<Eigen::Matrix<Scalar, 2 * N, N>> qr(lhs);
-  if (qr.rank() < N) return out;  // no n-dimensional stable subspace: not stabilizable
+  // No n-dimensional stable subspace: not stabilizable.
+  if (qr.rank() < N) return detail::computation_error("care", Errc::not_stabilizable);
   const MatN P = qr.solve(rhs);
   out.P = Scalar(0.5) * (P + P.transpose());
-  out.ok = out.P.allFinite();
+  if (!all_finite(out.P)) return detail::computation_error("care", Errc::singular);
   return out;
 }
 
 /// Solution X of the Lyapunov equation F'X + X F + S = 0 through the Kronecker form
 /// (I (x) F' + F' (x) I) vec(X) = -vec(S) (Horn & Johnson, "Topics in Matrix Analysis", 4.4).
-/// Unique when no two eigenvalues of F sum to zero (e.g. F Hurwitz).
+/// Unique when no two eigenvalues of F sum to zero (e.g. F Hurwitz); otherwise the Kronecker
+/// system is singular and the Error is {Errc::singular, "lyapunov"} (detected by a pivot of
+/// the LU below N^2 eps times the largest).
 template <class Scalar, int N>
-Eigen::Matrix<Scalar, N, N> solve_lyapunov(const Eigen::Matrix<Scalar, N, N>& F,
-                                           const Eigen::Matrix<Scalar, N, N>& S) noexcept {
+Result<Eigen::Matrix<Scalar, N, N>> solve_lyapunov(const Eigen::Matrix<Scalar, N, N>& F,
+                                                   const Eigen::Matrix<Scalar, N, N>& S) noexcept {
   using MatK = Eigen::Matrix<Scalar, N * N, N * N>;
   MatK K = MatK::Zero();
   const Eigen::Matrix<Scalar, N, N> Ft = F.transpose();
@@ -130,11 +141,16 @@ Eigen::Matrix<Scalar, N, N> solve_lyapunov(const Eigen::Matrix<Scalar, N, N>& F,
   }
   Eigen::Matrix<Scalar, N * N, 1> s;
   for (int j = 0; j < N; ++j) s.template segment<N>(j * N) = S.col(j);
-  const Eigen::Matrix<Scalar, N * N, 1> x =
-      K.partialPivLu().solve(Eigen::Matrix<Scalar, N * N, 1>(-s));
+  const Eigen::PartialPivLU<MatK> lu(K);
+  const Eigen::Matrix<Scalar, N * N, 1> pivots = lu.matrixLU().diagonal().cwiseAbs();
+  if (!(pivots.minCoeff() >
+        Scalar(N * N) * Eigen::NumTraits<Scalar>::epsilon() * pivots.maxCoeff())) {
+    return detail::computation_error("lyapunov", Errc::singular);
+  }
+  const Eigen::Matrix<Scalar, N * N, 1> x = lu.solve(Eigen::Matrix<Scalar, N * N, 1>(-s));
   Eigen::Matrix<Scalar, N, N> X;
   for (int j = 0; j < N; ++j) X.col(j) = x.template segment<N>(j * N);
-  return Scalar(0.5) * (X + X.transpose());
+  return Eigen::Matrix<Scalar, N, N>(Scalar(0.5) * (X + X.transpose()));
 }
 
 /// Stabilizing CARE solution by Kleinman's iteration from a stabilizing gain K0 (A - B K0
@@ -142,12 +158,12 @@ Eigen::Matrix<Scalar, N, N> solve_lyapunov(const Eigen::Matrix<Scalar, N, N>& F,
 /// Converges monotonically and quadratically (Kleinman 1968). An independent check of
 /// solve_care.
 template <class Scalar, int N, int M>
-CareSolution<Scalar, N> solve_care_kleinman(const Eigen::Matrix<Scalar, N, N>& A,
-                                            const Eigen::Matrix<Scalar, N, M>& B,
-                                            const Eigen::Matrix<Scalar, N, N>& Q,
-                                            const Eigen::Matrix<Scalar, M, M>& R,
-                                            const Eigen::Matrix<Scalar, M, N>& K0,
-                                            int max_iterations = 50) noexcept {
+Result<CareSolution<Scalar, N>> solve_care_kleinman(const Eigen::Matrix<Scalar, N, N>& A,
+                                                    const Eigen::Matrix<Scalar, N, M>& B,
+                                                    const Eigen::Matrix<Scalar, N, N>& Q,
+                                                    const Eigen::Matrix<Scalar, M, M>& R,
+                                                    const Eigen::Matrix<Scalar, M, N>& K0,
+                                                    int max_iterations = 50) noexcept {
   CareSolution<Scalar, N> out;
   Eigen::Matrix<Scalar, M, N> K = K0;
   Eigen::Matrix<Scalar, N, N> P_prev = Eigen::Matrix<Scalar, N, N>::Zero();
@@ -157,23 +173,27 @@ CareSolution<Scalar, N> solve_care_kleinman(const Eigen::Matrix<Scalar, N, N>& A
   Scalar previous_change = Eigen::NumTraits<Scalar>::highest();
   for (int k = 0; k < max_iterations; ++k) {
     const Eigen::Matrix<Scalar, N, N> F = A - B * K;
-    const Eigen::Matrix<Scalar, N, N> P =
+    const Result<Eigen::Matrix<Scalar, N, N>> lyap =
         solve_lyapunov<Scalar, N>(F, Eigen::Matrix<Scalar, N, N>(Q + K.transpose() * R * K));
+    // A singular Lyapunov system: A - B K has eigenvalues summing to zero (K not stabilizing).
+    if (!lyap.ok()) return detail::computation_error("care_kleinman", Errc::singular);
+    const Eigen::Matrix<Scalar, N, N>& P = lyap.value();
     K = Rlu.solve(B.transpose() * P);
     out.iterations = k + 1;
-    if (!P.allFinite()) return out;
+    if (!all_finite(P)) {
+      return detail::computation_error("care_kleinman", Errc::not_converged, out.iterations);
+    }
     const Scalar change = (P - P_prev).cwiseAbs().maxCoeff();
     P_prev = P;
     const Scalar size = P.cwiseAbs().maxCoeff();
     if (k > 0 &&
         (change <= tol * size || (change <= sqrt(tol) * size && change >= previous_change))) {
       out.P = P;
-      out.ok = true;
       return out;
     }
     previous_change = change;
   }
-  return out;
+  return detail::computation_error("care_kleinman", Errc::not_converged, out.iterations);
 }
 
 }  // namespace exoleg::control

@@ -29,13 +29,13 @@ class GravityCompensation {
  public:
   explicit GravityCompensation(const LegModel<Scalar>& model,
                                bool compensate_friction = false) noexcept
-      : model_(model), friction_(compensate_friction) {}
+      : model_(model), coef_(coefficients(model)), friction_(compensate_friction) {}
 
   /// \param[in] x measured state [rad, rad/s, rad, rad/s]; ref, dt unused
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
                          const Scalar& /*dt*/) noexcept {
-    Vector2<Scalar> tau = gravity(model_, angles(x));
-    if (friction_) tau += friction(model_, velocities(x));
+    Vector2<Scalar> tau = gravity(coef_, angles(x));
+    if (friction_) tau += friction(coef_, velocities(x));
     return saturate(tau, model_.torque_limit);
   }
   void reset() noexcept {}
@@ -43,6 +43,7 @@ class GravityCompensation {
 
  private:
   LegModel<Scalar> model_;
+  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
   bool friction_;
 };
 
@@ -77,7 +78,7 @@ class PdGravity {
  public:
   explicit PdGravity(const LegModel<Scalar>& model,
                      const PdGains<Scalar>& gains = PdGains<Scalar>{}) noexcept
-      : model_(model), gains_(gains) {}
+      : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
   /// \param[in] x measured state; ref reference; dt sample period [s] (used by the integrator)
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
@@ -85,7 +86,7 @@ class PdGravity {
     const Vector2<Scalar> e = ref.q - angles(x);
     const Vector2<Scalar> ed = ref.qd - velocities(x);
     const Vector2<Scalar> base =
-        gravity(model_, angles(x)) + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
+        gravity(coef_, angles(x)) + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
     Command<Scalar> c = saturate(Vector2<Scalar>(base + integral_), model_.torque_limit);
     for (int i = 0; i < 2; ++i) {
       if (!(gains_.ki(i) > Scalar(0))) continue;
@@ -109,6 +110,7 @@ class PdGravity {
 
  private:
   LegModel<Scalar> model_;
+  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
   PdGains<Scalar> gains_;
   Vector2<Scalar> integral_ = Vector2<Scalar>::Zero();  ///< integral term [N m]
 };
@@ -137,7 +139,7 @@ class ComputedTorque {
  public:
   explicit ComputedTorque(const LegModel<Scalar>& model, const ComputedTorqueGains<Scalar>& gains =
                                                              ComputedTorqueGains<Scalar>{}) noexcept
-      : model_(model), gains_(gains) {}
+      : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
                          const Scalar& /*dt*/) noexcept {
@@ -145,7 +147,7 @@ class ComputedTorque {
     const Vector2<Scalar> qd = velocities(x);
     const Vector2<Scalar> v =
         ref.qdd + gains_.kp.cwiseProduct(ref.q - q) + gains_.kd.cwiseProduct(ref.qd - qd);
-    return saturate(inverse_dynamics(model_, q, qd, v), model_.torque_limit);
+    return saturate(inverse_dynamics(coef_, q, qd, v), model_.torque_limit);
   }
   void reset() noexcept {}
   [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
@@ -153,6 +155,7 @@ class ComputedTorque {
 
  private:
   LegModel<Scalar> model_;
+  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
   ComputedTorqueGains<Scalar> gains_;
 };
 

@@ -29,31 +29,40 @@ struct LqrWeights {
 /// An LQR design: the gain and everything it was computed from.
 template <class Scalar>
 struct LqrDesign {
-  Eigen::Matrix<Scalar, 2, 4> K = Eigen::Matrix<Scalar, 2, 4>::Zero();  ///< [N m/rad, N m s/rad]
-  Matrix4<Scalar> P = Matrix4<Scalar>::Zero();                          ///< CARE solution
-  Matrix4<Scalar> A = Matrix4<Scalar>::Zero();                          ///< exact df/dx at (x0, u0)
-  Matrix42<Scalar> B = Matrix42<Scalar>::Zero();                        ///< exact df/du at (x0, u0)
-  State<Scalar> x0 = State<Scalar>::Zero();      ///< operating point (at rest)
-  Vector2<Scalar> u0 = Vector2<Scalar>::Zero();  ///< equilibrium torque G(q0) [N m]
-  bool ok = false;                               ///< false if the CARE had no stabilizing solution
+  Matrix24<Scalar> K = Matrix24<Scalar>::Zero();  ///< [N m/rad, N m s/rad]
+  Matrix4<Scalar> P = Matrix4<Scalar>::Zero();    ///< CARE solution
+  Matrix4<Scalar> A = Matrix4<Scalar>::Zero();    ///< exact df/dx at (x0, u0)
+  Matrix42<Scalar> B = Matrix42<Scalar>::Zero();  ///< exact df/du at (x0, u0)
+  State<Scalar> x0 = State<Scalar>::Zero();       ///< operating point (at rest)
+  Vector2<Scalar> u0 = Vector2<Scalar>::Zero();   ///< equilibrium torque G(q0) [N m]
 };
 
-/// LQR design at the static equilibrium q0 [rad] of the believed model.
+/// LQR design at the static equilibrium q0 [rad] of the believed model, or why there is none:
+/// the CARE's Error (field "care": not_stabilizable, not_converged, singular), or
+/// {Errc::singular, "lqr"} when R is singular (the gain is not finite).
 template <class Scalar>
-LqrDesign<Scalar> design_lqr(const LegModel<Scalar>& model, const Vector2<Scalar>& q0,
-                             const LqrWeights<Scalar>& w = LqrWeights<Scalar>{}) noexcept {
+Result<LqrDesign<Scalar>> design_lqr(const DynamicsCoefficients<Scalar>& k,
+                                     const Vector2<Scalar>& q0,
+                                     const LqrWeights<Scalar>& w = LqrWeights<Scalar>{}) noexcept {
   LqrDesign<Scalar> d;
   d.x0 = make_state(q0, Vector2<Scalar>(Vector2<Scalar>::Zero()));
-  d.u0 = gravity(model, q0);
-  const StateJacobians<Scalar> J = state_jacobians(model, d.x0, d.u0);
+  d.u0 = gravity(k, q0);
+  const StateJacobians<Scalar> J = state_jacobians(k, d.x0, d.u0);
   d.A = J.A;
   d.B = J.B;
-  const CareSolution<Scalar, 4> s = solve_care<Scalar, 4, 2>(d.A, d.B, w.Q, w.R);
-  if (!s.ok) return d;
-  d.P = s.P;
+  const Result<CareSolution<Scalar, 4>> s = solve_care<Scalar, 4, 2>(d.A, d.B, w.Q, w.R);
+  if (!s.ok()) return s.error();
+  d.P = s.value().P;
   d.K = w.R.partialPivLu().solve(d.B.transpose() * d.P);
-  d.ok = d.K.allFinite();
+  if (!all_finite(d.K)) return detail::computation_error("lqr", Errc::singular);
   return d;
+}
+
+/// LQR design at q0 [rad] for a model (computes its coefficients once).
+template <class Scalar>
+Result<LqrDesign<Scalar>> design_lqr(const LegModel<Scalar>& model, const Vector2<Scalar>& q0,
+                                     const LqrWeights<Scalar>& w = LqrWeights<Scalar>{}) noexcept {
+  return design_lqr(coefficients(model), q0, w);
 }
 
 /// The LQR tick (same interface as the controllers of controllers.hpp).
@@ -62,21 +71,22 @@ class Lqr {
  public:
   /// \param[in] model believed model (gravity feedforward, torque limit)
   /// \param[in] K gain [2 x 4] from design_lqr (possibly computed in double and cast)
-  Lqr(const LegModel<Scalar>& model, const Eigen::Matrix<Scalar, 2, 4>& K) noexcept
-      : model_(model), K_(K) {}
+  Lqr(const LegModel<Scalar>& model, const Matrix24<Scalar>& K) noexcept
+      : model_(model), coef_(coefficients(model)), K_(K) {}
 
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
                          const Scalar& /*dt*/) noexcept {
     const State<Scalar> dx = x - ref.state();
-    return saturate(Vector2<Scalar>(gravity(model_, ref.q) - K_ * dx), model_.torque_limit);
+    return saturate(Vector2<Scalar>(gravity(coef_, ref.q) - K_ * dx), model_.torque_limit);
   }
   void reset() noexcept {}
-  [[nodiscard]] const Eigen::Matrix<Scalar, 2, 4>& gain() const noexcept { return K_; }
+  [[nodiscard]] const Matrix24<Scalar>& gain() const noexcept { return K_; }
   [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
 
  private:
   LegModel<Scalar> model_;
-  Eigen::Matrix<Scalar, 2, 4> K_;
+  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
+  Matrix24<Scalar> K_;
 };
 
 }  // namespace exoleg::control

@@ -17,8 +17,8 @@
 
 #include <cstdint>
 
-#include "exoleg/model/clinical.hpp"
 #include "exoleg/control/types.hpp"
+#include "exoleg/model/clinical.hpp"
 
 namespace exoleg::control {
 
@@ -122,7 +122,7 @@ class ReferenceLimiter {
   LimitedReference<Scalar> limit(const Reference<Scalar>& raw, const Scalar& dt) noexcept {
     LimitedReference<Scalar> out;
     out.ref = raw;
-    if (!raw.q.allFinite() || !raw.qd.allFinite() || !raw.qdd.allFinite()) return out;
+    if (!all_finite(raw.q) || !all_finite(raw.qd) || !all_finite(raw.qdd)) return out;
     for (int i = 0; i < 2; ++i) {
       const std::uint8_t range_bit = i == 0 ? kKneeRangeClipped : kAnkleRangeClipped;
       const std::uint8_t speed_bit = i == 0 ? kKneeVelocityClipped : kAnkleVelocityClipped;
@@ -203,7 +203,7 @@ class MirrorReference {
   /// reference. A non-finite sample is passed on as non-finite (the supervisor faults).
   LimitedReference<Scalar> update(const Vector2<Scalar>& master_q, const Scalar& dt) noexcept {
     using std::exp;
-    if (!master_q.allFinite()) {
+    if (!all_finite(master_q)) {
       LimitedReference<Scalar> bad;
       bad.ref.q = master_q;
       return bad;

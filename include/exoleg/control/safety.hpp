@@ -12,8 +12,8 @@
 
 #include <cstdint>
 
-#include "exoleg/model/clinical.hpp"
 #include "exoleg/control/types.hpp"
+#include "exoleg/model/clinical.hpp"
 
 namespace exoleg::control {
 
@@ -119,9 +119,8 @@ class SafetySupervisor {
   /// The safe output at state x: sat(-D qd), or zero if qd is not finite.
   [[nodiscard]] Vector2<Scalar> safe_torque(const State<Scalar>& x) const noexcept {
     const Vector2<Scalar> qd = velocities(x);
-    if (!qd.allFinite()) return Vector2<Scalar>::Zero();
-    return saturate(Vector2<Scalar>(-limits_.safe_damping.cwiseProduct(qd)),
-                             limits_.torque_limit)
+    if (!all_finite(qd)) return Vector2<Scalar>::Zero();
+    return saturate(Vector2<Scalar>(-limits_.safe_damping.cwiseProduct(qd)), limits_.torque_limit)
         .torque;
   }
 
@@ -140,10 +139,10 @@ class SafetySupervisor {
   [[nodiscard]] const SafetyLimits<Scalar>& limits() const noexcept { return limits_; }
 
  private:
-  Fault check(const State<Scalar>& x, const Reference<Scalar>& ref,
-              const Command<Scalar>& cmd, const Scalar& dt) noexcept {
-    if (!x.allFinite()) return Fault::sensor_not_finite;
-    if (!ref.q.allFinite() || !ref.qd.allFinite() || !ref.qdd.allFinite())
+  Fault check(const State<Scalar>& x, const Reference<Scalar>& ref, const Command<Scalar>& cmd,
+              const Scalar& dt) noexcept {
+    if (!all_finite(x)) return Fault::sensor_not_finite;
+    if (!all_finite(ref.q) || !all_finite(ref.qd) || !all_finite(ref.qdd))
       return Fault::reference_not_finite;
     const Vector2<Scalar> q = angles(x);
     const Vector2<Scalar> qd = velocities(x);
@@ -156,7 +155,7 @@ class SafetySupervisor {
       return Fault::knee_overspeed;
     if (qd(1) > limits_.max_velocity(1) || qd(1) < -limits_.max_velocity(1))
       return Fault::ankle_overspeed;
-    if (!cmd.requested.allFinite() || !cmd.torque.allFinite()) return Fault::command_not_finite;
+    if (!all_finite(cmd.requested) || !all_finite(cmd.torque)) return Fault::command_not_finite;
     // Durations: a condition that has held for `time` (to a hundredth of a tick, so that the
     // float sum of dt does not delay the fault by a tick) latches.
     const Scalar slack = Scalar(0.01) * dt;
@@ -171,8 +170,7 @@ class SafetySupervisor {
     }
     if (timed != Fault::none) return timed;
     for (int i = 0; i < 2; ++i) {
-      const bool sat =
-          (cmd.saturated & (i == 0 ? kKneeSaturated : kAnkleSaturated)) != 0;
+      const bool sat = (cmd.saturated & (i == 0 ? kKneeSaturated : kAnkleSaturated)) != 0;
       saturation_timer_(i) =
           (limits_.check_saturation && sat) ? saturation_timer_(i) + dt : Scalar(0);
       if (limits_.check_saturation && sat &&

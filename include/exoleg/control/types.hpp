@@ -63,7 +63,7 @@ Command<Scalar> saturate(const Vector2<Scalar>& requested, const Vector2<Scalar>
   for (int i = 0; i < 2; ++i) {
     const Scalar t = requested(i);
     const std::uint8_t bit = i == 0 ? kKneeSaturated : kAnkleSaturated;
-    if (!(t == t)) {  // NaN (written without <cmath> so it works for any Scalar)
+    if (!is_finite(t)) {  // NaN or infinite: no torque (the supervisor faults on it)
       c.torque(i) = Scalar(0);
       c.saturated = static_cast<std::uint8_t>(c.saturated | bit);
     } else if (t > limit(i)) {

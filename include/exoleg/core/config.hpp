@@ -18,14 +18,19 @@
 
 namespace exoleg {
 
-/// What went wrong with an input. Stable numeric values: firmware reports them as codes.
+/// What went wrong: with an input (1, 2) or in a numerical computation (3-5). Stable numeric
+/// values: firmware reports them as codes.
 enum class Errc : std::uint8_t {
   ok = 0,
-  not_finite = 1,    ///< NaN or infinity where a finite number is required
-  out_of_range = 2,  ///< finite but outside the allowed interval [min, max]
+  not_finite = 1,        ///< NaN or infinity where a finite number is required
+  out_of_range = 2,      ///< finite but outside the allowed interval [min, max]
+  singular = 3,          ///< a linear system of the computation is singular
+  not_converged = 4,     ///< an iteration did not converge (`value`: iterations done)
+  not_stabilizable = 5,  ///< no stabilizing solution exists (e.g. (A, B) not stabilizable)
 };
 
-/// A rejected input: which field, the value it had, and the interval that is allowed.
+/// A rejected input (which field, the value it had, the interval that is allowed) or a failed
+/// computation (`field` names it, e.g. "care", "lyapunov", "lqr"; `code` says why).
 /// Plain data (no strings, no allocation), so it can travel through firmware code.
 struct Error {
   Errc code = Errc::ok;
@@ -73,6 +78,12 @@ constexpr Error check_range(const char* field, const Scalar& value, double min, 
   return Error{};
 }
 
+/// The error of a failed computation `what` ("care", "lyapunov", ...) for a reason `code`
+/// (singular, not_converged with the iterations done, not_stabilizable).
+constexpr Error computation_error(const char* what, Errc code, double value = 0.0) noexcept {
+  return Error{code, what, value, 0.0, 0.0, ""};
+}
+
 }  // namespace detail
 }  // namespace exoleg
 
@@ -82,7 +93,8 @@ constexpr Error check_range(const char* field, const Scalar& value, double min, 
 
 namespace exoleg {
 
-/// One readable line for an error: "height = 3 m is out of range; allowed: [0.5, 2.5] m".
+/// One readable line for an error: "height = 3 m is out of range; allowed: [0.5, 2.5] m", or
+/// for a failed computation "lyapunov failed: the linear system is singular".
 inline std::string to_string(const Error& e) {
   auto num = [](double x) {
     std::string s = std::to_string(x);
@@ -104,11 +116,21 @@ inline std::string to_string(const Error& e) {
              (std::isnan(e.value) ? "nan" : (e.value > 0 ? "inf" : "-inf")) + "); " + allowed;
     case Errc::out_of_range:
       return std::string(e.field) + " = " + num(e.value) + unit + " is out of range; " + allowed;
+    case Errc::singular:
+      return std::string(e.field) + " failed: the linear system is singular";
+    case Errc::not_converged:
+      return std::string(e.field) + " failed: the iteration did not converge" +
+             (e.value > 0 ? " in " + num(e.value) + " iterations" : std::string());
+    case Errc::not_stabilizable:
+      return std::string(e.field) +
+             " failed: no stabilizing solution (the pair (A, B) is not stabilizable, or a mode on "
+             "the imaginary axis is not observable through Q)";
   }
   return "unknown error";
 }
 
-/// Thrown by the desktop API when an input is rejected; carries the plain Error.
+/// Thrown by the desktop API when an input is rejected (or a computation fails); carries the
+/// plain Error.
 class InvalidInput : public std::invalid_argument {
  public:
   explicit InvalidInput(const Error& e) : std::invalid_argument(to_string(e)), error_(e) {}

@@ -20,6 +20,8 @@ template <class Scalar>
 using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
 template <class Scalar>
 using Matrix42 = Eigen::Matrix<Scalar, 4, 2>;
+template <class Scalar>
+using Matrix24 = Eigen::Matrix<Scalar, 2, 4>;
 
 /// The state x = [theta1, omega1, theta2, omega2] [rad, rad/s, rad, rad/s] (paper eq. 21).
 template <class Scalar>

@@ -11,6 +11,11 @@
 // (eq. 11 writes b theta); the Coriolis vector V(1,1) of eq. 20 is replaced by the Lagrangian
 // one; the accelerations solve the 2x2 system instead of eq. 28's element-wise inverse.
 //
+// Every function takes the model's coefficients (coefficients.hpp), computed once; the
+// LegModel overloads compute them and forward. M(q) is built in one place (mass_matrix_cos)
+// and the bias c + G + B qd in one (bias_torque): the forward and inverse dynamics, the
+// Jacobians (linear/linearize.hpp) and the firmware kernel (kernel.hpp) all call those two.
+//
 // Everything here is fixed size, allocation-free and noexcept, templated on the scalar
 // (float, double, and Eigen's AutoDiffScalar).
 #pragma once
@@ -18,73 +23,113 @@
 #include <Eigen/Core>
 
 #include "exoleg/core/types.hpp"
+#include "exoleg/dynamics/coefficients.hpp"
 #include "exoleg/model/leg_model.hpp"
 
 namespace exoleg {
 
-
-/// The constant coefficients of the closed-form dynamics (the numbers after paper eq. 25):
-///   M11 = k1 + k2 cos t2,   M12 = M21 = k3 + k4 cos t2,   M22 = k5,
-///   c   = h sin t2 [-(2 w1 w2 + w2^2), w1^2],
-///   G1  = g1 cos t1 + g2 cos(t1 + t2),   G2 = g2 cos(t1 + t2).
+/// The trigonometry of the joint angles that M(q) and the bias c + G need.
 template <class Scalar>
-struct DynamicsCoefficients {
-  Scalar k1;  ///< I1 + I2 + m1 lc1^2 + m2 (L1^2 + lc2^2) [kg m^2]
-  Scalar k2;  ///< 2 m2 L1 lc2 [kg m^2]
-  Scalar k3;  ///< I2 + m2 lc2^2 [kg m^2]
-  Scalar k4;  ///< m2 L1 lc2 [kg m^2]
-  Scalar k5;  ///< I2 + m2 lc2^2 [kg m^2]
-  Scalar h;   ///< m2 L1 lc2 [kg m^2]
-  Scalar g1;  ///< (m1 lc1 + m2 L1) g [N m]
-  Scalar g2;  ///< m2 lc2 g [N m]
+struct JointTrig {
+  Scalar c1;   ///< cos theta1
+  Scalar s2;   ///< sin theta2
+  Scalar c2;   ///< cos theta2
+  Scalar c12;  ///< cos(theta1 + theta2)
 };
 
-/// Coefficients of M, c and G for a model (the paper's printed numbers after eq. 25 are
-/// k2 = 0.2706, k4 = 0.1353, g1 = 19.0664, g2 = 2.8373 for test 1).
+/// The trigonometry of joint angles q = [theta1, theta2] [rad] through std:: (four calls).
 template <class Scalar>
-DynamicsCoefficients<Scalar> coefficients(const LegModel<Scalar>& m) noexcept {
-  const Scalar L1 = m.shank.length;
-  const Scalar lc1 = m.shank.com;
-  const Scalar lc2 = m.foot.com;
-  const Scalar m1 = m.shank.mass;
-  const Scalar m2 = m.foot.mass;
-  const Scalar I1 = m.shank.inertia;
-  const Scalar I2 = m.foot.inertia;
-  DynamicsCoefficients<Scalar> k{};
-  k.k1 = I1 + I2 + m1 * lc1 * lc1 + m2 * (L1 * L1 + lc2 * lc2);
-  k.k2 = Scalar(2) * m2 * L1 * lc2;
-  k.k3 = I2 + m2 * lc2 * lc2;
-  k.k4 = m2 * L1 * lc2;
-  k.k5 = k.k3;
-  k.h = k.k4;
-  k.g1 = (m1 * lc1 + m2 * L1) * m.gravity;
-  k.g2 = m2 * lc2 * m.gravity;
-  return k;
+JointTrig<Scalar> joint_trig(const Vector2<Scalar>& q) noexcept {
+  using std::cos;
+  using std::sin;
+  return JointTrig<Scalar>{cos(q(0)), sin(q(1)), cos(q(1)), cos(q(0) + q(1))};
 }
 
-/// Joint-space inertia matrix M(q) [kg m^2] (paper eq. 20, M(1,1)..M(2,2)); depends on theta2.
-/// \param[in] q joint angles [theta1, theta2] [rad]
+/// THE inertia matrix M [kg m^2] from cos theta2 (paper eq. 20, M(1,1)..M(2,2); after eq. 25):
+///   M11 = k1 + k2 cos t2,   M12 = M21 = k3 + k4 cos t2,   M22 = k5.
 template <class Scalar>
-Matrix2<Scalar> mass_matrix(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
-  using std::cos;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  const Scalar c2 = cos(q(1));
+Matrix2<Scalar> mass_matrix_cos(const DynamicsCoefficients<Scalar>& k,
+                                const Scalar& cos_theta2) noexcept {
   Matrix2<Scalar> M;
-  M(0, 0) = k.k1 + k.k2 * c2;
-  M(0, 1) = k.k3 + k.k4 * c2;
+  M(0, 0) = k.k1 + k.k2 * cos_theta2;
+  M(0, 1) = k.k3 + k.k4 * cos_theta2;
   M(1, 0) = M(0, 1);
   M(1, 1) = k.k5;
   return M;
+}
+
+/// THE Coriolis/centrifugal torque c = h sin t2 [-(2 w1 w2 + w2^2), w1^2] [N m] from sin theta2
+/// and qd [rad/s] (the Lagrangian one; the paper's V(1,1) of eq. 20 is wrong, docs/model.md,
+/// erratum 2).
+template <class Scalar>
+Vector2<Scalar> coriolis_sin(const DynamicsCoefficients<Scalar>& k, const Scalar& sin_theta2,
+                             const Vector2<Scalar>& qd) noexcept {
+  const Scalar hs = k.h * sin_theta2;
+  return Vector2<Scalar>(-hs * (Scalar(2) * qd(0) * qd(1) + qd(1) * qd(1)), hs * qd(0) * qd(0));
+}
+
+/// THE gravity torque G = [g1 cos t1 + g2 cos(t1 + t2), g2 cos(t1 + t2)] [N m] (paper eq. 20)
+/// from cos theta1 and cos(theta1 + theta2).
+template <class Scalar>
+Vector2<Scalar> gravity_cos(const DynamicsCoefficients<Scalar>& k, const Scalar& cos_theta1,
+                            const Scalar& cos_theta12) noexcept {
+  const Scalar g12 = k.g2 * cos_theta12;
+  return Vector2<Scalar>(k.g1 * cos_theta1 + g12, g12);
+}
+
+/// Viscous friction torque B qd = [b1 w1, b2 w2] [N m] (paper eq. 11 with theta_dot,
+/// docs/model.md, erratum 1).
+template <class Scalar>
+Vector2<Scalar> friction(const DynamicsCoefficients<Scalar>& k,
+                         const Vector2<Scalar>& qd) noexcept {
+  return Vector2<Scalar>(k.b1 * qd(0), k.b2 * qd(1));
+}
+
+/// THE bias torque c(q, qd) + G(q) + B qd [N m] from the joint trigonometry and qd [rad/s]:
+/// what M qdd balances against tau (paper eq. 18-19 with friction). The residual of the forward
+/// dynamics is r = tau - bias.
+template <class Scalar>
+Vector2<Scalar> bias_torque(const DynamicsCoefficients<Scalar>& k, const JointTrig<Scalar>& a,
+                            const Vector2<Scalar>& qd) noexcept {
+  return Vector2<Scalar>(coriolis_sin(k, a.s2, qd) + gravity_cos(k, a.c1, a.c12) + friction(k, qd));
+}
+
+/// Closed-form solve of the symmetric 2x2 system M a = r (Cramer's rule). M is positive
+/// definite for valid coefficients (det M = k5 (k1 - k5) - k4^2 cos^2 t2 > 0, coefficients.hpp;
+/// tested), so no pivoting.
+template <class Scalar>
+Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r) noexcept {
+  const Scalar inv_det = Scalar(1) / (M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0));
+  return Vector2<Scalar>((M(1, 1) * r(0) - M(0, 1) * r(1)) * inv_det,
+                         (M(0, 0) * r(1) - M(1, 0) * r(0)) * inv_det);
+}
+
+/// Forward dynamics qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the joint trigonometry
+/// (paper eq. 26-27, solved as a 2x2 system: eq. 28's element-wise inverse is wrong,
+/// docs/model.md, erratum 3). The one evaluation the library and the firmware kernel share.
+template <class Scalar>
+Vector2<Scalar> forward_dynamics(const DynamicsCoefficients<Scalar>& k, const JointTrig<Scalar>& a,
+                                 const Vector2<Scalar>& qd, const Vector2<Scalar>& tau) noexcept {
+  return solve_mass_matrix(mass_matrix_cos(k, a.c2), Vector2<Scalar>(tau - bias_torque(k, a, qd)));
+}
+
+/// Joint-space inertia matrix M(q) [kg m^2] (paper eq. 20); depends on theta2 only.
+/// \param[in] q joint angles [theta1, theta2] [rad]
+template <class Scalar>
+Matrix2<Scalar> mass_matrix(const DynamicsCoefficients<Scalar>& k,
+                            const Vector2<Scalar>& q) noexcept {
+  using std::cos;
+  return mass_matrix_cos(k, Scalar(cos(q(1))));
 }
 
 /// Coriolis/centrifugal matrix C(q, qd) [kg m^2/s] from the Christoffel symbols of M, so that
 /// c = C qd and Mdot - 2C is skew-symmetric (Spong et al. eq. 6.62).
 /// \param[in] q  joint angles [rad];  \param[in] qd joint velocities [rad/s]
 template <class Scalar>
-Matrix2<Scalar> coriolis_matrix(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Matrix2<Scalar> coriolis_matrix(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                                 const Vector2<Scalar>& qd) noexcept {
   using std::sin;
-  const Scalar hs = coefficients(m).h * sin(q(1));
+  const Scalar hs = k.h * sin(q(1));
   Matrix2<Scalar> C;
   C(0, 0) = -hs * qd(1);
   C(0, 1) = -hs * (qd(0) + qd(1));
@@ -93,105 +138,130 @@ Matrix2<Scalar> coriolis_matrix(const LegModel<Scalar>& m, const Vector2<Scalar>
   return C;
 }
 
-/// Coriolis/centrifugal torque c(q, qd) = C(q, qd) qd [N m] (replaces the paper's V without the
-/// friction term; its V(1,1) of eq. 20 is wrong, docs/model.md, erratum 2):
-///   c = h sin t2 [-(2 w1 w2 + w2^2), w1^2].
+/// Coriolis/centrifugal torque c(q, qd) = C(q, qd) qd [N m] (coriolis_sin).
 template <class Scalar>
-Vector2<Scalar> coriolis(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Vector2<Scalar> coriolis(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                          const Vector2<Scalar>& qd) noexcept {
   using std::sin;
-  const Scalar hs = coefficients(m).h * sin(q(1));
-  return Vector2<Scalar>(-hs * (Scalar(2) * qd(0) * qd(1) + qd(1) * qd(1)), hs * qd(0) * qd(0));
+  return coriolis_sin(k, Scalar(sin(q(1))), qd);
 }
 
-/// Gravity torque G(q) = dV/dq [N m] (paper eq. 20, G(1,1), G(2,1)).
+/// Gravity torque G(q) = dV/dq [N m] (paper eq. 20, G(1,1), G(2,1); gravity_cos).
 template <class Scalar>
-Vector2<Scalar> gravity(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+Vector2<Scalar> gravity(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q) noexcept {
   using std::cos;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  const Scalar g12 = k.g2 * cos(q(0) + q(1));
-  return Vector2<Scalar>(k.g1 * cos(q(0)) + g12, g12);
+  return gravity_cos(k, Scalar(cos(q(0))), Scalar(cos(q(0) + q(1))));
 }
 
-/// Viscous friction torque B qd [N m] (paper eq. 11 with theta_dot, docs/model.md, erratum 1).
-template <class Scalar>
-Vector2<Scalar> friction(const LegModel<Scalar>& m, const Vector2<Scalar>& qd) noexcept {
-  return m.friction.cwiseProduct(qd);
-}
-
-/// Closed-form solve of the symmetric 2x2 system M a = r (Cramer's rule). M is positive
-/// definite for a valid model (det M >= k1 k5 - k3^2 - ... > 0; tested), so no pivoting.
-template <class Scalar>
-Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r) noexcept {
-  const Scalar inv_det = Scalar(1) / (M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0));
-  return Vector2<Scalar>((M(1, 1) * r(0) - M(0, 1) * r(1)) * inv_det,
-                         (M(0, 0) * r(1) - M(1, 0) * r(0)) * inv_det);
-}
-
-/// Forward dynamics qdd = M^-1 (tau - c - G - B qd) [rad/s^2] (paper eq. 26-27, solved as a
-/// 2x2 system: eq. 28's element-wise inverse is wrong, docs/model.md, erratum 3).
+/// Forward dynamics qdd = M^-1 (tau - c - G - B qd) [rad/s^2] (paper eq. 26-27).
 /// \param[in] q joint angles [rad]; qd velocities [rad/s]; tau joint torques [knee, ankle] [N m]
 template <class Scalar>
-Vector2<Scalar> forward_dynamics(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Vector2<Scalar> forward_dynamics(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                                  const Vector2<Scalar>& qd, const Vector2<Scalar>& tau) noexcept {
-  using std::cos;
-  using std::sin;
-  // One evaluation of the trigonometric terms for M, c and G together.
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  const Scalar c2 = cos(q(1));
-  const Scalar s2 = sin(q(1));
-  const Scalar g12 = k.g2 * cos(q(0) + q(1));
-  const Scalar hs = k.h * s2;
-  Matrix2<Scalar> M;
-  M(0, 0) = k.k1 + k.k2 * c2;
-  M(0, 1) = k.k3 + k.k4 * c2;
-  M(1, 0) = M(0, 1);
-  M(1, 1) = k.k5;
-  const Vector2<Scalar> r(tau(0) + hs * (Scalar(2) * qd(0) * qd(1) + qd(1) * qd(1)) -
-                              (k.g1 * cos(q(0)) + g12) - m.friction(0) * qd(0),
-                          tau(1) - hs * qd(0) * qd(0) - g12 - m.friction(1) * qd(1));
-  return solve_mass_matrix(M, r);
+  return forward_dynamics(k, joint_trig(q), qd, tau);
 }
 
 /// Inverse dynamics tau = M qdd + c + G + B qd [N m] (paper eq. 18-19 with friction).
 template <class Scalar>
-Vector2<Scalar> inverse_dynamics(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Vector2<Scalar> inverse_dynamics(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                                  const Vector2<Scalar>& qd, const Vector2<Scalar>& qdd) noexcept {
-  return mass_matrix(m, q) * qdd + coriolis(m, q, qd) + gravity(m, q) + friction(m, qd);
+  const JointTrig<Scalar> a = joint_trig(q);
+  return Vector2<Scalar>(mass_matrix_cos(k, a.c2) * qdd + bias_torque(k, a, qd));
 }
 
 /// Kinetic energy T = 1/2 qd' M(q) qd [J] (paper eq. 12-13).
 template <class Scalar>
-Scalar kinetic_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Scalar kinetic_energy(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                       const Vector2<Scalar>& qd) noexcept {
-  return Scalar(0.5) * qd.dot(mass_matrix(m, q) * qd);
+  return Scalar(0.5) * qd.dot(mass_matrix(k, q) * qd);
 }
 
-/// Potential energy V = g (m1 y1 + m2 y2) [J] (paper eq. 14-15), zero with both links
-/// horizontal at the knee's height (y measured up from the knee).
+/// Potential energy V = g (m1 y1 + m2 y2) = g1 sin t1 + g2 sin(t1 + t2) [J] (paper eq. 14-15),
+/// zero with both links horizontal at the knee's height (y measured up from the knee).
 template <class Scalar>
-Scalar potential_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+Scalar potential_energy(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q) noexcept {
   using std::sin;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
   return k.g1 * sin(q(0)) + k.g2 * sin(q(0) + q(1));
 }
 
 /// Total mechanical energy T + V [J].
 template <class Scalar>
-Scalar total_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+Scalar total_energy(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                     const Vector2<Scalar>& qd) noexcept {
-  return kinetic_energy(m, q, qd) + potential_energy(m, q);
+  return kinetic_energy(k, q, qd) + potential_energy(k, q);
 }
 
 /// State derivative xdot = f(x, u) = [w1, qdd1, w2, qdd2] (paper eq. 21/27).
 /// \param[in] x state [rad, rad/s, rad, rad/s]; u torques [knee, ankle] [N m]
 template <class Scalar>
+State<Scalar> state_derivative(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+                               const Vector2<Scalar>& u) noexcept {
+  return state_rate(x, forward_dynamics(k, angles(x), velocities(x), u));
+}
+
+// The LegModel overloads: the public names of the model, each computing the coefficients once.
+
+/// M(q) [kg m^2] of a model; q [rad].
+template <class Scalar>
+Matrix2<Scalar> mass_matrix(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+  return mass_matrix(coefficients(m), q);
+}
+/// C(q, qd) [kg m^2/s] of a model; q [rad], qd [rad/s].
+template <class Scalar>
+Matrix2<Scalar> coriolis_matrix(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                                const Vector2<Scalar>& qd) noexcept {
+  return coriolis_matrix(coefficients(m), q, qd);
+}
+/// c(q, qd) [N m] of a model; q [rad], qd [rad/s].
+template <class Scalar>
+Vector2<Scalar> coriolis(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                         const Vector2<Scalar>& qd) noexcept {
+  return coriolis(coefficients(m), q, qd);
+}
+/// G(q) [N m] of a model; q [rad].
+template <class Scalar>
+Vector2<Scalar> gravity(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+  return gravity(coefficients(m), q);
+}
+/// B qd [N m] of a model; qd [rad/s].
+template <class Scalar>
+Vector2<Scalar> friction(const LegModel<Scalar>& m, const Vector2<Scalar>& qd) noexcept {
+  return friction(coefficients(m), qd);
+}
+/// qdd [rad/s^2] of a model; q [rad], qd [rad/s], tau [N m].
+template <class Scalar>
+Vector2<Scalar> forward_dynamics(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                                 const Vector2<Scalar>& qd, const Vector2<Scalar>& tau) noexcept {
+  return forward_dynamics(coefficients(m), q, qd, tau);
+}
+/// tau [N m] of a model; q [rad], qd [rad/s], qdd [rad/s^2].
+template <class Scalar>
+Vector2<Scalar> inverse_dynamics(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                                 const Vector2<Scalar>& qd, const Vector2<Scalar>& qdd) noexcept {
+  return inverse_dynamics(coefficients(m), q, qd, qdd);
+}
+/// T [J] of a model; q [rad], qd [rad/s].
+template <class Scalar>
+Scalar kinetic_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                      const Vector2<Scalar>& qd) noexcept {
+  return kinetic_energy(coefficients(m), q, qd);
+}
+/// V [J] of a model; q [rad].
+template <class Scalar>
+Scalar potential_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+  return potential_energy(coefficients(m), q);
+}
+/// T + V [J] of a model; q [rad], qd [rad/s].
+template <class Scalar>
+Scalar total_energy(const LegModel<Scalar>& m, const Vector2<Scalar>& q,
+                    const Vector2<Scalar>& qd) noexcept {
+  return total_energy(coefficients(m), q, qd);
+}
+/// xdot = f(x, u) of a model; x [rad, rad/s, rad, rad/s], u [N m].
+template <class Scalar>
 State<Scalar> state_derivative(const LegModel<Scalar>& m, const State<Scalar>& x,
                                const Vector2<Scalar>& u) noexcept {
-  const Vector2<Scalar> qdd = forward_dynamics(m, angles(x), velocities(x), u);
-  State<Scalar> xd;
-  xd << x(1), qdd(0), x(3), qdd(1);
-  return xd;
+  return state_derivative(coefficients(m), x, u);
 }
 
 }  // namespace exoleg

@@ -2,9 +2,10 @@
 // code that evaluates the model many times per millisecond (the firmware's RK4 prediction).
 //
 // Same equations as dynamics.hpp (paper eq. 18-21 corrected as in docs/model.md, errata 1-3), with
-// two changes of evaluation order only: the coefficients of M, c and G are computed once
+// two changes of evaluation order only: the coefficients (coefficients.hpp) are computed once
 // (`make`), and cos(t1 + t2) comes from the angle-sum identity cos t1 cos t2 - sin t1 sin t2,
-// so one sincos per joint angle is all the trigonometry an evaluation needs. With StdTrig it
+// so one sincos per joint angle is all the trigonometry an evaluation needs. M and the bias
+// come from dynamics.hpp's mass_matrix_cos and bias_torque, as everywhere. With StdTrig it
 // agrees with exoleg::forward_dynamics to rounding (tested); FastTrig is the opt-in fast path.
 #pragma once
 
@@ -25,19 +26,19 @@ namespace exoleg {
 /// Largest |d1| + |d2| [rad] for which an RK4 stage reuses the step's trigonometry.
 inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
 
-/// Invariant: `coef` and `friction` come from one valid LegModel (see `make`).
+/// Invariant: `coef` is valid (from a valid LegModel, or from try_make_coefficients).
 template <class Scalar, class Trig = StdTrig>
 struct DynamicsKernel {
-  DynamicsCoefficients<Scalar> coef{};  ///< k1..k5, h, g1, g2 of the model [kg m^2], [N m]
-  Vector2<Scalar> friction{Vector2<Scalar>::Zero()};  ///< [b1, b2] [N m s/rad]
+  DynamicsCoefficients<Scalar> coef{};  ///< k1..k5, h, g1, g2, b1, b2 [kg m^2], [N m], [N m s/rad]
 
-  /// The kernel of a model (computes its coefficients once).
-  static DynamicsKernel make(const LegModel<Scalar>& m) noexcept {
+  /// The kernel of a set of coefficients.
+  static DynamicsKernel make(const DynamicsCoefficients<Scalar>& k) noexcept {
     DynamicsKernel d;
-    d.coef = coefficients(m);
-    d.friction = m.friction;
+    d.coef = k;
     return d;
   }
+  /// The kernel of a model (computes its coefficients once).
+  static DynamicsKernel make(const LegModel<Scalar>& m) noexcept { return make(coefficients(m)); }
 
   /// sin and cos of both joint angles.
   struct AngleTrig {
@@ -53,21 +54,16 @@ struct DynamicsKernel {
     return a;
   }
 
+  /// What M and the bias need, with cos(t1 + t2) = cos t1 cos t2 - sin t1 sin t2.
+  static JointTrig<Scalar> joint_trig_of(const AngleTrig& a) noexcept {
+    return JointTrig<Scalar>{a.c1, a.s2, a.c2, a.c1 * a.c2 - a.s1 * a.s2};
+  }
+
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the trigonometry of q, qd [rad/s] and
-  /// tau [N m].
+  /// tau [N m]: exoleg::forward_dynamics, the library's one evaluation.
   Vector2<Scalar> forward_dynamics(const AngleTrig& a, const Vector2<Scalar>& qd,
                                    const Vector2<Scalar>& tau) const noexcept {
-    const DynamicsCoefficients<Scalar>& k = coef;
-    const Scalar g12 = k.g2 * (a.c1 * a.c2 - a.s1 * a.s2);  // g2 cos(t1 + t2)
-    const Scalar hs = k.h * a.s2;
-    const Scalar m11 = k.k1 + k.k2 * a.c2;
-    const Scalar m12 = k.k3 + k.k4 * a.c2;
-    const Scalar m22 = k.k5;
-    const Scalar r1 = tau(0) + hs * (Scalar(2) * qd(0) * qd(1) + qd(1) * qd(1)) -
-                      (k.g1 * a.c1 + g12) - friction(0) * qd(0);
-    const Scalar r2 = tau(1) - hs * qd(0) * qd(0) - g12 - friction(1) * qd(1);
-    const Scalar inv_det = Scalar(1) / (m11 * m22 - m12 * m12);
-    return Vector2<Scalar>((m22 * r1 - m12 * r2) * inv_det, (m11 * r2 - m12 * r1) * inv_det);
+    return exoleg::forward_dynamics(coef, joint_trig_of(a), qd, tau);
   }
 
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2]; q [rad], qd [rad/s], tau [N m].
@@ -87,14 +83,15 @@ struct DynamicsKernel {
   /// and sin/cos(theta + d) follow from the angle-sum identity with sin d, cos d from their
   /// Taylor series (|d1| + |d2| <= kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30
   /// rad/s at 1 kHz; beyond, and for non-finite angles, the policy's full sincos). One sincos
-  /// per angle per step instead of four: a float-accurate path, used with FastTrig only.
+  /// per angle per step instead of four: a float-accurate path, used with FastTrig only. The
+  /// first stage, at the step's start, is evaluated here from that one sincos and handed to
+  /// rk4_step_from.
   EXOLEG_FLATTEN State<Scalar> rk4_step(const State<Scalar>& x, const Vector2<Scalar>& u,
                                         const Scalar& h) const noexcept {
     if constexpr (Trig::kAnchoredSteps) {
       const AngleTrig base = trig_of(x(0), x(2));
-      auto f = [this, &base, &x](const Scalar& /*t*/, const State<Scalar>& xs,
-                                 const Vector2<Scalar>& us) noexcept {
-        if (&xs == &x) return derivative(base, xs, us);  // the first stage: the step's start
+      auto later_stage = [this, &base, &x](const Scalar& /*t*/, const State<Scalar>& xs,
+                                           const Vector2<Scalar>& us) noexcept {
         const Scalar d1 = xs(0) - x(0);
         const Scalar d2 = xs(2) - x(2);
         using std::abs;
@@ -106,7 +103,7 @@ struct DynamicsKernel {
         }
         return derivative(trig_of(xs(0), xs(2)), xs, us);
       };
-      return exoleg::rk4_step(f, Scalar(0), x, u, h);
+      return exoleg::rk4_step_from(later_stage, Scalar(0), x, derivative(base, x, u), u, h);
     } else {
       auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs,
                       const Vector2<Scalar>& us) noexcept { return state_derivative(xs, us); };
@@ -117,10 +114,7 @@ struct DynamicsKernel {
  private:
   State<Scalar> derivative(const AngleTrig& a, const State<Scalar>& x,
                            const Vector2<Scalar>& u) const noexcept {
-    const Vector2<Scalar> qdd = forward_dynamics(a, Vector2<Scalar>(x(1), x(3)), u);
-    State<Scalar> xd;
-    xd << x(1), qdd(0), x(3), qdd(1);
-    return xd;
+    return state_rate(x, forward_dynamics(a, velocities(x), u));
   }
 
   /// sin, cos of (theta + d) from s = sin theta, c = cos theta and a small d [rad], with

@@ -9,8 +9,9 @@
 // 4th ed., sec. 2.4.8 and 5.4.1 (numerical rank from the SVD).
 //
 // Everything is fixed size. Eigen's EigenSolver and JacobiSVD on fixed-size matrices, and the
-// fixed 16x16 LU of the Lyapunov solve, do not allocate (tests/noalloc/test_noalloc_linear.cpp). Real scalars only
-// (float, double): eigenvalue and singular-value decompositions are not differentiable here.
+// fixed 16x16 LU of the Lyapunov solve, do not allocate (tests/noalloc/test_noalloc_linear.cpp).
+// Real scalars only (float, double): eigenvalue and singular-value decompositions are not
+// differentiable here.
 #pragma once
 
 #include <Eigen/Eigenvalues>
@@ -246,7 +247,7 @@ std::array<PbhMode<Scalar>, 4> pbh_test(const StateSpace<Scalar, NY>& ss) noexce
 /// when A is stable (Chen sec. 5.4). Written as the 16 x 16 Kronecker system
 /// (I (x) A + A (x) I) vec(X) = -vec(Q) and solved with a full-pivoting LU (fixed size, no
 /// allocation); the result is symmetrized for a symmetric Q.
-/// \return X, or an error (field "lyapunov_singular") when A has eigenvalues summing to ~0.
+/// \return X, or the Error {Errc::singular, "lyapunov"} when A has eigenvalues summing to ~0.
 template <class Scalar>
 Result<Matrix4<Scalar>> try_solve_lyapunov(const Matrix4<Scalar>& A,
                                            const Matrix4<Scalar>& Q) noexcept {
@@ -270,7 +271,7 @@ Result<Matrix4<Scalar>> try_solve_lyapunov(const Matrix4<Scalar>& A,
   // Relative pivot threshold of the LU: the Kronecker sum is singular iff lambda_i + lambda_j
   // = 0 for some pair.
   if (!lu.isInvertible()) {
-    return Error{Errc::out_of_range, "lyapunov_singular", 0.0, 0.0, 0.0, ""};
+    return detail::computation_error("lyapunov", Errc::singular);
   }
   const Vector16 v = lu.solve(q);
   Matrix4<Scalar> X;

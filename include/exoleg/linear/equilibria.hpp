@@ -75,7 +75,7 @@ Scalar wrap_angle(Scalar a) noexcept {
   using std::atan2;
   using std::cos;
   using std::sin;
-  const Scalar pi = Scalar(3.14159265358979323846);
+  const Scalar pi = Scalar(kPi);
   if (a > -pi && a <= pi) return a;
   a = atan2(sin(a), cos(a));
   return a == -pi ? pi : a;

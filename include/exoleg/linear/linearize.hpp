@@ -23,34 +23,28 @@ struct StateJacobians {
 };
 
 /// Analytic A = df/dx and B = df/du of the full nonlinear model at (x, u).
-/// \param[in] x state [rad, rad/s, rad, rad/s]; u torques [N m]
+/// \param[in] k the model's coefficients; x state [rad, rad/s, rad, rad/s]; u torques [N m]
 template <class Scalar>
-StateJacobians<Scalar> state_jacobians(const LegModel<Scalar>& m, const State<Scalar>& x,
-                                       const Vector2<Scalar>& u) noexcept {
-  using std::cos;
+StateJacobians<Scalar> state_jacobians(const DynamicsCoefficients<Scalar>& k,
+                                       const State<Scalar>& x, const Vector2<Scalar>& u) noexcept {
   using std::sin;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
+  const JointTrig<Scalar> a = joint_trig(angles(x));
   const Scalar w1 = x(1);
   const Scalar w2 = x(3);
-  const Scalar c2 = cos(x(2));
-  const Scalar s2 = sin(x(2));
+  const Scalar s2 = a.s2;
   const Scalar s1 = sin(x(0));
   const Scalar g12s = k.g2 * sin(x(0) + x(2));
   const Scalar hs = k.h * s2;
-  const Scalar hc = k.h * c2;
+  const Scalar hc = k.h * a.c2;
 
-  Matrix2<Scalar> M;
-  M(0, 0) = k.k1 + k.k2 * c2;
-  M(0, 1) = k.k3 + k.k4 * c2;
-  M(1, 0) = M(0, 1);
-  M(1, 1) = k.k5;
-  const Vector2<Scalar> qdd = forward_dynamics(m, angles(x), velocities(x), u);
+  const Matrix2<Scalar> M = mass_matrix_cos(k, a.c2);
+  const Vector2<Scalar> qdd = forward_dynamics(k, a, velocities(x), u);
 
   // Columns of dr/dz for z = t1, w1, t2, w2 (r = tau - c - G - B qd).
   const Vector2<Scalar> dr_dt1(k.g1 * s1 + g12s, g12s);
-  const Vector2<Scalar> dr_dw1(hs * Scalar(2) * w2 - m.friction(0), -hs * Scalar(2) * w1);
+  const Vector2<Scalar> dr_dw1(hs * Scalar(2) * w2 - k.b1, -hs * Scalar(2) * w1);
   const Vector2<Scalar> dr_dt2(hc * (Scalar(2) * w1 * w2 + w2 * w2) + g12s, -hc * w1 * w1 + g12s);
-  const Vector2<Scalar> dr_dw2(hs * (Scalar(2) * w1 + Scalar(2) * w2), -m.friction(1));
+  const Vector2<Scalar> dr_dw2(hs * (Scalar(2) * w1 + Scalar(2) * w2), -k.b2);
   // (dM/dt2) qdd, the only configuration dependence of M.
   const Vector2<Scalar> dM_dt2_qdd(-k.k2 * s2 * qdd(0) - k.k4 * s2 * qdd(1), -k.k4 * s2 * qdd(0));
 
@@ -80,14 +74,21 @@ StateJacobians<Scalar> state_jacobians(const LegModel<Scalar>& m, const State<Sc
   return J;
 }
 
+/// A and B of a model at (x, u) (computes its coefficients once).
+template <class Scalar>
+StateJacobians<Scalar> state_jacobians(const LegModel<Scalar>& m, const State<Scalar>& x,
+                                       const Vector2<Scalar>& u) noexcept {
+  return state_jacobians(coefficients(m), x, u);
+}
+
 /// Gravity stiffness dG/dq [N m/rad] at the joint angles q (the Hessian of the potential energy,
 /// paper eq. 14-15, 20): symmetric, and positive definite exactly at the stable static
 /// equilibria (both links hanging below their joints).
 /// \param[in] q joint angles [theta1, theta2] [rad]
 template <class Scalar>
-Matrix2<Scalar> gravity_jacobian(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+Matrix2<Scalar> gravity_jacobian(const DynamicsCoefficients<Scalar>& k,
+                                 const Vector2<Scalar>& q) noexcept {
   using std::sin;
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
   const Scalar g12s = k.g2 * sin(q(0) + q(1));
   Matrix2<Scalar> K;
   K(0, 0) = -k.g1 * sin(q(0)) - g12s;
@@ -95,6 +96,12 @@ Matrix2<Scalar> gravity_jacobian(const LegModel<Scalar>& m, const Vector2<Scalar
   K(1, 0) = -g12s;
   K(1, 1) = -g12s;
   return K;
+}
+
+/// dG/dq [N m/rad] of a model at q [rad].
+template <class Scalar>
+Matrix2<Scalar> gravity_jacobian(const LegModel<Scalar>& m, const Vector2<Scalar>& q) noexcept {
+  return gravity_jacobian(coefficients(m), q);
 }
 
 /// The hanging rest x = [-pi/2, 0, 0, 0] (shank straight down, foot aligned, at rest): the
@@ -148,9 +155,9 @@ using StateSpacef = StateSpace<float, NY>;
 /// coupling M12 that the paper's eq. 24 drops (docs/model.md, erratum 5).
 /// \param[in] x0 operating state [rad, rad/s, rad, rad/s]; u0 operating torque [N m]
 template <int NY = 2, class Scalar>
-StateSpace<Scalar, NY> linearize(const LegModel<Scalar>& m, const State<Scalar>& x0,
+StateSpace<Scalar, NY> linearize(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x0,
                                  const Vector2<Scalar>& u0) noexcept {
-  const StateJacobians<Scalar> J = state_jacobians(m, x0, u0);
+  const StateJacobians<Scalar> J = state_jacobians(k, x0, u0);
   StateSpace<Scalar, NY> ss;
   ss.A = J.A;
   ss.B = J.B;
@@ -158,14 +165,27 @@ StateSpace<Scalar, NY> linearize(const LegModel<Scalar>& m, const State<Scalar>&
   ss.D.setZero();
   ss.x0 = x0;
   ss.u0 = u0;
-  ss.xdot0 = state_derivative(m, x0, u0);
+  ss.xdot0 = state_derivative(k, x0, u0);
   return ss;
+}
+
+/// The exact linearization of a model at (x0, u0) (computes its coefficients once).
+template <int NY = 2, class Scalar>
+StateSpace<Scalar, NY> linearize(const LegModel<Scalar>& m, const State<Scalar>& x0,
+                                 const Vector2<Scalar>& u0) noexcept {
+  return linearize<NY>(coefficients(m), x0, u0);
 }
 
 /// The exact linearization at the hanging rest with zero torque (the paper's operating point).
 template <int NY = 2, class Scalar>
+StateSpace<Scalar, NY> linearize_at_rest(const DynamicsCoefficients<Scalar>& k) noexcept {
+  return linearize<NY>(k, hanging_rest<Scalar>(), Vector2<Scalar>::Zero().eval());
+}
+
+/// The exact linearization of a model at the hanging rest with zero torque.
+template <int NY = 2, class Scalar>
 StateSpace<Scalar, NY> linearize_at_rest(const LegModel<Scalar>& m) noexcept {
-  return linearize<NY>(m, hanging_rest<Scalar>(), Vector2<Scalar>::Zero().eval());
+  return linearize_at_rest<NY>(coefficients(m));
 }
 
 /// The two inertias the paper-style model divides by.
@@ -177,9 +197,15 @@ struct PaperStyleInertia {
 
 /// The model's own M11(0) and M22 (what exoleg's paper-style model uses by default).
 template <class Scalar>
+PaperStyleInertia<Scalar> paper_style_inertia(const DynamicsCoefficients<Scalar>& k) noexcept {
+  const Matrix2<Scalar> M0 = mass_matrix_cos(k, Scalar(1));  // M at theta2 = 0
+  return PaperStyleInertia<Scalar>{M0(0, 0), M0(1, 1)};
+}
+
+/// M11(0) and M22 [kg m^2] of a model.
+template <class Scalar>
 PaperStyleInertia<Scalar> paper_style_inertia(const LegModel<Scalar>& m) noexcept {
-  const DynamicsCoefficients<Scalar> k = coefficients(m);
-  return PaperStyleInertia<Scalar>{k.k1 + k.k2, k.k5};
+  return paper_style_inertia(coefficients(m));
 }
 
 /// The PAPER-STYLE approximation of eq. 24 / eq. 31 at the hanging rest, offered only to
@@ -191,20 +217,20 @@ PaperStyleInertia<Scalar> paper_style_inertia(const LegModel<Scalar>& m) noexcep
 /// \param[in] inertia the M11(0) and M22 to divide by (pass the paper's 1.0839 to reproduce
 ///            eq. 31's row 2; the default is the model's own, paper_style_inertia(m))
 template <int NY = 2, class Scalar>
-StateSpace<Scalar, NY> paper_style_state_space(const LegModel<Scalar>& m,
+StateSpace<Scalar, NY> paper_style_state_space(const DynamicsCoefficients<Scalar>& k,
                                                const PaperStyleInertia<Scalar>& inertia) noexcept {
   const State<Scalar> x0 = hanging_rest<Scalar>();
-  const Matrix2<Scalar> K = gravity_jacobian(m, angles(x0));
+  const Matrix2<Scalar> K = gravity_jacobian(k, angles(x0));
   StateSpace<Scalar, NY> ss;
   ss.A.setZero();
   ss.A(0, 1) = Scalar(1);
   ss.A(2, 3) = Scalar(1);
   ss.A(1, 0) = -K(0, 0) / inertia.m11_at_zero;
-  ss.A(1, 1) = -m.friction(0) / inertia.m11_at_zero;
+  ss.A(1, 1) = -k.b1 / inertia.m11_at_zero;
   ss.A(1, 2) = -K(0, 1) / inertia.m11_at_zero;
   ss.A(3, 0) = -K(1, 0) / inertia.m22;
   ss.A(3, 2) = -K(1, 1) / inertia.m22;
-  ss.A(3, 3) = -m.friction(1) / inertia.m22;
+  ss.A(3, 3) = -k.b2 / inertia.m22;
   ss.B.setZero();
   ss.B(1, 0) = Scalar(1) / inertia.m11_at_zero;
   ss.B(3, 1) = Scalar(1) / inertia.m22;
@@ -216,10 +242,23 @@ StateSpace<Scalar, NY> paper_style_state_space(const LegModel<Scalar>& m,
   return ss;
 }
 
+/// The paper-style model of a LegModel with the given inertias.
+template <int NY = 2, class Scalar>
+StateSpace<Scalar, NY> paper_style_state_space(const LegModel<Scalar>& m,
+                                               const PaperStyleInertia<Scalar>& inertia) noexcept {
+  return paper_style_state_space<NY>(coefficients(m), inertia);
+}
+
+/// The paper-style model with the coefficients' own M11(0) and M22.
+template <int NY = 2, class Scalar>
+StateSpace<Scalar, NY> paper_style_state_space(const DynamicsCoefficients<Scalar>& k) noexcept {
+  return paper_style_state_space<NY>(k, paper_style_inertia(k));
+}
+
 /// The paper-style model with the model's own M11(0) and M22.
 template <int NY = 2, class Scalar>
 StateSpace<Scalar, NY> paper_style_state_space(const LegModel<Scalar>& m) noexcept {
-  return paper_style_state_space<NY>(m, paper_style_inertia(m));
+  return paper_style_state_space<NY>(coefficients(m));
 }
 
 /// Right-hand side of the linear model in deviation coordinates, d(dx)/dt = xdot0 + A dx + B du,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/constants.hpp"
 
 namespace exoleg {
 
@@ -81,7 +82,7 @@ template <class Scalar>
 Scalar cone_distal_radius(const Scalar& m, const Scalar& rho, const Scalar& h,
                           const Scalar& k) noexcept {
   using std::sqrt;
-  const auto pi = Scalar(3.14159265358979323846);
+  const auto pi = Scalar(kPi);
   return sqrt(Scalar(3) * m / (rho * pi * h * (Scalar(1) + k + k * k)));
 }
 
@@ -92,7 +93,7 @@ Scalar cone_distal_radius(const Scalar& m, const Scalar& rho, const Scalar& h,
 /// The paper uses the link mass (segment plus hardware) for m, as exoleg does.
 template <class Scalar>
 Scalar cone_inertia(const Scalar& m, const Scalar& rho, const Scalar& h, const Scalar& a) noexcept {
-  const auto pi = Scalar(3.14159265358979323846);
+  const auto pi = Scalar(kPi);
   const Scalar a2 = a * a;
   const Scalar a3 = a2 * a;
   const Scalar a4 = a3 * a;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "exoleg/core/types.hpp"
 #include "exoleg/model/anthropometry.hpp"
 
 namespace exoleg {
@@ -44,13 +45,11 @@ struct Link {
 /// caller's responsibility (`validate(model)` checks it).
 template <class Scalar>
 struct LegModel {
-  using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-
-  Link<Scalar> shank;    ///< link 1
-  Link<Scalar> foot;     ///< link 2
-  Vector2 friction;      ///< viscous friction [b1, b2] [N m s/rad]
-  Scalar gravity;        ///< g [m/s^2]
-  Vector2 torque_limit;  ///< peak motor torque [knee, ankle] [N m]
+  Link<Scalar> shank;                    ///< link 1
+  Link<Scalar> foot;                     ///< link 2
+  exoleg::Vector2<Scalar> friction;      ///< viscous friction [b1, b2] [N m s/rad]
+  Scalar gravity;                        ///< g [m/s^2]
+  exoleg::Vector2<Scalar> torque_limit;  ///< peak motor torque [knee, ankle] [N m]
 
   /// The same model in another scalar type (e.g. double -> float for the firmware).
   template <class Other>
@@ -72,23 +71,33 @@ struct LegModel {
 using LegModeld = LegModel<double>;
 using LegModelf = LegModel<float>;
 
+namespace detail {
+
+/// The checks a LegModel and its ModelOptions share: friction [N m s/rad] in [0, kMaxFriction],
+/// gravity [m/s^2] in [0, kMaxGravity], torque limits [N m] in (0, kMaxTorqueLimit].
+template <class Scalar>
+Error validate_loads(const Scalar& friction_knee, const Scalar& friction_ankle,
+                     const Scalar& gravity, const Scalar& torque_limit_knee,
+                     const Scalar& torque_limit_ankle) noexcept {
+  if (Error e = check_range("friction_knee", friction_knee, 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e = check_range("friction_ankle", friction_ankle, 0.0, kMaxFriction, "N m s/rad"))
+    return e;
+  if (Error e = check_range("gravity", gravity, 0.0, kMaxGravity, "m/s^2")) return e;
+  // A torque limit of exactly 0 would make every controller output zero: require > 0.
+  if (Error e = check_range("torque_limit_knee", torque_limit_knee, 1e-9, kMaxTorqueLimit, "N m"))
+    return e;
+  return check_range("torque_limit_ankle", torque_limit_ankle, 1e-9, kMaxTorqueLimit, "N m");
+}
+
+}  // namespace detail
+
 /// Checks model options; a default (falsy) Error when valid.
 template <class Scalar>
 Error validate(const ModelOptions<Scalar>& o) noexcept {
   if (Error e = validate(o.hardware)) return e;
-  if (Error e =
-          detail::check_range("friction_knee", o.friction_knee, 0.0, kMaxFriction, "N m s/rad"))
-    return e;
-  if (Error e =
-          detail::check_range("friction_ankle", o.friction_ankle, 0.0, kMaxFriction, "N m s/rad"))
-    return e;
-  if (Error e = detail::check_range("gravity", o.gravity, 0.0, kMaxGravity, "m/s^2")) return e;
-  // A torque limit of exactly 0 would make every controller output zero: require > 0.
-  if (Error e = detail::check_range("torque_limit_knee", o.torque_limit_knee, 1e-9, kMaxTorqueLimit,
-                                    "N m"))
-    return e;
-  return detail::check_range("torque_limit_ankle", o.torque_limit_ankle, 1e-9, kMaxTorqueLimit,
-                             "N m");
+  return detail::validate_loads(o.friction_knee, o.friction_ankle, o.gravity, o.torque_limit_knee,
+                                o.torque_limit_ankle);
 }
 
 /// Checks the class invariant of a model built by hand.
@@ -105,16 +114,8 @@ Error validate(const LegModel<Scalar>& m) noexcept {
       return e;
     if (Error e = detail::check_range(names[i][3], l.inertia, 0.0, 1000.0, "kg m^2")) return e;
   }
-  if (Error e = detail::check_range("friction_knee", m.friction(0), 0.0, kMaxFriction, "N m s/rad"))
-    return e;
-  if (Error e =
-          detail::check_range("friction_ankle", m.friction(1), 0.0, kMaxFriction, "N m s/rad"))
-    return e;
-  if (Error e = detail::check_range("gravity", m.gravity, 0.0, kMaxGravity, "m/s^2")) return e;
-  if (Error e =
-          detail::check_range("torque_limit_knee", m.torque_limit(0), 1e-9, kMaxTorqueLimit, "N m"))
-    return e;
-  return detail::check_range("torque_limit_ankle", m.torque_limit(1), 1e-9, kMaxTorqueLimit, "N m");
+  return detail::validate_loads(m.friction(0), m.friction(1), m.gravity, m.torque_limit(0),
+                                m.torque_limit(1));
 }
 
 /// The model of given segment parameters (the hardware in `a` is already in the link masses).

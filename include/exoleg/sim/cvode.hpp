@@ -141,7 +141,7 @@ inline int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noe
   const State<double> x = state_of(y);
   Vector2<double> tau;
   if (!guarded_torque_call(ud, [&] { tau = ud->torque->at(t, x); })) return -1;
-  if (!std::isfinite(tau(0)) || !std::isfinite(tau(1))) {
+  if (!all_finite(tau)) {
     ud->callback_error = "the torque law returned a non-finite torque at t = " + seconds_text(t);
     return -1;
   }
@@ -195,7 +195,7 @@ inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac
     }
   });
   if (!ok) return -1;
-  if (!A.allFinite()) return 1;
+  if (!all_finite(A)) return 1;
   for (sunindextype j = 0; j < 4; ++j) {
     realtype* column = SUNDenseMatrix_Column(jac, j);
     for (sunindextype i = 0; i < 4; ++i) column[i] = A(static_cast<int>(i), static_cast<int>(j));

@@ -7,6 +7,19 @@
 
 namespace exoleg {
 
+/// One RK4 step given its first stage k1 = f(t, x, u), already evaluated (a caller that gets
+/// it cheaper than f, e.g. DynamicsKernel's anchored trigonometry); f is evaluated for the
+/// three later stages only. Same arguments as rk4_step.
+template <class Scalar, class StateT, class InputT, class F>
+StateT rk4_step_from(F&& f, const Scalar& t, const StateT& x, const StateT& k1, const InputT& u,
+                     const Scalar& h) noexcept(noexcept(f(t, x, u))) {
+  const Scalar half = h * Scalar(0.5);
+  const StateT k2 = f(t + half, StateT(x + half * k1), u);
+  const StateT k3 = f(t + half, StateT(x + half * k2), u);
+  const StateT k4 = f(t + h, StateT(x + h * k3), u);
+  return StateT(x + (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4));
+}
+
 /// One RK4 step of xdot = f(t, x, u) with the input u held constant over the step (zero-order
 /// hold, as a motor controller applies it).
 /// \param[in] f  callable f(t, x, u) returning dx/dt (same type as x); must be noexcept in
@@ -17,12 +30,7 @@ namespace exoleg {
 template <class Scalar, class StateT, class InputT, class F>
 StateT rk4_step(F&& f, const Scalar& t, const StateT& x, const InputT& u,
                 const Scalar& h) noexcept(noexcept(f(t, x, u))) {
-  const Scalar half = h * Scalar(0.5);
-  const StateT k1 = f(t, x, u);
-  const StateT k2 = f(t + half, StateT(x + half * k1), u);
-  const StateT k3 = f(t + half, StateT(x + half * k2), u);
-  const StateT k4 = f(t + h, StateT(x + h * k3), u);
-  return StateT(x + (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4));
+  return rk4_step_from(f, t, x, StateT(f(t, x, u)), u, h);
 }
 
 /// `steps` RK4 steps of size h from (t, x) with u held; returns the final state.

@@ -22,13 +22,10 @@
 
 #include "exoleg/core/config.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
-#include "exoleg/sim/rk4.hpp"
 #include "exoleg/linear/linearize.hpp"
+#include "exoleg/sim/rk4.hpp"
 
 namespace exoleg {
-
-template <class Scalar>
-using Matrix24 = Eigen::Matrix<Scalar, 2, 4>;
 
 /// A torque law tau(t, x) [N m] of time [s] and state [rad, rad/s, rad, rad/s].
 template <class Scalar>
@@ -161,12 +158,6 @@ void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const 
   out.state.push_back(x);
   out.torque.push_back(tau);
   out.energy.push_back(total_energy(m, angles(x), velocities(x)));
-}
-
-template <class Scalar>
-bool all_finite(const State<Scalar>& x) noexcept {
-  using std::isfinite;
-  return isfinite(x(0)) && isfinite(x(1)) && isfinite(x(2)) && isfinite(x(3));
 }
 
 }  // namespace detail
@@ -315,7 +306,7 @@ Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative&
       }
       sim.stats.steps += n;
       sim.stats.last_step = static_cast<double>(h);
-      if (!detail::all_finite(next)) {
+      if (!all_finite(next)) {
         sim.status = SimulationStatus::integrator_failure;
         sim.failure.flag = -1;
         sim.failure.flag_name = "RK4_NONFINITE_STATE";
