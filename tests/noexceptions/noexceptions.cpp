@@ -35,6 +35,18 @@ int main() {
   const auto bad_g = exoleg::try_make_leg_model(Subject<float>{1.7f, 65.0f}, o);
   check(!bad_g.ok() && std::strcmp(bad_g.error().field, "gravity") == 0, "bad gravity rejected");
 
+  // The coefficient object from base parameters: valid ones round-trip, inconsistent ones
+  // are rejected with the parameter's name (a foot inertia k5 above the total k1).
+  const auto back = exoleg::try_make_coefficients(exoleg::base_parameters(k));
+  check(back.ok() && back.value().k2 == k.k2 && back.value().b1 == k.b1,
+        "base parameters round-trip to the same coefficients");
+  exoleg::BaseParameters<float> p = exoleg::base_parameters(k);
+  p.k5 = p.k1 * 2.0f;
+  const auto bad_k = exoleg::try_make_coefficients(p);
+  check(!bad_k.ok() && std::strcmp(bad_k.error().field, "k1") == 0 &&
+            bad_k.error().code == exoleg::Errc::out_of_range,
+        "k1 <= k5 is rejected, naming k1");
+
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

@@ -34,12 +34,14 @@ S run_session(const C& controller, const LegModel<S>& m) noexcept {
 
 template <class S>
 S all(const LegModel<S>& m) noexcept {
-  const LqrDesign<S> d = design_lqr(m, Vector2<S>(-S(1.5), S(1.5)));
-  const CareSolution<S, 4> k =
+  const Result<LqrDesign<S>> design = design_lqr(coefficients(m), Vector2<S>(-S(1.5), S(1.5)));
+  const LqrDesign<S>& d = design.value();
+  const Result<CareSolution<S, 4>> k =
       solve_care_kleinman<S, 4, 2>(d.A, d.B, LqrWeights<S>{}.Q, LqrWeights<S>{}.R, d.K);
+  const S failed = (design.ok() ? S(0) : S(1)) + (k.ok() ? S(0) : S(1));
   return run_session(GravityCompensation<S>(m, true), m) + run_session(PdGravity<S>(m), m) +
-         run_session(ComputedTorque<S>(m), m) + run_session(Lqr<S>(m, d.K), m) + k.P.sum() +
-         S(validate(RangeOfMotion<S>{}) ? 1 : 0) + to_clinical(angles(d.x0)).knee_flexion;
+         run_session(ComputedTorque<S>(m), m) + run_session(Lqr<S>(m, d.K), m) + k.value().P.sum() +
+         failed + S(validate(RangeOfMotion<S>{}) ? 1 : 0) + to_clinical(angles(d.x0)).knee_flexion;
 }
 
 }  // namespace
