@@ -199,10 +199,10 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   } else if (c == "computed-torque") {
     s = run(control::ComputedTorque<double>(believed), safety);
   } else {  // lqr (CLI::IsMember checked the name)
-    const control::LqrDesign<double> d =
+    const Result<control::LqrDesign<double>> d =
         control::design_lqr(believed, mean_reference(src, joint_limits(rom), a.t_end, ticks));
-    if (!d.ok) throw RunFailure("LQR design failed: no stabilizing Riccati solution");
-    s = run(control::Lqr<double>(believed, d.K), safety);
+    if (!d.ok()) throw RunFailure("LQR design failed: " + to_string(d.error()));
+    s = run(control::Lqr<double>(believed, d.value().K), safety);
   }
 
   // The whole CSV exists in memory before anything is written: no half-written file.

@@ -178,7 +178,7 @@ ReferenceSource parse_reference(const std::string& spec_in) {
     // flexion = knee + amp cos(w t): theta1 = -flexion, so a negative knee amplitude.
     s.amplitude = Eigen::Vector2d(-deg_to_rad(knee_amp), deg_to_rad(ankle_amp));
     s.frequency = Eigen::Vector2d::Constant(1 / period);
-    s.phase = Eigen::Vector2d::Constant(kPi / 2);
+    s.phase = Eigen::Vector2d::Constant(kHalfPi);
     src.sample = [s](double t) { return s.sample(t); };
   } else if (kind == "minjerk") {
     const Params p = parse_params(

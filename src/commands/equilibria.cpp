@@ -65,7 +65,7 @@ void add_equilibria_command(CLI::App& app, Action& action) {
         out << j.dump(2) << "\n";
         return;
       }
-      const double deg = 180.0 / 3.14159265358979323846;
+      const double deg = kDegPerRad;
       out << std::setprecision(6);
       out << "torque [tau1 tau2] = " << tau.transpose() << " N m\n";
       out << eq.count << " static equilibria G(q) = tau (angles in (-180, 180] deg):\n";

@@ -3,6 +3,7 @@
 // output file).
 #include <catch2/catch.hpp>
 
+#include "exoleg/core/constants.hpp"
 #include "support/cli_runner.hpp"
 
 #ifdef EXOLEG_CLI_PATH
@@ -69,7 +70,7 @@ TEST_CASE("exoleg control: every controller runs its default session", "[cli][co
     CHECK(r.err.find("RMS tracking error") != std::string::npos);
     CHECK(r.err.find("faults: none") != std::string::npos);
     // The tracking controllers follow the default sine to better than 1 deg.
-    if (std::string(c) != "gravity") CHECK(worst_error <= 3.14159 / 180);
+    if (std::string(c) != "gravity") CHECK(worst_error <= exoleg::kRadPerDeg);
   }
 }
 
@@ -88,8 +89,8 @@ TEST_CASE("exoleg control: mirroring a recorded master (model and clinical colum
       const double t = 0.01 * k;
       const double knee = 80 + 10 * std::sin(2 * t);
       const double ankle = 5 * std::sin(2 * t);
-      m << t << "," << -knee * 3.14159265358979 / 180 << ","
-        << (90 + ankle) * 3.14159265358979 / 180 << "\n";
+      m << t << "," << -knee * exoleg::kRadPerDeg << ","
+        << (90 + ankle) * exoleg::kRadPerDeg << "\n";
       c << t << "," << knee << "," << ankle << "\n";
     }
   }

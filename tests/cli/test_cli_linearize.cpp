@@ -78,7 +78,7 @@ TEST_CASE("linearize --json: keys and the exact model at the hanging rest", "[cl
   CHECK((matrix<4, 2>(j["B"]) - ss.B).norm() <= 1e-12 * ss.B.norm());
   CHECK(matrix<2, 4>(j["C"]) == ss.C);
   CHECK(matrix<2, 2>(j["D"]).isZero());
-  CHECK(j["operating_point"]["state"][0].get<double>() == Approx(-1.5707963267948966));
+  CHECK(j["operating_point"]["state"][0].get<double>() == Approx(-exoleg::kHalfPi));
   REQUIRE(j["eigenvalues"].size() == 4);
   for (const auto& e : j["eigenvalues"]) {
     CHECK(keys(e) == std::set<std::string>{"re", "im"});
