@@ -14,7 +14,16 @@ include(cmake/ccache.cmake)
 # project that adds exoleg with add_subdirectory or FetchContent builds none of them.
 option(EXOLEG_DEVELOPER_MODE "Build exoleg's tests, benchmarks and tools" OFF)
 option(EXOLEG_BUILD_TOOLS "Build the exoleg command-line tool" ${PROJECT_IS_TOP_LEVEL})
-option(EXOLEG_WITH_SUNDIALS "Provide the exoleg::cvode component (SUNDIALS CVODE backend)" OFF)
+# The CVODE backend is on when SUNDIALS 6.4 is found (a plain `cmake -S . -B build` gets the
+# whole tool), off otherwise; -DEXOLEG_WITH_SUNDIALS=ON/OFF decides explicitly.
+if(NOT DEFINED EXOLEG_WITH_SUNDIALS)
+  find_package(SUNDIALS 6.4 CONFIG QUIET)
+  set(EXOLEG_SUNDIALS_DEFAULT "${SUNDIALS_FOUND}")
+else()
+  set(EXOLEG_SUNDIALS_DEFAULT OFF)
+endif()
+option(EXOLEG_WITH_SUNDIALS "Provide the exoleg::cvode component (SUNDIALS CVODE backend)"
+       ${EXOLEG_SUNDIALS_DEFAULT})
 option(EXOLEG_INSTALL "Generate install rules" ${PROJECT_IS_TOP_LEVEL})
 option(EXOLEG_BUILD_FIRMWARE "Build the STM32F405 firmware images (cross toolchain only)" OFF)
 

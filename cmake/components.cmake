@@ -3,8 +3,8 @@
 #
 # exoleg::cvode: the SUNDIALS CVODE backend of simulate() (include/exoleg/sim/cvode.hpp),
 # header-only like the rest, linking SUNDIALS 6.4's CVODE, serial vector, dense matrix and dense
-# linear solver. Off unless EXOLEG_WITH_SUNDIALS (the dev and release presets turn it on); the
-# core package configures, builds and installs without SUNDIALS.
+# linear solver. With EXOLEG_WITH_SUNDIALS (by default when SUNDIALS is found; the dev and release
+# presets require it); the core package configures, builds and installs without SUNDIALS.
 if(EXOLEG_WITH_SUNDIALS)
   find_package(SUNDIALS 6.4 CONFIG REQUIRED)
 
@@ -29,4 +29,14 @@ if(EXOLEG_WITH_SUNDIALS)
     install(FILES "${PROJECT_SOURCE_DIR}/cmake/exoleg-cvode.cmake"
             DESTINATION "${EXOLEG_CONFIG_DIR}")
   endif()
+endif()
+
+# Which integrators this build has, in the configure output.
+if(EXOLEG_WITH_SUNDIALS)
+  message(STATUS "exoleg: integrators: rk4, cvode (SUNDIALS ${SUNDIALS_VERSION})")
+elseif(DEFINED SUNDIALS_FOUND AND NOT SUNDIALS_FOUND)
+  message(STATUS "exoleg: integrators: rk4; cvode off (SUNDIALS 6.4 not found; Debian: "
+                 "libsundials-dev, then reconfigure with -DEXOLEG_WITH_SUNDIALS=ON)")
+else()
+  message(STATUS "exoleg: integrators: rk4; cvode off (EXOLEG_WITH_SUNDIALS=OFF)")
 endif()

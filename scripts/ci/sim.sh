@@ -2,8 +2,9 @@
 # CI check of the simulation area:
 #  1. the core package configures, builds (with the tool) and installs with
 #     EXOLEG_WITH_SUNDIALS=OFF, installs no cvode component, and its tool falls back to RK4;
-#  2. with SUNDIALS, the installed package provides find_package(exoleg COMPONENTS cvode) and a
-#     consumer built against the *installed* exoleg::cvode runs a CVODE simulation.
+#  2. a configure that does not name EXOLEG_WITH_SUNDIALS turns it on when SUNDIALS is found,
+#     and says so; the installed package then provides find_package(exoleg COMPONENTS cvode),
+#     and a consumer built against the *installed* exoleg::cvode runs a CVODE simulation.
 # Runs from the repository root after scripts/setup-deps.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
@@ -34,10 +35,17 @@ set -e
 [ "$rc" -eq 2 ] || { echo "sim: cvode-bdf without SUNDIALS exited $rc, expected 2" >&2; exit 1; }
 grep -q "without SUNDIALS" "$work/no-cvode.err"
 
+echo "-- sim: a configure without EXOLEG_WITH_SUNDIALS finds SUNDIALS and enables cvode"
+cmake -S . -B "$work/withsundials" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEXOLEG_BUILD_TOOLS=OFF \
+  -DCMAKE_INSTALL_PREFIX="$PWD/$work/prefix-cvode" >"$work/withsundials.log"
+grep -q '^EXOLEG_WITH_SUNDIALS:BOOL=ON$' "$work/withsundials/CMakeCache.txt" ||
+  { echo "sim: SUNDIALS is installed but a plain configure left cvode off" >&2; exit 1; }
+grep -q 'exoleg: integrators: rk4, cvode (SUNDIALS 6\.' "$work/withsundials.log" ||
+  { echo "sim: the configure output does not name the cvode backend:" >&2; cat "$work/withsundials.log" >&2; exit 1; }
+grep -q 'exoleg: integrators: rk4; cvode off' <(cmake -S . -B "$work/nosundials" 2>&1) ||
+  { echo "sim: the configure output of the core build does not say cvode is off" >&2; exit 1; }
+
 echo "-- sim: installed exoleg::cvode component"
-cmake -S . -B "$work/withsundials" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DEXOLEG_WITH_SUNDIALS=ON -DEXOLEG_BUILD_TOOLS=OFF \
-  -DCMAKE_INSTALL_PREFIX="$PWD/$work/prefix-cvode" >/dev/null
 cmake --build "$work/withsundials" -j2
 cmake --install "$work/withsundials" >/dev/null
 cmake -S scripts/ci/consumer_cvode -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
