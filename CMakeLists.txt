@@ -13,6 +13,8 @@ include(cmake/ccache.cmake)
 # Tests, benchmarks and tools only when developing exoleg itself (cmake-init's pattern): a parent
 # project that adds exoleg with add_subdirectory or FetchContent builds none of them.
 option(EXOLEG_DEVELOPER_MODE "Build exoleg's tests, benchmarks and tools" OFF)
+# The sanitizer preset turns the benchmarks off (they are built and smoke-run in dev and Release).
+option(EXOLEG_BUILD_BENCHMARKS "With EXOLEG_DEVELOPER_MODE: build the benchmarks" ON)
 option(EXOLEG_BUILD_TOOLS "Build the exoleg command-line tool" ${PROJECT_IS_TOP_LEVEL})
 # The CVODE backend is on when SUNDIALS 6.4 is found (a plain `cmake -S . -B build` gets the
 # whole tool), off otherwise; -DEXOLEG_WITH_SUNDIALS=ON/OFF decides explicitly.
@@ -47,6 +49,7 @@ endif()
 # ---- Developer targets ----
 if(EXOLEG_DEVELOPER_MODE OR EXOLEG_BUILD_TOOLS)
   include(cmake/warnings.cmake)
+  include(cmake/instances.cmake)
 endif()
 
 if(EXOLEG_BUILD_TOOLS)
@@ -60,7 +63,7 @@ endif()
 if(EXOLEG_DEVELOPER_MODE)
   enable_testing()
   add_subdirectory(tests)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+  if(EXOLEG_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
     add_subdirectory(bench)
   endif()
 endif()

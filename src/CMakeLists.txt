@@ -8,6 +8,8 @@ add_executable(exoleg_cli main.cpp cli_common.cpp ${EXOLEG_CLI_COMMANDS})
 set_target_properties(exoleg_cli PROPERTIES OUTPUT_NAME exoleg)
 target_link_libraries(exoleg_cli PRIVATE exoleg::exoleg exoleg::warnings CLI11::CLI11
                                          nlohmann_json::nlohmann_json)
+# The analysis/CARE instantiations compiled once (cmake/instances.cmake).
+exoleg_use_instances(exoleg_cli)
 if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_cli PRIVATE exoleg::cvode)
   target_compile_definitions(exoleg_cli PRIVATE EXOLEG_CLI_WITH_CVODE=1)

@@ -21,16 +21,40 @@ function(exoleg_add_test_group group)
   set(EXOLEG_LAST_TEST_TARGET ${target} PARENT_SCOPE)
 endfunction()
 
+# The library groups and the CLI tests link the analysis/CARE instantiations compiled once
+# (cmake/instances.cmake) and share one precompiled header: Catch2, Eigen, the library's
+# headers and the instantiations' extern declarations (support/pch.hpp). The instantiations
+# are compiled with Eigen's run-time allocation check (EIGEN_RUNTIME_NO_MALLOC), so that the
+# no-allocation proofs check them as well.
+option(EXOLEG_TEST_PCH "Precompile Catch2, Eigen and exoleg's headers for the test programs" ON)
+set(EXOLEG_TEST_PCH_DONOR "")
+function(exoleg_test_speedups target)
+  if(NOT EXOLEG_TEST_PCH)
+    exoleg_use_instances(${target})
+  else()
+    exoleg_use_instances(${target} NO_FORCE_INCLUDE)
+    if(EXOLEG_TEST_PCH_DONOR)
+      target_precompile_headers(${target} REUSE_FROM ${EXOLEG_TEST_PCH_DONOR})
+    else()
+      target_precompile_headers(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/support/pch.hpp")
+      set(EXOLEG_TEST_PCH_DONOR ${target} PARENT_SCOPE)
+    endif()
+  endif()
+endfunction()
+
 foreach(group model dynamics linear sim control)
   exoleg_add_test_group(${group})
+  exoleg_test_speedups(exoleg_${group}_tests)
 endforeach()
 
 # The no-allocation proofs: one program, with the counting operator new linked in once.
 exoleg_add_test_group(noalloc support/counting_allocator.cpp)
+exoleg_test_speedups(exoleg_noalloc_tests)
 
 if(TARGET exoleg_cli)
   find_package(nlohmann_json 3.10 CONFIG REQUIRED)
   exoleg_add_test_group(cli)
+  exoleg_test_speedups(exoleg_cli_tests)
   target_link_libraries(exoleg_cli_tests PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(exoleg_cli_tests
                              PRIVATE "EXOLEG_CLI_PATH=\"$<TARGET_FILE:exoleg_cli>\"")

@@ -1,0 +1,2 @@
+#define EXOLEG_INSTANCES_SCALAR float
+#include "exoleg_instances.cpp"
