@@ -8,14 +8,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "exoleg/core/constants.hpp"
 #include "exoleg/linear/equilibria.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
 
 namespace {
-
-constexpr double kHalfPi = 1.5707963267948966;
 
 SimulationProblem<double> release(double t_end, double dt_out) {
   SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
