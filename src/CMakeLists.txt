@@ -20,6 +20,8 @@ add_library(exoleg_cli_lib STATIC ${EXOLEG_CLI_SOURCES})
 target_include_directories(exoleg_cli_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(exoleg_cli_lib PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE exoleg::warnings)
+# The analysis/CARE instantiations compiled once (cmake/instances.cmake).
+exoleg_use_instances(exoleg_cli_lib)
 if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_cli_lib PUBLIC exoleg::cvode)
   target_compile_definitions(exoleg_cli_lib PUBLIC EXOLEG_CLI_WITH_CVODE=1)

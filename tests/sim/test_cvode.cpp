@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "exoleg/core/constants.hpp"
 #include "exoleg/linear/equilibria.hpp"
 #include "support/test_support.hpp"
 
