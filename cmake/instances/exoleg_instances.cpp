@@ -3,6 +3,8 @@
 #define EXOLEG_INSTANCES_DEFINITION
 #include "exoleg_instances.hpp"
 
+EXOLEG_EIGEN_INSTANCES(, EXOLEG_INSTANCES_SCALAR)
+
 namespace exoleg {
 EXOLEG_ANALYSIS_INSTANCES(, EXOLEG_INSTANCES_SCALAR)
 }  // namespace exoleg

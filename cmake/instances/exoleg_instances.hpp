@@ -37,7 +37,18 @@
   prefix template Result<LqrDesign<S>> design_lqr<S>(                                            \
       const DynamicsCoefficients<S>&, const Vector2<S>&, const LqrWeights<S>&) noexcept;
 
+// The Eigen decompositions behind them, as whole classes (Eigen's own templates, instantiated at
+// global scope): the one JacobiSVD of numerical_rank (16 x 16, no QR preconditioner), the
+// EigenSolver of the modes, and the 16 x 16 LU of the Lyapunov solves.
+#define EXOLEG_EIGEN_INSTANCES(prefix, S)                                                        \
+  prefix template class Eigen::JacobiSVD<Eigen::Matrix<S, 16, 16>, Eigen::NoQRPreconditioner>;   \
+  prefix template class Eigen::EigenSolver<Eigen::Matrix<S, 4, 4>>;                              \
+  prefix template class Eigen::FullPivLU<Eigen::Matrix<S, 16, 16>>;                              \
+  prefix template class Eigen::PartialPivLU<Eigen::Matrix<S, 16, 16>>;
+
 #ifndef EXOLEG_INSTANCES_DEFINITION
+EXOLEG_EIGEN_INSTANCES(extern, float)
+EXOLEG_EIGEN_INSTANCES(extern, double)
 namespace exoleg {
 EXOLEG_ANALYSIS_INSTANCES(extern, float)
 EXOLEG_ANALYSIS_INSTANCES(extern, double)

@@ -145,7 +145,17 @@ Scalar default_rank_tolerance(int rows, int cols, const Scalar& sigma_max) noexc
          sigma_max;
 }
 
+/// Largest matrix numerical_rank() takes [rows and columns]: 16, the observability matrix of
+/// the full-state output and the real embedding of the PBH test.
+inline constexpr int kMaxRankMatrixSize = 16;
+
 /// Singular values (JacobiSVD) and the numerical rank of M.
+///
+/// M is padded with zeros into one 16 x 16 matrix: [M 0; 0 0] has the singular values of M and
+/// zeros (Golub & Van Loan sec. 2.4), so the N = min(R, C) largest are those of M. This compiles
+/// one JacobiSVD per scalar (square, without a QR preconditioner) instead of one per matrix
+/// shape, which was most of the build time of everything that analyses a model; the run time
+/// (some microseconds) does not matter off the control loop.
 /// \param[in] tolerance threshold on the singular values; negative: default_rank_tolerance
 template <class Derived>
 RankInfo<typename Eigen::NumTraits<typename Derived::Scalar>::Real,
@@ -159,10 +169,14 @@ numerical_rank(const Eigen::MatrixBase<Derived>& M,
   constexpr int C = Derived::ColsAtCompileTime;
   constexpr int N = R < C ? R : C;
   static_assert(R > 0 && C > 0, "numerical_rank takes fixed-size matrices");
-  using Plain = Eigen::Matrix<typename Derived::Scalar, R, C>;
-  const Eigen::JacobiSVD<Plain> svd{Plain(M)};
+  static_assert(R <= kMaxRankMatrixSize && C <= kMaxRankMatrixSize,
+                "numerical_rank takes matrices up to 16 x 16");
+  using Square = Eigen::Matrix<typename Derived::Scalar, kMaxRankMatrixSize, kMaxRankMatrixSize>;
+  Square padded = Square::Zero();
+  padded.template topLeftCorner<R, C>() = M;
+  const Eigen::JacobiSVD<Square, Eigen::NoQRPreconditioner> svd{padded};
   RankInfo<Real, N> info;
-  info.singular_values = svd.singularValues();
+  info.singular_values = svd.singularValues().template head<N>();
   info.tolerance =
       tolerance >= Real(0) ? tolerance : default_rank_tolerance(R, C, info.singular_values(0));
   info.rank = 0;
