@@ -88,13 +88,13 @@ def check(root):
                         f"library header may include it: {CVODE_HEADER}")
 
     def closure(start):
-        seen, todo = set(), list(start)
-        while todo:
-            h = todo.pop()
+        seen, pending = set(), list(start)
+        while pending:
+            h = pending.pop()
             if h in seen or h not in lib:
                 continue
             seen.add(h)
-            todo.extend(t for _, t in lib[h] if t.startswith("exoleg/"))
+            pending.extend(t for _, t in lib[h] if t.startswith("exoleg/"))
         return seen
 
     # Rule 2: the control layer and the firmware never reach the CVODE backend.
