@@ -28,6 +28,14 @@ struct Sample {
 };
 const std::vector<Sample>& samples();
 
+/// The index after i in a cycle of n samples (n > 0). Every timed loop steps through the
+/// samples with it: `(i + 1) % n` on the loop-carried index is a 64-bit division (its latency
+/// was ~20 ns per iteration on the Xeon that ran the 2026-12-17 benchmarks, more than a third
+/// of one forward-dynamics call), which timed the harness rather than the code.
+inline std::size_t next_sample(std::size_t i, std::size_t n) noexcept {
+  return i + 1 == n ? 0 : i + 1;
+}
+
 /// The tight reference of the release at t = 10 s: exoleg RK4 with h = 1e-5 s (10^6 steps;
 /// local error O(h^5), checked against Boost.Odeint's dopri5 at 1e-13 when the peers are built).
 const State<double>& release_reference();

@@ -42,7 +42,7 @@ void bm_control_tick(benchmark::State& st) {
     benchmark::DoNotOptimize(r.torque);
     fault = r.fault;
     benchmark::ClobberMemory();
-    i = (i + 1) % states.size();
+    i = next_sample(i, states.size());
   }
   if (fault != Fault::none) st.SkipWithError("the supervisor latched a fault: not the normal path");
 }

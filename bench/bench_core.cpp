@@ -43,7 +43,7 @@ void run_over_samples(benchmark::State& st, Op op) {
     auto r = op(m, s[i]);
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 
@@ -66,7 +66,7 @@ void run_over_samples_coef(benchmark::State& st, Op op) {
     auto r = op(k, s[i]);
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 
@@ -97,7 +97,7 @@ void run_trig(benchmark::State& st, F f) {
     benchmark::DoNotOptimize(a);
     benchmark::DoNotOptimize(b);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 template <class Scalar>
@@ -124,7 +124,7 @@ void bm_sincos2(benchmark::State& st) {
     benchmark::DoNotOptimize(c);
     benchmark::DoNotOptimize(d);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 
@@ -156,7 +156,7 @@ void bm_rk4_step(benchmark::State& st) {
     auto r = kern.rk4_step(make_state(s[i].q, s[i].qd), s[i].tau, Scalar(1e-3));
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 

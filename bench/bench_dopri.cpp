@@ -123,6 +123,27 @@ void bm_batch(benchmark::State& st, unsigned threads) {
   st.counters["rhs_evals"] = static_cast<double>(evals);
 }
 
+// The same sweep on one thread, one case after the other through simulate() (what the batch
+// did before it ran its cases two at a time, simulate_pair): the pairing's gain, side by side.
+void bm_batch_one_at_a_time(benchmark::State& st) {
+  const std::vector<BatchCase<double>> cases = batch_cases();
+  const Dop853Options<double> o = batch_options(kBatchTol);
+  for (auto _ : st) {
+    double sum = 0.0;
+    for (const BatchCase<double>& c : cases) {
+      const Simulation<double> s =
+          simulate(make_leg_model(c.subject, c.model_options), c.problem, o);
+      sum += s.trajectory.state.back()(0);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(cases.size()));
+  st.counters["subjects"] = static_cast<double>(cases.size());
+  st.counters["threads"] = 1;
+  st.counters["simulated_s"] = static_cast<double>(cases.size()) * kReleaseEnd;
+}
+
 }  // namespace
 
 void register_dopri_benchmarks() {
@@ -141,6 +162,11 @@ void register_dopri_benchmarks() {
                                  bm_dp_release<Dop853Options<double>>, tol, kReleaseEnd)
         ->Unit(benchmark::kMicrosecond);
   }
+  benchmark::RegisterBenchmark("batch/dop853_release_one_at_a_time/threads=1",
+                               bm_batch_one_at_a_time)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   for (unsigned threads = 1; threads <= cores; threads *= 2) {
     benchmark::RegisterBenchmark(

@@ -113,7 +113,7 @@ void run_mujoco(benchmark::State& st, Op op) {
     op(p);
     benchmark::DoNotOptimize(p.data->qacc[0]);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 

@@ -103,7 +103,7 @@ void bm_odeint_rk4_step(benchmark::State& st) {
     stepper.do_step(RhsWithInput{&m, s[i].tau}, y, 0.0, 1e-3);
     benchmark::DoNotOptimize(y);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 

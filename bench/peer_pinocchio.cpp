@@ -97,7 +97,7 @@ void run_pinocchio(benchmark::State& st, Op op) {
     Eigen::Vector2d a = op(p);
     benchmark::DoNotOptimize(a);
     benchmark::ClobberMemory();
-    i = (i + 1) % s.size();
+    i = next_sample(i, s.size());
   }
 }
 

@@ -674,7 +674,9 @@ def markdown(r, plot):
                  f"{fmt_time(x['time_per_simulated_s'])} |")
     L += ["", "### Batch sweep over subjects (heights 1.50..2.00 m x masses 50..110 kg; each: "
           "model + 10 s release; rk4_release: RK4 at 1 ms, dop853_release: exoleg::simulate_batch "
-          "with DOP853 at rtol = atol = 3e-7, every run within 1e-6 of the run at 1e-13; "
+          "with DOP853 at rtol = atol = 3e-7, every run within 1e-6 of the run at 1e-13, two "
+          "cases at a time in each thread (simulate_pair); dop853_release_one_at_a_time: the "
+          "same runs one after the other through simulate(), for the pairing's gain; "
           "std::thread)", "",
           "| integrator | threads | subjects | wall (median) | min .. max | wall per subject | "
           "process CPU per subject | wall speed-up | per-core efficiency |",
