@@ -6,8 +6,10 @@
 
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "exoleg/sim/dormand_prince.hpp"
@@ -43,6 +45,26 @@ bool identical(const BatchSummary<double>& a, const BatchSummary<double>& b) {
       a.stats.error_test_failures == b.stats.error_test_failures;
   for (int i = 0; i < 4; ++i) same = same && same_bits(a.final_state(i), b.final_state(i));
   return same;
+}
+
+
+/// The whole trajectory of two simulations, bit for bit.
+bool same_run(const Simulation<double>& a, const Simulation<double>& b) {
+  if (a.status != b.status || a.stats.steps != b.stats.steps ||
+      a.stats.rhs_evals != b.stats.rhs_evals ||
+      a.stats.error_test_failures != b.stats.error_test_failures ||
+      a.trajectory.size() != b.trajectory.size() || a.failure.message != b.failure.message) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    if (std::memcmp(a.trajectory.state[i].data(), b.trajectory.state[i].data(),
+                    4 * sizeof(double)) != 0 ||
+        !same_bits(a.trajectory.time[i], b.trajectory.time[i]) ||
+        !same_bits(a.trajectory.energy[i], b.trajectory.energy[i])) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -129,5 +151,71 @@ TEST_CASE("Float batches are deterministic too", "[batch][float]") {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     CHECK(a[i].ok());
     CHECK(std::memcmp(a[i].final_state.data(), b[i].final_state.data(), 4 * sizeof(float)) == 0);
+  }
+}
+
+TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate() alone",
+                   "[batch][dopri]", Dopri5Options<double>, Dop853Options<double>) {
+  TestType o;
+  o.rtol = 1e-8;
+  o.atol = 1e-8;
+  std::vector<BatchCase<double>> c = population(6);
+  c[1].problem.t_end = 0.7;  // the second lane ends first, the first goes on alone
+  c[2].problem.t_end = 3.0;  // here the first lane ends first
+  c[5].problem.torque.law = [](double t, const State<double>& x) {
+    return Vector2<double>(-2.0 * x(1) + std::sin(3.0 * t), -x(3));  // a law of time and state
+  };
+  const std::pair<std::size_t, std::size_t> pairs[] = {{0, 1}, {1, 2}, {3, 5}, {4, 4}};
+  for (const auto& [i, j] : pairs) {
+    INFO("cases " << i << " and " << j);
+    const LegModel<double> mi = make_leg_model(c[i].subject);
+    const LegModel<double> mj = make_leg_model(c[j].subject);
+    Simulation<double> a;
+    Simulation<double> b;
+    simulate_pair(mi, c[i].problem, mj, c[j].problem, o, a, b);
+    CHECK(a.ok());
+    CHECK(b.ok());
+    CHECK(same_run(a, simulate(mi, c[i].problem, o)));
+    CHECK(same_run(b, simulate(mj, c[j].problem, o)));
+  }
+  // A failing lane (step budget spent) and an invalid one: each reported as simulate() does.
+  TestType tight = o;
+  tight.max_steps = 40;
+  const LegModel<double> m0 = make_leg_model(c[0].subject);
+  const LegModel<double> m3 = make_leg_model(c[3].subject);
+  SimulationProblem<double> longer = c[3].problem;
+  longer.t_end = 30.0;
+  SimulationProblem<double> shorter = c[0].problem;
+  shorter.t_end = 0.1;
+  Simulation<double> a;
+  Simulation<double> b;
+  simulate_pair(m0, shorter, m3, longer, tight, a, b);
+  CHECK(a.ok());
+  CHECK(b.status == SimulationStatus::integrator_failure);
+  CHECK(same_run(a, simulate(m0, shorter, tight)));
+  CHECK(same_run(b, simulate(m3, longer, tight)));
+  SimulationProblem<double> bad = c[3].problem;
+  bad.t_end = -1.0;
+  simulate_pair(m0, bad, m3, c[3].problem, o, a, b);
+  CHECK(a.status == SimulationStatus::invalid_input);
+  CHECK(same_run(b, simulate(m3, c[3].problem, o)));
+}
+
+TEST_CASE("An odd number of cases: the last runs alone, whatever the number of threads",
+          "[batch][dopri]") {
+  const std::vector<BatchCase<double>> cases = population(7);
+  Dopri5Options<double> o;
+  const std::vector<BatchSummary<double>> one = simulate_batch(cases, o, 1);
+  for (unsigned threads : {2U, 3U, 4U, 8U}) {
+    const std::vector<BatchSummary<double>> r = simulate_batch(cases, o, threads);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      INFO("threads " << threads << ", case " << i);
+      CHECK(identical(one[i], r[i]));
+    }
+  }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    INFO("case " << i);
+    CHECK(identical(one[i], summarize(simulate(make_leg_model(cases[i].subject),
+                                               cases[i].problem, o))));
   }
 }

@@ -55,3 +55,59 @@ TEMPLATE_TEST_CASE("dopri5 and dop853 (steppers, driver, dense output) do not al
   static_assert(noexcept(integrate_dormand_prince(s5, f, t0, x0, t1, times, 21, o, sink)),
                 "noexcept for a noexcept right-hand side and sink");
 }
+
+TEMPLATE_TEST_CASE("Two dop853 runs advanced side by side do not allocate", "[noalloc][dopri]",
+                   float, double) {
+  using S = TestType;
+  const DynamicsCoefficients<S> ka = coefficients(test::paper_model<S>());
+  const DynamicsCoefficients<S> kb = coefficients(make_leg_model(Subject<S>{S(1.9), S(95)}));
+  const Vector2<S> tau(S(0.5), S(-0.2));
+  struct Rhs {
+    const DynamicsCoefficients<S>* k;
+    const Vector2<S>* tau;
+    State<S> operator()(S, const State<S>& x) const noexcept {
+      return state_derivative(*k, x, *tau);
+    }
+  };
+  struct Sink {
+    State<S>* last;
+    void operator()(S, const State<S>& x) const noexcept { *last = x; }
+  };
+  S times[21];
+  for (int i = 0; i <= 20; ++i) times[i] = S(0.05) * static_cast<S>(i);  // 0 .. 1 s
+  State<S> last_a = State<S>::Zero();
+  State<S> last_b = State<S>::Zero();
+  Rhs fa{&ka, &tau};
+  Rhs fb{&kb, &tau};
+  Sink sa{&last_a};
+  Sink sb{&last_b};
+  DormandPrinceOptions<S> o;
+  o.rtol = S(1e-5);
+  o.atol = S(1e-6);
+  using Stepper = Dop853Stepper<S, State<S>>;
+  using Run = DormandPrinceRun<Stepper, S, State<S>, Rhs, Sink>;
+  Stepper st_a;
+  Stepper st_b;
+  Run a(st_a, fa, sa, S(1), times, 21, o);
+  Run b(st_b, fb, sb, S(0.5), times, 11, o);  // ends first: lane a goes on alone
+
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  const State<S> x0 = State<S>::Zero();
+  const bool started = a.start(S(0), x0) && b.start(S(0), x0);
+  Run* runs[2] = {&a, &b};
+  if (started) integrate_dormand_prince_lanes<2>(runs);
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+
+  CHECK(after == before);
+  REQUIRE(started);
+  CHECK(a.res.status == DormandPrinceStatus::complete);
+  CHECK(b.res.status == DormandPrinceStatus::complete);
+  CHECK(a.res.outputs == 21);
+  CHECK(b.res.outputs == 11);
+  CHECK(a.res.steps > b.res.steps);
+  CHECK(std::isfinite(static_cast<double>(last_a.sum() + last_b.sum())));
+  static_assert(noexcept(integrate_dormand_prince_lanes<2>(runs)),
+                "noexcept for a noexcept right-hand side and sink");
+}

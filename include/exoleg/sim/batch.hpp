@@ -9,6 +9,11 @@
 // nothing is shared but the read-only inputs and each case's own output slot), so every
 // summary is bit-identical whatever the number of threads; the partition is static
 // (contiguous blocks of n / threads cases) only so that the work split is predictable.
+//
+// With DOPRI5 and DOP853 the cases run two at a time in each thread, cases 2j and 2j + 1
+// together (simulate_pair, sim/dormand_prince.hpp: their steps side by side, so that the
+// processor overlaps two evaluations of the dynamics, each a ~100-cycle dependency chain),
+// and the threads share out the pairs. Each summary is still the one its case gives alone.
 #pragma once
 
 #include <algorithm>
@@ -16,9 +21,11 @@
 #include <exception>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "exoleg/model/leg_model.hpp"
+#include "exoleg/sim/dormand_prince.hpp"
 #include "exoleg/sim/simulate.hpp"
 
 namespace exoleg {
@@ -112,25 +119,65 @@ BatchSummary<Scalar> summarize(const Simulation<Scalar>& sim) {
   return s;
 }
 
+namespace detail {
+
+/// One case of a batch into its summary slot.
+template <class Scalar, class Options>
+void batch_one(const BatchCase<Scalar>& c, const Options& options, BatchSummary<Scalar>& out) {
+  const Result<LegModel<Scalar>> model = try_make_leg_model(c.subject, c.model_options);
+  if (!model.ok()) {
+    out.status = SimulationStatus::invalid_input;
+    out.message = to_string(model.error());
+    return;
+  }
+  out = summarize(simulate(model.value(), c.problem, options));
+}
+
+/// Whether simulate_batch() runs the cases of `Options` two at a time (simulate_pair).
+template <class Scalar, class Options>
+inline constexpr bool kBatchInPairs = std::is_same_v<Options, Dopri5Options<Scalar>> ||
+                                      std::is_same_v<Options, Dop853Options<Scalar>>;
+
+}  // namespace detail
+
 /// Simulates every case with the integrator `options` selects (Rk4Options, Dopri5Options,
 /// Dop853Options, CvodeOptions: any simulate() overload) on `threads` threads (0: every core)
 /// and returns one summary per case, in order. A case whose subject or problem is invalid gets
-/// status invalid_input and the error in its message; the others still run. Results do not
-/// depend on `threads`.
+/// status invalid_input and the error in its message; the others still run. With DOPRI5 and
+/// DOP853, cases 2j and 2j + 1 run together (simulate_pair). Results do not depend on
+/// `threads`, and each is the summary of simulate() for its case alone.
 template <class Scalar, class Options>
 std::vector<BatchSummary<Scalar>> simulate_batch(const std::vector<BatchCase<Scalar>>& cases,
                                                  const Options& options, unsigned threads = 0) {
   std::vector<BatchSummary<Scalar>> out(cases.size());
-  parallel_for(cases.size(), threads, [&cases, &options, &out](std::size_t i) {
-    const BatchCase<Scalar>& c = cases[i];
-    const Result<LegModel<Scalar>> model = try_make_leg_model(c.subject, c.model_options);
-    if (!model.ok()) {
-      out[i].status = SimulationStatus::invalid_input;
-      out[i].message = to_string(model.error());
-      return;
-    }
-    out[i] = summarize(simulate(model.value(), c.problem, options));
-  });
+  if constexpr (detail::kBatchInPairs<Scalar, Options>) {
+    const std::size_t n = cases.size();
+    parallel_for((n + 1) / 2, threads, [&cases, &options, &out, n](std::size_t j) {
+      const std::size_t a = 2 * j;
+      const std::size_t b = a + 1;
+      if (b < n) {
+        const Result<LegModel<Scalar>> ma =
+            try_make_leg_model(cases[a].subject, cases[a].model_options);
+        const Result<LegModel<Scalar>> mb =
+            try_make_leg_model(cases[b].subject, cases[b].model_options);
+        if (ma.ok() && mb.ok()) {
+          Simulation<Scalar> sa;
+          Simulation<Scalar> sb;
+          simulate_pair(ma.value(), cases[a].problem, mb.value(), cases[b].problem, options, sa,
+                        sb);
+          out[a] = summarize(sa);
+          out[b] = summarize(sb);
+          return;
+        }
+        detail::batch_one(cases[b], options, out[b]);
+      }
+      detail::batch_one(cases[a], options, out[a]);
+    });
+  } else {
+    parallel_for(cases.size(), threads, [&cases, &options, &out](std::size_t i) {
+      detail::batch_one(cases[i], options, out[i]);
+    });
+  }
   return out;
 }
 

@@ -4,8 +4,12 @@
 //                                  with its error estimate and dense output
 //   integrate_dormand_prince()     the adaptive driver: initial step, PI step-size control,
 //                                  dense output on a grid, step budget and minimum step
+//   DormandPrinceRun, integrate_dormand_prince_lanes()   the same driver as a run object,
+//                                  and N runs advanced side by side (their steps together)
 //   simulate(model, problem, Dopri5Options | Dop853Options)   the simulation API of
 //                                  sim/simulate.hpp (also simulate_linear)
+//   simulate_pair()                two simulations side by side, each as simulate() gives it
+//                                  (what simulate_batch runs its cases with, two at a time)
 //
 // References: Hairer, Norsett, Wanner, "Solving Ordinary Differential Equations I", 2nd ed.
 // (HNW I): sec. II.4 (error norm, eq. 4.11; step-size choice, eq. 4.12-4.13; the starting
@@ -25,6 +29,8 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "exoleg/sim/dormand_prince_tableau.hpp"
@@ -40,6 +46,39 @@ Scalar scaled_rms(const StateT& e, const StateT& x0, const StateT& x1, Scalar rt
                   Scalar atol) noexcept {
   const StateT sk = (x0.cwiseAbs().cwiseMax(x1.cwiseAbs()) * rtol).array() + atol;
   return std::sqrt(e.cwiseQuotient(sk).squaredNorm() / static_cast<Scalar>(e.size()));
+}
+
+/// y += h sum_j A[R][j] k[j] over j < J (in increasing j; J = sizeof...(J)), at compile time:
+/// each term with a zero coefficient vanishes and the others take their coefficient as a
+/// constant (a runtime loop over the tableau tested every coefficient and loaded it). The
+/// sum is the same, term for term and in the same order, as the loop's.
+template <const auto& A, int R, int J, class StateT, class Scalar>
+inline void add_term(StateT& y, const StateT* k, Scalar h) noexcept {
+  if constexpr (A[R][J] != 0.0) y += (h * static_cast<Scalar>(A[R][J])) * k[J];
+}
+template <const auto& A, int R, class StateT, class Scalar, int... J>
+inline void add_row(StateT& y, const StateT* k, Scalar h,
+                    std::integer_sequence<int, J...>) noexcept {
+  (add_term<A, R, J>(y, k, h), ...);
+}
+/// y += sum_j W[j] k[j] over the nonzero weights W[j] (a 1-D row: error and dense weights).
+template <const auto& W, int J, class StateT>
+inline void add_weight(StateT& y, const StateT* k) noexcept {
+  using Scalar = typename StateT::Scalar;
+  if constexpr (W[J] != 0.0) y += static_cast<Scalar>(W[J]) * k[J];
+}
+template <const auto& W, class StateT, int... J>
+inline void add_weights(StateT& y, const StateT* k, std::integer_sequence<int, J...>) noexcept {
+  (add_weight<W, J>(y, k), ...);
+}
+/// fn(std::integral_constant<int, i>) for i = First, ..., Last - 1, unrolled.
+template <int First, class Fn, int... I>
+inline void for_each_index(Fn& fn, std::integer_sequence<int, I...>) {
+  (fn(std::integral_constant<int, First + I>{}), ...);
+}
+template <int First, int Last, class Fn>
+inline void for_each_index(Fn&& fn) {
+  for_each_index<First>(fn, std::make_integer_sequence<int, Last - First>{});
 }
 
 }  // namespace detail
@@ -69,33 +108,60 @@ struct Dopri5Stepper {
 
   /// One step of size h from (t, x) with first stage k1 = f(t, x); returns the error estimate
   /// in the norm of HNW I eq. II.4.11 (accept the step when <= 1), and leaves the new state in
-  /// x1 and its derivative (the next first stage) in k[6].
+  /// x1 and its derivative (the next first stage) in k[6]. It is step_lanes() with one lane.
   template <class F>
   Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
               Scalar atol) noexcept(noexcept(f(t, x))) {
+    Dopri5Stepper* st[1] = {this};
+    std::remove_reference_t<F>* fp[1] = {&f};
+    const StateT* xp[1] = {&x};
+    const StateT* kp[1] = {&k1};
+    Scalar err;
+    step_lanes<1>(st, fp, &t, xp, kp, &step_size, &rtol, &atol, &err);
+    return err;
+  }
+
+  /// One step in each of N independent lanes (lane l: stepper st[l], right-hand side f[l],
+  /// from (t[l], x[l]) with first stage k1[l], size h[l], tolerances rtol[l], atol[l]; its
+  /// error estimate to err[l]), stage by stage: the N evaluations of a stage do not depend on
+  /// each other, so the processor overlaps them (one evaluation of the leg's dynamics is a
+  /// dependency chain of ~100 cycles, sin/cos and the 2x2 solve). Each lane's arithmetic is
+  /// that of a step of its own, operation for operation.
+  template <std::size_t N, class F>
+  static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
+                         const StateT* const* x, const StateT* const* k1, const Scalar* hs,
+                         const Scalar* rtol, const Scalar* atol,
+                         Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
     using tableau::kDopri5A;
     using tableau::kDopri5C;
-    h = step_size;
-    x0 = x;
-    k[0] = k1;
-    for (int s = 1; s < 6; ++s) {
-      StateT y = x;
-      for (int j = 0; j < s; ++j) {
-        if (kDopri5A[s][j] != 0.0) y += (h * static_cast<Scalar>(kDopri5A[s][j])) * k[j];
+    for (std::size_t l = 0; l < N; ++l) {
+      st[l]->h = hs[l];
+      st[l]->x0 = *x[l];
+      st[l]->k[0] = *k1[l];
+    }
+    detail::for_each_index<1, 6>([&](auto stage) {
+      constexpr int s = decltype(stage)::value;
+      StateT y[N];
+      for (std::size_t l = 0; l < N; ++l) {
+        y[l] = *x[l];
+        detail::add_row<kDopri5A, s>(y[l], st[l]->k, hs[l], std::make_integer_sequence<int, s>{});
       }
-      k[s] = f(t + static_cast<Scalar>(kDopri5C[s]) * h, y);
+      for (std::size_t l = 0; l < N; ++l) {
+        st[l]->k[s] = (*f[l])(t[l] + static_cast<Scalar>(kDopri5C[s]) * hs[l], y[l]);
+      }
+    });
+    for (std::size_t l = 0; l < N; ++l) {
+      st[l]->x1 = *x[l];
+      detail::add_row<kDopri5A, 6>(st[l]->x1, st[l]->k, hs[l],
+                                   std::make_integer_sequence<int, 6>{});
     }
-    x1 = x;
-    for (int j = 0; j < 6; ++j) {
-      if (kDopri5A[6][j] != 0.0) x1 += (h * static_cast<Scalar>(kDopri5A[6][j])) * k[j];
+    for (std::size_t l = 0; l < N; ++l) st[l]->k[6] = (*f[l])(t[l] + hs[l], st[l]->x1);
+    for (std::size_t l = 0; l < N; ++l) {
+      StateT e = StateT::Zero();
+      detail::add_weights<tableau::kDopri5E>(e, st[l]->k, std::make_integer_sequence<int, 7>{});
+      e *= hs[l];
+      err[l] = detail::scaled_rms(e, st[l]->x0, st[l]->x1, rtol[l], atol[l]);
     }
-    k[6] = f(t + h, x1);
-    StateT e = StateT::Zero();
-    for (int j = 0; j < 7; ++j) {
-      if (tableau::kDopri5E[j] != 0.0) e += static_cast<Scalar>(tableau::kDopri5E[j]) * k[j];
-    }
-    e *= h;
-    return detail::scaled_rms(e, x0, x1, rtol, atol);
   }
 
   /// f(t + h, x1) of the last step: the first stage of the next one.
@@ -149,33 +215,60 @@ struct Dop853Stepper {
   template <class F>
   Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
               Scalar atol) noexcept(noexcept(f(t, x))) {
+    Dop853Stepper* st[1] = {this};
+    std::remove_reference_t<F>* fp[1] = {&f};
+    const StateT* xp[1] = {&x};
+    const StateT* kp[1] = {&k1};
+    Scalar err;
+    step_lanes<1>(st, fp, &t, xp, kp, &step_size, &rtol, &atol, &err);
+    return err;
+  }
+
+  /// As Dopri5Stepper::step_lanes(): one step in each of N independent lanes, stage by stage.
+  template <std::size_t N, class F>
+  static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
+                         const StateT* const* x, const StateT* const* k1, const Scalar* hs,
+                         const Scalar* rtol, const Scalar* atol,
+                         Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
     using tableau::kDop853A;
     using tableau::kDop853C;
-    h = step_size;
-    x0 = x;
-    k[0] = k1;
-    for (int s = 1; s < 12; ++s) {
-      StateT y = x;
-      for (int j = 0; j < s; ++j) {
-        if (kDop853A[s][j] != 0.0) y += (h * static_cast<Scalar>(kDop853A[s][j])) * k[j];
+    for (std::size_t l = 0; l < N; ++l) {
+      st[l]->h = hs[l];
+      st[l]->x0 = *x[l];
+      st[l]->k[0] = *k1[l];
+    }
+    detail::for_each_index<1, 12>([&](auto stage) {
+      constexpr int s = decltype(stage)::value;
+      StateT y[N];
+      for (std::size_t l = 0; l < N; ++l) {
+        y[l] = *x[l];
+        detail::add_row<kDop853A, s>(y[l], st[l]->k, hs[l], std::make_integer_sequence<int, s>{});
       }
-      k[s] = f(t + static_cast<Scalar>(kDop853C[s]) * h, y);
+      for (std::size_t l = 0; l < N; ++l) {
+        st[l]->k[s] = (*f[l])(t[l] + static_cast<Scalar>(kDop853C[s]) * hs[l], y[l]);
+      }
+    });
+    StateT e5[N];
+    StateT e3[N];
+    for (std::size_t l = 0; l < N; ++l) {
+      const StateT* k = st[l]->k;
+      st[l]->x1 = *x[l];
+      detail::add_row<kDop853A, 12>(st[l]->x1, k, hs[l], std::make_integer_sequence<int, 12>{});
+      e5[l] = StateT::Zero();
+      detail::add_weights<tableau::kDop853E5>(e5[l], k, std::make_integer_sequence<int, 12>{});
+      e3[l] = StateT::Zero();
+      detail::add_weights<tableau::kDop853E3>(e3[l], k, std::make_integer_sequence<int, 12>{});
     }
-    StateT e5 = StateT::Zero();
-    StateT e3 = StateT::Zero();
-    x1 = x;
-    for (int j = 0; j < 12; ++j) {
-      if (kDop853A[12][j] != 0.0) x1 += (h * static_cast<Scalar>(kDop853A[12][j])) * k[j];
-      if (tableau::kDop853E5[j] != 0.0) e5 += static_cast<Scalar>(tableau::kDop853E5[j]) * k[j];
-      if (tableau::kDop853E3[j] != 0.0) e3 += static_cast<Scalar>(tableau::kDop853E3[j]) * k[j];
+    for (std::size_t l = 0; l < N; ++l) st[l]->k[12] = (*f[l])(t[l] + hs[l], st[l]->x1);
+    for (std::size_t l = 0; l < N; ++l) {
+      const StateT sk =
+          (st[l]->x0.cwiseAbs().cwiseMax(st[l]->x1.cwiseAbs()) * rtol[l]).array() + atol[l];
+      const Scalar n5 = e5[l].cwiseQuotient(sk).squaredNorm();
+      const Scalar n3 = e3[l].cwiseQuotient(sk).squaredNorm();
+      Scalar deno = n5 + Scalar(0.01) * n3;
+      if (!(deno > Scalar(0))) deno = Scalar(1);
+      err[l] = std::abs(hs[l]) * n5 / std::sqrt(deno * static_cast<Scalar>(x[l]->size()));
     }
-    k[12] = f(t + h, x1);
-    const StateT sk = (x0.cwiseAbs().cwiseMax(x1.cwiseAbs()) * rtol).array() + atol;
-    const Scalar n5 = e5.cwiseQuotient(sk).squaredNorm();
-    const Scalar n3 = e3.cwiseQuotient(sk).squaredNorm();
-    Scalar deno = n5 + Scalar(0.01) * n3;
-    if (!(deno > Scalar(0))) deno = Scalar(1);
-    return std::abs(h) * n5 / std::sqrt(deno * static_cast<Scalar>(x.size()));
   }
 
   /// f(t + h, x1) of the last step: the first stage of the next one.
@@ -297,85 +390,99 @@ Scalar initial_step(F&& f, Scalar t, const StateT& x, const StateT& f0, int orde
 
 }  // namespace detail
 
-/// Integrates xdot = f(t, x) from (t0, x0) to t_end > t0 with an adaptive Dormand-Prince
-/// method (Stepper: Dopri5Stepper or Dop853Stepper) and writes the state at each of the
-/// `n_out` output times (increasing, in [t0, t_end]) through `sink(t, x)`.
-///
-/// Step-size control (HNW I, sec. II.4, with Hairer's PI "Lund stabilisation"): a step is
-/// accepted when err <= 1 (err from Stepper::step); the next step is
-/// h err^-(1/q - 0.75 beta) err_prev^beta / safety, its ratio to h clamped to [kFacMin,
-/// kFacMax], never above max_step, and not larger than h right after a rejection; a rejected
-/// step is retried with h err^-(1/q) / safety (not below kFacMin h). q = kErrorOrder + 1.
-/// A non-finite error estimate (the right-hand side gave NaN or infinity) rejects the step and
-/// divides it by 1/kFacMin. Output times inside a step come from the continuous extension: the
-/// step is never shortened to hit an output time (only the last step ends at t_end exactly).
-/// Stops with too_much_work after max_steps attempted steps, with step_too_small when the
-/// control asks for a step below min_step or 10 eps |t|. Allocation-free; noexcept when f and
-/// sink are.
+/// One adaptive run between its steps: the state integrate_dormand_prince() keeps, and the
+/// driver's logic split at the step itself (prepare() before it, finish() after it), so that
+/// runs can also advance side by side (integrate_dormand_prince_lanes). Allocation-free; the
+/// stepper, f, the sink, the output times and the options must outlive the run.
 template <class Stepper, class Scalar, class StateT, class F, class Sink>
-DormandPrinceResult<Scalar> integrate_dormand_prince(
-    Stepper& stepper, F&& f, Scalar t0, const StateT& x0, Scalar t_end, const Scalar* out_times,
-    std::size_t n_out, const DormandPrinceOptions<Scalar>& o,
-    Sink&& sink) noexcept(noexcept(f(t0, x0)) && noexcept(sink(t0, x0))) {
-  DormandPrinceResult<Scalar> res;
-  res.t_reached = t0;
+struct DormandPrinceRun {
+  static constexpr bool kNoexcept =
+      noexcept(std::declval<F&>()(Scalar(0), std::declval<const StateT&>())) &&
+      noexcept(std::declval<Sink&>()(Scalar(0), std::declval<const StateT&>()));
+
+  Stepper& stepper;
+  F& f;
+  Sink& sink;
+  const Scalar* out_times;
+  std::size_t n_out;
+  const DormandPrinceOptions<Scalar>& o;
+  Scalar t_end;
+  DormandPrinceResult<Scalar> res{};
   std::size_t next = 0;
-  while (next < n_out && out_times[next] <= t0) sink(out_times[next++], x0);
-  res.outputs = next;
-  if (!(t_end > t0)) return res;
-
-  const Scalar eps = std::numeric_limits<Scalar>::epsilon();
-  const Scalar beta = o.beta < Scalar(0) ? static_cast<Scalar>(Stepper::kDefaultBeta) : o.beta;
-  const Scalar expo1 =
-      Scalar(1) / static_cast<Scalar>(Stepper::kErrorOrder + 1) - beta * Scalar(0.75);
-  const Scalar facc1 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMin);  // 1 / smallest ratio
-  const Scalar facc2 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMax);  // 1 / largest ratio
-  const Scalar safe = o.safety;
-  const Scalar hmax = o.max_step > Scalar(0) ? o.max_step : t_end - t0;
-
-  Scalar t = t0;
-  StateT x = x0;
-  StateT k1 = f(t, x);
-  res.rhs_evals = 1;
-  Scalar h = o.initial_step;
-  if (!(h > Scalar(0))) {
-    h = detail::initial_step(f, t, x, k1, Stepper::kOrder, hmax, o.rtol, o.atol);
-    res.rhs_evals += 1;
-  }
-  if (h > hmax) h = hmax;
-  // log of the previous accepted error (Hairer's facold, at least 1e-4): the PI factor
-  // err^expo1 / facold^beta is one exp of logs, and err's log serves the next step too.
-  const Scalar log_min_facold = std::log(Scalar(1e-4));
-  Scalar log_facold = log_min_facold;
+  Scalar beta{}, expo1{}, facc1{}, facc2{}, safe{}, hmax{}, log_min_facold{}, log_facold{};
+  Scalar t{}, h{};
+  StateT x{}, k1{};
   bool reject = false;
+  bool last = false;
   long attempts = 0;
-  for (;;) {
+
+  DormandPrinceRun(Stepper& st, F& fn, Sink& sk, Scalar end, const Scalar* times, std::size_t n,
+                   const DormandPrinceOptions<Scalar>& opt) noexcept
+      : stepper(st), f(fn), sink(sk), out_times(times), n_out(n), o(opt), t_end(end) {}
+
+  /// Writes the outputs at or before t0, evaluates f(t0, x0) and the starting step. False when
+  /// there is nothing to integrate (t_end <= t0).
+  bool start(Scalar t0, const StateT& x0) noexcept(kNoexcept) {
+    res.t_reached = t0;
+    while (next < n_out && out_times[next] <= t0) sink(out_times[next++], x0);
+    res.outputs = next;
+    if (!(t_end > t0)) return false;
+    beta = o.beta < Scalar(0) ? static_cast<Scalar>(Stepper::kDefaultBeta) : o.beta;
+    expo1 = Scalar(1) / static_cast<Scalar>(Stepper::kErrorOrder + 1) - beta * Scalar(0.75);
+    facc1 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMin);  // 1 / smallest ratio
+    facc2 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMax);  // 1 / largest ratio
+    safe = o.safety;
+    hmax = o.max_step > Scalar(0) ? o.max_step : t_end - t0;
+    t = t0;
+    x = x0;
+    k1 = f(t, x);
+    res.rhs_evals = 1;
+    h = o.initial_step;
+    if (!(h > Scalar(0))) {
+      h = detail::initial_step(f, t, x, k1, Stepper::kOrder, hmax, o.rtol, o.atol);
+      res.rhs_evals += 1;
+    }
+    if (h > hmax) h = hmax;
+    // log of the previous accepted error (Hairer's facold, at least 1e-4): the PI factor
+    // err^expo1 / facold^beta is one exp of logs, and err's log serves the next step too.
+    log_min_facold = std::log(Scalar(1e-4));
+    log_facold = log_min_facold;
+    return true;
+  }
+
+  /// Before an attempt: false (status set) when the step budget is spent or the step is too
+  /// small; else the attempt is counted and h fixed (the last step ends at t_end).
+  bool prepare() noexcept {
     if (attempts >= o.max_steps) {
       res.status = DormandPrinceStatus::too_much_work;
-      break;
+      return false;
     }
-    const Scalar at_t = std::abs(t);
-    if (!(Scalar(0.1) * h > at_t * eps) || h < o.min_step) {
+    const Scalar eps = std::numeric_limits<Scalar>::epsilon();
+    if (!(Scalar(0.1) * h > std::abs(t) * eps) || h < o.min_step) {
       res.status = DormandPrinceStatus::step_too_small;
       res.failed_step = h;
-      break;
+      return false;
     }
-    bool last = false;
+    last = false;
     if (t + Scalar(1.01) * h >= t_end) {
       h = t_end - t;
       last = true;
     }
     ++attempts;
-    Scalar err = stepper.step(f, t, x, k1, h, o.rtol, o.atol);
+    return true;
+  }
+
+  /// After the attempt's step (its error estimate err): accepts it (outputs, first same as
+  /// last) or rejects it, and chooses the next step. False when the run is complete.
+  bool finish(Scalar err) noexcept(kNoexcept) {
     res.rhs_evals += Stepper::kEvalsPerStep;
     using std::isfinite;
     Scalar hnew;
     if (!isfinite(err)) {
-      hnew = h / facc1;
       reject = true;
       ++res.rejected_steps;
-      h = hnew;
-      continue;
+      h = h / facc1;
+      return true;
     }
     const Scalar log_err = std::log(err);  // err = 0: -inf, and fac = 0 is clamped below
     Scalar fac = std::exp(expo1 * log_err - beta * log_facold);
@@ -409,7 +516,7 @@ DormandPrinceResult<Scalar> integrate_dormand_prince(
       t = t_new;
       res.t_reached = t;
       res.last_step = h;
-      if (last) break;
+      if (last) return false;
       if (hnew > hmax) hnew = hmax;
       if (reject && hnew > h) hnew = h;
       reject = false;
@@ -421,8 +528,90 @@ DormandPrinceResult<Scalar> integrate_dormand_prince(
       ++res.rejected_steps;
     }
     h = hnew;
+    return true;
   }
-  return res;
+
+  /// One attempt on its own: prepare(), the step, finish(). False when the run has ended.
+  bool attempt() noexcept(kNoexcept) {
+    return prepare() && finish(stepper.step(f, t, x, k1, h, o.rtol, o.atol));
+  }
+};
+
+/// Integrates xdot = f(t, x) from (t0, x0) to t_end > t0 with an adaptive Dormand-Prince
+/// method (Stepper: Dopri5Stepper or Dop853Stepper) and writes the state at each of the
+/// `n_out` output times (increasing, in [t0, t_end]) through `sink(t, x)`.
+///
+/// Step-size control (HNW I, sec. II.4, with Hairer's PI "Lund stabilisation"): a step is
+/// accepted when err <= 1 (err from Stepper::step); the next step is
+/// h err^-(1/q - 0.75 beta) err_prev^beta / safety, its ratio to h clamped to [kFacMin,
+/// kFacMax], never above max_step, and not larger than h right after a rejection; a rejected
+/// step is retried with h err^-(1/q) / safety (not below kFacMin h). q = kErrorOrder + 1.
+/// A non-finite error estimate (the right-hand side gave NaN or infinity) rejects the step and
+/// divides it by 1/kFacMin. Output times inside a step come from the continuous extension: the
+/// step is never shortened to hit an output time (only the last step ends at t_end exactly).
+/// Stops with too_much_work after max_steps attempted steps, with step_too_small when the
+/// control asks for a step below min_step or 10 eps |t|. Allocation-free; noexcept when f and
+/// sink are.
+template <class Stepper, class Scalar, class StateT, class F, class Sink>
+DormandPrinceResult<Scalar> integrate_dormand_prince(
+    Stepper& stepper, F&& f, Scalar t0, const StateT& x0, Scalar t_end, const Scalar* out_times,
+    std::size_t n_out, const DormandPrinceOptions<Scalar>& o,
+    Sink&& sink) noexcept(noexcept(f(t0, x0)) && noexcept(sink(t0, x0))) {
+  DormandPrinceRun<Stepper, Scalar, StateT, std::remove_reference_t<F>,
+                   std::remove_reference_t<Sink>>
+      run(stepper, f, sink, t_end, out_times, n_out, o);
+  if (run.start(t0, x0)) {
+    while (run.attempt()) {
+    }
+  }
+  return run.res;
+}
+
+/// Advances N started runs (DormandPrinceRun, each start()ed and returning true) to
+/// their ends. While every lane is still running, their steps are taken together
+/// (Stepper::step_lanes: the processor overlaps the lanes' evaluations); once a lane has
+/// ended, the others go on one attempt at a time. Every lane takes exactly the steps, and
+/// computes exactly the numbers, that integrate_dormand_prince() takes and computes for it
+/// alone (tests/batch). Allocation-free.
+template <std::size_t N, class Run>
+void integrate_dormand_prince_lanes(Run* const* runs) noexcept(Run::kNoexcept) {
+  using StepperT = std::remove_reference_t<decltype(runs[0]->stepper)>;
+  using FT = std::remove_reference_t<decltype(runs[0]->f)>;
+  using ScalarT = decltype(runs[0]->h);
+  using StateTT = decltype(runs[0]->x);
+  bool live[N];
+  bool all = true;
+  for (std::size_t l = 0; l < N; ++l) all = (live[l] = runs[l]->prepare()) && all;
+  while (all) {
+    StepperT* st[N];
+    FT* f[N];
+    ScalarT t[N], h[N], rtol[N], atol[N], err[N];
+    const StateTT* x[N];
+    const StateTT* k1[N];
+    for (std::size_t l = 0; l < N; ++l) {
+      Run& r = *runs[l];
+      st[l] = &r.stepper;
+      f[l] = &r.f;
+      t[l] = r.t;
+      h[l] = r.h;
+      rtol[l] = r.o.rtol;
+      atol[l] = r.o.atol;
+      x[l] = &r.x;
+      k1[l] = &r.k1;
+    }
+    StepperT::template step_lanes<N>(st, f, t, x, k1, h, rtol, atol, err);
+    for (std::size_t l = 0; l < N; ++l) {
+      all = (live[l] = runs[l]->finish(err[l]) && runs[l]->prepare()) && all;
+    }
+  }
+  for (std::size_t l = 0; l < N; ++l) {
+    if (!live[l]) continue;
+    while (runs[l]->finish(runs[l]->stepper.step(runs[l]->f, runs[l]->t, runs[l]->x,
+                                                 runs[l]->k1, runs[l]->h, runs[l]->o.rtol,
+                                                 runs[l]->o.atol)) &&
+           runs[l]->prepare()) {
+    }
+  }
 }
 
 /// Checks the options of an adaptive run against a (valid) problem. Fields: "rtol", "atol",
@@ -447,54 +636,142 @@ Error validate(const DormandPrinceOptions<Scalar>& o, const SimulationProblem<Sc
 
 namespace detail {
 
+/// The right-hand side of the full model from its coefficients, built once.
+template <class Scalar>
+struct ModelDerivative {
+  DynamicsCoefficients<Scalar> k;
+  State<Scalar> operator()(const State<Scalar>& x, const Vector2<Scalar>& tau) const noexcept {
+    return state_derivative(k, x, tau);
+  }
+};
+
+/// One Dormand-Prince simulation in its phases: set up (the checks and the output grid),
+/// integrated (alone, or as a lane of integrate_dormand_prince_lanes), finished (statistics
+/// and the failure report). Holds references into itself: built in place, never moved.
+template <class Scalar, template <class, class> class Stepper, class Derivative>
+struct DormandPrinceJob {
+  using S = Stepper<Scalar, State<Scalar>>;
+  /// f(t, x) = derivative(x, tau(t, x)).
+  struct Rhs {
+    const Derivative* derivative;
+    const TorqueInput<Scalar>* torque;
+    State<Scalar> operator()(Scalar t, const State<Scalar>& x) const {
+      return (*derivative)(x, torque->at(t, x));
+    }
+  };
+  /// Records one output time in the trajectory.
+  struct Sink {
+    Trajectory<Scalar>* out;
+    const LegModel<Scalar>* model;
+    const TorqueInput<Scalar>* torque;
+    void operator()(Scalar t, const State<Scalar>& x) const {
+      detail::record(*out, *model, t, x, torque->at(t, x));
+    }
+  };
+  using Run = exoleg::DormandPrinceRun<S, Scalar, State<Scalar>, Rhs, Sink>;
+
+  const LegModel<Scalar>& model;
+  const SimulationProblem<Scalar>& problem;
+  const DormandPrinceOptions<Scalar>& options;
+  Derivative derivative;
+  Simulation<Scalar> sim;
+  std::vector<Scalar> times;
+  S stepper;
+  Rhs rhs;
+  Sink sink;
+  Run run;
+  bool running = false;  ///< started and not yet ended
+
+  DormandPrinceJob(const LegModel<Scalar>& m, Derivative d, const SimulationProblem<Scalar>& p,
+                   const DormandPrinceOptions<Scalar>& o)
+      : model(m),
+        problem(p),
+        options(o),
+        derivative(std::move(d)),
+        times(detail::start_simulation(sim, m, p, o, S::kName)),
+        rhs{&derivative, &p.torque},
+        sink{&sim.trajectory, &m, &p.torque},
+        run(stepper, rhs, sink, p.t_end, times.data(), times.size(), o) {
+    if (sim.status != SimulationStatus::invalid_input) {
+      running = run.start(Scalar(0), p.initial_state);
+    }
+  }
+  DormandPrinceJob(const DormandPrinceJob&) = delete;
+  DormandPrinceJob& operator=(const DormandPrinceJob&) = delete;
+
+  /// Runs the integration to its end (when it has not ended yet).
+  void integrate() {
+    if (running) {
+      while (run.attempt()) {
+      }
+    }
+    running = false;
+  }
+
+  /// The simulation with its statistics and, when the integrator failed, the report.
+  Simulation<Scalar> finish() {
+    if (sim.status == SimulationStatus::invalid_input) return std::move(sim);
+    const DormandPrinceResult<Scalar>& r = run.res;
+    sim.stats.steps = r.steps;
+    sim.stats.error_test_failures = r.rejected_steps;
+    sim.stats.rhs_evals = r.rhs_evals;
+    sim.stats.last_step = static_cast<double>(r.last_step);
+    sim.stats.t_reached = static_cast<double>(r.t_reached);
+    if (r.status != DormandPrinceStatus::complete) {
+      sim.status = SimulationStatus::integrator_failure;
+      sim.failure.flag = static_cast<int>(r.status);
+      sim.failure.t_reached = static_cast<double>(r.t_reached);
+      char text[200];
+      if (r.status == DormandPrinceStatus::too_much_work) {
+        sim.failure.flag_name = std::string(S::kFlagPrefix) + "_TOO_MUCH_WORK";
+        std::snprintf(
+            text, sizeof text,
+            "the budget of max_steps = %ld attempted steps is used up before t_end = %.6g s",
+            options.max_steps, static_cast<double>(problem.t_end));
+      } else {
+        sim.failure.flag_name = std::string(S::kFlagPrefix) + "_STEP_TOO_SMALL";
+        std::snprintf(text, sizeof text,
+                      "the step size %.3g s is below the minimum (min_step = %.3g s, or 10 eps "
+                      "|t| at round-off): the solution is not smooth there, or diverges",
+                      static_cast<double>(r.failed_step), static_cast<double>(options.min_step));
+      }
+      sim.failure.message = text;
+    }
+    return std::move(sim);
+  }
+};
+
 template <class Scalar, template <class, class> class Stepper, class Derivative>
 Simulation<Scalar> simulate_dormand_prince(const LegModel<Scalar>& model,
                                            const Derivative& derivative,
                                            const SimulationProblem<Scalar>& problem,
                                            const DormandPrinceOptions<Scalar>& options) {
-  using S = Stepper<Scalar, State<Scalar>>;
-  Simulation<Scalar> sim;
-  const std::vector<Scalar> times =
-      detail::start_simulation(sim, model, problem, options, S::kName);
-  if (sim.status == SimulationStatus::invalid_input) return sim;
-  const TorqueInput<Scalar>& torque = problem.torque;
-  auto rhs = [&derivative, &torque](Scalar t, const State<Scalar>& x) {
-    return derivative(x, torque.at(t, x));
-  };
-  Trajectory<Scalar>& out = sim.trajectory;
-  auto sink = [&out, &model, &torque](Scalar t, const State<Scalar>& x) {
-    detail::record(out, model, t, x, torque.at(t, x));
-  };
-  S stepper;
-  const DormandPrinceResult<Scalar> r =
-      integrate_dormand_prince(stepper, rhs, Scalar(0), problem.initial_state, problem.t_end,
-                               times.data(), times.size(), options, sink);
-  sim.stats.steps = r.steps;
-  sim.stats.error_test_failures = r.rejected_steps;
-  sim.stats.rhs_evals = r.rhs_evals;
-  sim.stats.last_step = static_cast<double>(r.last_step);
-  sim.stats.t_reached = static_cast<double>(r.t_reached);
-  if (r.status != DormandPrinceStatus::complete) {
-    sim.status = SimulationStatus::integrator_failure;
-    sim.failure.flag = static_cast<int>(r.status);
-    sim.failure.t_reached = static_cast<double>(r.t_reached);
-    char text[200];
-    if (r.status == DormandPrinceStatus::too_much_work) {
-      sim.failure.flag_name = std::string(S::kFlagPrefix) + "_TOO_MUCH_WORK";
-      std::snprintf(
-          text, sizeof text,
-          "the budget of max_steps = %ld attempted steps is used up before t_end = %.6g s",
-          options.max_steps, static_cast<double>(problem.t_end));
-    } else {
-      sim.failure.flag_name = std::string(S::kFlagPrefix) + "_STEP_TOO_SMALL";
-      std::snprintf(text, sizeof text,
-                    "the step size %.3g s is below the minimum (min_step = %.3g s, or 10 eps |t| "
-                    "at round-off): the solution is not smooth there, or diverges",
-                    static_cast<double>(r.failed_step), static_cast<double>(options.min_step));
-    }
-    sim.failure.message = text;
+  DormandPrinceJob<Scalar, Stepper, Derivative> job(model, derivative, problem, options);
+  job.integrate();
+  return job.finish();
+}
+
+/// Two simulations of the full model side by side (integrate_dormand_prince_lanes): each
+/// result is the one simulate() returns for it alone.
+template <class Scalar, template <class, class> class Stepper>
+void simulate_dormand_prince_pair(const LegModel<Scalar>& model_a,
+                                  const SimulationProblem<Scalar>& problem_a,
+                                  const LegModel<Scalar>& model_b,
+                                  const SimulationProblem<Scalar>& problem_b,
+                                  const DormandPrinceOptions<Scalar>& options,
+                                  Simulation<Scalar>& out_a, Simulation<Scalar>& out_b) {
+  using Job = DormandPrinceJob<Scalar, Stepper, ModelDerivative<Scalar>>;
+  Job a(model_a, ModelDerivative<Scalar>{coefficients(model_a)}, problem_a, options);
+  Job b(model_b, ModelDerivative<Scalar>{coefficients(model_b)}, problem_b, options);
+  if (a.running && b.running) {
+    typename Job::Run* runs[2] = {&a.run, &b.run};
+    integrate_dormand_prince_lanes<2>(runs);
+    a.running = b.running = false;
   }
-  return sim;
+  a.integrate();
+  b.integrate();
+  out_a = a.finish();
+  out_b = b.finish();
 }
 
 }  // namespace detail
@@ -509,11 +786,7 @@ template <class Scalar>
 Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
                             const Dopri5Options<Scalar>& options) {
   return detail::simulate_dormand_prince<Scalar, Dopri5Stepper>(
-      model,
-      [k = coefficients(model)](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
-        return state_derivative(k, x, tau);  // the coefficients built once, not per call
-      },
-      problem, options);
+      model, detail::ModelDerivative<Scalar>{coefficients(model)}, problem, options);
 }
 
 /// The same with DOP853 (flags DOP853_TOO_MUCH_WORK, DOP853_STEP_TOO_SMALL).
@@ -521,11 +794,30 @@ template <class Scalar>
 Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
                             const Dop853Options<Scalar>& options) {
   return detail::simulate_dormand_prince<Scalar, Dop853Stepper>(
-      model,
-      [k = coefficients(model)](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
-        return state_derivative(k, x, tau);  // the coefficients built once, not per call
-      },
-      problem, options);
+      model, detail::ModelDerivative<Scalar>{coefficients(model)}, problem, options);
+}
+
+/// Two simulations of the full model at once with DOPRI5 (each: a model and its problem; the
+/// same options): their steps are taken side by side (integrate_dormand_prince_lanes), so the
+/// processor overlaps the two lanes' evaluations; out_a and out_b are, bit for bit, what
+/// simulate() returns for each alone. What simulate_batch() runs two cases at a time with.
+template <class Scalar>
+void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
+                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
+                   const Dopri5Options<Scalar>& options, Simulation<Scalar>& out_a,
+                   Simulation<Scalar>& out_b) {
+  detail::simulate_dormand_prince_pair<Scalar, Dopri5Stepper>(model_a, problem_a, model_b,
+                                                              problem_b, options, out_a, out_b);
+}
+
+/// The same with DOP853.
+template <class Scalar>
+void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
+                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
+                   const Dop853Options<Scalar>& options, Simulation<Scalar>& out_a,
+                   Simulation<Scalar>& out_b) {
+  detail::simulate_dormand_prince_pair<Scalar, Dop853Stepper>(model_a, problem_a, model_b,
+                                                              problem_b, options, out_a, out_b);
 }
 
 /// A linear model (LinearDynamics, as simulate_linear() of sim/simulate.hpp) with DOPRI5.
