@@ -28,9 +28,11 @@ class EffortEstimator {
   }
 
   /// Predicts the state one tick after x [rad, rad/s] under torque u [N m] (one RK4 step).
+  /// The step's trigonometry of x also gives cos theta2 for M(q) in the next update().
   void predict(const State<Scalar>& x, const Vector2<Scalar>& u) noexcept {
-    x_from_ = x;
-    x_pred_ = dyn_.rk4_step(x, u, dt_);
+    const typename Kernel::AngleTrig base = Kernel::trig_of(x(0), x(2));
+    cos_theta2_from_ = base.c2;
+    x_pred_ = dyn_.rk4_step(base, x, u, dt_);
     have_prediction_ = true;
   }
 
@@ -39,8 +41,7 @@ class EffortEstimator {
   const Vector2<Scalar>& update(const Vector2<Scalar>& qd) noexcept {
     if (!have_prediction_) return effort_;
     const Vector2<Scalar> dv(qd(0) - x_pred_(1), qd(1) - x_pred_(3));
-    const Scalar c2 = cos_theta2_of(x_from_);
-    const Matrix2<Scalar> M = mass_matrix_cos(dyn_.coef, c2);
+    const Matrix2<Scalar> M = mass_matrix_cos(dyn_.coef, cos_theta2_from_);
     const Vector2<Scalar> raw((M(0, 0) * dv(0) + M(0, 1) * dv(1)) * inv_dt_,
                               (M(1, 0) * dv(0) + M(1, 1) * dv(1)) * inv_dt_);
     effort_ += alpha_ * (raw - effort_);
@@ -52,19 +53,14 @@ class EffortEstimator {
   [[nodiscard]] const Vector2<Scalar>& effort() const noexcept { return effort_; }
 
  private:
-  static Scalar cos_theta2_of(const State<Scalar>& x) noexcept {
-    Scalar s;
-    Scalar c;
-    Trig::sincos(x(2), s, c);
-    return c;
-  }
+  using Kernel = DynamicsKernel<Scalar, Trig>;
 
-  DynamicsKernel<Scalar, Trig> dyn_;
+  Kernel dyn_;
   Scalar dt_;
   Scalar inv_dt_;
   Scalar alpha_;
   bool have_prediction_ = false;
-  State<Scalar> x_from_ = State<Scalar>::Zero();
+  Scalar cos_theta2_from_ = Scalar(1);  ///< cos theta2 of the state the prediction started from
   State<Scalar> x_pred_ = State<Scalar>::Zero();
   Vector2<Scalar> effort_ = Vector2<Scalar>::Zero();
 };

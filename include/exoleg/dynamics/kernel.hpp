@@ -98,7 +98,20 @@ struct DynamicsKernel {
   EXOLEG_FLATTEN State<Scalar> rk4_step(const State<Scalar>& x, const Vector2<Scalar>& u,
                                         const Scalar& h) const noexcept {
     if constexpr (Trig::kAnchoredSteps) {
-      const AngleTrig base = trig_of(x(0), x(2));
+      return rk4_step(trig_of(x(0), x(2)), x, u, h);
+    } else {
+      auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs,
+                      const Vector2<Scalar>& us) noexcept { return state_derivative(xs, us); };
+      return exoleg::rk4_step(f, Scalar(0), x, u, h);
+    }
+  }
+
+  /// rk4_step() given the trigonometry of x's angles, base = trig_of(x(0), x(2)), for a
+  /// caller that needs it too (the firmware's effort estimator keeps base.c2 for M(q) of the
+  /// next tick instead of a second sincos). The same step, bit for bit.
+  EXOLEG_FLATTEN State<Scalar> rk4_step(const AngleTrig& base, const State<Scalar>& x,
+                                        const Vector2<Scalar>& u, const Scalar& h) const noexcept {
+    if constexpr (Trig::kAnchoredSteps) {
       auto later_stage = [this, &base, &x](const Scalar& /*t*/, const State<Scalar>& xs,
                                            const Vector2<Scalar>& us) noexcept {
         const Scalar d1 = xs(0) - x(0);
@@ -116,7 +129,7 @@ struct DynamicsKernel {
     } else {
       auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs,
                       const Vector2<Scalar>& us) noexcept { return state_derivative(xs, us); };
-      return exoleg::rk4_step(f, Scalar(0), x, u, h);
+      return exoleg::rk4_step_from(f, Scalar(0), x, derivative(base, x, u), u, h);
     }
   }
 
