@@ -89,9 +89,10 @@ struct DynamicsKernel {
   /// sets kAnchoredSteps (SincosTrig, the default, and FastTrig), the trigonometry of the three
   /// later stages is not evaluated afresh: their angles differ from the step's start by
   /// d = theta_stage - theta, and sin/cos(theta + d) follow from the angle-sum identity with
-  /// sin d, cos d from their Taylor series (`rotate`: float-accurate in float, within a few
-  /// ulp in double; |d1| + |d2| <= kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30
-  /// rad/s at 1 kHz; beyond, and for non-finite angles, the policy's full sincos). One sincos
+  /// sin d, cos d from their Taylor series (`rotate`: float-accurate in float, to the
+  /// rounding of the angle sum in double, both angles in one SSE2 register; |d1| + |d2| <=
+  /// kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30 rad/s at 1 kHz; beyond, and for
+  /// non-finite angles, the policy's full sincos). One sincos
   /// per angle per step instead of four, and the three later stages no longer wait for a
   /// range reduction. The first stage, at the step's start, is evaluated here from that one
   /// sincos and handed to rk4_step_from.
@@ -119,8 +120,7 @@ struct DynamicsKernel {
         using std::abs;
         if (abs(d1) + abs(d2) <= Scalar(kAnchorMaxShift)) {  // false for NaN
           AngleTrig a;
-          rotate(base.s1, base.c1, d1, a.s1, a.c1);
-          rotate(base.s2, base.c2, d2, a.s2, a.c2);
+          rotate_both(base, d1, d2, a);
           return derivative(a, xs, us);
         }
         return derivative(trig_of(xs(0), xs(2)), xs, us);
@@ -143,20 +143,19 @@ struct DynamicsKernel {
   /// angle-sum identity, with sin d and cos d from their Taylor series. float (and the generic
   /// scalars): sin d = d (1 - d^2/6), cos d = 1 - d^2/2 + d^4/24 (for |d| <= kAnchorMaxShift
   /// the truncation is below d^5/120 = 2.5e-10 and d^6/720 = 1.3e-12: float-accurate). double:
-  /// up to d^9 and d^10 (truncation below d^11/11! = 7e-25 and d^12/12! = 2e-27), so the
-  /// stage's sin/cos are within a few ulp of a fresh exoleg::sincos (tested).
+  /// up to d^7 and d^8, the truncation below d^9/9! = 7.3e-20 and d^10/10! = 3.1e-22, under the
+  /// rounding of the angle sum itself (ulp(1/32) = 3.5e-18 in s sin d + c cos d; before
+  /// 2026-12-17 the series went to d^9 and d^10, five more operations per angle for nothing).
   static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, Scalar& s_out,
                      Scalar& c_out) noexcept {
     const Scalar z = d * d;
     Scalar sd, cd;
     if constexpr (std::is_same_v<Scalar, double>) {
       const double z2 = z * z;
-      // (-1/6 + z/120) + z^2 (-1/5040 + z/362880); -1/2 + z/24 + z^2 (-1/720 + z/40320) +
-      // z^4/3628800
-      const double sp =
-          (-1.0 / 6.0 + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0 + z * (1.0 / 362880.0));
-      const double cp = (-0.5 + z * (1.0 / 24.0)) + z2 * (-1.0 / 720.0 + z * (1.0 / 40320.0)) +
-                        z2 * z2 * (1.0 / 3628800.0);
+      // sin d = d + d z ((-1/6 + z/120) - z^2/5040); cos d = 1 + z ((-1/2 + z/24) +
+      // z^2 (-1/720 + z/40320))
+      const double sp = (-1.0 / 6.0 + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
+      const double cp = (-0.5 + z * (1.0 / 24.0)) + z2 * (-1.0 / 720.0 + z * (1.0 / 40320.0));
       sd = d + d * z * sp;
       cd = 1.0 + z * cp;
     } else {
@@ -165,6 +164,36 @@ struct DynamicsKernel {
     }
     s_out = s * cd + c * sd;
     c_out = c * cd - s * sd;
+  }
+
+  /// rotate() of both joint angles, theta1 by d1 and theta2 by d2 [rad]. In double on SSE2
+  /// the two in the lanes of one register (the same operations as rotate(), lane by lane).
+  static void rotate_both(const AngleTrig& b, const Scalar& d1, const Scalar& d2,
+                          AngleTrig& a) noexcept {
+#if defined(__SSE2__) && defined(__GNUC__)
+    if constexpr (std::is_same_v<Scalar, double>) {
+      using V = detail::V2d;
+      const V d = {d1, d2};
+      const V z = d * d;
+      const V z2 = z * z;
+      const V sp = (V{-1.0 / 6.0, -1.0 / 6.0} + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
+      const V cp = (V{-0.5, -0.5} + z * (1.0 / 24.0)) +
+                   z2 * (V{-1.0 / 720.0, -1.0 / 720.0} + z * (1.0 / 40320.0));
+      const V sd = d + d * z * sp;
+      const V cd = V{1.0, 1.0} + z * cp;
+      const V s = {b.s1, b.s2};
+      const V c = {b.c1, b.c2};
+      const V so = s * cd + c * sd;
+      const V co = c * cd - s * sd;
+      a.s1 = so[0];
+      a.s2 = so[1];
+      a.c1 = co[0];
+      a.c2 = co[1];
+      return;
+    }
+#endif
+    rotate(b.s1, b.c1, d1, a.s1, a.c1);
+    rotate(b.s2, b.c2, d2, a.s2, a.c2);
   }
 };
 
