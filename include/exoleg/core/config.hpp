@@ -10,6 +10,19 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__GNUC__)
+/// Inline everything a function calls (GCC/Clang): a hot function becomes one straight-line
+/// body whatever the inliner's budget for its translation unit (in a large one, GCC stops
+/// inlining Eigen's fixed-size assignments and the dynamics, and each becomes a call).
+#define EXOLEG_FLATTEN __attribute__((flatten))
+/// An evaluation called from many places of one hot function (the Dormand-Prince stages):
+/// one flattened body, called, instead of a copy inlined at every call site.
+#define EXOLEG_HOT_CALL __attribute__((noinline, flatten))
+#else
+#define EXOLEG_FLATTEN
+#define EXOLEG_HOT_CALL
+#endif
+
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
 #define EXOLEG_HAS_EXCEPTIONS 1
 #else

@@ -11,19 +11,13 @@
 // (anchored RK4 stages).
 #pragma once
 
+#include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN
 #include "exoleg/dynamics/dynamics.hpp"
 #include "exoleg/dynamics/fast_trig.hpp"
 #include "exoleg/sim/rk4.hpp"
 
 #include <type_traits>
 
-#if defined(__GNUC__)
-/// Inline everything a function calls (GCC/Clang): the RK4 step becomes one straight-line
-/// function, without the calls into Eigen's assignment loops that -O2 leaves out of line.
-#define EXOLEG_FLATTEN __attribute__((flatten))
-#else
-#define EXOLEG_FLATTEN
-#endif
 
 namespace exoleg {
 

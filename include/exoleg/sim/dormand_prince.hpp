@@ -33,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN, EXOLEG_HOT_CALL
 #include "exoleg/sim/dormand_prince_tableau.hpp"
 #include "exoleg/sim/simulate.hpp"
 
@@ -128,7 +129,7 @@ struct Dopri5Stepper {
   /// dependency chain of ~100 cycles, sin/cos and the 2x2 solve). Each lane's arithmetic is
   /// that of a step of its own, operation for operation.
   template <std::size_t N, class F>
-  static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
+  EXOLEG_FLATTEN static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
                          const StateT* const* x, const StateT* const* k1, const Scalar* hs,
                          const Scalar* rtol, const Scalar* atol,
                          Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
@@ -226,7 +227,7 @@ struct Dop853Stepper {
 
   /// As Dopri5Stepper::step_lanes(): one step in each of N independent lanes, stage by stage.
   template <std::size_t N, class F>
-  static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
+  EXOLEG_FLATTEN static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
                          const StateT* const* x, const StateT* const* k1, const Scalar* hs,
                          const Scalar* rtol, const Scalar* atol,
                          Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
@@ -640,7 +641,8 @@ namespace detail {
 template <class Scalar>
 struct ModelDerivative {
   DynamicsCoefficients<Scalar> k;
-  State<Scalar> operator()(const State<Scalar>& x, const Vector2<Scalar>& tau) const noexcept {
+  EXOLEG_FLATTEN State<Scalar> operator()(const State<Scalar>& x,
+                                          const Vector2<Scalar>& tau) const noexcept {
     return state_derivative(k, x, tau);
   }
 };
@@ -655,7 +657,7 @@ struct DormandPrinceJob {
   struct Rhs {
     const Derivative* derivative;
     const TorqueInput<Scalar>* torque;
-    State<Scalar> operator()(Scalar t, const State<Scalar>& x) const {
+    EXOLEG_HOT_CALL State<Scalar> operator()(Scalar t, const State<Scalar>& x) const {
       return (*derivative)(x, torque->at(t, x));
     }
   };
