@@ -82,6 +82,20 @@ inline void for_each_index(Fn&& fn) {
   for_each_index<First>(fn, std::make_integer_sequence<int, Last - First>{});
 }
 
+/// One step of one stepper: its step_lanes() with a single lane (Dopri5Stepper::step,
+/// Dop853Stepper::step).
+template <class Stepper, class F, class Scalar, class StateT>
+Scalar step_one(Stepper& stepper, F& f, Scalar t, const StateT& x, const StateT& k1, Scalar h,
+                Scalar rtol, Scalar atol) noexcept(noexcept(f(t, x))) {
+  Stepper* st[1] = {&stepper};
+  F* fp[1] = {&f};
+  const StateT* xp[1] = {&x};
+  const StateT* kp[1] = {&k1};
+  Scalar err;
+  Stepper::template step_lanes<1>(st, fp, &t, xp, kp, &h, &rtol, &atol, &err);
+  return err;
+}
+
 }  // namespace detail
 
 /// One step of DOPRI5, the Dormand-Prince 5(4) pair (HNW I, Table II.5.2): 7 stages, the 7th
@@ -113,13 +127,7 @@ struct Dopri5Stepper {
   template <class F>
   Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
               Scalar atol) noexcept(noexcept(f(t, x))) {
-    Dopri5Stepper* st[1] = {this};
-    std::remove_reference_t<F>* fp[1] = {&f};
-    const StateT* xp[1] = {&x};
-    const StateT* kp[1] = {&k1};
-    Scalar err;
-    step_lanes<1>(st, fp, &t, xp, kp, &step_size, &rtol, &atol, &err);
-    return err;
+    return detail::step_one(*this, f, t, x, k1, step_size, rtol, atol);
   }
 
   /// One step in each of N independent lanes (lane l: stepper st[l], right-hand side f[l],
@@ -129,7 +137,8 @@ struct Dopri5Stepper {
   /// dependency chain of ~100 cycles, sin/cos and the 2x2 solve). Each lane's arithmetic is
   /// that of a step of its own, operation for operation.
   template <std::size_t N, class F>
-  EXOLEG_FLATTEN static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
+  EXOLEG_FLATTEN
+  static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
                          const StateT* const* x, const StateT* const* k1, const Scalar* hs,
                          const Scalar* rtol, const Scalar* atol,
                          Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
@@ -216,18 +225,13 @@ struct Dop853Stepper {
   template <class F>
   Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
               Scalar atol) noexcept(noexcept(f(t, x))) {
-    Dop853Stepper* st[1] = {this};
-    std::remove_reference_t<F>* fp[1] = {&f};
-    const StateT* xp[1] = {&x};
-    const StateT* kp[1] = {&k1};
-    Scalar err;
-    step_lanes<1>(st, fp, &t, xp, kp, &step_size, &rtol, &atol, &err);
-    return err;
+    return detail::step_one(*this, f, t, x, k1, step_size, rtol, atol);
   }
 
   /// As Dopri5Stepper::step_lanes(): one step in each of N independent lanes, stage by stage.
   template <std::size_t N, class F>
-  EXOLEG_FLATTEN static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
+  EXOLEG_FLATTEN
+  static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
                          const StateT* const* x, const StateT* const* k1, const Scalar* hs,
                          const Scalar* rtol, const Scalar* atol,
                          Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
