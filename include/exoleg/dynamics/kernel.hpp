@@ -92,13 +92,7 @@ struct DynamicsKernel {
   /// sincos and handed to rk4_step_from.
   EXOLEG_FLATTEN State<Scalar> rk4_step(const State<Scalar>& x, const Vector2<Scalar>& u,
                                         const Scalar& h) const noexcept {
-    if constexpr (Trig::kAnchoredSteps) {
-      return rk4_step(trig_of(x(0), x(2)), x, u, h);
-    } else {
-      auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs,
-                      const Vector2<Scalar>& us) noexcept { return state_derivative(xs, us); };
-      return exoleg::rk4_step(f, Scalar(0), x, u, h);
-    }
+    return rk4_step(trig_of(x(0), x(2)), x, u, h);
   }
 
   /// rk4_step() given the trigonometry of x's angles, base = trig_of(x(0), x(2)), for a
@@ -142,43 +136,43 @@ struct DynamicsKernel {
   /// 2026-12-17 the series went to d^9 and d^10, five more operations per angle for nothing).
   static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, Scalar& s_out,
                      Scalar& c_out) noexcept {
-    const Scalar z = d * d;
-    Scalar sd, cd;
     if constexpr (std::is_same_v<Scalar, double>) {
-      const double z2 = z * z;
-      // sin d = d + d z ((-1/6 + z/120) - z^2/5040); cos d = 1 + z ((-1/2 + z/24) +
-      // z^2 (-1/720 + z/40320))
-      const double sp = (-1.0 / 6.0 + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
-      const double cp = (-0.5 + z * (1.0 / 24.0)) + z2 * (-1.0 / 720.0 + z * (1.0 / 40320.0));
-      sd = d + d * z * sp;
-      cd = 1.0 + z * cp;
+      rotate_series(s, c, d, s_out, c_out);
     } else {
-      sd = d - d * z * Scalar(1.0 / 6.0);
-      cd = Scalar(1) - z * Scalar(0.5) + z * z * Scalar(1.0 / 24.0);
+      const Scalar z = d * d;
+      const Scalar sd = d - d * z * Scalar(1.0 / 6.0);
+      const Scalar cd = Scalar(1) - z * Scalar(0.5) + z * z * Scalar(1.0 / 24.0);
+      s_out = s * cd + c * sd;
+      c_out = c * cd - s * sd;
     }
+  }
+
+  /// The double series of rotate() for T = double or a two-lane SSE2 vector of doubles (each
+  /// lane an angle; the scalar constants apply to both lanes):
+  /// sin d = d + d z ((-1/6 + z/120) - z^2/5040), cos d = 1 + z ((-1/2 + z/24) +
+  /// z^2 (-1/720 + z/40320)), z = d^2.
+  template <class T>
+  static void rotate_series(const T& s, const T& c, const T& d, T& s_out, T& c_out) noexcept {
+    const T z = d * d;
+    const T z2 = z * z;
+    const T sp = (-1.0 / 6.0 + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
+    const T cp = (-0.5 + z * (1.0 / 24.0)) + z2 * (-1.0 / 720.0 + z * (1.0 / 40320.0));
+    const T sd = d + d * z * sp;
+    const T cd = 1.0 + z * cp;
     s_out = s * cd + c * sd;
     c_out = c * cd - s * sd;
   }
 
   /// rotate() of both joint angles, theta1 by d1 and theta2 by d2 [rad]. In double on SSE2
-  /// the two in the lanes of one register (the same operations as rotate(), lane by lane).
+  /// the two in the lanes of one register (rotate_series, lane by lane).
   static void rotate_both(const AngleTrig& b, const Scalar& d1, const Scalar& d2,
                           AngleTrig& a) noexcept {
 #if defined(__SSE2__) && defined(__GNUC__)
     if constexpr (std::is_same_v<Scalar, double>) {
       using V = detail::V2d;
-      const V d = {d1, d2};
-      const V z = d * d;
-      const V z2 = z * z;
-      const V sp = (V{-1.0 / 6.0, -1.0 / 6.0} + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
-      const V cp = (V{-0.5, -0.5} + z * (1.0 / 24.0)) +
-                   z2 * (V{-1.0 / 720.0, -1.0 / 720.0} + z * (1.0 / 40320.0));
-      const V sd = d + d * z * sp;
-      const V cd = V{1.0, 1.0} + z * cp;
-      const V s = {b.s1, b.s2};
-      const V c = {b.c1, b.c2};
-      const V so = s * cd + c * sd;
-      const V co = c * cd - s * sd;
+      V so;
+      V co;
+      rotate_series(V{b.s1, b.s2}, V{b.c1, b.c2}, V{d1, d2}, so, co);
       a.s1 = so[0];
       a.s2 = so[1];
       a.c1 = co[0];

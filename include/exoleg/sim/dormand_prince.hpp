@@ -536,10 +536,13 @@ struct DormandPrinceRun {
     return true;
   }
 
-  /// One attempt on its own: prepare(), the step, finish(). False when the run has ended.
-  bool attempt() noexcept(kNoexcept) {
-    return prepare() && finish(stepper.step(f, t, x, k1, h, o.rtol, o.atol));
+  /// The prepared attempt's step on its own, then finish(). False when the run has ended.
+  bool step_and_finish() noexcept(kNoexcept) {
+    return finish(stepper.step(f, t, x, k1, h, o.rtol, o.atol));
   }
+
+  /// One attempt on its own: prepare(), the step, finish(). False when the run has ended.
+  bool attempt() noexcept(kNoexcept) { return prepare() && step_and_finish(); }
 };
 
 /// Integrates xdot = f(t, x) from (t0, x0) to t_end > t0 with an adaptive Dormand-Prince
@@ -611,10 +614,9 @@ void integrate_dormand_prince_lanes(Run* const* runs) noexcept(Run::kNoexcept) {
   }
   for (std::size_t l = 0; l < N; ++l) {
     if (!live[l]) continue;
-    while (runs[l]->finish(runs[l]->stepper.step(runs[l]->f, runs[l]->t, runs[l]->x,
-                                                 runs[l]->k1, runs[l]->h, runs[l]->o.rtol,
-                                                 runs[l]->o.atol)) &&
-           runs[l]->prepare()) {
+    if (runs[l]->step_and_finish()) {
+      while (runs[l]->attempt()) {
+      }
     }
   }
 }
