@@ -8,6 +8,16 @@
 //                          const Scalar& dt) noexcept;   // x measured, dt = sample period [s]
 //   void reset() noexcept;                               // clears internal state (integrators)
 //
+// Those whose law uses the trigonometry of the measured angles (gravity, M(q), the Coriolis
+// term) also take it from the caller, for a tick that evaluates it anyway (the firmware's, for
+// its RK4 prediction; ControlSession::tick passes it on):
+//
+//   Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+//                          const Reference<Scalar>& ref, const Scalar& dt) noexcept;
+//
+// trig must be the trigonometry of x's angles (joint_trig(angles(x)), or the same through
+// another policy such as the firmware's FastTrig); the law is the same.
+//
 // The returned torque is always saturated to the believed model's torque_limit (15 N m per
 // joint by default, paper section 3.1). The paper names these controllers as its future work
 // (sections 1 and 6); the laws are the textbook ones of Spong, Hutchinson, Vidyasagar, "Robot
@@ -18,6 +28,7 @@
 #pragma once
 
 #include "exoleg/control/types.hpp"
+#include "exoleg/core/config.hpp"  // EXOLEG_INLINE
 
 namespace exoleg::control {
 
@@ -34,14 +45,25 @@ class GravityCompensation {
   /// \param[in] x measured state [rad, rad/s, rad, rad/s]; ref, dt unused
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
                          const Scalar& /*dt*/) noexcept {
-    Vector2<Scalar> tau = gravity(coef_, angles(x));
-    if (friction_) tau += friction(coef_, velocities(x));
-    return saturate(tau, model_.torque_limit);
+    return law(x, gravity(coef_, angles(x)));
+  }
+  /// update() with G from the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& /*ref*/, const Scalar& /*dt*/) noexcept {
+    return law(x, gravity(coef_, trig));
   }
   void reset() noexcept {}
   [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
 
  private:
+  /// tau = G [+ B qd], saturated; g = G(q) [N m].
+  EXOLEG_INLINE Command<Scalar> law(const State<Scalar>& x,
+                                    const Vector2<Scalar>& g) const noexcept {
+    Vector2<Scalar> tau = g;
+    if (friction_) tau += friction(coef_, velocities(x));
+    return saturate(tau, model_.torque_limit);
+  }
+
   LegModel<Scalar> model_;
   DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
   bool friction_;
@@ -83,10 +105,26 @@ class PdGravity {
   /// \param[in] x measured state; ref reference; dt sample period [s] (used by the integrator)
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
                          const Scalar& dt) noexcept {
+    return law(x, gravity(coef_, angles(x)), ref, dt);
+  }
+  /// update() with G from the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+    return law(x, gravity(coef_, trig), ref, dt);
+  }
+  /// Clears the integrator.
+  void reset() noexcept { integral_.setZero(); }
+  [[nodiscard]] const Vector2<Scalar>& integral() const noexcept { return integral_; }
+  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
+  [[nodiscard]] const PdGains<Scalar>& gains() const noexcept { return gains_; }
+
+ private:
+  /// The law with g = G(q) [N m].
+  EXOLEG_INLINE Command<Scalar> law(const State<Scalar>& x, const Vector2<Scalar>& g,
+                                    const Reference<Scalar>& ref, const Scalar& dt) noexcept {
     const Vector2<Scalar> e = ref.q - angles(x);
     const Vector2<Scalar> ed = ref.qd - velocities(x);
-    const Vector2<Scalar> base =
-        gravity(coef_, angles(x)) + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
+    const Vector2<Scalar> base = g + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
     Command<Scalar> c = saturate(Vector2<Scalar>(base + integral_), model_.torque_limit);
     for (int i = 0; i < 2; ++i) {
       if (!(gains_.ki(i) > Scalar(0))) continue;
@@ -102,13 +140,7 @@ class PdGravity {
     }
     return c;
   }
-  /// Clears the integrator.
-  void reset() noexcept { integral_.setZero(); }
-  [[nodiscard]] const Vector2<Scalar>& integral() const noexcept { return integral_; }
-  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
-  [[nodiscard]] const PdGains<Scalar>& gains() const noexcept { return gains_; }
 
- private:
   LegModel<Scalar> model_;
   DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
   PdGains<Scalar> gains_;
@@ -142,12 +174,17 @@ class ComputedTorque {
       : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
-                         const Scalar& /*dt*/) noexcept {
+                         const Scalar& dt) noexcept {
+    return update(x, joint_trig(angles(x)), ref, dt);
+  }
+  /// update() with M(q), c and G from the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& ref, const Scalar& /*dt*/) noexcept {
     const Vector2<Scalar> q = angles(x);
     const Vector2<Scalar> qd = velocities(x);
     const Vector2<Scalar> v =
         ref.qdd + gains_.kp.cwiseProduct(ref.q - q) + gains_.kd.cwiseProduct(ref.qd - qd);
-    return saturate(inverse_dynamics(coef_, q, qd, v), model_.torque_limit);
+    return saturate(inverse_dynamics(coef_, trig, qd, v), model_.torque_limit);
   }
   void reset() noexcept {}
   [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }

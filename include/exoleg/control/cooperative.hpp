@@ -98,6 +98,11 @@ class Transparent {
 
   /// The compensation torque before saturation [N m]; updates the acceleration estimate.
   Vector2<Scalar> compensation(const State<Scalar>& x, const Scalar& dt) noexcept {
+    return compensation(x, joint_trig(angles(x)), dt);
+  }
+  /// compensation() given the joint trigonometry trig of x's angles.
+  Vector2<Scalar> compensation(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                               const Scalar& dt) noexcept {
     const Vector2<Scalar> qd = velocities(x);
     if (have_prev_ && dt > Scalar(0)) {
       const Scalar wdt = Scalar(kTwoPi) * options_.accel_cutoff * dt;
@@ -107,12 +112,17 @@ class Transparent {
     }
     qd_prev_ = qd;
     have_prev_ = true;
-    return inverse_dynamics(exo_, angles(x), qd, qdd_);
+    return inverse_dynamics(exo_, trig, qd, qdd_);
   }
 
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
                          const Scalar& dt) noexcept {
     return saturate(compensation(x, dt), limit_);
+  }
+  /// update() given the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& /*ref*/, const Scalar& dt) noexcept {
+    return saturate(compensation(x, trig, dt), limit_);
   }
   void reset() noexcept {
     have_prev_ = false;
@@ -160,13 +170,23 @@ class Impedance {
   /// Transparent compensation plus the spring-damper, before saturation [N m].
   Vector2<Scalar> requested(const State<Scalar>& x, const Reference<Scalar>& ref,
                             const Scalar& dt) noexcept {
+    return requested(x, joint_trig(angles(x)), ref, dt);
+  }
+  /// requested() given the joint trigonometry trig of x's angles.
+  Vector2<Scalar> requested(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                            const Reference<Scalar>& ref, const Scalar& dt) noexcept {
     spring_ = gains_.stiffness.cwiseProduct(ref.q - angles(x)) +
               gains_.damping.cwiseProduct(ref.qd - velocities(x));
-    return transparent_.compensation(x, dt) + spring_;
+    return transparent_.compensation(x, trig, dt) + spring_;
   }
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
                          const Scalar& dt) noexcept {
     return saturate(requested(x, ref, dt), transparent_.torque_limit());
+  }
+  /// update() given the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+    return saturate(requested(x, trig, ref, dt), transparent_.torque_limit());
   }
   void reset() noexcept {
     transparent_.reset();
@@ -215,6 +235,11 @@ class AssistAsNeeded {
 
   Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
                          const Scalar& dt) noexcept {
+    return update(x, joint_trig(angles(x)), ref, dt);
+  }
+  /// update() given the joint trigonometry trig of x's angles.
+  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
     if (period_ticks_ == 0) {
       const Scalar p = options_.period / dt + Scalar(0.5);
       period_ticks_ = p >= Scalar(1) ? static_cast<std::uint32_t>(p) : 1U;
@@ -233,7 +258,7 @@ class AssistAsNeeded {
     support_sum_ += support_;
     ++count_;
     ++tick_;
-    return saturate(Vector2<Scalar>(impedance_.requested(x, ref, dt) + support_),
+    return saturate(Vector2<Scalar>(impedance_.requested(x, trig, ref, dt) + support_),
                     impedance_.transparent().torque_limit());
   }
 

@@ -12,10 +12,24 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 
 #include "exoleg/control/reference.hpp"
 #include "exoleg/control/types.hpp"
 #include "exoleg/control/safety.hpp"
+
+namespace exoleg::detail {
+template <class Controller, class Scalar, class = void>
+struct TakesJointTrig : std::false_type {};
+template <class Controller, class Scalar>
+using UpdateWithTrig = decltype(std::declval<Controller&>().update(
+    std::declval<const State<Scalar>&>(), std::declval<const JointTrig<Scalar>&>(),
+    std::declval<const control::Reference<Scalar>&>(), std::declval<const Scalar&>()));
+template <class Controller, class Scalar>
+struct TakesJointTrig<Controller, Scalar, std::void_t<UpdateWithTrig<Controller, Scalar>>>
+    : std::true_type {};
+}  // namespace exoleg::detail
 
 namespace exoleg::control {
 
@@ -29,6 +43,12 @@ struct TickResult {
   Fault fault = Fault::none;  ///< the latched fault
 };
 
+
+/// Whether Controller has update(x, trig, ref, dt) (controllers.hpp): a law that uses the
+/// trigonometry of the measured angles and can take it from the caller.
+template <class Controller, class Scalar>
+inline constexpr bool kTakesJointTrig = exoleg::detail::TakesJointTrig<Controller, Scalar>::value;
+
 template <class Scalar, class Controller>
 class ControlSession {
  public:
@@ -41,15 +61,22 @@ class ControlSession {
   /// \param[in] dt controller sample period [s]
   TickResult<Scalar> tick(const State<Scalar>& x, const Reference<Scalar>& raw_ref,
                           const Scalar& dt) noexcept {
-    TickResult<Scalar> r;
-    const LimitedReference<Scalar> lim = limiter_.limit(raw_ref, dt);
-    r.ref = lim.ref;
-    r.clipped = lim.clipped;
-    if (!supervisor_.faulted()) r.command = controller_.update(x, lim.ref, dt);
-    const SafetyOutput<Scalar> out = supervisor_.evaluate(x, lim.ref, r.command, dt);
-    r.torque = out.torque;
-    r.fault = out.fault;
-    return r;
+    return run(x, raw_ref, dt,
+               [&](const Reference<Scalar>& ref) { return controller_.update(x, ref, dt); });
+  }
+  /// tick() given the joint trigonometry trig of x's angles [1], for a caller that evaluates
+  /// it anyway (the firmware's tick, for its RK4 prediction): a controller with
+  /// update(x, trig, ref, dt) takes it instead of evaluating its own (kTakesJointTrig); the
+  /// others ignore it.
+  TickResult<Scalar> tick(const State<Scalar>& x, const JointTrig<Scalar>& trig,
+                          const Reference<Scalar>& raw_ref, const Scalar& dt) noexcept {
+    return run(x, raw_ref, dt, [&](const Reference<Scalar>& ref) {
+      if constexpr (kTakesJointTrig<Controller, Scalar>) {
+        return controller_.update(x, trig, ref, dt);
+      } else {
+        return controller_.update(x, ref, dt);
+      }
+    });
   }
 
   /// Explicit reset after a fault: clears the fault, the controller and the limiter.
@@ -64,6 +91,21 @@ class ControlSession {
   [[nodiscard]] SafetySupervisor<Scalar>& supervisor() noexcept { return supervisor_; }
 
  private:
+  /// Steps 1-3 with `update(limited reference)` as the controller's call.
+  template <class Update>
+  TickResult<Scalar> run(const State<Scalar>& x, const Reference<Scalar>& raw_ref,
+                         const Scalar& dt, Update&& update) noexcept {
+    TickResult<Scalar> r;
+    const LimitedReference<Scalar> lim = limiter_.limit(raw_ref, dt);
+    r.ref = lim.ref;
+    r.clipped = lim.clipped;
+    if (!supervisor_.faulted()) r.command = update(lim.ref);
+    const SafetyOutput<Scalar> out = supervisor_.evaluate(x, lim.ref, r.command, dt);
+    r.torque = out.torque;
+    r.fault = out.fault;
+    return r;
+  }
+
   Controller controller_;
   ReferenceLimiter<Scalar> limiter_;
   SafetySupervisor<Scalar> supervisor_;

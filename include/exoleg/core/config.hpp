@@ -18,9 +18,13 @@
 /// An evaluation called from many places of one hot function (the Dormand-Prince stages):
 /// one flattened body, called, instead of a copy inlined at every call site.
 #define EXOLEG_HOT_CALL __attribute__((noinline, flatten))
+/// A private helper that two public entry points share (a controller's law, with and without
+/// the caller's trigonometry): inlined into each, so neither pays a call for the sharing.
+#define EXOLEG_INLINE __attribute__((always_inline)) inline
 #else
 #define EXOLEG_FLATTEN
 #define EXOLEG_HOT_CALL
+#define EXOLEG_INLINE inline
 #endif
 
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)

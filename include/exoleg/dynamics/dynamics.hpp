@@ -194,6 +194,13 @@ Vector2<Scalar> gravity(const DynamicsCoefficients<Scalar>& k, const Vector2<Sca
   return gravity_cos(k, detail::cos_of(q(0)), detail::cos_of(Scalar(q(0) + q(1))));
 }
 
+/// Gravity torque G [N m] from the joint trigonometry a of q (gravity_cos of a.c1, a.c12).
+template <class Scalar>
+Vector2<Scalar> gravity(const DynamicsCoefficients<Scalar>& k,
+                        const JointTrig<Scalar>& a) noexcept {
+  return gravity_cos(k, a.c1, a.c12);
+}
+
 /// Forward dynamics qdd = M^-1 (tau - c - G - B qd) [rad/s^2] (paper eq. 26-27).
 /// \param[in] q joint angles [rad]; qd velocities [rad/s]; tau joint torques [knee, ankle] [N m]
 template <class Scalar>
@@ -202,12 +209,20 @@ Vector2<Scalar> forward_dynamics(const DynamicsCoefficients<Scalar>& k, const Ve
   return forward_dynamics(k, joint_trig(q), qd, tau);
 }
 
+/// Inverse dynamics tau = M qdd + c + G + B qd [N m] given the joint trigonometry a of q (for
+/// a caller that has it already: the firmware's tick evaluates it once for the controller and
+/// the prediction), qd [rad/s], qdd [rad/s^2] (paper eq. 18-19 with friction).
+template <class Scalar>
+Vector2<Scalar> inverse_dynamics(const DynamicsCoefficients<Scalar>& k, const JointTrig<Scalar>& a,
+                                 const Vector2<Scalar>& qd, const Vector2<Scalar>& qdd) noexcept {
+  return Vector2<Scalar>(mass_matrix_cos(k, a.c2) * qdd + bias_torque(k, a, qd));
+}
+
 /// Inverse dynamics tau = M qdd + c + G + B qd [N m] (paper eq. 18-19 with friction).
 template <class Scalar>
 Vector2<Scalar> inverse_dynamics(const DynamicsCoefficients<Scalar>& k, const Vector2<Scalar>& q,
                                  const Vector2<Scalar>& qd, const Vector2<Scalar>& qdd) noexcept {
-  const JointTrig<Scalar> a = joint_trig(q);
-  return Vector2<Scalar>(mass_matrix_cos(k, a.c2) * qdd + bias_torque(k, a, qd));
+  return inverse_dynamics(k, joint_trig(q), qd, qdd);
 }
 
 /// Kinetic energy T = 1/2 qd' M(q) qd [J] (paper eq. 12-13).
