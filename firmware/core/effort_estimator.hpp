@@ -30,7 +30,12 @@ class EffortEstimator {
   /// Predicts the state one tick after x [rad, rad/s] under torque u [N m] (one RK4 step).
   /// The step's trigonometry of x also gives cos theta2 for M(q) in the next update().
   void predict(const State<Scalar>& x, const Vector2<Scalar>& u) noexcept {
-    const typename Kernel::AngleTrig base = Kernel::trig_of(x(0), x(2));
+    predict(x, Kernel::trig_of(x(0), x(2)), u);
+  }
+  /// predict() given base = Kernel::trig_of(x(0), x(2)), for a tick that has it already (the
+  /// loop evaluates it once for the controller and the prediction). The same bits.
+  void predict(const State<Scalar>& x, const typename DynamicsKernel<Scalar, Trig>::AngleTrig& base,
+               const Vector2<Scalar>& u) noexcept {
     cos_theta2_from_ = base.c2;
     x_pred_ = dyn_.rk4_step(base, x, u, dt_);
     have_prediction_ = true;

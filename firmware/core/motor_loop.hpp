@@ -9,9 +9,11 @@
 // controller is any control-layer controller (control/controllers.hpp: `update(x, ref, dt)`).
 //
 // Per tick (ISR_tick): read angles -> encoder check (stuck) -> velocity estimate -> effort
-// estimate (last tick's RK4 prediction against this reading) -> therapy reference ->
-// control::ControlSession::tick (reference limiter, controller with saturation, the control
-// layer's latched safety supervisor) -> torque command -> RK4 prediction of the next tick
+// estimate (last tick's RK4 prediction against this reading) -> the trigonometry of the
+// angles, once (the loop's Trig policy: FastTrig on the board) -> therapy reference ->
+// control::ControlSession::tick (reference limiter, controller with saturation, given that
+// trigonometry; the control layer's latched safety supervisor) -> torque command -> RK4
+// prediction of the next tick from the same trigonometry
 // [-> on-line identification, only when LoopConfig::identification.enabled].
 // A fault latches (moteus: `status_.mode = kFault; status_.fault = code;`) and commands zero
 // torque in the same tick and every tick after, until `reset`. After a fault the firmware
@@ -27,6 +29,7 @@
 #include "core/parameter_estimator.hpp"
 #include "core/velocity_estimator.hpp"
 #include "exoleg/control/session.hpp"
+#include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN
 #include "exoleg/core/constants.hpp"
 
 namespace exoleg::fw {
@@ -78,7 +81,7 @@ class MotorLoop {
         dt_(config.dt) {}
 
   /// One loop period; called from the loop-timer interrupt.
-  void ISR_tick() noexcept {
+  EXOLEG_FLATTEN void ISR_tick() noexcept {
     const Vector2<Scalar> q = ctx_.read_joint_angles();
     status_.q = q;
     status_.tick = tick_;
@@ -97,7 +100,10 @@ class MotorLoop {
     status_.effort = effort_.update(qd);
 
     const State<Scalar> x = make_state(q, qd);
-    const control::TickResult<Scalar> r = session_.tick(x, therapy_.at(tick_, dt_), dt_);
+    // One sincos per angle for both the controller (gravity, M, c) and the prediction.
+    const typename Kernel::AngleTrig trig = Kernel::trig_of(q(0), q(1));
+    const control::TickResult<Scalar> r =
+        session_.tick(x, Kernel::joint_trig_of(trig), therapy_.at(tick_, dt_), dt_);
     status_.reference = r.ref;
     status_.clipped = r.clipped;
     if (r.fault != Fault::none) {
@@ -113,7 +119,7 @@ class MotorLoop {
     status_.torque = r.torque;
     status_.mode = Mode::running;
 
-    effort_.predict(x, r.torque);
+    effort_.predict(x, trig, r.torque);
     if (identify_) identification_.update(q, r.torque);
     q_prev_ = q;
     have_prev_ = true;
@@ -140,6 +146,8 @@ class MotorLoop {
   }
 
  private:
+  using Kernel = DynamicsKernel<Scalar, Trig>;
+
   void command_zero() noexcept {
     const Vector2<Scalar> zero = Vector2<Scalar>::Zero();
     ctx_.command_torque(zero);

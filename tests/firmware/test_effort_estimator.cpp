@@ -14,9 +14,10 @@ namespace {
 
 /// Runs `ticks` of the estimator on a leg that moves under a known motor torque (a slow PD
 /// around a swinging set point) plus the patient's constant torque; returns the final
-/// estimate in Scalar's precision.
+/// estimate in Scalar's precision. given_trig: predict() from the trigonometry evaluated by the
+/// caller (as MotorLoop does) instead of its own.
 template <class Scalar, class Trig>
-Vector2<double> estimate(const Vector2<double>& patient, int ticks) {
+Vector2<double> estimate(const Vector2<double>& patient, int ticks, bool given_trig = false) {
   const LegModel<double> md = test::paper_model<double>();
   const double dt = 1e-3;
   const auto kernel = DynamicsKernel<Scalar, Trig>::make(md.cast<Scalar>());
@@ -39,7 +40,12 @@ Vector2<double> estimate(const Vector2<double>& patient, int ticks) {
     const Vector2<double> tau =
         gravity(md, qv) +
         Vector2<double>(80.0 * (target - qv(0)) - 8.0 * x(1), 10.0 * (1.5 - qv(1)) - 0.5 * x(3));
-    effort.predict(make_state(q, qd), tau.cast<Scalar>());
+    if (given_trig) {
+      using Kernel = DynamicsKernel<Scalar, Trig>;
+      effort.predict(make_state(q, qd), Kernel::trig_of(q(0), q(1)), tau.cast<Scalar>());
+    } else {
+      effort.predict(make_state(q, qd), tau.cast<Scalar>());
+    }
     x = rk4_step(f, 0.0, x, Vector2<double>(tau + patient), dt);
   }
   return out;
@@ -67,4 +73,15 @@ TEST_CASE("Effort estimate in float with FastTrig (what the firmware runs)", "[f
   // Float angles quantize the velocity difference (docs/firmware.md): 0.05 N m.
   REQUIRE(std::abs(e(0) - p(0)) <= 5e-2);
   REQUIRE(std::abs(e(1) - p(1)) <= 5e-2);
+}
+
+TEST_CASE("Effort estimate from the loop's own trigonometry: the same bits", "[firmware][effort]") {
+  // MotorLoop hands predict() the trigonometry it evaluated for the controller.
+  for (const Vector2<double>& p : {Vector2<double>(0.5, 0.1), Vector2<double>(-1.0, 0.3)}) {
+    const Vector2<double> own = estimate<float, FastTrig>(p, 2000, false);
+    const Vector2<double> given = estimate<float, FastTrig>(p, 2000, true);
+    REQUIRE(own(0) == given(0));
+    REQUIRE(own(1) == given(1));
+    REQUIRE(own(0) != 0.0);  // an estimate was made
+  }
 }
