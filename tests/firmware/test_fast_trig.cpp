@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "exoleg/core/constants.hpp"
 #include "exoleg/dynamics/fast_trig.hpp"
@@ -106,5 +108,38 @@ TEST_CASE("FastTrig: sin^2 + cos^2 = 1 and odd/even symmetry", "[fast_trig]") {
     REQUIRE(std::abs(s * s + c * c - 1.0f) <= 5e-7f);
     REQUIRE(sn == -s);
     REQUIRE(cn == c);
+  }
+}
+
+TEMPLATE_TEST_CASE("FastTrig::sincos2 is two FastTrig::sincos, bit for bit", "[fast_trig]", float,
+                   double) {
+  // The pair shares its constants' loads and one range check; it must not change a bit, inside
+  // the range, across its edge (|x1| + |x2| > 8192: each angle alone) and for non-finite ones.
+  using S = TestType;
+  const S inf = std::numeric_limits<S>::infinity();
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  std::mt19937 rng(21u);
+  std::uniform_real_distribution<double> small(-10.0, 10.0);
+  std::uniform_real_distribution<double> large(-9000.0, 9000.0);
+  std::vector<std::pair<S, S>> pairs = {{S(0), S(-0.0)}, {S(8000), S(100)}, {S(5000), S(-4000)},
+                                        {S(1e5), S(0.5)}, {S(0.5), nan},   {inf, S(1)},
+                                        {-inf, nan}};
+  for (int i = 0; i < 200000; ++i) {
+    auto& d = i % 4 == 0 ? large : small;
+    pairs.emplace_back(static_cast<S>(d(rng)), static_cast<S>(d(rng)));
+  }
+  const auto same = [](S a, S b) {
+    return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+  };
+  for (const auto& [x1, x2] : pairs) {
+    S s1, c1, s2, c2, t1, d1, t2, d2;
+    exoleg::FastTrig::sincos2(x1, x2, s1, c1, s2, c2);
+    exoleg::FastTrig::sincos(x1, t1, d1);
+    exoleg::FastTrig::sincos(x2, t2, d2);
+    INFO("x1 = " << x1 << ", x2 = " << x2);
+    REQUIRE(same(s1, t1));
+    REQUIRE(same(c1, d1));
+    REQUIRE(same(s2, t2));
+    REQUIRE(same(c2, d2));
   }
 }

@@ -201,3 +201,41 @@ TEST_CASE("RK4: the damped release settles at the hanging rest, energy never inc
   const std::vector<double>& E = s.trajectory.energy;
   for (std::size_t i = 1; i < E.size(); ++i) CHECK(E[i] <= E[i - 1] + 1e-9);
 }
+
+TEMPLATE_TEST_CASE("rk4_step_from hands each stage its increment d = x_s - x", "[simulate][rk4]",
+                   float, double) {
+  // The later stages get x_s and d_s = c_s h k_{s-1} (c = 1/2, 1/2, 1): x_s is x + d_s as
+  // computed, the step is rk4_step's, and d_s is the stage's displacement from x (the
+  // kernel's anchored trigonometry rotates by it).
+  using S = TestType;
+  const LegModel<S> m = test::paper_model<S>();
+  test::Sampler<S> smp;
+  for (int i = 0; i < 500; ++i) {
+    const State<S> x = make_state(smp.angles(), smp.speeds());
+    const Vector2<S> u = smp.torques();
+    const S h = S(1e-3);
+    auto f = [&m](const S&, const State<S>& xs, const Vector2<S>& us) {
+      return state_derivative(m, xs, us);
+    };
+    int stage = 0;
+    State<S> prev_k = f(S(0), x, u);
+    bool exact = true;
+    auto g = [&](const S& ts, const State<S>& xs, const Vector2<S>& us, const State<S>& d) {
+      const S c = stage == 2 ? S(1) : S(0.5);
+      const S t_expected = c * h;
+      for (int j = 0; j < 4; ++j) {
+        exact = exact && xs(j) == static_cast<S>(x(j) + d(j));
+        exact = exact && d(j) == static_cast<S>(t_expected * prev_k(j));
+      }
+      exact = exact && ts == t_expected;
+      ++stage;
+      prev_k = f(ts, xs, us);
+      return prev_k;
+    };
+    const State<S> a = rk4_step_from(g, S(0), x, f(S(0), x, u), u, h);
+    const State<S> b = rk4_step(f, S(0), x, u, h);
+    REQUIRE(stage == 3);
+    REQUIRE(exact);
+    for (int j = 0; j < 4; ++j) REQUIRE(a(j) == b(j));
+  }
+}

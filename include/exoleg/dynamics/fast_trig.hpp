@@ -12,12 +12,15 @@
 // 9.2e-8), in double within 1e-7 (largest seen 2.7e-9): FastTrig is a float policy
 // (tests/firmware/test_fast_trig.cpp). Outside that range, and for NaN/infinity, it falls back
 // to std::sin/std::cos. Both SincosTrig and FastTrig let DynamicsKernel::rk4_step derive the
-// three later stages' trigonometry from the first (kAnchoredSteps, kernel.hpp).
+// three later stages' trigonometry from the first (kAnchoredSteps, kernel.hpp). Every policy
+// has sincos(x, s, c) and sincos2(x1, x2, ...) for the two joint angles (the same bits as two
+// sincos; SincosTrig's is exoleg::sincos2 in double, FastTrig's shares its constants).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "exoleg/core/sincos.hpp"
 
@@ -34,6 +37,13 @@ struct StdTrig {
     s = sin(x);
     c = cos(x);
   }
+  /// sincos() of two angles.
+  template <class Scalar>
+  static void sincos2(const Scalar& x1, const Scalar& x2, Scalar& s1, Scalar& c1, Scalar& s2,
+                      Scalar& c2) noexcept {
+    sincos(x1, s1, c1);
+    sincos(x2, s2, c2);
+  }
 };
 
 /// sin and cos of one angle through exoleg::sincos (within 2 ulp for float and double).
@@ -44,6 +54,17 @@ struct SincosTrig {
   template <class Scalar>
   static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
     exoleg::sincos(x, s, c);
+  }
+  /// sincos() of two angles: exoleg::sincos2 for double (both in one SSE2 register).
+  template <class Scalar>
+  static void sincos2(const Scalar& x1, const Scalar& x2, Scalar& s1, Scalar& c1, Scalar& s2,
+                      Scalar& c2) noexcept {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      exoleg::sincos2(x1, x2, s1, c1, s2, c2);
+    } else {
+      exoleg::sincos(x1, s1, c1);
+      exoleg::sincos(x2, s2, c2);
+    }
   }
 };
 
@@ -66,6 +87,33 @@ struct FastTrig {
       StdTrig::sincos(x, s, c);
       return;
     }
+    Scalar sr, cr;
+    const std::uint32_t q = reduced(x, sr, cr);
+    place(q, sr, cr, s, c);
+  }
+  /// sincos() of two angles x1, x2 [rad] (the dynamics' joint angles), the same bits: both
+  /// reductions and polynomials first, so that they share the constants' loads, then both
+  /// quadrants; one range check for the pair (|x1| + |x2| <= kFastTrigMaxArg, else each alone).
+  template <class Scalar>
+  static void sincos2(const Scalar& x1, const Scalar& x2, Scalar& s1, Scalar& c1, Scalar& s2,
+                      Scalar& c2) noexcept {
+    using std::abs;
+    if (!(abs(x1) + abs(x2) <= Scalar(kFastTrigMaxArg))) {  // also for NaN
+      sincos(x1, s1, c1);
+      sincos(x2, s2, c2);
+      return;
+    }
+    Scalar sr1, cr1, sr2, cr2;
+    const std::uint32_t q1 = reduced(x1, sr1, cr1);
+    const std::uint32_t q2 = reduced(x2, sr2, cr2);
+    place(q1, sr1, cr1, s1, c1);
+    place(q2, sr2, cr2, s2, c2);
+  }
+
+ private:
+  /// sin r and cos r of r = x - k pi/2, |r| <= pi/4, for |x| <= kFastTrigMaxArg; returns k.
+  template <class Scalar>
+  static std::uint32_t reduced(const Scalar& x, Scalar& sr, Scalar& cr) noexcept {
     // k = round(x / (pi/2)): adding and subtracting 1.5 * 2^(p-1) (p = mantissa digits: 2^23
     // for float, 2^52 for double) rounds to the nearest integer for |y| < 2^(p-2), in the
     // default round-to-nearest mode (two instructions, no branch). Needs strict IEEE
@@ -79,15 +127,20 @@ struct FastTrig {
     const Scalar r = ((x - kf * Scalar(1.5703125)) - kf * Scalar(4.837512969970703125e-4)) -
                      kf * Scalar(7.54978995489188216e-8);
     const Scalar z = r * r;
-    const Scalar sr = r + r * z *
-                              ((Scalar(-1.9515295891e-4) * z + Scalar(8.3321608736e-3)) * z -
-                               Scalar(1.6666654611e-1));
-    const Scalar cr = Scalar(1) - Scalar(0.5) * z +
-                      z * z *
-                          ((Scalar(2.443315711809948e-5) * z - Scalar(1.388731625493765e-3)) * z +
-                           Scalar(4.166664568298827e-2));
-    // Quadrant k mod 4 (the unsigned conversion is modulo 2^32, so negative k works).
-    switch (static_cast<std::uint32_t>(k) & 3u) {
+    sr = r + r * z *
+                 ((Scalar(-1.9515295891e-4) * z + Scalar(8.3321608736e-3)) * z -
+                  Scalar(1.6666654611e-1));
+    cr = Scalar(1) - Scalar(0.5) * z +
+         z * z *
+             ((Scalar(2.443315711809948e-5) * z - Scalar(1.388731625493765e-3)) * z +
+              Scalar(4.166664568298827e-2));
+    return static_cast<std::uint32_t>(k);  // modulo 2^32: negative k keeps its low bits
+  }
+  /// sin x, cos x from sin r, cos r and the quadrant k mod 4.
+  template <class Scalar>
+  static void place(std::uint32_t k, const Scalar& sr, const Scalar& cr, Scalar& s,
+                    Scalar& c) noexcept {
+    switch (k & 3u) {
       case 0u:
         s = sr;
         c = cr;

@@ -47,12 +47,7 @@ struct DynamicsKernel {
   /// The trigonometry of angles q [rad] through the policy (one sincos per angle).
   static AngleTrig trig_of(const Scalar& theta1, const Scalar& theta2) noexcept {
     AngleTrig a;
-    if constexpr (std::is_same_v<Trig, SincosTrig> && std::is_same_v<Scalar, double>) {
-      sincos2(theta1, theta2, a.s1, a.c1, a.s2, a.c2);  // both angles in one SIMD evaluation
-    } else {
-      Trig::sincos(theta1, a.s1, a.c1);
-      Trig::sincos(theta2, a.s2, a.c2);
-    }
+    Trig::sincos2(theta1, theta2, a.s1, a.c1, a.s2, a.c2);
     return a;
   }
 
@@ -81,8 +76,9 @@ struct DynamicsKernel {
 
   /// One RK4 step of h [s] with u held, through the library's rk4_step. With a policy that
   /// sets kAnchoredSteps (SincosTrig, the default, and FastTrig), the trigonometry of the three
-  /// later stages is not evaluated afresh: their angles differ from the step's start by
-  /// d = theta_stage - theta, and sin/cos(theta + d) follow from the angle-sum identity with
+  /// later stages is not evaluated afresh: their angles differ from the step's start by the
+  /// increments d = c h k that rk4_step_from hands each stage (as computed, not recovered as
+  /// theta_stage - theta), and sin/cos(theta + d) follow from the angle-sum identity with
   /// sin d, cos d from their Taylor series (`rotate`: float-accurate in float, to the
   /// rounding of the angle sum in double, both angles in one SSE2 register; |d1| + |d2| <=
   /// kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30 rad/s at 1 kHz; beyond, and for
@@ -101,10 +97,10 @@ struct DynamicsKernel {
   EXOLEG_FLATTEN State<Scalar> rk4_step(const AngleTrig& base, const State<Scalar>& x,
                                         const Vector2<Scalar>& u, const Scalar& h) const noexcept {
     if constexpr (Trig::kAnchoredSteps) {
-      auto later_stage = [this, &base, &x](const Scalar& /*t*/, const State<Scalar>& xs,
-                                           const Vector2<Scalar>& us) noexcept {
-        const Scalar d1 = xs(0) - x(0);
-        const Scalar d2 = xs(2) - x(2);
+      auto later_stage = [this, &base](const Scalar& /*t*/, const State<Scalar>& xs,
+                                       const Vector2<Scalar>& us, const State<Scalar>& d) noexcept {
+        const Scalar d1 = d(0);  // the stage's angles are theta + d (rk4_step_from)
+        const Scalar d2 = d(2);
         using std::abs;
         if (abs(d1) + abs(d2) <= Scalar(kAnchorMaxShift)) {  // false for NaN
           AngleTrig a;
@@ -115,8 +111,8 @@ struct DynamicsKernel {
       };
       return exoleg::rk4_step_from(later_stage, Scalar(0), x, derivative(base, x, u), u, h);
     } else {
-      auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs,
-                      const Vector2<Scalar>& us) noexcept { return state_derivative(xs, us); };
+      auto f = [this](const Scalar& /*t*/, const State<Scalar>& xs, const Vector2<Scalar>& us,
+                      const State<Scalar>& /*d*/) noexcept { return state_derivative(xs, us); };
       return exoleg::rk4_step_from(f, Scalar(0), x, derivative(base, x, u), u, h);
     }
   }
@@ -128,20 +124,22 @@ struct DynamicsKernel {
   }
 
   /// sin, cos of (theta + d) from s = sin theta, c = cos theta and a small d [rad] by the
-  /// angle-sum identity, with sin d and cos d from their Taylor series. float (and the generic
-  /// scalars): sin d = d (1 - d^2/6), cos d = 1 - d^2/2 + d^4/24 (for |d| <= kAnchorMaxShift
-  /// the truncation is below d^5/120 = 2.5e-10 and d^6/720 = 1.3e-12: float-accurate). double:
+  /// angle-sum identity, with sin d and cos d from their Taylor series. float: sin d =
+  /// d (1 - d^2/6), cos d = 1 - d^2/2 (for |d| <= kAnchorMaxShift the truncation is below
+  /// d^5/120 = 2.5e-10 and d^4/24 = 4.1e-8, a third of an ulp of 1 in float: float-accurate;
+  /// FastTrig's own error is up to 9.2e-8; the d^4/24 term, two operations per angle, went on
+  /// 2026-12-17). double (and any other scalar):
   /// up to d^7 and d^8, the truncation below d^9/9! = 7.3e-20 and d^10/10! = 3.1e-22, under the
   /// rounding of the angle sum itself (ulp(1/32) = 3.5e-18 in s sin d + c cos d; before
   /// 2026-12-17 the series went to d^9 and d^10, five more operations per angle for nothing).
   static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, Scalar& s_out,
                      Scalar& c_out) noexcept {
-    if constexpr (std::is_same_v<Scalar, double>) {
+    if constexpr (!std::is_same_v<Scalar, float>) {
       rotate_series(s, c, d, s_out, c_out);
     } else {
       const Scalar z = d * d;
       const Scalar sd = d - d * z * Scalar(1.0 / 6.0);
-      const Scalar cd = Scalar(1) - z * Scalar(0.5) + z * z * Scalar(1.0 / 24.0);
+      const Scalar cd = Scalar(1) - z * Scalar(0.5);
       s_out = s * cd + c * sd;
       c_out = c * cd - s * sd;
     }

@@ -8,15 +8,21 @@
 namespace exoleg {
 
 /// One RK4 step given its first stage k1 = f(t, x, u), already evaluated (a caller that gets
-/// it cheaper than f, e.g. DynamicsKernel's anchored trigonometry); f is evaluated for the
-/// three later stages only. Same arguments as rk4_step.
-template <class Scalar, class StateT, class InputT, class F>
-StateT rk4_step_from(F&& f, const Scalar& t, const StateT& x, const StateT& k1, const InputT& u,
-                     const Scalar& h) noexcept(noexcept(f(t, x, u))) {
+/// it cheaper than f, e.g. DynamicsKernel's anchored trigonometry). The three later stages are
+/// g(t_s, x_s, u, d_s) with x_s = x + d_s and their increments d_s = c_s h k_{s-1} as computed
+/// (c_s = 1/2, 1/2, 1): the stage's displacement from x without the cancellation of x_s - x,
+/// for a g that needs it (the kernel rotates the step's trigonometry by the angles' d_s).
+/// Otherwise the same arguments as rk4_step.
+template <class Scalar, class StateT, class InputT, class G>
+StateT rk4_step_from(G&& g, const Scalar& t, const StateT& x, const StateT& k1, const InputT& u,
+                     const Scalar& h) noexcept(noexcept(g(t, x, u, x))) {
   const Scalar half = h * Scalar(0.5);
-  const StateT k2 = f(t + half, StateT(x + half * k1), u);
-  const StateT k3 = f(t + half, StateT(x + half * k2), u);
-  const StateT k4 = f(t + h, StateT(x + h * k3), u);
+  const StateT d2 = half * k1;
+  const StateT k2 = g(t + half, StateT(x + d2), u, d2);
+  const StateT d3 = half * k2;
+  const StateT k3 = g(t + half, StateT(x + d3), u, d3);
+  const StateT d4 = h * k3;
+  const StateT k4 = g(t + h, StateT(x + d4), u, d4);
   return StateT(x + (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4));
 }
 
@@ -30,7 +36,11 @@ StateT rk4_step_from(F&& f, const Scalar& t, const StateT& x, const StateT& k1, 
 template <class Scalar, class StateT, class InputT, class F>
 StateT rk4_step(F&& f, const Scalar& t, const StateT& x, const InputT& u,
                 const Scalar& h) noexcept(noexcept(f(t, x, u))) {
-  return rk4_step_from(f, t, x, StateT(f(t, x, u)), u, h);
+  auto stage = [&f](const Scalar& ts, const StateT& xs, const InputT& us,
+                   const StateT& /*d*/) noexcept(noexcept(f(t, x, u))) {
+    return StateT(f(ts, xs, us));
+  };
+  return rk4_step_from(stage, t, x, StateT(f(t, x, u)), u, h);
 }
 
 /// `steps` RK4 steps of size h from (t, x) with u held; returns the final state.
