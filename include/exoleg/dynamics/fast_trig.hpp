@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -121,8 +122,8 @@ struct FastTrig {
     const Scalar magic =
         Scalar(1.5) * Scalar(std::uint64_t{1} << (std::numeric_limits<Scalar>::digits - 1));
     const Scalar y = x * Scalar(0.636619772367581343);
-    const Scalar kf = (y + magic) - magic;
-    const std::int32_t k = static_cast<std::int32_t>(kf);
+    const Scalar t = y + magic;
+    const Scalar kf = t - magic;
     // pi/2 = 1.5703125 + 4.837512969970703125e-4 + 7.54978995489188216e-8 (Cephes DP1..DP3 x 2)
     const Scalar r = ((x - kf * Scalar(1.5703125)) - kf * Scalar(4.837512969970703125e-4)) -
                      kf * Scalar(7.54978995489188216e-8);
@@ -134,7 +135,12 @@ struct FastTrig {
          z * z *
              ((Scalar(2.443315711809948e-5) * z - Scalar(1.388731625493765e-3)) * z +
               Scalar(4.166664568298827e-2));
-    return static_cast<std::uint32_t>(k);  // modulo 2^32: negative k keeps its low bits
+    // k mod 4 from t's representation: t = 1.5 * 2^(p-1) + k holds 2^(p-2) + k in the low
+    // bits of its significand (|k| < 2^(p-2)), and 2^(p-2) is a multiple of 4.
+    std::conditional_t<sizeof(Scalar) == 4, std::uint32_t, std::uint64_t> bits;
+    static_assert(sizeof bits == sizeof t);
+    std::memcpy(&bits, &t, sizeof t);
+    return static_cast<std::uint32_t>(bits & 3u);
   }
   /// sin x, cos x from sin r, cos r and the quadrant k mod 4.
   template <class Scalar>

@@ -16,14 +16,19 @@ namespace exoleg {
 template <class Scalar, class StateT, class InputT, class G>
 StateT rk4_step_from(G&& g, const Scalar& t, const StateT& x, const StateT& k1, const InputT& u,
                      const Scalar& h) noexcept(noexcept(g(t, x, u, x))) {
+  // The weighted sum k1 + 2 k2 + 2 k3 + k4 is accumulated as the stages come, in that order
+  // (the same operations as the one expression; fewer values live across the stages).
   const Scalar half = h * Scalar(0.5);
   const StateT d2 = half * k1;
   const StateT k2 = g(t + half, StateT(x + d2), u, d2);
+  StateT sum = k1 + Scalar(2) * k2;
   const StateT d3 = half * k2;
   const StateT k3 = g(t + half, StateT(x + d3), u, d3);
+  sum = sum + Scalar(2) * k3;
   const StateT d4 = h * k3;
   const StateT k4 = g(t + h, StateT(x + d4), u, d4);
-  return StateT(x + (h / Scalar(6)) * (k1 + Scalar(2) * k2 + Scalar(2) * k3 + k4));
+  sum = sum + k4;
+  return StateT(x + (h / Scalar(6)) * sum);
 }
 
 /// One RK4 step of xdot = f(t, x, u) with the input u held constant over the step (zero-order
