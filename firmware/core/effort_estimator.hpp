@@ -17,8 +17,10 @@ namespace exoleg::fw {
 template <class Scalar, class Trig>
 class EffortEstimator {
  public:
+  using Kernel = DynamicsKernel<Scalar, Trig>;
+
   /// \param[in] dt tick period [s]; alpha low-pass coefficient in (0, 1]
-  EffortEstimator(const DynamicsKernel<Scalar, Trig>& dynamics, const Scalar& dt,
+  EffortEstimator(const Kernel& dynamics, const Scalar& dt,
                   const Scalar& alpha) noexcept
       : dyn_(dynamics), dt_(dt), inv_dt_(Scalar(1) / dt), alpha_(alpha) {}
 
@@ -34,7 +36,7 @@ class EffortEstimator {
   }
   /// predict() given base = Kernel::trig_of(x(0), x(2)), for a tick that has it already (the
   /// loop evaluates it once for the controller and the prediction). The same bits.
-  void predict(const State<Scalar>& x, const typename DynamicsKernel<Scalar, Trig>::AngleTrig& base,
+  void predict(const State<Scalar>& x, const typename Kernel::AngleTrig& base,
                const Vector2<Scalar>& u) noexcept {
     cos_theta2_from_ = base.c2;
     x_pred_ = dyn_.rk4_step(base, x, u, dt_);
@@ -58,7 +60,6 @@ class EffortEstimator {
   [[nodiscard]] const Vector2<Scalar>& effort() const noexcept { return effort_; }
 
  private:
-  using Kernel = DynamicsKernel<Scalar, Trig>;
 
   Kernel dyn_;
   Scalar dt_;

@@ -416,4 +416,13 @@ inline void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
   c = cos(x);
 }
 
+/// sin and cos of two angles x0, x1 [rad] of any other scalar (float included): two sincos
+/// calls. The double overload above evaluates both in one SSE2 register.
+template <class Scalar>
+inline void sincos2(const Scalar& x0, const Scalar& x1, Scalar& s0, Scalar& c0, Scalar& s1,
+                    Scalar& c1) noexcept {
+  sincos(x0, s0, c0);
+  sincos(x1, s1, c1);
+}
+
 }  // namespace exoleg

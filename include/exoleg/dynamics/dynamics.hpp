@@ -74,12 +74,7 @@ template <class Scalar>
 JointTrig<Scalar> joint_trig(const Vector2<Scalar>& q) noexcept {
   if constexpr (std::is_floating_point_v<Scalar>) {
     Scalar s1, c1, s2, c2;
-    if constexpr (std::is_same_v<Scalar, double>) {
-      sincos2(q(0), q(1), s1, c1, s2, c2);  // both angles in one SIMD evaluation
-    } else {
-      sincos(q(0), s1, c1);
-      sincos(q(1), s2, c2);
-    }
+    sincos2(q(0), q(1), s1, c1, s2, c2);  // double: both angles in one SIMD evaluation
     return JointTrig<Scalar>{c1, s2, c2, c1 * c2 - s1 * s2};
   } else {
     using std::cos;

@@ -21,7 +21,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <type_traits>
 
 #include "exoleg/core/sincos.hpp"
 
@@ -56,16 +55,11 @@ struct SincosTrig {
   static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
     exoleg::sincos(x, s, c);
   }
-  /// sincos() of two angles: exoleg::sincos2 for double (both in one SSE2 register).
+  /// sincos() of two angles: exoleg::sincos2 (double: both in one SSE2 register).
   template <class Scalar>
   static void sincos2(const Scalar& x1, const Scalar& x2, Scalar& s1, Scalar& c1, Scalar& s2,
                       Scalar& c2) noexcept {
-    if constexpr (std::is_same_v<Scalar, double>) {
-      exoleg::sincos2(x1, x2, s1, c1, s2, c2);
-    } else {
-      exoleg::sincos(x1, s1, c1);
-      exoleg::sincos(x2, s2, c2);
-    }
+    exoleg::sincos2(x1, x2, s1, c1, s2, c2);
   }
 };
 
