@@ -1,9 +1,11 @@
 // Dynamics checked by its properties and against independent computations: the paper's
 // reproducible coefficients, M symmetric positive definite, Mdot - 2C skew-symmetric, c from
 // the Christoffel symbols of M, G = dV/dq, inverse of forward, and the power balance.
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "exoleg/exoleg.hpp"
 #include "support/test_support.hpp"
@@ -159,6 +161,37 @@ TEMPLATE_TEST_CASE("Inverse dynamics of forward dynamics returns the torque", "[
     const Vector2<S> rhs = tau - coriolis(m, q, qd) - gravity(m, q) - friction(m, qd);
     const Vector2<S> lu = mass_matrix(m, q).partialPivLu().solve(rhs);
     CHECK((lu - qdd).norm() <= S(10) * test::tol<S>() * (qdd.norm() + S(1)));
+  }
+}
+
+TEMPLATE_TEST_CASE("The pivot-M22 solve is backward stable and agrees with Cramer's rule",
+                   "[dynamics]", float, double) {
+  // solve_mass_matrix(M, r, 1 / M22) (the RK4 kernel's) against Eigen's LDL^T solve in long
+  // double (another algorithm, 11 more bits), on random legs, angles and right-hand sides.
+  using S = TestType;
+  test::Sampler<S> rnd;
+  const S eps = std::numeric_limits<S>::epsilon();
+  for (int i = 0; i < 2000; ++i) {
+    const LegModel<S> m = rnd.model();
+    const DynamicsCoefficients<S> k = coefficients(m);
+    const Matrix2<S> M = mass_matrix(k, rnd.angles());
+    const Vector2<S> r(rnd.uniform(-50, 50), rnd.uniform(-50, 50));
+    const Vector2<S> a = solve_mass_matrix(M, r, S(1) / k.k5);
+    // Backward stability: the residual is a few roundings of |M| |a| + |r|, per component.
+    const Vector2<S> res = M * a - r;
+    for (int j = 0; j < 2; ++j) {
+      const S size = std::abs(M(j, 0) * a(0)) + std::abs(M(j, 1) * a(1)) + std::abs(r(j));
+      CHECK(std::abs(res(j)) <= S(8) * eps * size);
+    }
+    // Forward error within the condition number's amplification of that.
+    using L = long double;
+    const Eigen::Matrix<L, 2, 2> ML = M.template cast<L>();
+    const Eigen::Matrix<L, 2, 1> ref = ML.ldlt().solve(r.template cast<L>());
+    const L cond = ML.norm() * ML.inverse().norm();
+    const L err = (a.template cast<L>() - ref).norm();
+    CHECK(err <= L(16) * L(eps) * cond * ref.norm());
+    const Vector2<S> cramer = solve_mass_matrix(M, r);
+    CHECK((cramer - a).norm() <= S(32) * eps * S(cond) * a.norm());
   }
 }
 

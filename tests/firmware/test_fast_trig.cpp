@@ -26,11 +26,11 @@ struct Worst {
   double x = 0.0;
 };
 
-template <class Scalar>
+template <class Scalar, class Policy = exoleg::FastTrig>
 void check_against_double(Scalar x, Worst& worst) {
   Scalar s;
   Scalar c;
-  exoleg::FastTrig::sincos(x, s, c);
+  Policy::sincos(x, s, c);
   const double xd = static_cast<double>(x);
   const double e = std::max(std::abs(static_cast<double>(s) - std::sin(xd)),
                             std::abs(static_cast<double>(c) - std::cos(xd)));
@@ -47,23 +47,29 @@ void require_within(const Worst& worst, double tol) {
 
 }  // namespace
 
-TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
-          "[fast_trig]") {
+// Both reductions: three parts (the host's FastTrig) and two fused multiply-adds (the
+// Cortex-M4F's; std::fma is exact in software here).
+TEMPLATE_TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
+                   "[fast_trig]", exoleg::BasicFastTrig<false>, exoleg::BasicFastTrig<true>) {
+  using P = TestType;
   // 4e6 points on [-2pi, 2pi] (spacing 3e-6 rad: every quadrant boundary region is visited).
   Worst worst;
   const int n = 4000000;
   for (int i = 0; i <= n; ++i) {
-    check_against_double(static_cast<float>(-exoleg::kTwoPi + 2 * exoleg::kTwoPi * i / n), worst);
+    check_against_double<float, P>(
+        static_cast<float>(-exoleg::kTwoPi + 2 * exoleg::kTwoPi * i / n), worst);
   }
   std::mt19937 rng(7u);
   std::uniform_real_distribution<double> wide(-exoleg::kFastTrigMaxArg, exoleg::kFastTrigMaxArg);
-  for (int i = 0; i < 2000000; ++i) check_against_double(static_cast<float>(wide(rng)), worst);
+  for (int i = 0; i < 2000000; ++i) {
+    check_against_double<float, P>(static_cast<float>(wide(rng)), worst);
+  }
   // Quadrant boundaries: multiples of pi/4 and their float neighbours.
   for (int k = -10430; k <= 10430; ++k) {
     const float x = static_cast<float>(k * 0.78539816339744830962);
-    check_against_double(x, worst);
-    check_against_double(std::nextafter(x, 1e9f), worst);
-    check_against_double(std::nextafter(x, -1e9f), worst);
+    check_against_double<float, P>(x, worst);
+    check_against_double<float, P>(std::nextafter(x, 1e9f), worst);
+    check_against_double<float, P>(std::nextafter(x, -1e9f), worst);
   }
   require_within(worst, kFloatTol);
 }

@@ -142,9 +142,26 @@ Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar
                          (M(0, 0) * r(1) - M(1, 0) * r(0)) * inv_det);
 }
 
+/// The same system M a = r solved by Gaussian elimination with M22 as the pivot (stable without
+/// pivoting for a symmetric positive definite M: Golub and Van Loan, "Matrix Computations",
+/// 4th ed., sec. 4.2), given inv_m22 = 1 / M(1, 1) [1/(kg m^2)] computed once by the caller:
+/// u = M12 / M22, a1 = (r1 - u r2) / (M11 - u M21) (M11 - u M21 = det M / M22 > 0, the Schur
+/// complement), a2 = (r2 - M21 a1) / M22. One division per solve, as Cramer's rule, and four
+/// operations fewer with fused multiply-adds, for code that solves many systems with the same
+/// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant: 18 instructions less per
+/// firmware RK4 step). Agrees with solve_mass_matrix to rounding (tests/dynamics).
+template <class Scalar>
+Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r,
+                                  const Scalar& inv_m22) noexcept {
+  const Scalar u = M(0, 1) * inv_m22;
+  const Scalar a1 = (r(0) - u * r(1)) / (M(0, 0) - u * M(1, 0));
+  return Vector2<Scalar>(a1, (r(1) - M(1, 0) * a1) * inv_m22);
+}
+
 /// Forward dynamics qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the joint trigonometry
 /// (paper eq. 26-27, solved as a 2x2 system: eq. 28's element-wise inverse is wrong,
-/// docs/model.md, erratum 3). The one evaluation the library and the firmware kernel share.
+/// docs/model.md, erratum 3). The library's one evaluation (the RK4 kernel, kernel.hpp, shares
+/// its M and bias and solves with the constant M22 as the pivot).
 template <class Scalar>
 Vector2<Scalar> forward_dynamics(const DynamicsCoefficients<Scalar>& k, const JointTrig<Scalar>& a,
                                  const Vector2<Scalar>& qd, const Vector2<Scalar>& tau) noexcept {

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "exoleg/core/sincos.hpp"
 
@@ -67,12 +68,24 @@ struct SincosTrig {
 /// k times each part of the three-part pi/2 (at most 11 significant bits each) is exact in float.
 inline constexpr double kFastTrigMaxArg = 8192.0;
 
+/// Whether FastTrig reduces float arguments with fused multiply-adds: where the hardware has
+/// them for float (__ARM_FEATURE_FMA: the Cortex-M4F's VFMA; __FP_FAST_FMAF).
+#if defined(__ARM_FEATURE_FMA) || defined(__FP_FAST_FMAF)
+inline constexpr bool kFastTrigFused = true;
+#else
+inline constexpr bool kFastTrigFused = false;
+#endif
+
 /// sin and cos of one angle by one range reduction and two short polynomials (50 instructions
 /// on a Cortex-M4F, against ~90 for each of sinf and cosf of newlib): accurate to 2.5e-7
 /// absolute, which is all the firmware's RK4 prediction needs (its anchored stages are
 /// float-accurate anyway). exoleg::sincos (SincosTrig), within 2 ulp, costs 77 instructions
 /// there (firmware/REPORT.md): the exact reduction and the compensated 1 - z/2.
-struct FastTrig {
+/// Fused = true (float only; FastTrig where the hardware has float FMA): pi/2 in two parts
+/// instead of three, each subtraction one fused multiply-add (see `reduced`). Both variants
+/// are tested on the host (std::fma in software is exact).
+template <bool Fused>
+struct BasicFastTrig {
   static constexpr bool kAnchoredSteps = true;
   template <class Scalar>
   static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
@@ -118,9 +131,21 @@ struct FastTrig {
     const Scalar y = x * Scalar(0.636619772367581343);
     const Scalar t = y + magic;
     const Scalar kf = t - magic;
-    // pi/2 = 1.5703125 + 4.837512969970703125e-4 + 7.54978995489188216e-8 (Cephes DP1..DP3 x 2)
-    const Scalar r = ((x - kf * Scalar(1.5703125)) - kf * Scalar(4.837512969970703125e-4)) -
-                     kf * Scalar(7.54978995489188216e-8);
+    Scalar r;
+    if constexpr (Fused && std::is_same_v<Scalar, float>) {
+      // pi/2 = P1 + P2 - 1.7e-15, P1 the float nearest pi/2 (above it) and P2 < 0 the float
+      // nearest the rest.
+      // fma(-k, P1, x) is exact: k P1 is exact inside the fma, and x - k P1, a multiple of
+      // 2^-24 (|x| < 1, k = 0 or +-1) or of 2^-23 (|x| >= 1: ulp(x) and ulp(P1) = 2^-23 divide
+      // it) with |x - k P1| < 1, has at most 24 significant bits. The second fma rounds once;
+      // the truncation of pi/2 adds |k| 1.7e-15 <= 9e-12 for |x| <= kFastTrigMaxArg.
+      r = std::fma(-kf, -0x1.777a5cp-25f, std::fma(-kf, 0x1.921fb6p+0f, x));
+    } else {
+      // pi/2 = 1.5703125 + 4.837512969970703125e-4 + 7.54978995489188216e-8 (Cephes DP1..DP3
+      // x 2)
+      r = ((x - kf * Scalar(1.5703125)) - kf * Scalar(4.837512969970703125e-4)) -
+          kf * Scalar(7.54978995489188216e-8);
+    }
     const Scalar z = r * r;
     sr = r + r * z *
                  ((Scalar(-1.9515295891e-4) * z + Scalar(8.3321608736e-3)) * z -
@@ -160,5 +185,8 @@ struct FastTrig {
     }
   }
 };
+
+/// The firmware's policy: BasicFastTrig with fused multiply-adds where the hardware has them.
+using FastTrig = BasicFastTrig<kFastTrigFused>;
 
 }  // namespace exoleg

@@ -2,13 +2,15 @@
 // code that evaluates the model many times per millisecond (the firmware's RK4 prediction).
 //
 // Same equations as dynamics.hpp (paper eq. 18-21 corrected as in docs/model.md, errata 1-3), with
-// two changes of evaluation order only: the coefficients (coefficients.hpp) are computed once
-// (`make`), and cos(t1 + t2) comes from the angle-sum identity cos t1 cos t2 - sin t1 sin t2,
-// so one sincos per joint angle is all the trigonometry an evaluation needs. M and the bias
+// three changes of evaluation order only: the coefficients (coefficients.hpp) and 1/k5 are
+// computed once (`make`); cos(t1 + t2) comes from the angle-sum identity cos t1 cos t2 -
+// sin t1 sin t2, so one sincos per joint angle is all the trigonometry an evaluation needs; and
+// M qdd = r is solved by elimination with the constant M22 = k5 as the pivot
+// (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)) instead of Cramer's rule. M and the bias
 // come from dynamics.hpp's mass_matrix_cos and bias_torque, as everywhere. The default policy
 // SincosTrig (exoleg::sincos, within 2 ulp) is what exoleg::forward_dynamics uses for float and
-// double; with StdTrig it agrees with it to rounding (tested); FastTrig is the firmware's path
-// (anchored RK4 stages).
+// double; with StdTrig the kernel agrees with exoleg::forward_dynamics to rounding (tested);
+// FastTrig is the firmware's path (anchored RK4 stages).
 #pragma once
 
 #include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN
@@ -21,18 +23,21 @@
 
 namespace exoleg {
 
-/// Largest |d1| + |d2| [rad] for which an RK4 stage reuses the step's trigonometry.
+/// Largest sqrt(d1^2 + d2^2) [rad] for which an RK4 stage reuses the step's trigonometry
+/// (so each |d| is at most this).
 inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
 
 /// Invariant: `coef` is valid (from a valid LegModel, or from try_make_coefficients).
 template <class Scalar, class Trig = SincosTrig>
 struct DynamicsKernel {
   DynamicsCoefficients<Scalar> coef{};  ///< k1..k5, h, g1, g2, b1, b2 [kg m^2], [N m], [N m s/rad]
+  Scalar inv_k5{};                      ///< 1 / coef.k5 [1/(kg m^2)] (set by make)
 
   /// The kernel of a set of coefficients.
   static DynamicsKernel make(const DynamicsCoefficients<Scalar>& k) noexcept {
     DynamicsKernel d;
     d.coef = k;
+    d.inv_k5 = Scalar(1) / k.k5;
     return d;
   }
   /// The kernel of a model (computes its coefficients once).
@@ -57,10 +62,12 @@ struct DynamicsKernel {
   }
 
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the trigonometry of q, qd [rad/s] and
-  /// tau [N m]: exoleg::forward_dynamics, the library's one evaluation.
+  /// tau [N m]: exoleg::forward_dynamics's M and bias, solved with k5 as the pivot.
   Vector2<Scalar> forward_dynamics(const AngleTrig& a, const Vector2<Scalar>& qd,
                                    const Vector2<Scalar>& tau) const noexcept {
-    return exoleg::forward_dynamics(coef, joint_trig_of(a), qd, tau);
+    const JointTrig<Scalar> t = joint_trig_of(a);
+    const Vector2<Scalar> r = tau - bias_torque(coef, t, qd);
+    return solve_mass_matrix(mass_matrix_cos(coef, t.c2), r, inv_k5);
   }
 
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2]; q [rad], qd [rad/s], tau [N m].
@@ -80,8 +87,9 @@ struct DynamicsKernel {
   /// increments d = c h k that rk4_step_from hands each stage (as computed, not recovered as
   /// theta_stage - theta), and sin/cos(theta + d) follow from the angle-sum identity with
   /// sin d, cos d from their Taylor series (`rotate`: float-accurate in float, to the
-  /// rounding of the angle sum in double, both angles in one SSE2 register; |d1| + |d2| <=
-  /// kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30 rad/s at 1 kHz; beyond, and for
+  /// rounding of the angle sum in double, both angles in one SSE2 register; d1^2 + d2^2 <=
+  /// kAnchorMaxShift^2, kAnchorMaxShift = 1/32 rad, i.e. joint speeds up to ~30 rad/s at
+  /// 1 kHz, checked on the squares the float rotation needs anyway; beyond, and for
   /// non-finite angles, the policy's full sincos). One sincos
   /// per angle per step instead of four, and the three later stages no longer wait for a
   /// range reduction. The first stage, at the step's start, is evaluated here from that one
@@ -101,10 +109,12 @@ struct DynamicsKernel {
                                        const Vector2<Scalar>& us, const State<Scalar>& d) noexcept {
         const Scalar d1 = d(0);  // the stage's angles are theta + d (rk4_step_from)
         const Scalar d2 = d(2);
-        using std::abs;
-        if (abs(d1) + abs(d2) <= Scalar(kAnchorMaxShift)) {  // false for NaN
+        const Scalar z1 = d1 * d1;  // also the rotation's d^2
+        const Scalar z2 = d2 * d2;
+        // d1^2 + d2^2 <= kAnchorMaxShift^2, so |d1|, |d2| <= kAnchorMaxShift (false for NaN).
+        if (z1 + z2 <= Scalar(kAnchorMaxShift * kAnchorMaxShift)) {
           AngleTrig a;
-          rotate_both(base, d1, d2, a);
+          rotate_both(base, d1, d2, z1, z2, a);
           return derivative(a, xs, us);
         }
         return derivative(trig_of(xs(0), xs(2)), xs, us);
@@ -132,12 +142,11 @@ struct DynamicsKernel {
   /// up to d^7 and d^8, the truncation below d^9/9! = 7.3e-20 and d^10/10! = 3.1e-22, under the
   /// rounding of the angle sum itself (ulp(1/32) = 3.5e-18 in s sin d + c cos d; before
   /// 2026-12-17 the series went to d^9 and d^10, five more operations per angle for nothing).
-  static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, Scalar& s_out,
-                     Scalar& c_out) noexcept {
+  static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, const Scalar& z,
+                     Scalar& s_out, Scalar& c_out) noexcept {
     if constexpr (!std::is_same_v<Scalar, float>) {
       rotate_series(s, c, d, s_out, c_out);
     } else {
-      const Scalar z = d * d;
       const Scalar sd = d - d * z * Scalar(1.0 / 6.0);
       const Scalar cd = Scalar(1) - z * Scalar(0.5);
       s_out = s * cd + c * sd;
@@ -164,7 +173,7 @@ struct DynamicsKernel {
   /// rotate() of both joint angles, theta1 by d1 and theta2 by d2 [rad]. In double on SSE2
   /// the two in the lanes of one register (rotate_series, lane by lane).
   static void rotate_both(const AngleTrig& b, const Scalar& d1, const Scalar& d2,
-                          AngleTrig& a) noexcept {
+                          const Scalar& z1, const Scalar& z2, AngleTrig& a) noexcept {
 #if defined(__SSE2__) && defined(__GNUC__)
     if constexpr (std::is_same_v<Scalar, double>) {
       using V = detail::V2d;
@@ -178,8 +187,8 @@ struct DynamicsKernel {
       return;
     }
 #endif
-    rotate(b.s1, b.c1, d1, a.s1, a.c1);
-    rotate(b.s2, b.c2, d2, a.s2, a.c2);
+    rotate(b.s1, b.c1, d1, z1, a.s1, a.c1);
+    rotate(b.s2, b.c2, d2, z2, a.s2, a.c2);
   }
 };
 
