@@ -1,6 +1,7 @@
-// exoleg benchmarks: the adaptive Dormand-Prince integrators (sim/dormand_prince.hpp) on the
-// paper's 10 s release, rtol = atol = tol (work-precision), and the multi-core batch
-// (sim/batch.hpp) over a population of subjects with DOP853. Each work-precision run is one
+// exoleg benchmarks: the adaptive Dormand-Prince integrators (sim/dormand_prince.hpp) and the
+// Taylor series (sim/taylor.hpp) on the paper's 10 s release, rtol = atol = tol
+// (work-precision), and the multi-core batch (sim/batch.hpp) over a population of subjects with
+// DOP853 and with Taylor. Each work-precision run is one
 // call of exoleg::simulate with a single output at the end time, as a user of the API pays it.
 #include <benchmark/benchmark.h>
 
@@ -14,6 +15,7 @@
 #include "bench_register.hpp"
 #include "exoleg/sim/batch.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/taylor.hpp"
 
 namespace exoleg::bench {
 namespace {
@@ -40,7 +42,7 @@ void bm_dp_release(benchmark::State& st, double tol, double duration) {
   }
   const Simulation<double> s = dp_release<Options>(m, tol, duration);
   if (!s.ok()) {
-    st.SkipWithError(("Dormand-Prince failed: " + s.failure.flag_name).c_str());
+    st.SkipWithError(("the adaptive run failed: " + s.failure.flag_name).c_str());
     return;
   }
   st.counters["steps"] = static_cast<double>(s.stats.steps);
@@ -61,6 +63,9 @@ void profile_dp(long n) {
 // and 10 s only) with DOP853 at rtol = atol = kBatchTol, which keeps every run within 1e-6
 // of the same run at 1e-13 (check_dopri below proves it before any timing).
 constexpr double kBatchTol = 3e-7;
+// The same batch with the Taylor series (order 12 by default at this tolerance): every run
+// within 1e-6 of the 1e-13 DOP853 run too (check_dopri).
+constexpr double kTaylorBatchTol = 3e-6;
 
 std::vector<BatchCase<double>> batch_cases() {
   const int n = options().smoke ? 4 : 16;
@@ -78,8 +83,9 @@ std::vector<BatchCase<double>> batch_cases() {
   return out;
 }
 
-Dop853Options<double> batch_options(double tol) {
-  Dop853Options<double> o;
+template <class Options = Dop853Options<double>>
+Options batch_options(double tol) {
+  Options o;
   o.rtol = tol;
   o.atol = tol;
   return o;
@@ -103,12 +109,19 @@ void check_dopri() {
     check_close("batch subject " + std::to_string(i) + " at tol 3e-7 vs 1e-13",
                 tight[i].final_state.data(), fast[i].final_state.data(), 4, 1e-6);
   }
+  const auto taylor = simulate_batch(cases, batch_options<TaylorOptions<double>>(kTaylorBatchTol));
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!taylor[i].ok()) check_failed("a Taylor batch run failed: " + taylor[i].message);
+    check_close("Taylor batch subject " + std::to_string(i) + " at tol 3e-6 vs DOP853 at 1e-13",
+                tight[i].final_state.data(), taylor[i].final_state.data(), 4, 1e-6);
+  }
 }
 
 // Wall time of one sweep over the population; the CPU time is that of the whole process.
-void bm_batch(benchmark::State& st, unsigned threads) {
+template <class Options>
+void bm_batch(benchmark::State& st, unsigned threads, double tol) {
   const std::vector<BatchCase<double>> cases = batch_cases();
-  const Dop853Options<double> o = batch_options(kBatchTol);
+  const Options o = batch_options<Options>(tol);
   long evals = 0;
   for (auto _ : st) {
     const std::vector<BatchSummary<double>> r = simulate_batch(cases, o, threads);
@@ -161,6 +174,9 @@ void register_dopri_benchmarks() {
     benchmark::RegisterBenchmark(("wp/exoleg_dop853/rtol=" + format_number(tol)).c_str(),
                                  bm_dp_release<Dop853Options<double>>, tol, kReleaseEnd)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("wp/exoleg_taylor/rtol=" + format_number(tol)).c_str(),
+                                 bm_dp_release<TaylorOptions<double>>, tol, kReleaseEnd)
+        ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("batch/dop853_release_one_at_a_time/threads=1",
                                bm_batch_one_at_a_time)
@@ -170,7 +186,14 @@ void register_dopri_benchmarks() {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   for (unsigned threads = 1; threads <= cores; threads *= 2) {
     benchmark::RegisterBenchmark(
-        ("batch/dop853_release/threads=" + std::to_string(threads)).c_str(), bm_batch, threads)
+        ("batch/dop853_release/threads=" + std::to_string(threads)).c_str(),
+        bm_batch<Dop853Options<double>>, threads, kBatchTol)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        ("batch/taylor_release/threads=" + std::to_string(threads)).c_str(),
+        bm_batch<TaylorOptions<double>>, threads, kTaylorBatchTol)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);

@@ -48,7 +48,8 @@ TARGET_TEXT = {
     "dop853_vs_scipy_dop853_at_1e-10":
         "exoleg dop853 >= 200x faster than scipy DOP853 at the accuracy scipy reaches at tol 1e-10",
     "batch_subject_seconds_per_core_second":
-        "batch (DOP853, every run within 1e-6): >= 100 000 simulated seconds per CPU second",
+        "batch (the faster of DOP853 and Taylor, every run within 1e-6): >= 100 000 simulated "
+        "seconds per CPU second",
 }
 
 
@@ -528,12 +529,14 @@ def dormand_prince_ratios(curves, bench, ratios, details):
     rows = same_method("scipy_DOP853", "exoleg_dop853", 1e-10, 1e-10)
     details["dop853_vs_scipy_dop853_at_1e-10"] = rows
     ratios["dop853_vs_scipy_dop853_at_1e-10"] = rows[0]["ratio"] if rows else None
-    # Batch: simulated seconds per second of process CPU time (all threads), best thread count.
+    # Batch: simulated seconds per second of process CPU time (all threads), best integrator
+    # (each checked within 1e-6 by the bench before timing) and thread count.
     runs = []
     for name, b in bench.items():
-        m = re.match(r"batch/dop853_release/threads=(\d+)$", name)
+        m = re.match(r"batch/(dop853_release|taylor_release)/threads=(\d+)$", name)
         if m and b.get("simulated_s") and b.get("cpu_median_s"):
-            runs.append({"threads": int(m.group(1)), "simulated_s": b["simulated_s"],
+            runs.append({"integrator": m.group(1), "threads": int(m.group(2)),
+                         "simulated_s": b["simulated_s"],
                          "cpu_s": b["cpu_median_s"], "wall_s": b["wall_median_s"],
                          "per_core_second": b["simulated_s"] / b["cpu_median_s"],
                          "per_wall_second": b["simulated_s"] / b["wall_median_s"]})
@@ -677,7 +680,8 @@ def markdown(r, plot):
           "with DOP853 at rtol = atol = 3e-7, every run within 1e-6 of the run at 1e-13, two "
           "cases at a time in each thread (simulate_pair); dop853_release_one_at_a_time: the "
           "same runs one after the other through simulate(), for the pairing's gain; "
-          "std::thread)", "",
+          "taylor_release: simulate_batch with the Taylor series (order 12) at rtol = atol = "
+          "3e-6, every run within 1e-6 of DOP853's at 1e-13; std::thread)", "",
           "| integrator | threads | subjects | wall (median) | min .. max | wall per subject | "
           "process CPU per subject | wall speed-up | per-core efficiency |",
           "|---|---|---|---|---|---|---|---|---|"]

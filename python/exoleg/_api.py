@@ -310,9 +310,10 @@ def simulate(
         t_end: end time [s] (default 10).
         dt_out: output step [s] (default 0.001).
         integrator: one of INTEGRATORS: "cvode-bdf" (the default when built with SUNDIALS),
-            "cvode-adams", "rk4", "dopri5", "dop853" (adaptive Dormand-Prince, docs/simulation.md).
-        rk4_step: largest RK4 step [s]; rtol, atol: tolerances (CVODE, dopri5, dop853);
-            max_steps: budget of internal steps (CVODE; dopri5/dop853: attempted steps);
+            "cvode-adams", "rk4", "dopri5", "dop853" (adaptive Dormand-Prince), "taylor"
+            (Taylor series; a constant torque only; docs/simulation.md).
+        rk4_step: largest RK4 step [s]; rtol, atol: tolerances (CVODE, dopri5, dop853, taylor);
+            max_steps: budget of internal steps (CVODE, taylor; dopri5/dop853: attempted steps);
             initial_step: first step [s] (0: estimated); min_step: dopri5/dop853's smallest
             step [s] (0: only the round-off limit). Default: the library's.
 

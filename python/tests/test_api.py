@@ -97,7 +97,7 @@ def test_dynamics_equal_the_cli_eval(cli):
         np.testing.assert_allclose(xdot[[1, 3]], j["acceleration"], **TIGHT)
 
 
-@pytest.mark.parametrize("integrator", ["cvode-bdf", "rk4", "dopri5", "dop853"])
+@pytest.mark.parametrize("integrator", ["cvode-bdf", "rk4", "dopri5", "dop853", "taylor"])
 def test_simulate_equals_the_cli(cli, tmp_path: pathlib.Path, integrator):
     leg = exoleg.LegModel(height=1.90, mass=90.0)
     sim = exoleg.simulate(

@@ -73,6 +73,7 @@ std::vector<BatchSummary<double>> run_cases(const std::vector<BatchCase<double>>
     if (c.name == "dopri5") return run_all(cases, Dopri5Options<double>{o}, threads, probe);
     return run_all(cases, Dop853Options<double>{o}, threads, probe);
   }
+  if (c.name == "taylor") return run_all(cases, taylor_options(c), threads, probe);
 #ifdef EXOLEG_CLI_WITH_CVODE
   CvodeOptions o;
   o.method = c.name == "cvode-bdf" ? CvodeMethod::bdf : CvodeMethod::adams;
@@ -186,6 +187,9 @@ void add_batch_command(CLI::App& app, Action& action) {
       ->check(finite_number())
       ->capture_default_str();
   sub->add_option("--max-steps", c.max_steps, "Step budget of each simulation")
+      ->capture_default_str();
+  sub->add_option("--taylor-order", c.taylor_order,
+                  "Order of the taylor series, 4..30 (0: from the tolerance)")
       ->capture_default_str();
   sub->add_option("--output", a->output,
                   "Write the summary CSV to this file (atomically) instead of stdout");

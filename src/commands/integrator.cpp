@@ -1,6 +1,7 @@
 #include "commands/integrator.hpp"
 
 #include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/taylor.hpp"
 
 #ifdef EXOLEG_CLI_WITH_CVODE
 #include "exoleg/sim/cvode.hpp"
@@ -26,16 +27,25 @@ IntegratorChoice::IntegratorChoice()
       initial_step(Dopri5Options<double>{}.initial_step) {}
 #endif
 
+TaylorOptions<double> taylor_options(const IntegratorChoice& choice) {
+  TaylorOptions<double> o;
+  o.rtol = choice.rtol;
+  o.atol = choice.atol;
+  o.max_steps = choice.max_steps;
+  o.order = choice.taylor_order;
+  return o;
+}
+
 void check_integrator_name(const std::string& name) {
   if (name != "rk4" && name != "cvode-bdf" && name != "cvode-adams" && name != "dopri5" &&
-      name != "dop853") {
+      name != "dop853" && name != "taylor") {
     throw UsageError("--integrator: '" + name + "' is not one of " + kIntegratorNames);
   }
 #ifndef EXOLEG_CLI_WITH_CVODE
   if (name == "cvode-bdf" || name == "cvode-adams") {
     throw UsageError("--integrator " + name +
                      ": this exoleg was built without SUNDIALS (EXOLEG_WITH_SUNDIALS=OFF); use "
-                     "rk4, dopri5 or dop853");
+                     "rk4, dopri5, dop853 or taylor");
   }
 #endif
 }
@@ -65,6 +75,12 @@ Simulation<double> run_simulation(const LegModeld& model, const SimulationProble
       sim = linear != nullptr ? simulate_linear(model, *linear, problem, d)
                               : simulate(model, problem, d);
     }
+  } else if (choice.name == "taylor") {
+    if (linear != nullptr) {
+      throw UsageError("--integrator taylor expands the nonlinear model only; the linear model "
+                       "takes rk4, dopri5, dop853 or CVODE");
+    }
+    sim = simulate(model, problem, taylor_options(choice));
   } else {
 #ifdef EXOLEG_CLI_WITH_CVODE
     CvodeOptions o;

@@ -6,11 +6,13 @@
 
 #include "common/cli.hpp"
 #include "exoleg/sim/simulate.hpp"
+#include "exoleg/sim/taylor.hpp"
 
 namespace exoleg::cli {
 
 /// The integrators the tool offers, and the default: CVODE BDF when built with SUNDIALS.
-inline constexpr const char* kIntegratorNames = "cvode-bdf, cvode-adams, rk4, dopri5, dop853";
+inline constexpr const char* kIntegratorNames =
+    "cvode-bdf, cvode-adams, rk4, dopri5, dop853, taylor";
 #ifdef EXOLEG_CLI_WITH_CVODE
 inline constexpr const char* kDefaultIntegrator = "cvode-bdf";
 #else
@@ -20,14 +22,19 @@ inline constexpr const char* kDefaultIntegrator = "rk4";
 /// Which integrator a run uses and its settings; the defaults are the library's.
 struct IntegratorChoice {
   IntegratorChoice();
-  std::string name = kDefaultIntegrator;  ///< cvode-bdf | cvode-adams | rk4 | dopri5 | dop853
+  std::string name = kDefaultIntegrator;  ///< cvode-bdf | cvode-adams | rk4 | dopri5 | dop853 |
+                                          ///< taylor
   double rk4_step;                        ///< Rk4Options<double>{}.step [s]
   double rtol;                            ///< CvodeOptions{}.rtol (dopri5/dop853: the same)
   double atol;                            ///< CvodeOptions{}.atol (dopri5/dop853: the same)
   long max_steps;                         ///< CvodeOptions{}.max_steps (dopri5/dop853: attempts)
   double initial_step;                    ///< CvodeOptions{}.initial_step [s]
   double min_step = 0.0;                  ///< DormandPrinceOptions{}.min_step [s] (dopri5/dop853)
+  int taylor_order = 0;                   ///< TaylorOptions{}.order (0: from the tolerance)
 };
+
+/// The library's TaylorOptions with the run's tolerances, budget and order.
+TaylorOptions<double> taylor_options(const IntegratorChoice& choice);
 
 /// Throws UsageError unless `name` is one of kIntegratorNames (built into this exoleg).
 void check_integrator_name(const std::string& name);

@@ -69,15 +69,17 @@ void add_simulate_command(CLI::App& app, Action& action) {
   sub->add_option("--rk4-step", c.rk4_step, "Largest RK4 step [s]")
       ->check(finite_number())
       ->capture_default_str();
-  sub->add_option("--rtol", c.rtol, "Relative tolerance (cvode-bdf, cvode-adams, dopri5, dop853)")
+  sub->add_option("--rtol", c.rtol,
+                  "Relative tolerance (cvode-bdf, cvode-adams, dopri5, dop853, taylor)")
       ->check(finite_number())
       ->capture_default_str();
-  sub->add_option("--atol", c.atol, "Absolute tolerance (cvode-bdf, cvode-adams, dopri5, dop853)")
+  sub->add_option("--atol", c.atol,
+                  "Absolute tolerance (cvode-bdf, cvode-adams, dopri5, dop853, taylor)")
       ->check(finite_number())
       ->capture_default_str();
   sub->add_option("--max-steps", c.max_steps,
-                  "Budget of internal steps for the whole run (CVODE; dopri5/dop853: attempted "
-                  "steps)")
+                  "Budget of internal steps for the whole run (CVODE, taylor; dopri5/dop853: "
+                  "attempted steps)")
       ->capture_default_str();
   sub->add_option("--initial-step", c.initial_step,
                   "First step [s] of CVODE, dopri5, dop853 (0: the integrator estimates it)")
@@ -87,6 +89,9 @@ void add_simulate_command(CLI::App& app, Action& action) {
                   "dopri5/dop853: smallest step [s] the error control may ask for (0: only the "
                   "round-off limit); below it the run fails (exit 3)")
       ->check(finite_number())
+      ->capture_default_str();
+  sub->add_option("--taylor-order", c.taylor_order,
+                  "Order of the taylor series, 4..30 (0: from the tolerance: 12, 16 or 20)")
       ->capture_default_str();
   sub->add_option("--output", a->output,
                   "Write the CSV to this file (atomically: a failed run leaves no file)");

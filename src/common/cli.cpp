@@ -126,6 +126,7 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"max_steps", "--max-steps"},
     {"initial_step", "--initial-step"},
     {"min_step", "--min-step"},
+    {"taylor_order", "--taylor-order (0: from the tolerance)"},
 };
 }  // namespace
 

@@ -1,7 +1,7 @@
-// `exoleg simulate --integrator dopri5|dop853` and `exoleg batch` run as a user runs them: the
-// same motion as CVODE, exit status 3 with the flag and the time reached when the integrator
-// stops early, one summary row per subject, the same rows for any --threads, exit status 2
-// with FILE:LINE for a bad subjects file.
+// `exoleg simulate --integrator dopri5|dop853|taylor` and `exoleg batch` run as a user runs
+// them: the same motion as CVODE, exit status 3 with the flag and the time reached when the
+// integrator stops early, one summary row per subject, the same rows for any --threads, exit
+// status 2 with FILE:LINE for a bad subjects file.
 #ifdef EXOLEG_CLI_PATH
 #include <unistd.h>
 
@@ -47,7 +47,7 @@ TEST_CASE("exoleg simulate --integrator dopri5/dop853: the release, and failures
                                          "90",       "--dt-out", "1",    "--rtol",
                                          "1e-10",    "--atol",   "1e-10"};
   std::vector<std::string> results;
-  for (const char* name : {"dopri5", "dop853", "rk4"}) {
+  for (const char* name : {"dopri5", "dop853", "taylor", "rk4"}) {
     std::vector<std::string> a = base;
     a.insert(a.end(), {"--integrator", name, "--rk4-step", "0.0005"});
     const CliResult r = run_cli(a);
@@ -56,9 +56,9 @@ TEST_CASE("exoleg simulate --integrator dopri5/dop853: the release, and failures
     REQUIRE(l.size() == 12);
     results.push_back(l.back());
   }
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < 3; ++i) {
     const std::vector<std::string> a = split(results[static_cast<std::size_t>(i)]);
-    const std::vector<std::string> rk = split(results[2]);
+    const std::vector<std::string> rk = split(results[3]);
     for (std::size_t j = 1; j < 5; ++j)
       CHECK(std::stod(a[j]) == Approx(std::stod(rk[j])).margin(1e-6));
   }
@@ -78,6 +78,18 @@ TEST_CASE("exoleg simulate --integrator dopri5/dop853: the release, and failures
   r = run_cli(a);
   CHECK(r.status == 2);
   CHECK(r.err.find("--min-step") != std::string::npos);
+  a = base;
+  a.insert(a.end(), {"--integrator", "taylor", "--max-steps", "10"});
+  r = run_cli(a);
+  CHECK(r.status == 3);
+  CHECK(r.out.empty());
+  CHECK(r.err.find("taylor failed: TAYLOR_TOO_MUCH_WORK at t = ") != std::string::npos);
+  a = base;
+  a.insert(a.end(), {"--integrator", "taylor", "--taylor-order", "40"});
+  r = run_cli(a);
+  CHECK(r.status == 2);
+  CHECK(r.err.find("--taylor-order") != std::string::npos);
+  CHECK(r.err.find("[4, 30]") != std::string::npos);
 }
 
 TEST_CASE("exoleg batch: one row per subject, identical for 1 and 3 threads", "[cli][batch]") {
@@ -95,6 +107,20 @@ TEST_CASE("exoleg batch: one row per subject, identical for 1 and 3 threads", "[
   REQUIRE(r1.status == 0);
   REQUIRE(r3.status == 0);
   CHECK(r1.out == r3.out);
+  // The Taylor series: the same rows for any --threads, and the same motion as DOP853's.
+  std::vector<std::string> taylor1 = one;
+  taylor1.insert(taylor1.end(), {"--integrator", "taylor"});
+  std::vector<std::string> taylor3 = three;
+  taylor3.insert(taylor3.end(), {"--integrator", "taylor"});
+  const CliResult t1 = run_cli(taylor1);
+  const CliResult t3 = run_cli(taylor3);
+  REQUIRE(t1.status == 0);
+  CHECK(t1.out == t3.out);
+  const std::vector<std::string> trow = split(lines(t1.out)[2]);
+  const std::vector<std::string> drow = split(lines(r1.out)[2]);
+  for (std::size_t j = 9; j < 13; ++j) {
+    CHECK(std::stod(trow[j]) == Approx(std::stod(drow[j])).margin(1e-6));
+  }
   const std::vector<std::string> l = lines(r1.out);
   REQUIRE(l.size() == 5);
   CHECK(l[0].rfind("row,height,mass,t_reached,theta1_min", 0) == 0);

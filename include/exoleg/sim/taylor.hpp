@@ -1,0 +1,415 @@
+// exoleg: the leg's equations of motion integrated by Taylor series (desktop and batch).
+//
+//   TaylorSeries<S>::expand(k, x, tau, p)   the Taylor coefficients of the solution through x
+//                                           to order p (allocation-free, noexcept)
+//   simulate(model, problem, TaylorOptions<S>{...})   a whole run, float or double
+//
+// Method: the Taylor series method (E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary
+// Differential Equations I", 2nd ed., sec. I.8 and II.13 (with automatic differentiation);
+// A. Jorba and M. Zou, "A software package for the numerical integration of ODEs by means of
+// high-order Taylor methods", Experimental Mathematics 14 (2005) 99-117). Each step expands the
+// solution through the current state x = [t1, w1, t2, w2] to order p by the recurrences of
+// automatic differentiation (A. Griewank and A. Walther, "Evaluating Derivatives", 2nd ed.,
+// 2008, ch. 13: products are Cauchy products; sin and cos of an angle theta with theta' = w
+// follow from s' = c w, c' = -s w) applied to the model's equations (paper eq. 18-20, 26-27,
+// corrected as in docs/model.md, errata 1-3). With the normalized coefficients
+// y[n] = y^(n)(t0) / n!:
+//   theta[n + 1] = w[n] / (n + 1),   w[n + 1] = a[n] / (n + 1)   (a: the accelerations),
+//   s[m] = (1/m) sum_{i<m} w[i] c[m-1-i],   c[m] = -(1/m) sum_{i<m} w[i] s[m-1-i]
+// for theta1, theta2 and theta1 + theta2 (whose cos is G's), and the series of
+// M(q) a = tau - c - G - B qd solved order by order: M[0] a[n] = r[n] - sum_{j>=1} M[j] a[n-j]
+// with M[j] = cos(t2)[j] [[k2, k4], [k4, 0]] (M is linear in cos t2), by elimination with
+// M22 = k5 as the pivot (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)). The Coriolis terms
+// use h sin(t2) w2 = -h d/dt cos(t2): c1 = h (e * v)[n] with e[j] = (j + 1) cos(t2)[j + 1] and
+// v = 2 w1 + w2; c2 = h (sin t2 * w1 * w1)[n]. One expansion costs ~5.3 p^2 multiply-adds.
+// Measured with callgrind on the batch of bench/RESULTS.md (2026-12-17): at p = 12 one step
+// (expansion, step size, evaluation) executes ~3 300 instructions against ~4 600 for a DOP853
+// step of 12 evaluations, and takes ~110 steps per 10 s subject against DOP853's ~180 at the
+// same accuracy (every run within 1e-6): ~2.3x fewer instructions per subject.
+//
+// Step size (Jorba and Zou, sec. 3.2, with the tolerance in the radius): with
+// tol_c = atol + rtol |x_c(t0)| per component and r_j = max_c |x_c[j]| / tol_c,
+// h = safety min(r_p^(-1/p), r_{p-1}^(-1/(p-1))): the last two terms of the series are below
+// the tolerance (where a symmetry zeroes both, the last two nonvanishing ones: `step`). No
+// step is rejected (the coefficients do not depend on h); h is capped by max_step. Dense
+// output is the series itself: every output time inside a step is the polynomial evaluated
+// there (the step is never shortened to hit it), the last step included.
+// Order p: `order`, or by default, with tol = max(rtol, atol), 12 for tol >= 1e-8, 16 for
+// tol >= 1e-11 and 20 below: on the leg's release the fastest of the unrolled orders
+// (8, 12, 16, 20) at those tolerances (measured 2026-12-17; Jorba and Zou's rule for a cost
+// that grows as p^2, ceil(-ln(tol) / 2) + 1, gives 8 at 1e-6, where 8 takes about twice the
+// steps of 12).
+//
+// Only a constant torque (TorqueInput::constant): a torque law of time and state would need
+// its own Taylor series; such problems are rejected with an error that names DOP853, which
+// takes any law. Like every backend the run is deterministic: the batch (sim/batch.hpp) gives
+// the same bits on any number of threads.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN
+#include "exoleg/core/sincos.hpp"
+#include "exoleg/dynamics/coefficients.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
+#include "exoleg/sim/simulate.hpp"
+
+namespace exoleg {
+
+inline constexpr int kTaylorMinOrder = 4;   ///< smallest order of the series
+inline constexpr int kTaylorMaxOrder = 30;  ///< largest order (the arrays' size)
+
+/// Settings of a Taylor-series run.
+template <class Scalar>
+struct TaylorOptions {
+  /// Relative tolerance, allowed [10 eps, 0.1]; default 1e-8 in double, 1e-5 in float.
+  Scalar rtol = Scalar(sizeof(Scalar) >= 8 ? 1e-8 : 1e-5);
+  /// Absolute tolerance [rad, rad/s], allowed (0, 1]; default 1e-10 in double, 1e-7 in float.
+  Scalar atol = Scalar(sizeof(Scalar) >= 8 ? 1e-10 : 1e-7);
+  /// Order p of the series, allowed 0 (from the tolerance) or [kTaylorMinOrder,
+  /// kTaylorMaxOrder].
+  int order = 0;
+  long max_steps = 1000000;   ///< budget of steps for the whole run, allowed [1, 1e9]
+  Scalar max_step = Scalar(0);  ///< largest step [s]; 0: the whole run. Allowed [0, t_end]
+  Scalar safety = Scalar(0.9);  ///< factor on the step from the radius, allowed [0.1, 1]
+};
+
+/// Checks Taylor options against a (valid) problem. Fields: "rtol", "atol", "taylor_order"
+/// (0, or the order in [kTaylorMinOrder, kTaylorMaxOrder]),
+/// "max_steps", "max_step", "safety", and "torque_law" (a problem with a torque law).
+template <class Scalar>
+Error validate(const TaylorOptions<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
+  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  if (Error e = detail::check_range("rtol", o.rtol, 10.0 * eps, 0.1, "")) return e;
+  if (Error e = detail::check_range(
+          "atol", o.atol, static_cast<double>(std::numeric_limits<Scalar>::min()), 1.0, ""))
+    return e;
+  if (o.order != 0 && (o.order < kTaylorMinOrder || o.order > kTaylorMaxOrder)) {
+    return Error{Errc::out_of_range, "taylor_order",
+                 static_cast<double>(o.order), static_cast<double>(kTaylorMinOrder),
+                 static_cast<double>(kTaylorMaxOrder), ""};
+  }
+  if (o.max_steps < 1 || o.max_steps > 1000000000L) {
+    return Error{Errc::out_of_range, "max_steps", static_cast<double>(o.max_steps), 1.0, 1e9, ""};
+  }
+  if (Error e = detail::check_range("max_step", o.max_step, 0.0, static_cast<double>(p.t_end),
+                                    "s"))
+    return e;
+  if (Error e = detail::check_range("safety", o.safety, 0.1, 1.0, "")) return e;
+  if (p.torque.law) {
+    // The series of a torque law of (t, x) is not known: only a constant torque.
+    return Error{Errc::out_of_range,
+                 "torque_law (the taylor integrator takes a constant torque only; use dop853)",
+                 1.0, 0.0, 0.0, "laws"};
+  }
+  return Error{};
+}
+
+/// The order a run uses: options.order, or 12, 16 or 20 by tol = max(rtol, atol) (>= 1e-8,
+/// >= 1e-11, below; see the file comment).
+template <class Scalar>
+int taylor_order(const TaylorOptions<Scalar>& o) noexcept {
+  if (o.order != 0) return o.order;
+  const double tol = static_cast<double>(std::max(o.rtol, o.atol));
+  return tol >= 1e-8 ? 12 : (tol >= 1e-11 ? 16 : 20);
+}
+
+namespace detail {
+
+/// Two scalars with lane-by-lane +, * and a scalar times both ([0], [1] for the lanes).
+template <class Scalar>
+struct PlainPair {
+  Scalar v[2];
+  PlainPair() = default;
+  constexpr PlainPair(Scalar a, Scalar b) noexcept : v{a, b} {}
+  constexpr Scalar operator[](int i) const noexcept { return v[i]; }
+  PlainPair& operator+=(const PlainPair& o) noexcept {
+    v[0] += o.v[0];
+    v[1] += o.v[1];
+    return *this;
+  }
+  friend PlainPair operator*(const PlainPair& a, const PlainPair& b) noexcept {
+    return PlainPair(a.v[0] * b.v[0], a.v[1] * b.v[1]);
+  }
+  friend PlainPair operator*(const Scalar& a, const PlainPair& b) noexcept {
+    return PlainPair(a * b.v[0], a * b.v[1]);
+  }
+};
+
+/// The pair type of TaylorSeries: SSE2's two double lanes where available (sincos.hpp's V2d).
+template <class Scalar>
+struct TaylorPair {
+  using type = PlainPair<Scalar>;
+};
+#if defined(__SSE2__) && defined(__GNUC__)
+template <>
+struct TaylorPair<double> {
+  using type = V2d;
+};
+#endif
+
+}  // namespace detail
+
+/// The Taylor coefficients of the leg's motion through one state (see the file comment):
+/// theta_i[n], w_i[n] for n = 0..p, i.e. x(t0 + h) = sum_n x[n] h^n. Fixed size, no allocation.
+template <class Scalar>
+struct TaylorSeries {
+  /// Two numbers handled together (cos and sin of one angle, the two accelerations): a
+  /// two-lane SSE2 register for double with GCC/Clang, else a plain pair; the recurrences'
+  /// sums run over both lanes at once (the same IEEE operations lane by lane).
+  using Pair = typename detail::TaylorPair<Scalar>::type;
+  static constexpr int kSize = kTaylorMaxOrder + 1;
+  Scalar t1[kSize]{}, w1[kSize]{}, t2[kSize]{}, w2[kSize]{};  ///< [rad], [rad/s] per power of h [s]
+  int order = 0;
+
+  /// Expands the solution through x [rad, rad/s] under the constant torque tau [N m] to order
+  /// p in [kTaylorMinOrder, kTaylorMaxOrder]. k: a valid model's coefficients (M positive
+  /// definite). Non-finite inputs give non-finite coefficients (the driver stops on them).
+  /// The orders of kTaylorUnrolledOrders run fully unrolled (the loops' bounds known at
+  /// compile time: ~1.5x fewer instructions), the others through the same code with run-time
+  /// bounds; both give the same bits (tested).
+  EXOLEG_FLATTEN void expand(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+                             const Vector2<Scalar>& tau, int p) noexcept {
+    Work w;
+    start(w, k, x, tau, p);
+    switch (p) {
+      case 8:
+        unrolled(w, k, std::make_integer_sequence<int, 8>{});
+        break;
+      case 12:
+        unrolled(w, k, std::make_integer_sequence<int, 12>{});
+        break;
+      case 16:
+        unrolled(w, k, std::make_integer_sequence<int, 16>{});
+        break;
+      case 20:
+        unrolled(w, k, std::make_integer_sequence<int, 20>{});
+        break;
+      default:
+        for (int n = 0; n < p; ++n) next_order(w, k, n);
+        break;
+    }
+  }
+
+  /// expand() with run-time loop bounds for every order (the reference the tests compare the
+  /// unrolled orders with, bit for bit).
+  void expand_generic(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+                      const Vector2<Scalar>& tau, int p) noexcept {
+    Work w;
+    start(w, k, x, tau, p);
+    for (int n = 0; n < p; ++n) next_order(w, k, n);
+  }
+
+  /// The state at t0 + dt [s] (Horner's scheme on the four series).
+  [[nodiscard]] State<Scalar> at(const Scalar& dt) const noexcept {
+    Scalar a = t1[order], b = w1[order], c = t2[order], d = w2[order];
+    for (int n = order - 1; n >= 0; --n) {  // four independent chains in one loop
+      a = a * dt + t1[n];
+      b = b * dt + w1[n];
+      c = c * dt + t2[n];
+      d = d * dt + w2[n];
+    }
+    return State<Scalar>(a, b, c, d);
+  }
+
+  /// The step [s] at which the last two nonvanishing terms of the last four are below the
+  /// tolerance (file comment), times `safety`; +inf when the series is constant (the leg at
+  /// rest in an equilibrium), NaN when a coefficient is not finite. Why four: from rest at
+  /// the horizontal without friction the series of every component has the period-4 pattern
+  /// t^0, t^1 or t^2, t^5 or t^6, ... (two of every four coefficients vanish exactly), and the
+  /// last two terms alone would both be 0.
+  [[nodiscard]] Scalar step(const Scalar& rtol, const Scalar& atol,
+                            const Scalar& safety) const noexcept {
+    const Scalar* series[4] = {t1, w1, t2, w2};
+    Scalar tol[4];
+    for (int c = 0; c < 4; ++c) tol[c] = atol + rtol * std::abs(series[c][0]);
+    // r_j = max_c |x_c[j]| / tol_c, for j from the order down.
+    auto ratio = [&series, &tol](int j) noexcept {
+      Scalar r = Scalar(0);
+      for (int c = 0; c < 4; ++c) {
+        const Scalar v = std::abs(series[c][j]) / tol[c];
+        if (!(v <= r)) r = v;  // also takes a NaN
+      }
+      return r;
+    };
+    Scalar h = std::numeric_limits<Scalar>::infinity();
+    int used = 0;
+    for (int j = order; j >= 1 && used < 2; --j) {
+      if (j < order - 3 && used > 0) break;  // one term among the last four: enough
+      const Scalar r = ratio(j);
+      if (!std::isfinite(r)) return std::numeric_limits<Scalar>::quiet_NaN();
+      if (r > Scalar(0)) {
+        h = std::min(h, std::pow(r, Scalar(-1) / static_cast<Scalar>(j)));
+        ++used;
+      }
+    }
+    return safety * h;
+  }
+
+ private:
+  /// The series of the intermediate quantities (see the file comment).
+  struct Work {
+    Pair cs1[kSize], cs2[kSize], cs12[kSize];  ///< (cos, sin) of theta1, theta2, theta1 + theta2
+    Pair acc[kSize];                           ///< (a1, a2) [rad/s^2]
+    Pair es[kSize];      ///< (e, sin t2), e[j] = (j + 1) cos(t2)[j + 1]
+    Pair vq[kSize];      ///< (2 w1 + w2, w1 * w1)
+    Scalar w12[kSize];   ///< w1 + w2
+    Vector2<Scalar> tau;            ///< [N m]
+    Scalar m12, inv_k5, u, inv_schur;  ///< M[0]'s elimination with k5 as the pivot
+  };
+
+  /// Order 0: the state, the trigonometry (exoleg::sincos2 and the angle-sum identities) and
+  /// M[0]'s elimination (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)).
+  void start(Work& w, const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+             const Vector2<Scalar>& tau, int p) noexcept {
+    order = p;
+    t1[0] = x(0);
+    w1[0] = x(1);
+    t2[0] = x(2);
+    w2[0] = x(3);
+    w.w12[0] = w1[0] + w2[0];
+    w.tau = tau;
+    Scalar s1, c1, s2, c2;
+    exoleg::sincos2(x(0), x(2), s1, c1, s2, c2);
+    w.cs1[0] = Pair{c1, s1};
+    w.cs2[0] = Pair{c2, s2};
+    w.cs12[0] = Pair{c1 * c2 - s1 * s2, s1 * c2 + c1 * s2};
+    const Scalar m11 = k.k1 + k.k2 * c2;
+    w.m12 = k.k3 + k.k4 * c2;
+    w.inv_k5 = Scalar(1) / k.k5;
+    w.u = w.m12 * w.inv_k5;
+    w.inv_schur = Scalar(1) / (m11 - w.u * w.m12);
+  }
+
+  template <int... N>
+  void unrolled(Work& w, const DynamicsCoefficients<Scalar>& k,
+                std::integer_sequence<int, N...> /*orders*/) noexcept {
+    (next_order(w, k, std::integral_constant<int, N>{}), ...);
+  }
+
+  /// (cos, sin)[n + 1] of an angle from its rate w[0..n] and (cos, sin)[0..n].
+  template <class N>
+  static Pair sincos_next(const Scalar* w, const Pair* cs, N n, const Scalar& inv_m) noexcept {
+    Pair sum = Pair{Scalar(0), Scalar(0)};
+    for (int i = 0; i <= n; ++i) sum += w[i] * cs[n - i];  // (sum w c, sum w s)
+    return Pair{sum[1], sum[0]} * Pair{-inv_m, inv_m};  // (-sum w s, sum w c) / (n + 1)
+  }
+
+  /// Order n: the accelerations a[n], hence theta[n + 1] and w[n + 1]. N: int, or
+  /// std::integral_constant (the unrolled orders: the same operations in the same order).
+  template <class N>
+  void next_order(Work& w, const DynamicsCoefficients<Scalar>& k, N n) noexcept {
+    const Scalar inv_m = Scalar(1) / static_cast<Scalar>(n + 1);
+    // sin and cos of the three angles to order n + 1 (they need w up to n).
+    w.cs1[n + 1] = sincos_next(w1, w.cs1, n, inv_m);
+    w.cs2[n + 1] = sincos_next(w2, w.cs2, n, inv_m);
+    w.cs12[n + 1] = sincos_next(w.w12, w.cs12, n, inv_m);
+    // Coriolis: c1 = h (e * v)[n], c2 = h (sin t2 * (w1 * w1))[n]; w1 * w1 by its symmetry.
+    Scalar q = Scalar(0);
+    for (int j = 0; 2 * j < n; ++j) q += w1[j] * w1[n - j];
+    q += q;
+    if (n % 2 == 0) q += w1[n / 2] * w1[n / 2];
+    w.es[n] = Pair{static_cast<Scalar>(n + 1) * w.cs2[n + 1][0], w.cs2[n][1]};
+    w.vq[n] = Pair{Scalar(2) * w1[n] + w2[n], q};
+    Pair cor = Pair{Scalar(0), Scalar(0)};
+    for (int j = 0; j <= n; ++j) cor += w.es[j] * w.vq[n - j];  // lane by lane
+    // r = tau - c - G - B qd at order n (tau only at order 0).
+    const Scalar g12 = k.g2 * w.cs12[n][0];
+    Scalar r1 = -(k.h * cor[0] + (k.g1 * w.cs1[n][0] + g12) + k.b1 * w1[n]);
+    Scalar r2 = -(k.h * cor[1] + g12 + k.b2 * w2[n]);
+    if (n == 0) {
+      r1 += w.tau(0);
+      r2 += w.tau(1);
+    }
+    // r - sum_{j>=1} M[j] a[n - j], M[j] = cos(t2)[j] [[k2, k4], [k4, 0]].
+    Pair m = Pair{Scalar(0), Scalar(0)};
+    for (int j = 1; j <= n; ++j) m += w.cs2[j][0] * w.acc[n - j];
+    r1 -= k.k2 * m[0] + k.k4 * m[1];
+    r2 -= k.k4 * m[0];
+    const Scalar a1 = (r1 - w.u * r2) * w.inv_schur;
+    const Scalar a2 = (r2 - w.m12 * a1) * w.inv_k5;
+    w.acc[n] = Pair{a1, a2};
+    t1[n + 1] = w1[n] * inv_m;
+    t2[n + 1] = w2[n] * inv_m;
+    w1[n + 1] = a1 * inv_m;
+    w2[n + 1] = a2 * inv_m;
+    w.w12[n + 1] = w1[n + 1] + w2[n + 1];
+  }
+};
+
+/// Simulates the full nonlinear model (paper eq. 27) by Taylor series, float or double, under
+/// the problem's constant torque (a torque law is rejected: validate()). Fails (status
+/// integrator_failure) with flag TAYLOR_TOO_MUCH_WORK (-2) when max_steps steps are spent and
+/// TAYLOR_NONFINITE (-4) when the series stops being finite (a diverging motion); the failure
+/// names the time reached. Statistics: steps, rhs_evals (one series expansion per step: each is
+/// the right-hand side and its first p - 1 derivatives), last_step, t_reached.
+template <class Scalar>
+Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
+                            const TaylorOptions<Scalar>& options) {
+  Simulation<Scalar> sim;
+  const std::vector<Scalar> times =
+      detail::start_simulation(sim, model, problem, options, "taylor");
+  if (sim.status == SimulationStatus::invalid_input) return sim;
+  const DynamicsCoefficients<Scalar> k = coefficients(model);
+  const Vector2<Scalar> tau = problem.torque.constant;
+  const int p = taylor_order(options);
+  const Scalar t_end = problem.t_end;
+  const Scalar hmax = options.max_step > Scalar(0) ? options.max_step : t_end;
+  TaylorSeries<Scalar> series;
+  Scalar t = Scalar(0);
+  State<Scalar> x = problem.initial_state;
+  std::size_t next = 0;
+  while (next < times.size() && times[next] <= t) {
+    detail::record(sim.trajectory, model, times[next++], x, tau);
+  }
+  long steps = 0;
+  Scalar h = Scalar(0);
+  while (t < t_end) {
+    if (steps >= options.max_steps) {
+      sim.status = SimulationStatus::integrator_failure;
+      sim.failure.flag = -2;
+      sim.failure.flag_name = "TAYLOR_TOO_MUCH_WORK";
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "the budget of max_steps = %ld steps is used up before t_end = %.6g s",
+                    options.max_steps, static_cast<double>(t_end));
+      sim.failure.message = text;
+      break;
+    }
+    series.expand(k, x, tau, p);
+    h = std::min(series.step(options.rtol, options.atol, options.safety), hmax);
+    if (!(h > Scalar(0))) {  // NaN: the series is not finite
+      sim.status = SimulationStatus::integrator_failure;
+      sim.failure.flag = -4;
+      sim.failure.flag_name = "TAYLOR_NONFINITE";
+      sim.failure.message =
+          "the Taylor series of the motion became NaN or infinite (a diverging motion)";
+      break;
+    }
+    ++steps;
+    const Scalar t_next = t + h < t_end ? t + h : t_end;
+    while (next < times.size() && times[next] <= t_next) {
+      const Scalar ts = times[next++];
+      detail::record(sim.trajectory, model, ts, series.at(ts - t), tau);
+    }
+    x = series.at(t_next - t);
+    t = t_next;
+  }
+  sim.stats.steps = steps;
+  sim.stats.rhs_evals = steps;
+  sim.stats.last_step = static_cast<double>(h);
+  sim.stats.t_reached = static_cast<double>(t);
+  if (sim.status == SimulationStatus::integrator_failure) {
+    sim.failure.t_reached = static_cast<double>(t);
+  }
+  return sim;
+}
+
+}  // namespace exoleg
