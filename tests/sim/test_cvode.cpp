@@ -10,18 +10,13 @@
 
 #include "exoleg/core/constants.hpp"
 #include "exoleg/linear/equilibria.hpp"
+#include "support/release.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
+using exoleg::test::release;
 
 namespace {
-
-SimulationProblem<double> release(double t_end, double dt_out) {
-  SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
-  p.t_end = t_end;
-  p.dt_out = dt_out;
-  return p;
-}
 
 CvodeOptions cvode(CvodeMethod method, double rtol, double atol) {
   CvodeOptions o;

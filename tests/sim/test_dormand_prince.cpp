@@ -13,21 +13,17 @@
 
 #include "exoleg/core/constants.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
+#include "support/release.hpp"
 #include "support/test_support.hpp"
 #ifdef EXOLEG_TEST_WITH_CVODE
 #include "exoleg/sim/cvode.hpp"
 #endif
 
 using namespace exoleg;
+using exoleg::test::release;
+using exoleg::test::max_error;
 
 namespace {
-
-SimulationProblem<double> release(double t_end, double dt_out) {
-  SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
-  p.t_end = t_end;
-  p.dt_out = dt_out;
-  return p;
-}
 
 template <class Options>
 Options tolerances(double rtol, double atol) {
@@ -35,16 +31,6 @@ Options tolerances(double rtol, double atol) {
   o.rtol = rtol;
   o.atol = atol;
   return o;
-}
-
-double max_error(const Trajectory<double>& a, const Trajectory<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    REQUIRE(a.time[i] == b.time[i]);
-    worst = std::max(worst, (a.state[i] - b.state[i]).cwiseAbs().maxCoeff());
-  }
-  return worst;
 }
 
 /// `steps` fixed steps of size h with a stepper (the error estimate is not used).

@@ -15,18 +15,14 @@
 #include "exoleg/sim/batch.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
 #include "exoleg/sim/taylor.hpp"
+#include "support/release.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
+using exoleg::test::release;
+using exoleg::test::max_error;
 
 namespace {
-
-SimulationProblem<double> release(double t_end, double dt_out) {
-  SimulationProblem<double> p;  // from the horizontal at rest, no torque (paper section 3.2)
-  p.t_end = t_end;
-  p.dt_out = dt_out;
-  return p;
-}
 
 TaylorOptions<double> taylor(double tol, int order = 0) {
   TaylorOptions<double> o;
@@ -34,16 +30,6 @@ TaylorOptions<double> taylor(double tol, int order = 0) {
   o.atol = tol;
   o.order = order;
   return o;
-}
-
-double max_error(const Trajectory<double>& a, const Trajectory<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    REQUIRE(a.time[i] == b.time[i]);
-    worst = std::max(worst, (a.state[i] - b.state[i]).cwiseAbs().maxCoeff());
-  }
-  return worst;
 }
 
 template <class S>
