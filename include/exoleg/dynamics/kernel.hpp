@@ -5,8 +5,8 @@
 // three changes of evaluation order only: the coefficients (coefficients.hpp) and 1/k5 are
 // computed once (`make`); cos(t1 + t2) comes from the angle-sum identity cos t1 cos t2 -
 // sin t1 sin t2, so one sincos per joint angle is all the trigonometry an evaluation needs; and
-// M qdd = r is solved by elimination with the constant M22 = k5 as the pivot
-// (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)) instead of Cramer's rule. M and the bias
+// in float (the firmware) M qdd = r is solved by elimination with the constant M22 = k5 as the
+// pivot (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)) instead of Cramer's rule. M and the bias
 // come from dynamics.hpp's mass_matrix_cos and bias_torque, as everywhere. The default policy
 // SincosTrig (exoleg::sincos, within 2 ulp) is what exoleg::forward_dynamics uses for float and
 // double; with StdTrig the kernel agrees with exoleg::forward_dynamics to rounding (tested);
@@ -62,12 +62,22 @@ struct DynamicsKernel {
   }
 
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the trigonometry of q, qd [rad/s] and
-  /// tau [N m]: exoleg::forward_dynamics's M and bias, solved with k5 as the pivot.
+  /// tau [N m]: exoleg::forward_dynamics's M and bias; in float solved with k5 as the pivot,
+  /// otherwise exoleg::forward_dynamics itself (Cramer's rule).
   Vector2<Scalar> forward_dynamics(const AngleTrig& a, const Vector2<Scalar>& qd,
                                    const Vector2<Scalar>& tau) const noexcept {
     const JointTrig<Scalar> t = joint_trig_of(a);
-    const Vector2<Scalar> r = tau - bias_torque(coef, t, qd);
-    return solve_mass_matrix(mass_matrix_cos(coef, t.c2), r, inv_k5);
+    if constexpr (std::is_same_v<Scalar, float>) {
+      // The firmware's kernel (an in-order Cortex-M4F, where instructions are cycles): the
+      // pivot-k5 elimination, 4 operations fewer per evaluation.
+      const Vector2<Scalar> r = tau - bias_torque(coef, t, qd);
+      return solve_mass_matrix(mass_matrix_cos(coef, t.c2), r, inv_k5);
+    } else {
+      // Out of order (the desktop's double) the step is bound by its dependency chain, which
+      // Cramer's rule keeps shorter: RK4 step 187-198 ns against 217-223 ns with the pivot
+      // elimination (x86-64 Xeon, 2026-12-17). exoleg::forward_dynamics, bit for bit.
+      return exoleg::forward_dynamics(coef, t, qd, tau);
+    }
   }
 
   /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2]; q [rad], qd [rad/s], tau [N m].

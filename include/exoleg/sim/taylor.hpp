@@ -170,13 +170,14 @@ struct TaylorSeries {
   int order = 0;
 
   /// Expands the solution through x [rad, rad/s] under the constant torque tau [N m] to order
-  /// p in [kTaylorMinOrder, kTaylorMaxOrder]. k: a valid model's coefficients (M positive
-  /// definite). Non-finite inputs give non-finite coefficients (the driver stops on them).
-  /// The orders of kTaylorUnrolledOrders run fully unrolled (the loops' bounds known at
-  /// compile time: ~1.5x fewer instructions), the others through the same code with run-time
-  /// bounds; both give the same bits (tested).
+  /// p in [kTaylorMinOrder, kTaylorMaxOrder] (clamped into it). k: a valid model's
+  /// coefficients (M positive definite). Non-finite inputs give non-finite coefficients (the
+  /// driver stops on them). Orders 8, 12, 16 and 20 run fully unrolled (the loops' bounds
+  /// known at compile time: ~1.5x fewer instructions), the others through the same code with
+  /// run-time bounds; both give the same bits (tested).
   EXOLEG_FLATTEN void expand(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
                              const Vector2<Scalar>& tau, int p) noexcept {
+    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
     Work w;
     start(w, k, x, tau, p);
     switch (p) {
@@ -202,6 +203,7 @@ struct TaylorSeries {
   /// unrolled orders with, bit for bit).
   void expand_generic(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
                       const Vector2<Scalar>& tau, int p) noexcept {
+    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
     Work w;
     start(w, k, x, tau, p);
     for (int n = 0; n < p; ++n) next_order(w, k, n);
@@ -239,18 +241,20 @@ struct TaylorSeries {
       }
       return r;
     };
-    Scalar h = std::numeric_limits<Scalar>::infinity();
+    // log h = min over the terms used of -log(r_j) / j: two logarithms and one exponential
+    // (two calls of pow cost ~2.5x as many instructions).
+    Scalar log_h = std::numeric_limits<Scalar>::infinity();
     int used = 0;
     for (int j = order; j >= 1 && used < 2; --j) {
       if (j < order - 3 && used > 0) break;  // one term among the last four: enough
       const Scalar r = ratio(j);
       if (!std::isfinite(r)) return std::numeric_limits<Scalar>::quiet_NaN();
       if (r > Scalar(0)) {
-        h = std::min(h, std::pow(r, Scalar(-1) / static_cast<Scalar>(j)));
+        log_h = std::min(log_h, -std::log(r) / static_cast<Scalar>(j));
         ++used;
       }
     }
-    return safety * h;
+    return safety * std::exp(log_h);
   }
 
  private:
@@ -344,34 +348,49 @@ struct TaylorSeries {
   }
 };
 
-/// Simulates the full nonlinear model (paper eq. 27) by Taylor series, float or double, under
-/// the problem's constant torque (a torque law is rejected: validate()). Fails (status
-/// integrator_failure) with flag TAYLOR_TOO_MUCH_WORK (-2) when max_steps steps are spent and
-/// TAYLOR_NONFINITE (-4) when the series stops being finite (a diverging motion); the failure
-/// names the time reached. Statistics: steps, rhs_evals (one series expansion per step: each is
-/// the right-hand side and its first p - 1 derivatives), last_step, t_reached.
+namespace detail {
+
+/// One Taylor-series run between its steps (what simulate() keeps): set up, prepare() and
+/// advance() around each expansion, finish(). Holds references to its inputs: built in place.
 template <class Scalar>
-Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
-                            const TaylorOptions<Scalar>& options) {
+struct TaylorRun {
+  const LegModel<Scalar>& model;
+  const TaylorOptions<Scalar>& options;
   Simulation<Scalar> sim;
-  const std::vector<Scalar> times =
-      detail::start_simulation(sim, model, problem, options, "taylor");
-  if (sim.status == SimulationStatus::invalid_input) return sim;
-  const DynamicsCoefficients<Scalar> k = coefficients(model);
-  const Vector2<Scalar> tau = problem.torque.constant;
-  const int p = taylor_order(options);
-  const Scalar t_end = problem.t_end;
-  const Scalar hmax = options.max_step > Scalar(0) ? options.max_step : t_end;
+  std::vector<Scalar> times;
+  DynamicsCoefficients<Scalar> k{};
+  Vector2<Scalar> tau = Vector2<Scalar>::Zero();
+  int order = 0;
+  Scalar t_end{}, hmax{};
   TaylorSeries<Scalar> series;
-  Scalar t = Scalar(0);
-  State<Scalar> x = problem.initial_state;
+  Scalar t = Scalar(0), h = Scalar(0);
+  State<Scalar> x = State<Scalar>::Zero();
   std::size_t next = 0;
-  while (next < times.size() && times[next] <= t) {
-    detail::record(sim.trajectory, model, times[next++], x, tau);
-  }
   long steps = 0;
-  Scalar h = Scalar(0);
-  while (t < t_end) {
+  bool running = false;
+
+  /// Checks the inputs and writes the outputs at t = 0.
+  TaylorRun(const LegModel<Scalar>& m, const SimulationProblem<Scalar>& problem,
+            const TaylorOptions<Scalar>& o)
+      : model(m), options(o) {
+    times = start_simulation(sim, m, problem, o, "taylor");
+    if (sim.status == SimulationStatus::invalid_input) return;
+    k = coefficients(m);
+    tau = problem.torque.constant;
+    order = taylor_order(o);
+    t_end = problem.t_end;
+    hmax = o.max_step > Scalar(0) ? o.max_step : t_end;
+    x = problem.initial_state;
+    while (next < times.size() && times[next] <= t) record(sim.trajectory, m, times[next++], x, tau);
+    running = t < t_end;
+  }
+  TaylorRun(const TaylorRun&) = delete;
+  TaylorRun& operator=(const TaylorRun&) = delete;
+
+  /// Before a step: false when the run has ended, or (failure TAYLOR_TOO_MUCH_WORK) when its
+  /// budget is spent; then the caller expands `series` through x.
+  bool prepare() {
+    if (!running) return false;
     if (steps >= options.max_steps) {
       sim.status = SimulationStatus::integrator_failure;
       sim.failure.flag = -2;
@@ -381,9 +400,15 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
                     "the budget of max_steps = %ld steps is used up before t_end = %.6g s",
                     options.max_steps, static_cast<double>(t_end));
       sim.failure.message = text;
-      break;
+      running = false;
+      return false;
     }
-    series.expand(k, x, tau, p);
+    return true;
+  }
+
+  /// After the expansion: the step, the outputs inside it, the new state (failure
+  /// TAYLOR_NONFINITE when the series is not finite).
+  void advance() {
     h = std::min(series.step(options.rtol, options.atol, options.safety), hmax);
     if (!(h > Scalar(0))) {  // NaN: the series is not finite
       sim.status = SimulationStatus::integrator_failure;
@@ -391,25 +416,51 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
       sim.failure.flag_name = "TAYLOR_NONFINITE";
       sim.failure.message =
           "the Taylor series of the motion became NaN or infinite (a diverging motion)";
-      break;
+      running = false;
+      return;
     }
     ++steps;
     const Scalar t_next = t + h < t_end ? t + h : t_end;
     while (next < times.size() && times[next] <= t_next) {
       const Scalar ts = times[next++];
-      detail::record(sim.trajectory, model, ts, series.at(ts - t), tau);
+      record(sim.trajectory, model, ts, series.at(ts - t), tau);
     }
     x = series.at(t_next - t);
     t = t_next;
+    running = t < t_end;
   }
-  sim.stats.steps = steps;
-  sim.stats.rhs_evals = steps;
-  sim.stats.last_step = static_cast<double>(h);
-  sim.stats.t_reached = static_cast<double>(t);
-  if (sim.status == SimulationStatus::integrator_failure) {
-    sim.failure.t_reached = static_cast<double>(t);
+
+  /// The simulation with its statistics.
+  Simulation<Scalar> finish() {
+    if (sim.status == SimulationStatus::invalid_input) return std::move(sim);
+    sim.stats.steps = steps;
+    sim.stats.rhs_evals = steps;
+    sim.stats.last_step = static_cast<double>(h);
+    sim.stats.t_reached = static_cast<double>(t);
+    if (sim.status == SimulationStatus::integrator_failure) {
+      sim.failure.t_reached = static_cast<double>(t);
+    }
+    return std::move(sim);
   }
-  return sim;
+};
+
+}  // namespace detail
+
+/// Simulates the full nonlinear model (paper eq. 27) by Taylor series, float or double, under
+/// the problem's constant torque (a torque law is rejected: validate()). Fails (status
+/// integrator_failure) with flag TAYLOR_TOO_MUCH_WORK (-2) when max_steps steps are spent and
+/// TAYLOR_NONFINITE (-4) when the series stops being finite (a diverging motion); the failure
+/// names the time reached. Statistics: steps, rhs_evals (one series expansion per step: each is
+/// the right-hand side and its first p - 1 derivatives), last_step, t_reached.
+template <class Scalar>
+Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
+                            const TaylorOptions<Scalar>& options) {
+  detail::TaylorRun<Scalar> run(model, problem, options);
+  while (run.prepare()) {
+    run.series.expand(run.k, run.x, run.tau, run.order);
+    run.advance();
+  }
+  return run.finish();
 }
 
 }  // namespace exoleg
