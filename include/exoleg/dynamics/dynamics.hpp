@@ -148,7 +148,7 @@ Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar
 /// u = M12 / M22, a1 = (r1 - u r2) / (M11 - u M21) (M11 - u M21 = det M / M22 > 0, the Schur
 /// complement), a2 = (r2 - M21 a1) / M22. One division per solve, as Cramer's rule, and four
 /// operations fewer with fused multiply-adds, for code that solves many systems with the same
-/// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant: 18 instructions less per
+/// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant: 16 instructions less per
 /// firmware RK4 step). Agrees with solve_mass_matrix to rounding (tests/dynamics).
 template <class Scalar>
 Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r,
