@@ -18,14 +18,20 @@
 //   s[m] = (1/m) sum_{i<m} w[i] c[m-1-i],   c[m] = -(1/m) sum_{i<m} w[i] s[m-1-i]
 // for theta1, theta2 and theta1 + theta2 (whose cos is G's), and the series of
 // M(q) a = tau - c - G - B qd solved order by order: M[0] a[n] = r[n] - sum_{j>=1} M[j] a[n-j]
-// with M[j] = cos(t2)[j] [[k2, k4], [k4, 0]] (M is linear in cos t2), by elimination with
-// M22 = k5 as the pivot (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)). The Coriolis terms
-// use h sin(t2) w2 = -h d/dt cos(t2): c1 = h (e * v)[n] with e[j] = (j + 1) cos(t2)[j + 1] and
-// v = 2 w1 + w2; c2 = h (sin t2 * w1 * w1)[n]. One expansion costs ~5.3 p^2 multiply-adds.
-// Measured with callgrind on the batch of bench/RESULTS.md (2026-12-17): at p = 12 one step
-// (expansion, step size, evaluation) executes ~3 300 instructions against ~4 600 for a DOP853
-// step of 12 evaluations, and takes ~110 steps per 10 s subject against DOP853's ~180 at the
-// same accuracy (every run within 1e-6): ~2.3x fewer instructions per subject.
+// with M[j] = cos(t2)[j] [[k2, k4], [k4, 0]] (M is linear in cos t2), a1 and a2 side by side by
+// Cramer's rule (each from its Schur complement of M[0], computed once per step). The Coriolis
+// terms use h sin(t2) w2 = -h d/dt cos(t2): c1 = h (e * v)[n] with
+// e[j] = (j + 1) cos(t2)[j + 1] = -(w2 * sin t2)[j] and v = 2 w1 + w2;
+// c2 = h (sin t2 * w1 * w1)[n]. One expansion costs ~5.3 p^2 multiply-adds.
+// Speed. The expansion is a chain: order n needs a[n - 1]. Every sum adds its newest terms
+// (those of a[n - 1]) last, so only ~12 operations of each order wait for the previous one
+// (next_order). Measured with callgrind on the batch of bench/RESULTS.md (2026-12-17): at
+// p = 12 one step (expansion, step size, evaluation) executes ~3 200 instructions against
+// ~4 600 for a DOP853 step of 12 evaluations, and takes ~110 steps per 10 s subject against
+// DOP853's ~180 at the same accuracy (every run within 1e-6): ~2.3x fewer instructions per
+// subject. The newest-last order took the same instructions ~15 % less time (the batch's 256
+// subjects, one thread, best of 25 sweeps, old and new code alternating: 80.6-82.7 us per
+// subject against 67.3-68.2 us, 2026-12-17).
 //
 // Step size (Jorba and Zou, sec. 3.2, with the tolerance in the radius): with
 // tol_c = atol + rtol |x_c(t0)| per component and r_j = max_c |x_c[j]| / tol_c,
@@ -130,6 +136,9 @@ struct PlainPair {
   PlainPair() = default;
   constexpr PlainPair(Scalar a, Scalar b) noexcept : v{a, b} {}
   constexpr Scalar operator[](int i) const noexcept { return v[i]; }
+  friend PlainPair operator-(const PlainPair& a, const PlainPair& b) noexcept {
+    return PlainPair(a.v[0] - b.v[0], a.v[1] - b.v[1]);
+  }
   PlainPair& operator+=(const PlainPair& o) noexcept {
     v[0] += o.v[0];
     v[1] += o.v[1];
@@ -265,12 +274,14 @@ struct TaylorSeries {
     Pair es[kSize];      ///< (e, sin t2), e[j] = (j + 1) cos(t2)[j + 1]
     Pair vq[kSize];      ///< (2 w1 + w2, w1 * w1)
     Scalar w12[kSize];   ///< w1 + w2
-    Vector2<Scalar> tau;            ///< [N m]
-    Scalar m12, inv_k5, u, inv_schur;  ///< M[0]'s elimination with k5 as the pivot
+    Vector2<Scalar> tau;  ///< [N m]
+    Pair uv;              ///< (M12 / M22, M12 / M11) of M[0]
+    Pair inv_schur;       ///< 1 / (M11 - M12^2 / M22), 1 / (M22 - M12^2 / M11) [1/(kg m^2)]
   };
 
   /// Order 0: the state, the trigonometry (exoleg::sincos2 and the angle-sum identities) and
-  /// M[0]'s elimination (dynamics.hpp's solve_mass_matrix(M, r, inv_m22)).
+  /// M[0]'s two Schur complements (Cramer's rule for M[0] a = r, as dynamics.hpp's
+  /// solve_mass_matrix(M, r), with a1 and a2 independent of each other).
   void start(Work& w, const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
              const Vector2<Scalar>& tau, int p) noexcept {
     order = p;
@@ -286,10 +297,11 @@ struct TaylorSeries {
     w.cs2[0] = Pair{c2, s2};
     w.cs12[0] = Pair{c1 * c2 - s1 * s2, s1 * c2 + c1 * s2};
     const Scalar m11 = k.k1 + k.k2 * c2;
-    w.m12 = k.k3 + k.k4 * c2;
-    w.inv_k5 = Scalar(1) / k.k5;
-    w.u = w.m12 * w.inv_k5;
-    w.inv_schur = Scalar(1) / (m11 - w.u * w.m12);
+    const Scalar m12 = k.k3 + k.k4 * c2;
+    const Scalar u = m12 / k.k5;
+    const Scalar v = m12 / m11;
+    w.uv = Pair{u, v};
+    w.inv_schur = Pair{Scalar(1) / (m11 - u * m12), Scalar(1) / (k.k5 - v * m12)};
   }
 
   template <int... N>
@@ -298,53 +310,82 @@ struct TaylorSeries {
     (next_order(w, k, std::integral_constant<int, N>{}), ...);
   }
 
-  /// (cos, sin)[n + 1] of an angle from its rate w[0..n] and (cos, sin)[0..n].
+  /// S = sum_{i=0}^{n} w[i] (cos, sin)[n - i] of an angle with rate w: (cos, sin)[n + 1] =
+  /// (-S_sin, S_cos) / (n + 1). The newest term (i = n: the rate from the last order's
+  /// accelerations) is added last, so that the older terms' sum runs while it is computed.
   template <class N>
-  static Pair sincos_next(const Scalar* w, const Pair* cs, N n, const Scalar& inv_m) noexcept {
-    Pair sum = Pair{Scalar(0), Scalar(0)};
-    for (int i = 0; i <= n; ++i) sum += w[i] * cs[n - i];  // (sum w c, sum w s)
+  static Pair rate_sum(const Scalar* w, const Pair* cs, N n) noexcept {
+    Pair sum = w[0] * cs[n];
+    for (int i = 1; i <= n; ++i) sum += w[i] * cs[n - i];
+    return sum;
+  }
+  static Pair sincos_next(const Pair& sum, const Scalar& inv_m) noexcept {
     return Pair{sum[1], sum[0]} * Pair{-inv_m, inv_m};  // (-sum w s, sum w c) / (n + 1)
   }
 
   /// Order n: the accelerations a[n], hence theta[n + 1] and w[n + 1]. N: int, or
   /// std::integral_constant (the unrolled orders: the same operations in the same order).
+  /// Every sum adds the terms of the newest coefficients (those that depend on a[n - 1]) last:
+  /// the chain from a[n - 1] to a[n], which bounds the expansion's speed, is then ~12
+  /// operations long whatever n.
   template <class N>
   void next_order(Work& w, const DynamicsCoefficients<Scalar>& k, N n) noexcept {
     const Scalar inv_m = Scalar(1) / static_cast<Scalar>(n + 1);
     // sin and cos of the three angles to order n + 1 (they need w up to n).
-    w.cs1[n + 1] = sincos_next(w1, w.cs1, n, inv_m);
-    w.cs2[n + 1] = sincos_next(w2, w.cs2, n, inv_m);
-    w.cs12[n + 1] = sincos_next(w.w12, w.cs12, n, inv_m);
-    // Coriolis: c1 = h (e * v)[n], c2 = h (sin t2 * (w1 * w1))[n]; w1 * w1 by its symmetry.
-    Scalar q = Scalar(0);
-    for (int j = 0; 2 * j < n; ++j) q += w1[j] * w1[n - j];
-    q += q;
-    if (n % 2 == 0) q += w1[n / 2] * w1[n / 2];
-    w.es[n] = Pair{static_cast<Scalar>(n + 1) * w.cs2[n + 1][0], w.cs2[n][1]};
+    const Pair s2 = rate_sum(w2, w.cs2, n);
+    w.cs1[n + 1] = sincos_next(rate_sum(w1, w.cs1, n), inv_m);
+    w.cs2[n + 1] = sincos_next(s2, inv_m);
+    w.cs12[n + 1] = sincos_next(rate_sum(w.w12, w.cs12, n), inv_m);
+    // Coriolis: c1 = h (e * v)[n], c2 = h (sin t2 * (w1 * w1))[n], with
+    // e[n] = (n + 1) cos(t2)[n + 1] = -(w2 * sin t2)[n] = -S_sin; w1 * w1 by its symmetry, its
+    // newest term 2 w1[0] w1[n] last.
+    Scalar q = w1[0] * w1[0];  // n = 0
+    if (n > 0) {
+      q = Scalar(0);
+      for (int j = (n - 1) / 2; j >= 1; --j) q += w1[j] * w1[n - j];
+      q += q;
+      if (n % 2 == 0) q += w1[n / 2] * w1[n / 2];
+      q += (w1[0] + w1[0]) * w1[n];
+    }
+    w.es[n] = Pair{-s2[1], w.cs2[n][1]};
     w.vq[n] = Pair{Scalar(2) * w1[n] + w2[n], q};
-    Pair cor = Pair{Scalar(0), Scalar(0)};
-    for (int j = 0; j <= n; ++j) cor += w.es[j] * w.vq[n - j];  // lane by lane
+    // (e * v, sin t2 * w1 w1)[n] lane by lane: the two newest terms (e[n] v[0], e[0] v[n]) last.
+    Pair cor = w.es[0] * w.vq[n];  // n = 0: the only term
+    if (n > 0) {
+      Pair late = w.es[n] * w.vq[0];
+      if (n > 1) {
+        Pair mid = w.es[1] * w.vq[n - 1];
+        for (int j = 2; j < n; ++j) mid += w.es[j] * w.vq[n - j];
+        late += mid;
+      }
+      cor += late;
+    }
     // r = tau - c - G - B qd at order n (tau only at order 0).
     const Scalar g12 = k.g2 * w.cs12[n][0];
-    Scalar r1 = -(k.h * cor[0] + (k.g1 * w.cs1[n][0] + g12) + k.b1 * w1[n]);
-    Scalar r2 = -(k.h * cor[1] + g12 + k.b2 * w2[n]);
+    Scalar r1 = -((k.g1 * w.cs1[n][0] + g12) + k.b1 * w1[n] + k.h * cor[0]);
+    Scalar r2 = -((g12 + k.b2 * w2[n]) + k.h * cor[1]);
     if (n == 0) {
       r1 += w.tau(0);
       r2 += w.tau(1);
     }
-    // r - sum_{j>=1} M[j] a[n - j], M[j] = cos(t2)[j] [[k2, k4], [k4, 0]].
-    Pair m = Pair{Scalar(0), Scalar(0)};
-    for (int j = 1; j <= n; ++j) m += w.cs2[j][0] * w.acc[n - j];
-    r1 -= k.k2 * m[0] + k.k4 * m[1];
-    r2 -= k.k4 * m[0];
-    const Scalar a1 = (r1 - w.u * r2) * w.inv_schur;
-    const Scalar a2 = (r2 - w.m12 * a1) * w.inv_k5;
-    w.acc[n] = Pair{a1, a2};
+    // r - sum_{j>=1} M[j] a[n - j], M[j] = cos(t2)[j] [[k2, k4], [k4, 0]]: the newest term
+    // (j = 1) last.
+    if (n > 0) {
+      Pair m = w.cs2[n][0] * w.acc[0];
+      for (int j = n - 1; j >= 1; --j) m += w.cs2[j][0] * w.acc[n - j];
+      r1 -= k.k2 * m[0] + k.k4 * m[1];
+      r2 -= k.k4 * m[0];
+    }
+    // M[0] a = r: a1 and a2 side by side, each from its Schur complement (Cramer's rule).
+    const Pair d = Pair{r1, r2} - w.uv * Pair{r2, r1};
+    const Pair a = d * w.inv_schur;
+    w.acc[n] = a;
+    const Pair wn = d * (w.inv_schur * Pair{inv_m, inv_m});  // w[n + 1] = a[n] / (n + 1)
     t1[n + 1] = w1[n] * inv_m;
     t2[n + 1] = w2[n] * inv_m;
-    w1[n + 1] = a1 * inv_m;
-    w2[n + 1] = a2 * inv_m;
-    w.w12[n + 1] = w1[n + 1] + w2[n + 1];
+    w1[n + 1] = wn[0];
+    w2[n + 1] = wn[1];
+    w.w12[n + 1] = wn[0] + wn[1];
   }
 };
 
