@@ -42,11 +42,14 @@ namespace exoleg {
 namespace detail {
 
 /// sqrt(mean((e_i / sk_i)^2)) with sk_i = atol + rtol max(|x0_i|, |x1_i|): HNW I, eq. II.4.11.
+/// 1 / sk is formed apart from e (it needs the states only, which are ready before the last
+/// stage that e needs): on the chain from the last stage to the next step, a multiplication.
 template <class Scalar, class StateT>
 Scalar scaled_rms(const StateT& e, const StateT& x0, const StateT& x1, Scalar rtol,
                   Scalar atol) noexcept {
   const StateT sk = (x0.cwiseAbs().cwiseMax(x1.cwiseAbs()) * rtol).array() + atol;
-  return std::sqrt(e.cwiseQuotient(sk).squaredNorm() / static_cast<Scalar>(e.size()));
+  const StateT inv_sk = sk.cwiseInverse();
+  return std::sqrt(e.cwiseProduct(inv_sk).squaredNorm() / static_cast<Scalar>(e.size()));
 }
 
 /// y += h sum_j A[R][j] k[j] over j < J (in increasing j; J = sizeof...(J)), at compile time:
@@ -414,7 +417,7 @@ struct DormandPrinceRun {
   Scalar t_end;
   DormandPrinceResult<Scalar> res{};
   std::size_t next = 0;
-  Scalar beta{}, expo1{}, facc1{}, facc2{}, safe{}, hmax{}, log_min_facold{}, log_facold{};
+  Scalar beta{}, expo1{}, fac_min{}, fac_max{}, safe{}, hmax{}, log_min_facold{}, log_facold{};
   Scalar t{}, h{};
   StateT x{}, k1{};
   bool reject = false;
@@ -434,8 +437,8 @@ struct DormandPrinceRun {
     if (!(t_end > t0)) return false;
     beta = o.beta < Scalar(0) ? static_cast<Scalar>(Stepper::kDefaultBeta) : o.beta;
     expo1 = Scalar(1) / static_cast<Scalar>(Stepper::kErrorOrder + 1) - beta * Scalar(0.75);
-    facc1 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMin);  // 1 / smallest ratio
-    facc2 = Scalar(1) / static_cast<Scalar>(Stepper::kFacMax);  // 1 / largest ratio
+    fac_min = static_cast<Scalar>(Stepper::kFacMin);  // smallest step ratio h_new / h
+    fac_max = static_cast<Scalar>(Stepper::kFacMax);  // largest
     safe = o.safety;
     hmax = o.max_step > Scalar(0) ? o.max_step : t_end - t0;
     t = t0;
@@ -486,15 +489,17 @@ struct DormandPrinceRun {
     if (!isfinite(err)) {
       reject = true;
       ++res.rejected_steps;
-      h = h / facc1;
+      h = h * fac_min;
       return true;
     }
-    const Scalar log_err = std::log(err);  // err = 0: -inf, and fac = 0 is clamped below
-    Scalar fac = std::exp(expo1 * log_err - beta * log_facold);
-    fac = fac / safe;
-    if (fac > facc1) fac = facc1;
-    if (fac < facc2) fac = facc2;
-    hnew = h / fac;
+    // Hairer's PI control h_new = h / fac, fac = err^expo1 / facold^beta / safe clamped to
+    // [1 / kFacMax, 1 / kFacMin], computed as the step ratio 1 / fac (no division: the control
+    // is on the dependency chain from one step's last stage to the next step's second).
+    const Scalar log_err = std::log(err);  // err = 0: -inf, and the ratio +inf is clamped below
+    Scalar ratio = safe * std::exp(beta * log_facold - expo1 * log_err);
+    if (ratio < fac_min) ratio = fac_min;
+    if (ratio > fac_max) ratio = fac_max;
+    hnew = h * ratio;
     if (err <= Scalar(1)) {
       log_facold = log_err > log_min_facold ? log_err : log_min_facold;
       ++res.steps;
@@ -526,9 +531,9 @@ struct DormandPrinceRun {
       if (reject && hnew > h) hnew = h;
       reject = false;
     } else {
-      const Scalar fac11 = std::exp(expo1 * log_err);  // err > 1 here
-      const Scalar shrink = fac11 / safe < facc1 ? fac11 / safe : facc1;
-      hnew = h / shrink;
+      // err > 1 here: h_new = h / min(err^expo1 / safe, 1 / kFacMin).
+      const Scalar shrink = safe * std::exp(-expo1 * log_err);
+      hnew = h * (shrink > fac_min ? shrink : fac_min);
       reject = true;
       ++res.rejected_steps;
     }
