@@ -31,7 +31,9 @@ inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
 template <class Scalar, class Trig = SincosTrig>
 struct DynamicsKernel {
   DynamicsCoefficients<Scalar> coef{};  ///< k1..k5, h, g1, g2, b1, b2 [kg m^2], [N m], [N m s/rad]
-  Scalar inv_k5{};                      ///< 1 / coef.k5 [1/(kg m^2)] (set by make)
+  /// 1 / coef.k5 [1/(kg m^2)] (set by make): the pivot of the float kernel's solve (double
+  /// solves by Cramer's rule and does not read it).
+  Scalar inv_k5{};
 
   /// The kernel of a set of coefficients.
   static DynamicsKernel make(const DynamicsCoefficients<Scalar>& k) noexcept {
@@ -180,8 +182,10 @@ struct DynamicsKernel {
     c_out = c * cd - s * sd;
   }
 
-  /// rotate() of both joint angles, theta1 by d1 and theta2 by d2 [rad]. In double on SSE2
-  /// the two in the lanes of one register (rotate_series, lane by lane).
+  /// rotate() of both joint angles, theta1 by d1 and theta2 by d2 [rad], z1 = d1^2 and
+  /// z2 = d2^2 (from the anchor check). In double on SSE2 the two in the lanes of one register
+  /// (rotate_series, lane by lane), which squares d again: one multiplication of the register
+  /// costs less than packing z1 and z2 into it (measured: 4 instructions more per RK4 step).
   static void rotate_both(const AngleTrig& b, const Scalar& d1, const Scalar& d2,
                           const Scalar& z1, const Scalar& z2, AngleTrig& a) noexcept {
 #if defined(__SSE2__) && defined(__GNUC__)

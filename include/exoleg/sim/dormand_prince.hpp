@@ -630,14 +630,7 @@ void integrate_dormand_prince_lanes(Run* const* runs) noexcept(Run::kNoexcept) {
 /// "max_steps", "initial_step", "max_step", "min_step", "beta", "safety".
 template <class Scalar>
 Error validate(const DormandPrinceOptions<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
-  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  if (Error e = detail::check_range("rtol", o.rtol, 10.0 * eps, 0.1, "")) return e;
-  if (Error e = detail::check_range(
-          "atol", o.atol, static_cast<double>(std::numeric_limits<Scalar>::min()), 1.0, ""))
-    return e;
-  if (o.max_steps < 1 || o.max_steps > 1000000000L) {
-    return Error{Errc::out_of_range, "max_steps", static_cast<double>(o.max_steps), 1.0, 1e9, ""};
-  }
+  if (Error e = detail::check_tolerances(o.rtol, o.atol, o.max_steps)) return e;
   const double t_end = static_cast<double>(p.t_end);
   if (Error e = detail::check_range("initial_step", o.initial_step, 0.0, t_end, "s")) return e;
   if (Error e = detail::check_range("max_step", o.max_step, 0.0, t_end, "s")) return e;

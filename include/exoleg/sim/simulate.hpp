@@ -151,6 +151,22 @@ std::vector<Scalar> output_grid(const SimulationProblem<Scalar>& p) {
   return t;
 }
 
+/// The checks the adaptive integrators' options share (dormand_prince.hpp, taylor.hpp): rtol
+/// in [10 eps, 0.1], atol in [the smallest normal Scalar, 1] [rad, rad/s], max_steps in
+/// [1, 1e9]. Fields "rtol", "atol", "max_steps".
+template <class Scalar>
+Error check_tolerances(const Scalar& rtol, const Scalar& atol, long max_steps) noexcept {
+  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  if (Error e = check_range("rtol", rtol, 10.0 * eps, 0.1, "")) return e;
+  if (Error e = check_range("atol", atol, static_cast<double>(std::numeric_limits<Scalar>::min()),
+                            1.0, ""))
+    return e;
+  if (max_steps < 1 || max_steps > 1000000000L) {
+    return Error{Errc::out_of_range, "max_steps", static_cast<double>(max_steps), 1.0, 1e9, ""};
+  }
+  return Error{};
+}
+
 template <class Scalar>
 void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const State<Scalar>& x,
             const Vector2<Scalar>& tau) {

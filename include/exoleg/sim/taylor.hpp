@@ -87,23 +87,17 @@ struct TaylorOptions {
   Scalar safety = Scalar(0.9);  ///< factor on the step from the radius, allowed [0.1, 1]
 };
 
-/// Checks Taylor options against a (valid) problem. Fields: "rtol", "atol", "taylor_order"
-/// (0, or the order in [kTaylorMinOrder, kTaylorMaxOrder]),
-/// "max_steps", "max_step", "safety", and "torque_law" (a problem with a torque law).
+/// Checks Taylor options against a (valid) problem, in this order. Fields: "rtol", "atol",
+/// "max_steps" (detail::check_tolerances, as for Dormand-Prince), "taylor_order" (0, or the
+/// order in [kTaylorMinOrder, kTaylorMaxOrder]), "max_step", "safety", and "torque_law" (a
+/// problem with a torque law).
 template <class Scalar>
 Error validate(const TaylorOptions<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
-  const double eps = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  if (Error e = detail::check_range("rtol", o.rtol, 10.0 * eps, 0.1, "")) return e;
-  if (Error e = detail::check_range(
-          "atol", o.atol, static_cast<double>(std::numeric_limits<Scalar>::min()), 1.0, ""))
-    return e;
+  if (Error e = detail::check_tolerances(o.rtol, o.atol, o.max_steps)) return e;
   if (o.order != 0 && (o.order < kTaylorMinOrder || o.order > kTaylorMaxOrder)) {
     return Error{Errc::out_of_range, "taylor_order",
                  static_cast<double>(o.order), static_cast<double>(kTaylorMinOrder),
                  static_cast<double>(kTaylorMaxOrder), ""};
-  }
-  if (o.max_steps < 1 || o.max_steps > 1000000000L) {
-    return Error{Errc::out_of_range, "max_steps", static_cast<double>(o.max_steps), 1.0, 1e9, ""};
   }
   if (Error e = detail::check_range("max_step", o.max_step, 0.0, static_cast<double>(p.t_end),
                                     "s"))
