@@ -33,7 +33,10 @@ TEST_CASE("sincos2 equals two calls of sincos bit for bit", "[sincos][kernel]") 
                             std::numeric_limits<double>::quiet_NaN(),
                             1048576.5};
   for (int i = 0; i < 1000000; ++i) {
-    const double x0 = i % 100 == 0 ? wide(rng) : u(rng);
+    // Every 10th x0 within 1e-5 rad of a multiple of pi/2 (the reduction's Knuth two-sum in
+    // one lane, the fast one in the other).
+    const double near = std::nearbyint(u(rng)) * 1.5707963267948966 + 1e-5 * (u(rng) / 20.0);
+    const double x0 = i % 100 == 0 ? wide(rng) : (i % 10 == 3 ? near : u(rng));
     const double x1 = i % 1000 == 1 ? special[(i / 1000) % 6] : u(rng);
     double s0, c0, s1, c1, t0, d0, t1, d1;
     exoleg::sincos2(x0, x1, s0, c0, s1, c1);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -97,6 +98,27 @@ void near_multiples(long kmax, Worst& w) {
 }
 
 }  // namespace
+
+TEST_CASE("The double reduction's fast two-sum gives Knuth's two-sum's bits where it is taken",
+          "[sincos]") {
+  using exoleg::detail::kFastTwoSumMin;
+  using exoleg::detail::kP2;
+  // Largest |k| for |x| <= kSincosReduceMax: |k P2| stays below the branch's threshold.
+  const double kmax = std::nearbyint(exoleg::kSincosReduceMax * exoleg::detail::kTwoOverPi) + 1.0;
+  REQUIRE(kmax * kP2 < kFastTwoSumMin);
+  std::mt19937_64 rng(13u);
+  std::uniform_int_distribution<long> k(-static_cast<long>(kmax), static_cast<long>(kmax));
+  std::uniform_real_distribution<double> a(kFastTwoSumMin, 0.8);  // |x - k P1| <= pi/4 + margin
+  for (int i = 0; i < 2000000; ++i) {
+    const double ai = i % 2 == 0 ? a(rng) : -a(rng);
+    const double bi = -(static_cast<double>(k(rng)) * kP2);
+    double s1, e1, s2, e2;
+    exoleg::detail::fast_two_sum(ai, bi, s1, e1);
+    exoleg::detail::two_sum(ai, bi, s2, e2);
+    REQUIRE(std::memcmp(&s1, &s2, sizeof s1) == 0);
+    REQUIRE(std::memcmp(&e1, &e2, sizeof e1) == 0);  // Knuth's is exact for any a, b
+  }
+}
 
 TEST_CASE("sincos double: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos]") {
   std::mt19937_64 rng(11u);

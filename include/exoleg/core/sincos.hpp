@@ -25,8 +25,10 @@
 // and 53 significant bits) and four for float (16, 16, 16, 24 bits). The leading parts have so
 // few bits that k times each is exact for |k| < 2^20 (double, |x| <= kSincosReduceMax = 2^20
 // rad) or |k| < 2^8 (float, |x| <= kSincosReduceMaxF = 256 rad); x - k P1 is exact (Sterbenz),
-// the next subtractions are exact two-sums, so r comes out as an unevaluated sum r_hi + r_lo
-// good to about 2^-98 (double) / 2^-70 (float) absolute. The smallest |r| of any double with
+// the next subtractions are exact two-sums (in double Dekker's fast two-sum, two operations
+// shorter on the dependency chain, wherever |x - k P1| >= 2^-13 > |k P2|, and Knuth's two-sum
+// within 2^-13 of a multiple of pi/2: the same bits either way, tested), so r comes out as an
+// unevaluated sum r_hi + r_lo good to about 2^-98 (double) / 2^-70 (float) absolute. The smallest |r| of any double with
 // |x| <= 2^20 is 6.2e-19 = 2^-60.5 (at x near 29 pi/2), of any float with |x| <= 256 it is
 // 4.2e-9 (near 161 pi/2), so the reduction keeps at least 37 / 40 correct bits more than the
 // result needs. (2) sin r and cos r on |r| <= pi/4 (+ a rounding margin) by polynomials in
@@ -50,10 +52,11 @@
 // precision; never -ffast-math, which would fold the two-sums and the rounding trick away);
 // fused multiply-add contraction is harmless (every product in the reduction is exact).
 //
-// Speed (bench/RESULTS.md, `exoleg/sincos/*`, `libm/sincos/*`): on the x86-64 desktop, built
-// for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what glibc's sincos takes
-// with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles for about the price
-// of one; on the firmware it replaces newlib's cosf/sinf (firmware/REPORT.md).
+// Speed (bench/RESULTS.md, `exoleg/sincos/*`, `libm/sincos/*`; the fast two-sum made
+// forward_dynamics ~17 % faster, 59.5-66.9 -> 47.7-54.3 ns, 2026-12-17): on the x86-64 desktop,
+// built for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what glibc's sincos
+// takes with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles for about the
+// price of one; on the firmware it replaces newlib's cosf/sinf (firmware/REPORT.md).
 //
 // Generic scalars (Eigen's AutoDiffScalar) use std::sin and std::cos (the template overload).
 #pragma once
@@ -112,6 +115,19 @@ inline void two_sum(T a, T b, T& s, T& e) noexcept {
   e = (a - (s - bb)) + (b - bb);
 }
 
+/// The two-sum of a and b when |a| >= |b| (Dekker's fast two-sum: two operations after s
+/// instead of four). Gives the same s and e as two_sum then (both are exact).
+template <class T>
+inline void fast_two_sum(T a, T b, T& s, T& e) noexcept {
+  s = a + b;
+  e = b - (s - a);
+}
+
+/// Below this |x - k P1| [rad] the reduction's two-sum takes Knuth's form: above it,
+/// |x - k P1| > |k P2| (|k P2| <= 2^20 * 2^-33.4 < 2^-13 for |x| <= kSincosReduceMax), and the
+/// fast two-sum is exact. Only x within 2^-13 rad of a multiple of pi/2 takes the other branch.
+inline constexpr double kFastTwoSumMin = 0x1p-13;
+
 /// The sign bit of `v` flipped when `flip` is nonzero, and `a` or `b` chosen by `pick_b`,
 /// without branches (bit operations on the representation).
 inline double select_d(bool pick_b, double a, double b) noexcept {
@@ -162,7 +178,11 @@ inline void sincos(double x, double& s, double& c) noexcept {
   const double kf = (x * detail::kTwoOverPi + detail::kMagic) - detail::kMagic;
   const double a = x - kf * detail::kP1;  // exact (Sterbenz)
   double hi, lo;
-  detail::two_sum(a, -(kf * detail::kP2), hi, lo);
+  if (__builtin_expect(std::fabs(a) >= detail::kFastTwoSumMin, 1)) {
+    detail::fast_two_sum(a, -(kf * detail::kP2), hi, lo);
+  } else {
+    detail::two_sum(a, -(kf * detail::kP2), hi, lo);
+  }
   lo -= kf * detail::kP3;
   const double r = hi + lo;
   const double rl = (hi - r) + lo;  // r + rl = x - k pi/2 to ~2^-98
@@ -322,6 +342,7 @@ EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
 }
 
 #if defined(__SSE2__) && defined(__GNUC__)
+#include <emmintrin.h>
 /// Whether sincos2 evaluates its two angles in one SIMD register (x86-64 SSE2, GCC/Clang).
 inline constexpr bool kSincos2Simd = true;
 namespace detail {
@@ -347,6 +368,8 @@ inline constexpr V2d kC4v = {kC4, kC4};
 inline constexpr V2d kC5v = {kC5, kC5};
 inline constexpr V2d kOnev = {1.0, 1.0};
 inline constexpr V2d kHalfv = {0.5, 0.5};
+inline constexpr V2d kFastMinv = {kFastTwoSumMin, kFastTwoSumMin};
+inline constexpr V2i kAbsMaskv = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
 }  // namespace detail
 #else
 inline constexpr bool kSincos2Simd = false;
@@ -373,8 +396,17 @@ inline void sincos2(double x0, double x1, double& s0, double& c0, double& s1, do
   const V2d a = x - kf * detail::kP1v;
   const V2d b = -(kf * detail::kP2v);
   const V2d hi = a + b;
-  const V2d bb = hi - a;
-  V2d lo = (a - (hi - bb)) + (b - bb);
+  V2d lo;
+  // Both lanes' |a| >= kFastTwoSumMin: |a| by the sign mask, one compare, one movmskpd.
+  const V2d abs_a = __builtin_bit_cast(V2d, __builtin_bit_cast(V2i, a) & detail::kAbsMaskv);
+  const int near_multiple = _mm_movemask_pd(_mm_cmplt_pd(
+      __builtin_bit_cast(__m128d, abs_a), __builtin_bit_cast(__m128d, detail::kFastMinv)));
+  if (__builtin_expect(near_multiple == 0, 1)) {
+    lo = b - (hi - a);  // fast_two_sum, lane by lane
+  } else {
+    const V2d bb = hi - a;
+    lo = (a - (hi - bb)) + (b - bb);  // two_sum
+  }
   lo -= kf * detail::kP3v;
   const V2d r = hi + lo;
   const V2d rl = (hi - r) + lo;
