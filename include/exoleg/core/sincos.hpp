@@ -171,6 +171,29 @@ EXOLEG_SINCOS_COLD inline void sincos_special(double x, double& s, double& c) no
   }
 }
 
+/// The polynomial half of sincos(double): sr = sin(hi + lo) and cr = cos(hi + lo) of the
+/// reduced argument hi + lo (|hi| <= pi/4 and a rounding margin; see the file comment), for
+/// T = double or a two-lane SSE2 vector of doubles (lane by lane, the scalar constants applying
+/// to both lanes). One source for sincos and sincos2: the two give the same bits by
+/// construction. The polynomials take z = hi^2 (no renormalization of hi + lo before them:
+/// two operations shorter on the dependency chain), and lo enters by sin(hi + lo) = sin hi +
+/// lo cos hi, cos(hi + lo) = cos hi - lo sin hi. Estrin's scheme (three independent pairs, then
+/// z^2 and z^4): half Horner's latency.
+template <class T>
+EXOLEG_SINCOS_INLINE void sincos_poly(const T& hi, const T& lo, T& sr, T& cr) noexcept {
+  const T z = hi * hi;
+  const T z2 = z * z;
+  const T z4 = z2 * z2;
+  const T sp = (kS0 + z * kS1) + z2 * (kS2 + z * kS3) + z4 * (kS4 + z * kS5);
+  const T lo_s = lo * (1.0 + z * (-0.5 + z * (1.0 / 24.0)));  // lo cos hi
+  const T lo_c = lo * (hi - hi * z * (1.0 / 6.0));             // lo sin hi
+  sr = hi + (hi * z * sp + lo_s);  // hi + hi z S(z) + lo cos hi
+  const T cp = (kC0 + z * kC1) + z2 * (kC2 + z * kC3) + z4 * (kC4 + z * kC5);
+  const T hz = 0.5 * z;
+  const T w = 1.0 - hz;
+  cr = w + (((1.0 - w) - hz) + (z2 * cp - lo_c));  // (1 - z/2) + z^2 C(z) - lo sin hi
+}
+
 }  // namespace detail
 
 /// sin x and cos x [1] of one angle x [rad] in double, within 2 ulp (see the file comment).
@@ -191,24 +214,8 @@ inline void sincos(double x, double& s, double& c) noexcept {
     detail::two_sum(a, -(kf * detail::kP2), hi, lo);
   }
   lo -= kf * detail::kP3;
-  // hi + lo = x - k pi/2 to ~2^-98. The polynomials take hi itself (no renormalization of
-  // hi + lo before them: two operations shorter on the dependency chain), and lo enters by
-  // sin(hi + lo) = sin hi + lo cos hi, cos(hi + lo) = cos hi - lo sin hi (see the file comment).
-  const double z = hi * hi;
-  // sin = hi + hi z S(z) + lo_s;  cos = (1 - z/2) + z^2 C(z) - lo_c.
-  // Estrin's scheme (three independent pairs, then z^2 and z^4): half Horner's latency.
-  const double z2 = z * z;
-  const double z4 = z2 * z2;
-  const double sp = (detail::kS0 + z * detail::kS1) + z2 * (detail::kS2 + z * detail::kS3) +
-                    z4 * (detail::kS4 + z * detail::kS5);
-  const double lo_s = lo * (1.0 + z * (-0.5 + z * (1.0 / 24.0)));  // lo cos hi
-  const double lo_c = lo * (hi - hi * z * (1.0 / 6.0));             // lo sin hi
-  const double sr = hi + (hi * z * sp + lo_s);
-  const double cp = (detail::kC0 + z * detail::kC1) + z2 * (detail::kC2 + z * detail::kC3) +
-                    z4 * (detail::kC4 + z * detail::kC5);
-  const double hz = 0.5 * z;
-  const double w = 1.0 - hz;
-  const double cr = w + (((1.0 - w) - hz) + (z2 * cp - lo_c));
+  double sr, cr;
+  detail::sincos_poly(hi, lo, sr, cr);  // hi + lo = x - k pi/2 to ~2^-98
   // Quadrant q = k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
   const auto q = static_cast<std::uint64_t>(static_cast<std::int64_t>(kf));
   const bool odd = (q & 1u) != 0u;
@@ -364,22 +371,6 @@ inline constexpr V2d kMagicv = {kMagic, kMagic};
 inline constexpr V2d kP1v = {kP1, kP1};
 inline constexpr V2d kP2v = {kP2, kP2};
 inline constexpr V2d kP3v = {kP3, kP3};
-inline constexpr V2d kS0v = {kS0, kS0};
-inline constexpr V2d kS1v = {kS1, kS1};
-inline constexpr V2d kS2v = {kS2, kS2};
-inline constexpr V2d kS3v = {kS3, kS3};
-inline constexpr V2d kS4v = {kS4, kS4};
-inline constexpr V2d kS5v = {kS5, kS5};
-inline constexpr V2d kC0v = {kC0, kC0};
-inline constexpr V2d kC1v = {kC1, kC1};
-inline constexpr V2d kC2v = {kC2, kC2};
-inline constexpr V2d kC3v = {kC3, kC3};
-inline constexpr V2d kC4v = {kC4, kC4};
-inline constexpr V2d kC5v = {kC5, kC5};
-inline constexpr V2d kOnev = {1.0, 1.0};
-inline constexpr V2d kHalfv = {0.5, 0.5};
-inline constexpr V2d kInv24v = {1.0 / 24.0, 1.0 / 24.0};
-inline constexpr V2d kInv6v = {1.0 / 6.0, 1.0 / 6.0};
 inline constexpr V2d kFastMinv = {kFastTwoSumMin, kFastTwoSumMin};
 inline constexpr V2i kAbsMaskv = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
 }  // namespace detail
@@ -420,19 +411,8 @@ inline void sincos2(double x0, double x1, double& s0, double& c0, double& s1, do
     lo = (a - (hi - bb)) + (b - bb);  // two_sum
   }
   lo -= kf * detail::kP3v;
-  const V2d z = hi * hi;  // as sincos(double): the polynomials of hi, lo to first order
-  const V2d z2 = z * z;
-  const V2d z4 = z2 * z2;
-  const V2d sp = (detail::kS0v + z * detail::kS1v) + z2 * (detail::kS2v + z * detail::kS3v) +
-                 z4 * (detail::kS4v + z * detail::kS5v);
-  const V2d lo_s = lo * (detail::kOnev + z * (-detail::kHalfv + z * detail::kInv24v));
-  const V2d lo_c = lo * (hi - hi * z * detail::kInv6v);
-  const V2d sr = hi + (hi * z * sp + lo_s);
-  const V2d cp = (detail::kC0v + z * detail::kC1v) + z2 * (detail::kC2v + z * detail::kC3v) +
-                 z4 * (detail::kC4v + z * detail::kC5v);
-  const V2d hz = detail::kHalfv * z;
-  const V2d w = detail::kOnev - hz;
-  const V2d cr = w + (((detail::kOnev - w) - hz) + (z2 * cp - lo_c));
+  V2d sr, cr;
+  detail::sincos_poly(hi, lo, sr, cr);
   const V2i odd = -(q & 1);
   const V2i isr = __builtin_bit_cast(V2i, sr);
   const V2i icr = __builtin_bit_cast(V2i, cr);

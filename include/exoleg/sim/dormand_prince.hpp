@@ -417,7 +417,10 @@ struct DormandPrinceRun {
   Scalar t_end;
   DormandPrinceResult<Scalar> res{};
   std::size_t next = 0;
-  Scalar beta{}, expo1{}, fac_min{}, fac_max{}, safe{}, hmax{}, log_min_facold{}, log_facold{};
+  /// The smallest and largest step ratio h_new / h (the stepper's constants).
+  static constexpr Scalar fac_min = static_cast<Scalar>(Stepper::kFacMin);
+  static constexpr Scalar fac_max = static_cast<Scalar>(Stepper::kFacMax);
+  Scalar beta{}, expo1{}, safe{}, hmax{}, log_min_facold{}, log_facold{};
   Scalar t{}, h{};
   StateT x{}, k1{};
   bool reject = false;
@@ -437,8 +440,6 @@ struct DormandPrinceRun {
     if (!(t_end > t0)) return false;
     beta = o.beta < Scalar(0) ? static_cast<Scalar>(Stepper::kDefaultBeta) : o.beta;
     expo1 = Scalar(1) / static_cast<Scalar>(Stepper::kErrorOrder + 1) - beta * Scalar(0.75);
-    fac_min = static_cast<Scalar>(Stepper::kFacMin);  // smallest step ratio h_new / h
-    fac_max = static_cast<Scalar>(Stepper::kFacMax);  // largest
     safe = o.safety;
     hmax = o.max_step > Scalar(0) ? o.max_step : t_end - t0;
     t = t0;
