@@ -71,6 +71,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__) && defined(__GNUC__)
+#include <emmintrin.h>  // _mm_movemask_pd (sincos2's test for a near multiple of pi/2)
+#endif
 
 #if defined(__GNUC__)
 /// The hot path inlined into the dynamics (constants shared by the two angles), the rare cases
@@ -359,7 +362,6 @@ EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
 }
 
 #if defined(__SSE2__) && defined(__GNUC__)
-#include <emmintrin.h>
 /// Whether sincos2 evaluates its two angles in one SIMD register (x86-64 SSE2, GCC/Clang).
 inline constexpr bool kSincos2Simd = true;
 namespace detail {
