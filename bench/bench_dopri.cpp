@@ -138,9 +138,10 @@ void bm_batch(benchmark::State& st, unsigned threads, double tol) {
 
 // The same sweep on one thread, one case after the other through simulate() (what the batch
 // did before it ran its cases two at a time, simulate_pair): the pairing's gain, side by side.
-void bm_batch_one_at_a_time(benchmark::State& st) {
+template <class Options>
+void bm_batch_one_at_a_time(benchmark::State& st, double tol) {
   const std::vector<BatchCase<double>> cases = batch_cases();
-  const Dop853Options<double> o = batch_options(kBatchTol);
+  const Options o = batch_options<Options>(tol);
   for (auto _ : st) {
     double sum = 0.0;
     for (const BatchCase<double>& c : cases) {
@@ -179,7 +180,12 @@ void register_dopri_benchmarks() {
         ->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("batch/dop853_release_one_at_a_time/threads=1",
-                               bm_batch_one_at_a_time)
+                               bm_batch_one_at_a_time<Dop853Options<double>>, kBatchTol)
+      ->MeasureProcessCPUTime()
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("batch/taylor_release_one_at_a_time/threads=1",
+                               bm_batch_one_at_a_time<TaylorOptions<double>>, kTaylorBatchTol)
       ->MeasureProcessCPUTime()
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);

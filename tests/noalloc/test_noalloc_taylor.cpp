@@ -1,6 +1,7 @@
-// No heap allocation in the Taylor series of the motion (sim/taylor.hpp: expansion, step size,
-// evaluation), float and double, unrolled and generic orders: a replaced global operator new
-// counts every allocation of the process, and Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is on.
+// No heap allocation in the Taylor series of the motion (sim/taylor.hpp: expansion, the
+// expansion of two series at once, step size, evaluation), float and double, unrolled and
+// generic orders: a replaced global operator new counts every allocation of the process, and
+// Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) is on.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <atomic>
 #include <catch2/catch.hpp>
@@ -17,7 +18,7 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   using S = TestType;
   const DynamicsCoefficients<S> k = coefficients(test::paper_model<S>());
   const Vector2<S> tau(S(0.5), S(-0.2));
-  TaylorSeries<S> ts;
+  TaylorSeries<S> ts, other, twin;
   State<S> x = State<S>::Zero();
   S t = S(0);
 
@@ -26,6 +27,7 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   for (int i = 0; i < 200; ++i) {
     const int order = i % 2 == 0 ? 12 : 13;  // unrolled and generic
     ts.expand(k, x, tau, order);
+    TaylorSeries<S>::expand_pair(other, k, x, tau, twin, k, x, -tau, order);
     const S h = ts.step(S(1e-5), S(1e-5), S(0.9));
     x = ts.at(h);
     t += h;
@@ -34,6 +36,7 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   const long after = g_allocations.load();
 
   CHECK(after == before);
+  CHECK(std::isfinite(static_cast<double>(other.at(S(0.01)).norm() + twin.at(S(0.01)).norm())));
   CHECK(std::isfinite(static_cast<double>(x.norm())));
   CHECK(t > S(1));  // 200 real steps of the release
 }

@@ -2,7 +2,9 @@
 //
 //   TaylorSeries<S>::expand(k, x, tau, p)   the Taylor coefficients of the solution through x
 //                                           to order p (allocation-free, noexcept)
+//   TaylorSeries<S>::expand_pair(a, ..., b, ..., p)   two series at once (the batch's)
 //   simulate(model, problem, TaylorOptions<S>{...})   a whole run, float or double
+//   simulate_pair(model_a, problem_a, model_b, problem_b, options, out_a, out_b)
 //
 // Method: the Taylor series method (E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary
 // Differential Equations I", 2nd ed., sec. I.8 and II.13 (with automatic differentiation);
@@ -32,6 +34,11 @@
 // subject. The newest-last order took the same instructions ~15 % less time (the batch's 256
 // subjects, one thread, best of 25 sweeps, old and new code alternating: 80.6-82.7 us per
 // subject against 67.3-68.2 us, 2026-12-17).
+// Two series at once (expand_pair, double with SSE2): the recurrences run on V2d lanes, one
+// subject in each, so one chain of operations serves both and the pairs need no shuffles to
+// broadcast a rate. callgrind: 4 960 instructions for two order-12 expansions against 5 400;
+// one expansion took 405-413 ns of the pair against 461-463 ns alone (best of 15 runs of
+// 10^5, in this machine's faster state; 0.3-4 % less in its slower one; 2026-12-17).
 //
 // Step size (Jorba and Zou, sec. 3.2, with the tolerance in the radius): with
 // tol_c = atol + rtol |x_c(t0)| per component and r_j = max_c |x_c[j]| / tol_c,
@@ -158,31 +165,69 @@ struct TaylorPair<double> {
 };
 #endif
 
-}  // namespace detail
+/// A number in every lane of L: the number itself for a real scalar, both lanes for V2d.
+template <class L, class T>
+constexpr L splat(T v) noexcept {
+  if constexpr (std::is_arithmetic_v<L>) {
+    return static_cast<L>(v);
+  } else {
+    return L{static_cast<double>(v), static_cast<double>(v)};
+  }
+}
 
-/// The Taylor coefficients of the leg's motion through one state (see the file comment):
-/// theta_i[n], w_i[n] for n = 0..p, i.e. x(t0 + h) = sum_n x[n] h^n. Fixed size, no allocation.
-template <class Scalar>
-struct TaylorSeries {
-  /// Two numbers handled together (cos and sin of one angle, the two accelerations): a
-  /// two-lane SSE2 register for double with GCC/Clang, else a plain pair; the recurrences'
-  /// sums run over both lanes at once (the same IEEE operations lane by lane).
-  using Pair = typename detail::TaylorPair<Scalar>::type;
+/// The recurrences of the expansion (file comment) on the lane type L with the pair type P:
+/// L = Scalar, P = TaylorPair<Scalar>::type for one series (TaylorSeries), or, in double
+/// with SSE2, L = V2d and P = PlainPair<V2d> for two series of two subjects at once, one in
+/// each lane (TaylorSeries::expand_pair). Every operation is lane by lane, so a lane gets the
+/// bits of the series alone.
+template <class L, class P>
+struct TaylorRecurrence {
+  using Pair = P;
   static constexpr int kSize = kTaylorMaxOrder + 1;
-  Scalar t1[kSize]{}, w1[kSize]{}, t2[kSize]{}, w2[kSize]{};  ///< [rad], [rad/s] per power of h [s]
+  L t1[kSize]{}, w1[kSize]{}, t2[kSize]{}, w2[kSize]{};  ///< [rad], [rad/s] per power of h [s]
   int order = 0;
 
-  /// Expands the solution through x [rad, rad/s] under the constant torque tau [N m] to order
-  /// p in [kTaylorMinOrder, kTaylorMaxOrder] (clamped into it). k: a valid model's
-  /// coefficients (M positive definite). Non-finite inputs give non-finite coefficients (the
-  /// driver stops on them). Orders 8, 12, 16 and 20 run fully unrolled (the loops' bounds
-  /// known at compile time: ~1.5x fewer instructions), the others through the same code with
-  /// run-time bounds; both give the same bits (tested).
-  EXOLEG_FLATTEN void expand(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
-                             const Vector2<Scalar>& tau, int p) noexcept {
-    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
-    Work w;
-    start(w, k, x, tau, p);
+  /// The series of the intermediate quantities (see the file comment).
+  struct Work {
+    Pair cs1[kSize], cs2[kSize], cs12[kSize];  ///< (cos, sin) of theta1, theta2, theta1 + theta2
+    Pair acc[kSize];                           ///< (a1, a2) [rad/s^2]
+    Pair es[kSize];      ///< (e, sin t2), e[j] = (j + 1) cos(t2)[j + 1]
+    Pair vq[kSize];      ///< (2 w1 + w2, w1 * w1)
+    L w12[kSize];        ///< w1 + w2
+    L tau[2];            ///< [N m]
+    Pair uv;             ///< (M12 / M22, M12 / M11) of M[0]
+    Pair inv_schur;      ///< 1 / (M11 - M12^2 / M22), 1 / (M22 - M12^2 / M11) [1/(kg m^2)]
+  };
+
+  /// Order 0: the state x = (theta1, w1, theta2, w2) [rad, rad/s], the torque [N m], the
+  /// sines and cosines of theta1 and theta2 (exoleg::sincos2), the sum angle's by the
+  /// angle-sum identities, and M[0]'s two Schur complements (Cramer's rule for M[0] a = r, as
+  /// dynamics.hpp's solve_mass_matrix(M, r), with a1 and a2 independent of each other).
+  void start(Work& w, const DynamicsCoefficients<L>& k, const L (&x)[4], const L (&tau)[2],
+             const L& s1, const L& c1, const L& s2, const L& c2, int p) noexcept {
+    order = p;
+    t1[0] = x[0];
+    w1[0] = x[1];
+    t2[0] = x[2];
+    w2[0] = x[3];
+    w.w12[0] = w1[0] + w2[0];
+    w.tau[0] = tau[0];
+    w.tau[1] = tau[1];
+    w.cs1[0] = Pair{c1, s1};
+    w.cs2[0] = Pair{c2, s2};
+    w.cs12[0] = Pair{c1 * c2 - s1 * s2, s1 * c2 + c1 * s2};
+    const L m11 = k.k1 + k.k2 * c2;
+    const L m12 = k.k3 + k.k4 * c2;
+    const L u = m12 / k.k5;
+    const L v = m12 / m11;
+    w.uv = Pair{u, v};
+    w.inv_schur = Pair{splat<L>(1) / (m11 - u * m12), splat<L>(1) / (k.k5 - v * m12)};
+  }
+
+  /// Orders 0 .. p - 1 after start(): 8, 12, 16 and 20 fully unrolled (the loops' bounds
+  /// known at compile time: ~1.5x fewer instructions), the others with run-time bounds; both
+  /// give the same bits (tested).
+  void run(Work& w, const DynamicsCoefficients<L>& k, int p) noexcept {
     switch (p) {
       case 8:
         unrolled(w, k, std::make_integer_sequence<int, 8>{});
@@ -202,104 +247,8 @@ struct TaylorSeries {
     }
   }
 
-  /// expand() with run-time loop bounds for every order (the reference the tests compare the
-  /// unrolled orders with, bit for bit).
-  void expand_generic(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
-                      const Vector2<Scalar>& tau, int p) noexcept {
-    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
-    Work w;
-    start(w, k, x, tau, p);
-    for (int n = 0; n < p; ++n) next_order(w, k, n);
-  }
-
-  /// The state at t0 + dt [s] (Horner's scheme on the four series).
-  [[nodiscard]] State<Scalar> at(const Scalar& dt) const noexcept {
-    Scalar a = t1[order], b = w1[order], c = t2[order], d = w2[order];
-    for (int n = order - 1; n >= 0; --n) {  // four independent chains in one loop
-      a = a * dt + t1[n];
-      b = b * dt + w1[n];
-      c = c * dt + t2[n];
-      d = d * dt + w2[n];
-    }
-    return State<Scalar>(a, b, c, d);
-  }
-
-  /// The step [s] at which the last two nonvanishing terms of the last four are below the
-  /// tolerance (file comment), times `safety`; +inf when the series is constant (the leg at
-  /// rest in an equilibrium), NaN when a coefficient is not finite. Why four: from rest at
-  /// the horizontal without friction the series of every component has the period-4 pattern
-  /// t^0, t^1 or t^2, t^5 or t^6, ... (two of every four coefficients vanish exactly), and the
-  /// last two terms alone would both be 0.
-  [[nodiscard]] Scalar step(const Scalar& rtol, const Scalar& atol,
-                            const Scalar& safety) const noexcept {
-    const Scalar* series[4] = {t1, w1, t2, w2};
-    Scalar tol[4];
-    for (int c = 0; c < 4; ++c) tol[c] = atol + rtol * std::abs(series[c][0]);
-    // r_j = max_c |x_c[j]| / tol_c, for j from the order down.
-    auto ratio = [&series, &tol](int j) noexcept {
-      Scalar r = Scalar(0);
-      for (int c = 0; c < 4; ++c) {
-        const Scalar v = std::abs(series[c][j]) / tol[c];
-        if (!(v <= r)) r = v;  // also takes a NaN
-      }
-      return r;
-    };
-    // log h = min over the terms used of -log(r_j) / j: two logarithms and one exponential
-    // (two calls of pow cost ~2.5x as many instructions).
-    Scalar log_h = std::numeric_limits<Scalar>::infinity();
-    int used = 0;
-    for (int j = order; j >= 1 && used < 2; --j) {
-      if (j < order - 3 && used > 0) break;  // one term among the last four: enough
-      const Scalar r = ratio(j);
-      if (!std::isfinite(r)) return std::numeric_limits<Scalar>::quiet_NaN();
-      if (r > Scalar(0)) {
-        log_h = std::min(log_h, -std::log(r) / static_cast<Scalar>(j));
-        ++used;
-      }
-    }
-    return safety * std::exp(log_h);
-  }
-
- private:
-  /// The series of the intermediate quantities (see the file comment).
-  struct Work {
-    Pair cs1[kSize], cs2[kSize], cs12[kSize];  ///< (cos, sin) of theta1, theta2, theta1 + theta2
-    Pair acc[kSize];                           ///< (a1, a2) [rad/s^2]
-    Pair es[kSize];      ///< (e, sin t2), e[j] = (j + 1) cos(t2)[j + 1]
-    Pair vq[kSize];      ///< (2 w1 + w2, w1 * w1)
-    Scalar w12[kSize];   ///< w1 + w2
-    Vector2<Scalar> tau;  ///< [N m]
-    Pair uv;              ///< (M12 / M22, M12 / M11) of M[0]
-    Pair inv_schur;       ///< 1 / (M11 - M12^2 / M22), 1 / (M22 - M12^2 / M11) [1/(kg m^2)]
-  };
-
-  /// Order 0: the state, the trigonometry (exoleg::sincos2 and the angle-sum identities) and
-  /// M[0]'s two Schur complements (Cramer's rule for M[0] a = r, as dynamics.hpp's
-  /// solve_mass_matrix(M, r), with a1 and a2 independent of each other).
-  void start(Work& w, const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
-             const Vector2<Scalar>& tau, int p) noexcept {
-    order = p;
-    t1[0] = x(0);
-    w1[0] = x(1);
-    t2[0] = x(2);
-    w2[0] = x(3);
-    w.w12[0] = w1[0] + w2[0];
-    w.tau = tau;
-    Scalar s1, c1, s2, c2;
-    exoleg::sincos2(x(0), x(2), s1, c1, s2, c2);
-    w.cs1[0] = Pair{c1, s1};
-    w.cs2[0] = Pair{c2, s2};
-    w.cs12[0] = Pair{c1 * c2 - s1 * s2, s1 * c2 + c1 * s2};
-    const Scalar m11 = k.k1 + k.k2 * c2;
-    const Scalar m12 = k.k3 + k.k4 * c2;
-    const Scalar u = m12 / k.k5;
-    const Scalar v = m12 / m11;
-    w.uv = Pair{u, v};
-    w.inv_schur = Pair{Scalar(1) / (m11 - u * m12), Scalar(1) / (k.k5 - v * m12)};
-  }
-
   template <int... N>
-  void unrolled(Work& w, const DynamicsCoefficients<Scalar>& k,
+  void unrolled(Work& w, const DynamicsCoefficients<L>& k,
                 std::integer_sequence<int, N...> /*orders*/) noexcept {
     (next_order(w, k, std::integral_constant<int, N>{}), ...);
   }
@@ -308,12 +257,12 @@ struct TaylorSeries {
   /// (-S_sin, S_cos) / (n + 1). The newest term (i = n: the rate from the last order's
   /// accelerations) is added last, so that the older terms' sum runs while it is computed.
   template <class N>
-  static Pair rate_sum(const Scalar* w, const Pair* cs, N n) noexcept {
+  static Pair rate_sum(const L* w, const Pair* cs, N n) noexcept {
     Pair sum = w[0] * cs[n];
     for (int i = 1; i <= n; ++i) sum += w[i] * cs[n - i];
     return sum;
   }
-  static Pair sincos_next(const Pair& sum, const Scalar& inv_m) noexcept {
+  static Pair sincos_next(const Pair& sum, const L& inv_m) noexcept {
     return Pair{sum[1], sum[0]} * Pair{-inv_m, inv_m};  // (-sum w s, sum w c) / (n + 1)
   }
 
@@ -323,8 +272,8 @@ struct TaylorSeries {
   /// the chain from a[n - 1] to a[n], which bounds the expansion's speed, is then ~12
   /// operations long whatever n.
   template <class N>
-  void next_order(Work& w, const DynamicsCoefficients<Scalar>& k, N n) noexcept {
-    const Scalar inv_m = Scalar(1) / static_cast<Scalar>(n + 1);
+  void next_order(Work& w, const DynamicsCoefficients<L>& k, N n) noexcept {
+    const L inv_m = splat<L>(1) / splat<L>(n + 1);
     // sin and cos of the three angles to order n + 1 (they need w up to n).
     const Pair s2 = rate_sum(w2, w.cs2, n);
     w.cs1[n + 1] = sincos_next(rate_sum(w1, w.cs1, n), inv_m);
@@ -333,16 +282,16 @@ struct TaylorSeries {
     // Coriolis: c1 = h (e * v)[n], c2 = h (sin t2 * (w1 * w1))[n], with
     // e[n] = (n + 1) cos(t2)[n + 1] = -(w2 * sin t2)[n] = -S_sin; w1 * w1 by its symmetry, its
     // newest term 2 w1[0] w1[n] last.
-    Scalar q = w1[0] * w1[0];  // n = 0
+    L q = w1[0] * w1[0];  // n = 0
     if (n > 0) {
-      q = Scalar(0);
+      q = splat<L>(0);
       for (int j = (n - 1) / 2; j >= 1; --j) q += w1[j] * w1[n - j];
       q += q;
       if (n % 2 == 0) q += w1[n / 2] * w1[n / 2];
       q += (w1[0] + w1[0]) * w1[n];
     }
     w.es[n] = Pair{-s2[1], w.cs2[n][1]};
-    w.vq[n] = Pair{Scalar(2) * w1[n] + w2[n], q};
+    w.vq[n] = Pair{splat<L>(2) * w1[n] + w2[n], q};
     // (e * v, sin t2 * w1 w1)[n] lane by lane: the two newest terms (e[n] v[0], e[0] v[n]) last.
     Pair cor = w.es[0] * w.vq[n];  // n = 0: the only term
     if (n > 0) {
@@ -355,12 +304,12 @@ struct TaylorSeries {
       cor += late;
     }
     // r = tau - c - G - B qd at order n (tau only at order 0).
-    const Scalar g12 = k.g2 * w.cs12[n][0];
-    Scalar r1 = -((k.g1 * w.cs1[n][0] + g12) + k.b1 * w1[n] + k.h * cor[0]);
-    Scalar r2 = -((g12 + k.b2 * w2[n]) + k.h * cor[1]);
+    const L g12 = k.g2 * w.cs12[n][0];
+    L r1 = -((k.g1 * w.cs1[n][0] + g12) + k.b1 * w1[n] + k.h * cor[0]);
+    L r2 = -((g12 + k.b2 * w2[n]) + k.h * cor[1]);
     if (n == 0) {
-      r1 += w.tau(0);
-      r2 += w.tau(1);
+      r1 += w.tau[0];
+      r2 += w.tau[1];
     }
     // r - sum_{j>=1} M[j] a[n - j], M[j] = cos(t2)[j] [[k2, k4], [k4, 0]]: the newest term
     // (j = 1) last.
@@ -380,6 +329,152 @@ struct TaylorSeries {
     w1[n + 1] = wn[0];
     w2[n + 1] = wn[1];
     w.w12[n + 1] = wn[0] + wn[1];
+  }
+};
+
+}  // namespace detail
+
+/// The Taylor coefficients of the leg's motion through one state (see the file comment):
+/// theta_i[n], w_i[n] for n = 0..p, i.e. x(t0 + h) = sum_n x[n] h^n, in the members t1, w1,
+/// t2, w2 [rad, rad/s per power of h in s] and order. Fixed size, no allocation.
+template <class Scalar>
+struct TaylorSeries
+    : detail::TaylorRecurrence<Scalar, typename detail::TaylorPair<Scalar>::type> {
+  /// Two numbers handled together (cos and sin of one angle, the two accelerations): a
+  /// two-lane SSE2 register for double with GCC/Clang, else a plain pair; the recurrences'
+  /// sums run over both lanes at once (the same IEEE operations lane by lane).
+  using Pair = typename detail::TaylorPair<Scalar>::type;
+  using Base = detail::TaylorRecurrence<Scalar, Pair>;
+  using Base::kSize;
+
+  /// Expands the solution through x [rad, rad/s] under the constant torque tau [N m] to order
+  /// p in [kTaylorMinOrder, kTaylorMaxOrder] (clamped into it). k: a valid model's
+  /// coefficients (M positive definite). Non-finite inputs give non-finite coefficients (the
+  /// driver stops on them). Orders 8, 12, 16 and 20 run fully unrolled (TaylorRecurrence::run).
+  EXOLEG_FLATTEN void expand(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+                             const Vector2<Scalar>& tau, int p) noexcept {
+    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
+    typename Base::Work w;
+    begin(w, k, x, tau, p);
+    this->run(w, k, p);
+  }
+
+  /// expand() with run-time loop bounds for every order (the reference the tests compare the
+  /// unrolled orders with, bit for bit).
+  void expand_generic(const DynamicsCoefficients<Scalar>& k, const State<Scalar>& x,
+                      const Vector2<Scalar>& tau, int p) noexcept {
+    p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
+    typename Base::Work w;
+    begin(w, k, x, tau, p);
+    for (int n = 0; n < p; ++n) this->next_order(w, k, n);
+  }
+
+  /// Expands two series at once: a through xa under taua with the coefficients ka, b through
+  /// xb, taub, kb, both to order p. In double with SSE2 the two run in the two lanes of one
+  /// expansion (TaylorRecurrence<V2d, ...>): the same chain of operations serves both, and
+  /// each series gets the bits of its expand() alone (tested). Elsewhere: two expand() calls.
+  EXOLEG_FLATTEN static void expand_pair(TaylorSeries& a, const DynamicsCoefficients<Scalar>& ka,
+                                         const State<Scalar>& xa, const Vector2<Scalar>& taua,
+                                         TaylorSeries& b, const DynamicsCoefficients<Scalar>& kb,
+                                         const State<Scalar>& xb, const Vector2<Scalar>& taub,
+                                         int p) noexcept {
+#if defined(__SSE2__) && defined(__GNUC__)
+    if constexpr (std::is_same_v<Scalar, double>) {
+      using detail::V2d;
+      p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
+      auto lanes = [](double u, double v) noexcept { return V2d{u, v}; };
+      const DynamicsCoefficients<V2d> k{lanes(ka.k1, kb.k1), lanes(ka.k2, kb.k2),
+                                        lanes(ka.k3, kb.k3), lanes(ka.k4, kb.k4),
+                                        lanes(ka.k5, kb.k5), lanes(ka.h, kb.h),
+                                        lanes(ka.g1, kb.g1), lanes(ka.g2, kb.g2),
+                                        lanes(ka.b1, kb.b1), lanes(ka.b2, kb.b2)};
+      double s1a, c1a, s1b, c1b, s2a, c2a, s2b, c2b;
+      exoleg::sincos2(xa(0), xb(0), s1a, c1a, s1b, c1b);
+      exoleg::sincos2(xa(2), xb(2), s2a, c2a, s2b, c2b);
+      const V2d x[4] = {lanes(xa(0), xb(0)), lanes(xa(1), xb(1)), lanes(xa(2), xb(2)),
+                        lanes(xa(3), xb(3))};
+      const V2d tau[2] = {lanes(taua(0), taub(0)), lanes(taua(1), taub(1))};
+      detail::TaylorRecurrence<V2d, detail::PlainPair<V2d>> e;
+      typename detail::TaylorRecurrence<V2d, detail::PlainPair<V2d>>::Work w;
+      e.start(w, k, x, tau, lanes(s1a, s1b), lanes(c1a, c1b), lanes(s2a, s2b), lanes(c2a, c2b),
+              p);
+      e.run(w, k, p);
+      a.order = b.order = p;
+      for (int n = 0; n <= p; ++n) {
+        a.t1[n] = e.t1[n][0];
+        b.t1[n] = e.t1[n][1];
+        a.w1[n] = e.w1[n][0];
+        b.w1[n] = e.w1[n][1];
+        a.t2[n] = e.t2[n][0];
+        b.t2[n] = e.t2[n][1];
+        a.w2[n] = e.w2[n][0];
+        b.w2[n] = e.w2[n][1];
+      }
+      return;
+    }
+#endif
+    a.expand(ka, xa, taua, p);
+    b.expand(kb, xb, taub, p);
+  }
+
+  /// The state at t0 + dt [s] (Horner's scheme on the four series).
+  [[nodiscard]] State<Scalar> at(const Scalar& dt) const noexcept {
+    const int p = this->order;
+    Scalar a = this->t1[p], b = this->w1[p], c = this->t2[p], d = this->w2[p];
+    for (int n = p - 1; n >= 0; --n) {  // four independent chains in one loop
+      a = a * dt + this->t1[n];
+      b = b * dt + this->w1[n];
+      c = c * dt + this->t2[n];
+      d = d * dt + this->w2[n];
+    }
+    return State<Scalar>(a, b, c, d);
+  }
+
+  /// The step [s] at which the last two nonvanishing terms of the last four are below the
+  /// tolerance (file comment), times `safety`; +inf when the series is constant (the leg at
+  /// rest in an equilibrium), NaN when a coefficient is not finite. Why four: from rest at
+  /// the horizontal without friction the series of every component has the period-4 pattern
+  /// t^0, t^1 or t^2, t^5 or t^6, ... (two of every four coefficients vanish exactly), and the
+  /// last two terms alone would both be 0.
+  [[nodiscard]] Scalar step(const Scalar& rtol, const Scalar& atol,
+                            const Scalar& safety) const noexcept {
+    const Scalar* series[4] = {this->t1, this->w1, this->t2, this->w2};
+    Scalar tol[4];
+    for (int c = 0; c < 4; ++c) tol[c] = atol + rtol * std::abs(series[c][0]);
+    // r_j = max_c |x_c[j]| / tol_c, for j from the order down.
+    auto ratio = [&series, &tol](int j) noexcept {
+      Scalar r = Scalar(0);
+      for (int c = 0; c < 4; ++c) {
+        const Scalar v = std::abs(series[c][j]) / tol[c];
+        if (!(v <= r)) r = v;  // also takes a NaN
+      }
+      return r;
+    };
+    // log h = min over the terms used of -log(r_j) / j: two logarithms and one exponential
+    // (two calls of pow cost ~2.5x as many instructions).
+    Scalar log_h = std::numeric_limits<Scalar>::infinity();
+    int used = 0;
+    for (int j = this->order; j >= 1 && used < 2; --j) {
+      if (j < this->order - 3 && used > 0) break;  // one term among the last four: enough
+      const Scalar r = ratio(j);
+      if (!std::isfinite(r)) return std::numeric_limits<Scalar>::quiet_NaN();
+      if (r > Scalar(0)) {
+        log_h = std::min(log_h, -std::log(r) / static_cast<Scalar>(j));
+        ++used;
+      }
+    }
+    return safety * std::exp(log_h);
+  }
+
+ private:
+  /// Order 0 of one series (TaylorRecurrence::start), its trigonometry by exoleg::sincos2.
+  void begin(typename Base::Work& w, const DynamicsCoefficients<Scalar>& k,
+             const State<Scalar>& x, const Vector2<Scalar>& tau, int p) noexcept {
+    Scalar s1, c1, s2, c2;
+    exoleg::sincos2(x(0), x(2), s1, c1, s2, c2);
+    const Scalar xs[4] = {x(0), x(1), x(2), x(3)};
+    const Scalar taus[2] = {tau(0), tau(1)};
+    this->start(w, k, xs, taus, s1, c1, s2, c2, p);
   }
 };
 
@@ -416,7 +511,9 @@ struct TaylorRun {
     t_end = problem.t_end;
     hmax = o.max_step > Scalar(0) ? o.max_step : t_end;
     x = problem.initial_state;
-    while (next < times.size() && times[next] <= t) record(sim.trajectory, m, times[next++], x, tau);
+    while (next < times.size() && times[next] <= t) {
+      record(sim.trajectory, m, times[next++], x, tau);
+    }
     running = t < t_end;
   }
   TaylorRun(const TaylorRun&) = delete;
@@ -496,6 +593,38 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
     run.advance();
   }
   return run.finish();
+}
+
+/// Two Taylor-series runs at once (each: a model and its problem; the same options): while
+/// both run, each step expands the two series together (TaylorSeries::expand_pair: one chain
+/// of operations for both, lane by lane); then the one left runs alone. out_a and out_b are,
+/// bit for bit, what simulate() returns for each alone (tested). What simulate_batch() runs
+/// two cases at a time with.
+template <class Scalar>
+void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
+                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
+                   const TaylorOptions<Scalar>& options, Simulation<Scalar>& out_a,
+                   Simulation<Scalar>& out_b) {
+  detail::TaylorRun<Scalar> a(model_a, problem_a, options);
+  detail::TaylorRun<Scalar> b(model_b, problem_b, options);
+  for (;;) {
+    const bool go_a = a.prepare();
+    const bool go_b = b.prepare();
+    if (go_a && go_b) {
+      TaylorSeries<Scalar>::expand_pair(a.series, a.k, a.x, a.tau, b.series, b.k, b.x, b.tau,
+                                        a.order);
+    } else if (go_a) {
+      a.series.expand(a.k, a.x, a.tau, a.order);
+    } else if (go_b) {
+      b.series.expand(b.k, b.x, b.tau, b.order);
+    } else {
+      break;
+    }
+    if (go_a) a.advance();
+    if (go_b) b.advance();
+  }
+  out_a = a.finish();
+  out_b = b.finish();
 }
 
 }  // namespace exoleg
