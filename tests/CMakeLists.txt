@@ -63,6 +63,29 @@ target_link_libraries(exoleg_batch_tests PRIVATE Threads::Threads)
 exoleg_add_test_group(ident)
 target_compile_options(exoleg_ident_tests PRIVATE -O1)
 
+# Every public header compiles on its own: first in its translation unit (no precompiled
+# header, nothing included before it) and twice (its include guard), one object file per
+# header, with the project's warnings. A header that leans on what another header included
+# before it fails the build (sincos.hpp once included <emmintrin.h> inside namespace exoleg:
+# it compiled only where Eigen came first, as in the precompiled header).
+file(GLOB_RECURSE exoleg_public_headers CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
+     "${PROJECT_SOURCE_DIR}/include/exoleg/*.hpp")
+set(exoleg_header_check_sources "")
+foreach(header ${exoleg_public_headers})
+  if(header STREQUAL "exoleg/sim/cvode.hpp" AND NOT TARGET exoleg::cvode)
+    continue()  # needs SUNDIALS
+  endif()
+  string(MAKE_C_IDENTIFIER "${header}" id)
+  set(source "${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp")
+  file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
+  list(APPEND exoleg_header_check_sources "${source}")
+endforeach()
+add_library(exoleg_header_check OBJECT ${exoleg_header_check_sources})
+target_link_libraries(exoleg_header_check PRIVATE exoleg::exoleg exoleg::warnings)
+if(TARGET exoleg::cvode)
+  target_link_libraries(exoleg_header_check PRIVATE exoleg::cvode)
+endif()
+
 # The no-allocation proofs: one program, with the counting operator new linked in once.
 exoleg_add_test_group(noalloc support/counting_allocator.cpp)
 exoleg_test_speedups(exoleg_noalloc_tests)
