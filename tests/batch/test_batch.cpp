@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -156,17 +157,22 @@ TEST_CASE("Float batches are deterministic too", "[batch][float]") {
 }
 
 TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate() alone",
-                   "[batch][dopri]", Dopri5Options<double>, Dop853Options<double>) {
+                   "[batch][dopri][taylor]", Dopri5Options<double>, Dop853Options<double>,
+                   TaylorOptions<double>) {
+  // Taylor takes a constant torque only: its run with a torque law is rejected, alone or
+  // paired, and the other run of the pair goes on alone.
+  constexpr bool takes_laws = !std::is_same_v<TestType, TaylorOptions<double>>;
   TestType o;
   o.rtol = 1e-8;
   o.atol = 1e-8;
   std::vector<BatchCase<double>> c = population(6);
   c[1].problem.t_end = 0.7;  // the second lane ends first, the first goes on alone
   c[2].problem.t_end = 3.0;  // here the first lane ends first
+  c[4].problem.dt_out = 0.013;  // several outputs inside one step
   c[5].problem.torque.law = [](double t, const State<double>& x) {
     return Vector2<double>(-2.0 * x(1) + std::sin(3.0 * t), -x(3));  // a law of time and state
   };
-  const std::pair<std::size_t, std::size_t> pairs[] = {{0, 1}, {1, 2}, {3, 5}, {4, 4}};
+  const std::pair<std::size_t, std::size_t> pairs[] = {{0, 1}, {1, 2}, {3, 5}, {4, 4}, {5, 0}};
   for (const auto& [i, j] : pairs) {
     INFO("cases " << i << " and " << j);
     const LegModel<double> mi = make_leg_model(c[i].subject);
@@ -174,8 +180,8 @@ TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate
     Simulation<double> a;
     Simulation<double> b;
     simulate_pair(mi, c[i].problem, mj, c[j].problem, o, a, b);
-    CHECK(a.ok());
-    CHECK(b.ok());
+    CHECK(a.ok() == (takes_laws || i != 5));
+    CHECK(b.ok() == (takes_laws || j != 5));
     CHECK(same_run(a, simulate(mi, c[i].problem, o)));
     CHECK(same_run(b, simulate(mj, c[j].problem, o)));
   }
@@ -195,57 +201,6 @@ TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate
   CHECK(b.status == SimulationStatus::integrator_failure);
   CHECK(same_run(a, simulate(m0, shorter, tight)));
   CHECK(same_run(b, simulate(m3, longer, tight)));
-  SimulationProblem<double> bad = c[3].problem;
-  bad.t_end = -1.0;
-  simulate_pair(m0, bad, m3, c[3].problem, o, a, b);
-  CHECK(a.status == SimulationStatus::invalid_input);
-  CHECK(same_run(b, simulate(m3, c[3].problem, o)));
-}
-
-TEST_CASE("simulate_pair with Taylor gives each run exactly as simulate() alone",
-          "[batch][taylor]") {
-  TaylorOptions<double> o;
-  o.rtol = 1e-8;
-  o.atol = 1e-8;
-  std::vector<BatchCase<double>> c = population(6);
-  c[1].problem.t_end = 0.7;  // the second run ends first, the first goes on alone
-  c[2].problem.t_end = 3.0;  // here the first run ends first
-  c[4].problem.dt_out = 0.013;  // several outputs inside some steps
-  const std::pair<std::size_t, std::size_t> pairs[] = {{0, 1}, {1, 2}, {3, 4}, {4, 4}, {5, 0}};
-  for (const auto& [i, j] : pairs) {
-    INFO("cases " << i << " and " << j);
-    const LegModel<double> mi = make_leg_model(c[i].subject);
-    const LegModel<double> mj = make_leg_model(c[j].subject);
-    Simulation<double> a;
-    Simulation<double> b;
-    simulate_pair(mi, c[i].problem, mj, c[j].problem, o, a, b);
-    CHECK(a.ok());
-    CHECK(b.ok());
-    CHECK(same_run(a, simulate(mi, c[i].problem, o)));
-    CHECK(same_run(b, simulate(mj, c[j].problem, o)));
-  }
-  // A failing run (step budget spent), a rejected one (a torque law) and an invalid one: each
-  // reported as simulate() reports it, the other run unaffected.
-  TaylorOptions<double> tight = o;
-  tight.max_steps = 10;
-  const LegModel<double> m0 = make_leg_model(c[0].subject);
-  const LegModel<double> m3 = make_leg_model(c[3].subject);
-  SimulationProblem<double> longer = c[3].problem;
-  longer.t_end = 30.0;
-  SimulationProblem<double> shorter = c[0].problem;
-  shorter.t_end = 0.1;
-  Simulation<double> a;
-  Simulation<double> b;
-  simulate_pair(m0, shorter, m3, longer, tight, a, b);
-  CHECK(a.ok());
-  CHECK(b.status == SimulationStatus::integrator_failure);
-  CHECK(same_run(a, simulate(m0, shorter, tight)));
-  CHECK(same_run(b, simulate(m3, longer, tight)));
-  SimulationProblem<double> law = c[3].problem;
-  law.torque.law = [](double, const State<double>& x) { return Vector2<double>(-x(1), 0.0); };
-  simulate_pair(m0, c[0].problem, m3, law, o, a, b);
-  CHECK(same_run(a, simulate(m0, c[0].problem, o)));
-  CHECK(b.status == SimulationStatus::invalid_input);
   SimulationProblem<double> bad = c[3].problem;
   bad.t_end = -1.0;
   simulate_pair(m0, bad, m3, c[3].problem, o, a, b);
