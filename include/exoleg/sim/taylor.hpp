@@ -336,16 +336,23 @@ struct TaylorRecurrence {
 
 /// The Taylor coefficients of the leg's motion through one state (see the file comment):
 /// theta_i[n], w_i[n] for n = 0..p, i.e. x(t0 + h) = sum_n x[n] h^n, in the members t1, w1,
-/// t2, w2 [rad, rad/s per power of h in s] and order. Fixed size, no allocation.
+/// t2, w2 [rad, rad/s per power of h in s] and order. Fixed size, no allocation. The
+/// recurrences are a private base (detail::TaylorRecurrence, which expand_pair also runs on
+/// two lanes): of it only the coefficients and the order are public.
 template <class Scalar>
 struct TaylorSeries
-    : detail::TaylorRecurrence<Scalar, typename detail::TaylorPair<Scalar>::type> {
+    : private detail::TaylorRecurrence<Scalar, typename detail::TaylorPair<Scalar>::type> {
   /// Two numbers handled together (cos and sin of one angle, the two accelerations): a
   /// two-lane SSE2 register for double with GCC/Clang, else a plain pair; the recurrences'
   /// sums run over both lanes at once (the same IEEE operations lane by lane).
   using Pair = typename detail::TaylorPair<Scalar>::type;
   using Base = detail::TaylorRecurrence<Scalar, Pair>;
   using Base::kSize;
+  using Base::order;  ///< p: the coefficients 0..p are set
+  using Base::t1;     ///< theta1[n] [rad / s^n]
+  using Base::t2;     ///< theta2[n] [rad / s^n]
+  using Base::w1;     ///< omega1[n] [rad/s / s^n]
+  using Base::w2;     ///< omega2[n] [rad/s / s^n]
 
   /// Expands the solution through x [rad, rad/s] under the constant torque tau [N m] to order
   /// p in [kTaylorMinOrder, kTaylorMaxOrder] (clamped into it). k: a valid model's
