@@ -61,9 +61,13 @@
 // Speed (bench/RESULTS.md, `exoleg/sincos/*`, `libm/sincos/*`; with the fast two-sum and the
 // polynomials of r_hi, forward_dynamics took 40.9 ns against 47.7 ns, the best of 8 alternating
 // runs each, 2026-12-17, on a machine whose load spreads single runs by +-20 %): on the x86-64
-// desktop, built for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what glibc's sincos
-// takes with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles for about the
-// price of one; on the firmware it replaces newlib's cosf/sinf (firmware/REPORT.md).
+// desktop, built for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what
+// glibc's sincos takes with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles
+// for about the price of one; on the firmware it replaces newlib's cosf/sinf
+// (firmware/REPORT.md). sincos2 reads its constants through an opaque pointer
+// (detail::opaque): GCC 12 otherwise rebuilt each from an 8-byte scalar with two instructions
+// and spilled registers to the stack; forward_dynamics went from 53.3 to 47.8 ns (medians of 60
+// alternating runs, 2026-12-18), the same bits.
 //
 // Generic scalars (Eigen's AutoDiffScalar) use std::sin and std::cos (the template overload).
 #pragma once
@@ -71,6 +75,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #if defined(__SSE2__) && defined(__GNUC__)
 #include <emmintrin.h>  // _mm_movemask_pd (sincos2's test for a near multiple of pi/2)
 #endif
@@ -174,27 +179,53 @@ EXOLEG_SINCOS_COLD inline void sincos_special(double x, double& s, double& c) no
   }
 }
 
+/// A number in every lane of L: the number itself for a scalar (a real one or a class such as
+/// Eigen's AutoDiffScalar), both lanes for a two-lane vector (V2d below).
+template <class L, class T>
+constexpr L splat(T v) noexcept {
+  if constexpr (std::is_arithmetic_v<L> || std::is_class_v<L>) {
+    return static_cast<L>(v);
+  } else {
+    return L{static_cast<double>(v), static_cast<double>(v)};
+  }
+}
+
+/// The constants of sincos_poly in every lane of T (double, or V2d for sincos2).
+template <class T>
+struct SincosPolyConstants {
+  T s0, s1, s2, s3, s4, s5;  ///< S(z) = s0 + s1 z + ... + s5 z^5
+  T c0, c1, c2, c3, c4, c5;  ///< C(z) = c0 + c1 z + ... + c5 z^5
+  T one, half, minus_half, sixth, twenty_fourth;
+};
+template <class T>
+inline constexpr SincosPolyConstants<T> kSincosPoly = {
+    splat<T>(kS0), splat<T>(kS1), splat<T>(kS2), splat<T>(kS3), splat<T>(kS4), splat<T>(kS5),
+    splat<T>(kC0), splat<T>(kC1), splat<T>(kC2), splat<T>(kC3), splat<T>(kC4), splat<T>(kC5),
+    splat<T>(1.0), splat<T>(0.5), splat<T>(-0.5), splat<T>(1.0 / 6.0), splat<T>(1.0 / 24.0)};
+
 /// The polynomial half of sincos(double): sr = sin(hi + lo) and cr = cos(hi + lo) of the
 /// reduced argument hi + lo (|hi| <= pi/4 and a rounding margin; see the file comment), for
-/// T = double or a two-lane SSE2 vector of doubles (lane by lane, the scalar constants applying
-/// to both lanes). One source for sincos and sincos2: the two give the same bits by
-/// construction. The polynomials take z = hi^2 (no renormalization of hi + lo before them:
-/// two operations shorter on the dependency chain), and lo enters by sin(hi + lo) = sin hi +
-/// lo cos hi, cos(hi + lo) = cos hi - lo sin hi. Estrin's scheme (three independent pairs, then
-/// z^2 and z^4): half Horner's latency.
+/// T = double or a two-lane SSE2 vector of doubles (lane by lane), with the constants `k`
+/// (kSincosPoly<T>, or sincos2's copy of it read through an opaque pointer). One source for
+/// sincos and sincos2: the two give the same bits by construction. The polynomials take
+/// z = hi^2 (no renormalization of hi + lo before them: two operations shorter on the
+/// dependency chain), and lo enters by sin(hi + lo) = sin hi + lo cos hi, cos(hi + lo) =
+/// cos hi - lo sin hi. Estrin's scheme (three independent pairs, then z^2 and z^4): half
+/// Horner's latency.
 template <class T>
-EXOLEG_SINCOS_INLINE void sincos_poly(const T& hi, const T& lo, T& sr, T& cr) noexcept {
+EXOLEG_SINCOS_INLINE void sincos_poly(const T& hi, const T& lo, T& sr, T& cr,
+                                      const SincosPolyConstants<T>& k) noexcept {
   const T z = hi * hi;
   const T z2 = z * z;
   const T z4 = z2 * z2;
-  const T sp = (kS0 + z * kS1) + z2 * (kS2 + z * kS3) + z4 * (kS4 + z * kS5);
-  const T lo_s = lo * (1.0 + z * (-0.5 + z * (1.0 / 24.0)));  // lo cos hi
-  const T lo_c = lo * (hi - hi * z * (1.0 / 6.0));             // lo sin hi
+  const T sp = (k.s0 + z * k.s1) + z2 * (k.s2 + z * k.s3) + z4 * (k.s4 + z * k.s5);
+  const T lo_s = lo * (k.one + z * (k.minus_half + z * k.twenty_fourth));  // lo cos hi
+  const T lo_c = lo * (hi - hi * z * k.sixth);                             // lo sin hi
   sr = hi + (hi * z * sp + lo_s);  // hi + hi z S(z) + lo cos hi
-  const T cp = (kC0 + z * kC1) + z2 * (kC2 + z * kC3) + z4 * (kC4 + z * kC5);
-  const T hz = 0.5 * z;
-  const T w = 1.0 - hz;
-  cr = w + (((1.0 - w) - hz) + (z2 * cp - lo_c));  // (1 - z/2) + z^2 C(z) - lo sin hi
+  const T cp = (k.c0 + z * k.c1) + z2 * (k.c2 + z * k.c3) + z4 * (k.c4 + z * k.c5);
+  const T hz = k.half * z;
+  const T w = k.one - hz;
+  cr = w + (((k.one - w) - hz) + (z2 * cp - lo_c));  // (1 - z/2) + z^2 C(z) - lo sin hi
 }
 
 }  // namespace detail
@@ -218,7 +249,7 @@ inline void sincos(double x, double& s, double& c) noexcept {
   }
   lo -= kf * detail::kP3;
   double sr, cr;
-  detail::sincos_poly(hi, lo, sr, cr);  // hi + lo = x - k pi/2 to ~2^-98
+  detail::sincos_poly(hi, lo, sr, cr, detail::kSincosPoly<double>);  // hi + lo: x - k pi/2
   // Quadrant q = k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
   const auto q = static_cast<std::uint64_t>(static_cast<std::int64_t>(kf));
   const bool odd = (q & 1u) != 0u;
@@ -367,14 +398,29 @@ inline constexpr bool kSincos2Simd = true;
 namespace detail {
 typedef double V2d __attribute__((vector_size(16)));
 typedef long long V2i __attribute__((vector_size(16)));
-/// The double constants in both lanes (loaded as one 16-byte constant each).
-inline constexpr V2d kTwoOverPiv = {kTwoOverPi, kTwoOverPi};
-inline constexpr V2d kMagicv = {kMagic, kMagic};
-inline constexpr V2d kP1v = {kP1, kP1};
-inline constexpr V2d kP2v = {kP2, kP2};
-inline constexpr V2d kP3v = {kP3, kP3};
-inline constexpr V2d kFastMinv = {kFastTwoSumMin, kFastTwoSumMin};
-inline constexpr V2i kAbsMaskv = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+/// sincos2's constants in both lanes of V2d (and V2i). sincos2 reads them through opaque():
+/// GCC 12 builds every vector constant whose lanes are equal from its 8-byte scalar (movsd,
+/// then unpcklpd on the one shuffle port) instead of loading its 16 bytes; read through a
+/// pointer whose value it cannot see, each is one load or a memory operand of the
+/// arithmetic (callgrind: 212 instructions per forward_dynamics call against 244, and no
+/// spills to the stack).
+struct Sincos2Constants {
+  V2d two_over_pi, magic, p1, p2, p3, fast_min;
+  V2i abs_mask;
+  SincosPolyConstants<V2d> poly;
+};
+inline constexpr Sincos2Constants kSincos2 = {
+    splat<V2d>(kTwoOverPi), splat<V2d>(kMagic), splat<V2d>(kP1),
+    splat<V2d>(kP2),        splat<V2d>(kP3),    splat<V2d>(kFastTwoSumMin),
+    V2i{0x7fffffffffffffffLL, 0x7fffffffffffffffLL}, kSincosPoly<V2d>};
+
+/// `p`, with its value hidden from the optimizer (an empty asm that may have changed it): the
+/// constants behind it are loaded from memory as they are, never rebuilt (see Sincos2Constants).
+template <class T>
+EXOLEG_SINCOS_INLINE const T* opaque(const T* p) noexcept {
+  asm("" : "+r"(p));
+  return p;
+}
 }  // namespace detail
 #else
 inline constexpr bool kSincos2Simd = false;
@@ -394,27 +440,28 @@ inline void sincos2(double x0, double x1, double& s0, double& c0, double& s1, do
   }
   using detail::V2d;
   using detail::V2i;
+  const detail::Sincos2Constants& k = *detail::opaque(&detail::kSincos2);
   const V2d x = {x0, x1};
-  const V2d t = x * detail::kTwoOverPiv + detail::kMagicv;
+  const V2d t = x * k.two_over_pi + k.magic;
   const V2i q = __builtin_bit_cast(V2i, t);  // the low bits of t's significand: k mod 2^51
-  const V2d kf = t - detail::kMagicv;
-  const V2d a = x - kf * detail::kP1v;
-  const V2d b = -(kf * detail::kP2v);
+  const V2d kf = t - k.magic;
+  const V2d a = x - kf * k.p1;
+  const V2d b = -(kf * k.p2);
   const V2d hi = a + b;
   V2d lo;
   // Both lanes' |a| >= kFastTwoSumMin: |a| by the sign mask, one compare, one movmskpd.
-  const V2d abs_a = __builtin_bit_cast(V2d, __builtin_bit_cast(V2i, a) & detail::kAbsMaskv);
+  const V2d abs_a = __builtin_bit_cast(V2d, __builtin_bit_cast(V2i, a) & k.abs_mask);
   const int near_multiple = _mm_movemask_pd(_mm_cmplt_pd(
-      __builtin_bit_cast(__m128d, abs_a), __builtin_bit_cast(__m128d, detail::kFastMinv)));
+      __builtin_bit_cast(__m128d, abs_a), __builtin_bit_cast(__m128d, k.fast_min)));
   if (__builtin_expect(near_multiple == 0, 1)) {
     lo = b - (hi - a);  // fast_two_sum, lane by lane
   } else {
     const V2d bb = hi - a;
     lo = (a - (hi - bb)) + (b - bb);  // two_sum
   }
-  lo -= kf * detail::kP3v;
+  lo -= kf * k.p3;
   V2d sr, cr;
-  detail::sincos_poly(hi, lo, sr, cr);
+  detail::sincos_poly(hi, lo, sr, cr, k.poly);
   const V2i odd = -(q & 1);
   const V2i isr = __builtin_bit_cast(V2i, sr);
   const V2i icr = __builtin_bit_cast(V2i, cr);

@@ -23,6 +23,20 @@
 
 namespace exoleg {
 
+namespace detail {
+/// The coefficients of DynamicsKernel::rotate_series in every lane of T: sin d = d (1 + z (s3 +
+/// s5 z + s7 z^2)), cos d = one + z (c2 + c4 z + c6 z^2 + c8 z^3), z = d^2 (Taylor series).
+template <class T>
+struct RotationSeries {
+  T s3, s5, s7, c2, c4, c6, c8, one;
+};
+template <class T>
+inline constexpr RotationSeries<T> kRotationSeries = {
+    splat<T>(-1.0 / 6.0),  splat<T>(1.0 / 120.0),  splat<T>(-1.0 / 5040.0),
+    splat<T>(-0.5),        splat<T>(1.0 / 24.0),   splat<T>(-1.0 / 720.0),
+    splat<T>(1.0 / 40320.0), splat<T>(1.0)};
+}  // namespace detail
+
 /// Largest sqrt(d1^2 + d2^2) [rad] for which an RK4 stage reuses the step's trigonometry
 /// (so each |d| is at most this).
 inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
@@ -157,7 +171,7 @@ struct DynamicsKernel {
   static void rotate(const Scalar& s, const Scalar& c, const Scalar& d, const Scalar& z,
                      Scalar& s_out, Scalar& c_out) noexcept {
     if constexpr (!std::is_same_v<Scalar, float>) {
-      rotate_series(s, c, d, s_out, c_out);
+      rotate_series(s, c, d, s_out, c_out, detail::kRotationSeries<Scalar>);
     } else {
       const Scalar sd = d - d * z * Scalar(1.0 / 6.0);
       const Scalar cd = Scalar(1) - z * Scalar(0.5);
@@ -167,17 +181,18 @@ struct DynamicsKernel {
   }
 
   /// The double series of rotate() for T = double or a two-lane SSE2 vector of doubles (each
-  /// lane an angle; the scalar constants apply to both lanes):
+  /// lane an angle), with the constants k (detail::kRotationSeries<T>):
   /// sin d = d + d z ((-1/6 + z/120) - z^2/5040), cos d = 1 + z ((-1/2 + z/24) +
   /// z^2 (-1/720 + z/40320)), z = d^2.
   template <class T>
-  static void rotate_series(const T& s, const T& c, const T& d, T& s_out, T& c_out) noexcept {
+  static void rotate_series(const T& s, const T& c, const T& d, T& s_out, T& c_out,
+                            const detail::RotationSeries<T>& k) noexcept {
     const T z = d * d;
     const T z2 = z * z;
-    const T sp = (-1.0 / 6.0 + z * (1.0 / 120.0)) + z2 * (-1.0 / 5040.0);
-    const T cp = (-0.5 + z * (1.0 / 24.0)) + z2 * (-1.0 / 720.0 + z * (1.0 / 40320.0));
+    const T sp = (k.s3 + z * k.s5) + z2 * k.s7;
+    const T cp = (k.c2 + z * k.c4) + z2 * (k.c6 + z * k.c8);
     const T sd = d + d * z * sp;
-    const T cd = 1.0 + z * cp;
+    const T cd = k.one + z * cp;
     s_out = s * cd + c * sd;
     c_out = c * cd - s * sd;
   }
@@ -186,6 +201,8 @@ struct DynamicsKernel {
   /// z2 = d2^2 (from the anchor check). In double on SSE2 the two in the lanes of one register
   /// (rotate_series, lane by lane), which squares d again: one multiplication of the register
   /// costs less than packing z1 and z2 into it (measured: 4 instructions more per RK4 step).
+  /// Its constants are read through detail::opaque (sincos.hpp: loaded, not rebuilt from
+  /// scalars by two instructions each).
   static void rotate_both(const AngleTrig& b, const Scalar& d1, const Scalar& d2,
                           const Scalar& z1, const Scalar& z2, AngleTrig& a) noexcept {
 #if defined(__SSE2__) && defined(__GNUC__)
@@ -193,7 +210,8 @@ struct DynamicsKernel {
       using V = detail::V2d;
       V so;
       V co;
-      rotate_series(V{b.s1, b.s2}, V{b.c1, b.c2}, V{d1, d2}, so, co);
+      rotate_series(V{b.s1, b.s2}, V{b.c1, b.c2}, V{d1, d2}, so, co,
+                    *detail::opaque(&detail::kRotationSeries<V>));
       a.s1 = so[0];
       a.s2 = so[1];
       a.c1 = co[0];

@@ -165,16 +165,6 @@ struct TaylorPair<double> {
 };
 #endif
 
-/// A number in every lane of L: the number itself for a real scalar, both lanes for V2d.
-template <class L, class T>
-constexpr L splat(T v) noexcept {
-  if constexpr (std::is_arithmetic_v<L>) {
-    return static_cast<L>(v);
-  } else {
-    return L{static_cast<double>(v), static_cast<double>(v)};
-  }
-}
-
 /// The recurrences of the expansion (file comment) on the lane type L with the pair type P:
 /// L = Scalar, P = TaylorPair<Scalar>::type for one series (TaylorSeries), or, in double
 /// with SSE2, L = V2d and P = PlainPair<V2d> for two series of two subjects at once, one in
