@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,7 +38,20 @@ int main(int argc, char** argv) {
   }
   for (const fs::path& f : files) {
     std::ifstream in(f, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in) {
+      std::fprintf(stderr, "exoleg_fuzz_replay: cannot open %s\n", f.string().c_str());
+      return 2;
+    }
+    // Read through rdbuf(): GCC 12 at -O3 flags the istreambuf_iterator constructor of a string
+    // with -Wnull-dereference inside libstdc++ (a false positive that broke the release preset).
+    // An empty file leaves `content` empty (and its failbit set, which is not an error here).
+    std::ostringstream content;
+    content << in.rdbuf();
+    if (in.bad()) {
+      std::fprintf(stderr, "exoleg_fuzz_replay: cannot read %s\n", f.string().c_str());
+      return 2;
+    }
+    const std::string bytes = content.str();
     h(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   }
   std::printf("%s: %zu inputs, every contract held\n", argv[1], files.size());
