@@ -104,6 +104,11 @@ template <class Scalar>
 void bm_sincos(benchmark::State& st) {
   run_trig<Scalar>(st, [](Scalar x, Scalar& a, Scalar& b) { exoleg::sincos(x, a, b); });
 }
+// exoleg's own float kernel (what sincos(float) is on the firmware and off glibc x86-64; on
+// glibc x86-64 exoleg::sincos(float) is glibc's sincosf, kSincosFloatLibm).
+void bm_sincos_own(benchmark::State& st) {
+  run_trig<float>(st, [](float x, float& a, float& b) { exoleg::detail::sincos_own(x, a, b); });
+}
 template <class Scalar>
 void bm_libm_sincos(benchmark::State& st) {
   run_trig<Scalar>(st, [](Scalar x, Scalar& a, Scalar& b) {
@@ -288,6 +293,7 @@ void register_core_benchmarks() {
   benchmark::RegisterBenchmark("exoleg/rk4_step_leg_model/double", bm_rk4_step_leg_model<double>);
   benchmark::RegisterBenchmark("exoleg/sincos/double", bm_sincos<double>);
   benchmark::RegisterBenchmark("exoleg/sincos/float", bm_sincos<float>);
+  benchmark::RegisterBenchmark("exoleg/sincos_own/float", bm_sincos_own);
   benchmark::RegisterBenchmark("exoleg/sincos2/double", bm_sincos2);
   benchmark::RegisterBenchmark("libm/sincos/double", bm_libm_sincos<double>);
   benchmark::RegisterBenchmark("libm/sincos/float", bm_libm_sincos<float>);

@@ -4,8 +4,10 @@
 // finer than double; glibc reduces by Payne-Hanek and evaluates to < 1 ulp of long double, so
 // the reference is within 2^-11 = 0.0005 ulp of double of the exact value, and the measured
 // error is exact to that margin). For float, double sin/cos (< 1 ulp of double = 2^-29 ulp of
-// float). The bound asserted is exoleg::kSincosMaxUlp (2 ulp); the largest error seen is
-// printed (`-s`) and stated in core/sincos.hpp.
+// float). Float runs twice: exoleg::sincos as the library calls it (glibc's sincosf on x86-64
+// with glibc) and exoleg's own kernel (detail::sincos_own, the firmware's). The bound asserted
+// is exoleg::kSincosMaxUlp (2 ulp); the largest error seen is printed (`-s`) and stated in
+// core/sincos.hpp.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "exoleg/core/sincos.hpp"
 
@@ -51,9 +54,16 @@ void check(double x, Worst& w) {
   }
 }
 
-void check(float x, Worst& w) {
+/// A float sin/cos under test: exoleg::sincos (what the library calls: glibc's sincosf on
+/// x86-64 with glibc, exoleg's kernel elsewhere) or exoleg's own kernel, detail::sincos_own
+/// (the firmware's; tested on every host, whichever sincos(float) is).
+using FloatSincos = void (*)(float, float&, float&);
+void library_float(float x, float& s, float& c) { exoleg::sincos(x, s, c); }
+void own_float(float x, float& s, float& c) { exoleg::detail::sincos_own(x, s, c); }
+
+void check(float x, Worst& w, FloatSincos f = library_float) {
   float s, c;
-  exoleg::sincos(x, s, c);
+  f(x, s, c);
   const double xd = static_cast<double>(x);
   const double e = std::max(float_ulp_error(s, std::sin(xd)), float_ulp_error(c, std::cos(xd)));
   ++w.n;
@@ -86,13 +96,13 @@ void report(const char* what, const Worst& w) {
 
 /// The representable numbers nearest to k pi/2 for k = 1..kmax (and the negatives): where the
 /// reduction cancels most.
-template <class T>
-void near_multiples(long kmax, Worst& w) {
+template <class T, class... F>
+void near_multiples(long kmax, Worst& w, F... f) {
   for (long k = 1; k <= kmax; ++k) {
     const T x = static_cast<T>(static_cast<long double>(k) * kHalfPiL);
     for (T y : {x, std::nextafter(x, T(0)), std::nextafter(x, T(1e30))}) {
-      check(y, w);
-      check(T(-y), w);
+      check(y, w, f...);
+      check(T(-y), w, f...);
     }
   }
 }
@@ -153,33 +163,43 @@ TEST_CASE("sincos double: large arguments up to 1e6 rad and the closest multiple
   report("double large/near k pi/2/tiny", w);
 }
 
+// Each float case runs twice: through exoleg::sincos and through exoleg's own kernel.
+constexpr struct {
+  const char* name;
+  FloatSincos f;
+} kFloatPaths[] = {{"float", library_float}, {"float own kernel", own_float}};
+
 TEST_CASE("sincos float: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos]") {
-  std::mt19937 rng(13u);
-  std::uniform_real_distribution<float> u(-4.0f * 3.14159265f, 4.0f * 3.14159265f);
-  Worst w;
-  for (int i = 0; i < 10000000; ++i) check(u(rng), w);
-  report("float [-4pi, 4pi]", w);
+  for (const auto& path : kFloatPaths) {
+    std::mt19937 rng(13u);
+    std::uniform_real_distribution<float> u(-4.0f * 3.14159265f, 4.0f * 3.14159265f);
+    Worst w;
+    for (int i = 0; i < 10000000; ++i) check(u(rng), w, path.f);
+    report((std::string(path.name) + " [-4pi, 4pi]").c_str(), w);
+  }
 }
 
 TEST_CASE("sincos float: large arguments up to 1e6 rad and the closest multiples of pi/2",
           "[sincos]") {
-  std::mt19937 rng(14u);
-  std::uniform_real_distribution<float> u(-1e6f, 1e6f);
-  std::uniform_real_distribution<float> mid(-300.0f, 300.0f);
-  Worst w;
-  for (int i = 0; i < 1000000; ++i) check(u(rng), w);
-  for (int i = 0; i < 1000000; ++i) check(mid(rng), w);  // both sides of the float path's end
-  near_multiples<float>(667544, w);
-  for (float x : {256.0f, std::nextafter(256.0f, 0.0f), std::nextafter(256.0f, 1e3f), 1e7f, 1e30f,
-                  std::numeric_limits<float>::max()}) {
-    check(x, w);
-    check(-x, w);
+  for (const auto& path : kFloatPaths) {
+    std::mt19937 rng(14u);
+    std::uniform_real_distribution<float> u(-1e6f, 1e6f);
+    std::uniform_real_distribution<float> mid(-300.0f, 300.0f);
+    Worst w;
+    for (int i = 0; i < 1000000; ++i) check(u(rng), w, path.f);
+    for (int i = 0; i < 1000000; ++i) check(mid(rng), w, path.f);  // both sides of 256 rad
+    near_multiples<float>(667544, w, path.f);
+    for (float x : {256.0f, std::nextafter(256.0f, 0.0f), std::nextafter(256.0f, 1e3f), 1e7f,
+                    1e30f, std::numeric_limits<float>::max()}) {
+      check(x, w, path.f);
+      check(-x, w, path.f);
+    }
+    for (float x = 0x1p-20f; x < 1.0f; x *= 1.001f) {
+      check(x, w, path.f);
+      check(-x, w, path.f);
+    }
+    report((std::string(path.name) + " large/near k pi/2/tiny").c_str(), w);
   }
-  for (float x = 0x1p-20f; x < 1.0f; x *= 1.001f) {
-    check(x, w);
-    check(-x, w);
-  }
-  report("float large/near k pi/2/tiny", w);
 }
 
 TEST_CASE("sincos float, fused multiply-add kernel (the Cortex-M4F's): within 2 ulp", "[sincos]") {
@@ -204,36 +224,50 @@ TEST_CASE("sincos float, fused multiply-add kernel (the Cortex-M4F's): within 2 
   report("float fma kernel", w);
 }
 
-TEMPLATE_TEST_CASE("sincos: exact special values", "[sincos]", float, double) {
-  using T = TestType;
+namespace {
+/// sin(+-0) = +-0, cos(+-0) = 1, NaN for infinities and NaN, sin x = x for the tiniest, and
+/// never outside [-1, 1], for a sincos of T.
+template <class T, class F>
+void check_special_values(F sincos_fn) {
   const T inf = std::numeric_limits<T>::infinity();
   const T nan = std::numeric_limits<T>::quiet_NaN();
   T s, c;
-  exoleg::sincos(T(0), s, c);
+  sincos_fn(T(0), s, c);
   CHECK(s == T(0));
   CHECK(!std::signbit(s));
   CHECK(c == T(1));
-  exoleg::sincos(T(-0.0), s, c);
+  sincos_fn(T(-0.0), s, c);
   CHECK(s == T(0));
   CHECK(std::signbit(s));  // sin(-0) = -0
   CHECK(c == T(1));
   for (T x : {inf, -inf, nan, -nan}) {
-    exoleg::sincos(x, s, c);
+    sincos_fn(x, s, c);
     CHECK(std::isnan(s));
     CHECK(std::isnan(c));
   }
   const T tiny = std::numeric_limits<T>::denorm_min();
-  exoleg::sincos(tiny, s, c);
+  sincos_fn(tiny, s, c);
   CHECK(s == tiny);
   CHECK(c == T(1));
-  exoleg::sincos(-std::numeric_limits<T>::min(), s, c);
+  sincos_fn(-std::numeric_limits<T>::min(), s, c);
   CHECK(s == -std::numeric_limits<T>::min());
   // Never outside [-1, 1], also where the polynomials meet (near odd multiples of pi/4).
   std::mt19937 rng(15u);
   std::uniform_real_distribution<double> u(-1e4, 1e4);
   for (int i = 0; i < 200000; ++i) {
-    exoleg::sincos(static_cast<T>(u(rng)), s, c);
+    sincos_fn(static_cast<T>(u(rng)), s, c);
     REQUIRE(std::fabs(s) <= T(1));
     REQUIRE(std::fabs(c) <= T(1));
   }
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("sincos: exact special values", "[sincos]", float, double) {
+  check_special_values<TestType>([](TestType x, TestType& s, TestType& c) {
+    exoleg::sincos(x, s, c);
+  });
+}
+
+TEST_CASE("sincos float, exoleg's own kernel: exact special values", "[sincos]") {
+  check_special_values<float>(own_float);
 }

@@ -11,8 +11,11 @@
 //   double: 0.95 ulp over 10^7 random arguments in [-4 pi, 4 pi]; 1.06 ulp over 10^6 random
 //           arguments in [-1e6, 1e6] rad, the three doubles nearest to every k pi/2 up to 2^20
 //           rad, tiny arguments of every binade from 2^-30 and arguments beyond 2^20;
-//   float:  0.86 ulp over 10^7 in [-4 pi, 4 pi]; 0.82 ulp over 10^6 in [-1e6, 1e6], 10^6 in
-//           [-300, 300], the floats nearest to every k pi/2 up to 1e6 rad and tiny ones;
+//   float, exoleg's own kernel (detail::sincos_own): 0.86 ulp over 10^7 in [-4 pi, 4 pi];
+//           0.82 ulp over 10^6 in [-1e6, 1e6], 10^6 in [-300, 300], the floats nearest to
+//           every k pi/2 up to 1e6 rad and tiny ones;
+//   float on x86-64 with glibc, where sincos(float) is glibc's sincosf (kSincosFloatLibm): 0.56
+//           ulp over the same arguments;
 //   float with fused multiply-adds (the Cortex-M4F's kernel, tested on the host through the C
 //           library's exact fmaf): 0.90 ulp over 5 10^6 arguments up to 256 rad and the 64
 //           floats on each side of every k pi/2 there.
@@ -64,7 +67,12 @@
 // desktop, built for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what
 // glibc's sincos takes with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles
 // for about the price of one; on the firmware it replaces newlib's cosf/sinf
-// (firmware/REPORT.md). sincos2 reads its constants through an opaque pointer
+// (firmware/REPORT.md). In float, exoleg's own kernel is built for the Cortex-M4F's
+// single-precision FPU; on the x86-64 desktop glibc's sincosf (double arithmetic inside, its
+// FMA variant picked at run time) is faster (5.4 against 9.8 ns a call, and forward_dynamics
+// in float 19.5 against 28.6 ns: medians of 6 alternating runs on an AMD EPYC, 2026-12-22)
+// and more accurate, so sincos(float) is glibc's there (kSincosFloatLibm): the faster of the
+// two within the bound. sincos2 reads its constants through an opaque pointer
 // (detail::opaque): GCC 12 otherwise rebuilt each from an 8-byte scalar with two instructions
 // and spilled registers to the stack; forward_dynamics went from 53.3 to 47.8 ns (medians of 60
 // alternating runs, 2026-12-18), the same bits.
@@ -372,9 +380,11 @@ EXOLEG_SINCOS_COLD inline void sincos_special(float x, float& s, float& c) noexc
 }
 }  // namespace detail
 
-/// sin x and cos x [1] of one angle x [rad] in float, within 2 ulp (see the file comment).
-/// Pure float arithmetic for |x| <= kSincosReduceMaxF (the firmware's path).
-EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
+namespace detail {
+/// exoleg's own float sin x and cos x [1] of x [rad], within 2 ulp: pure float arithmetic for
+/// |x| <= kSincosReduceMaxF (the firmware's path), the cold cases above. What sincos(float)
+/// is wherever kSincosFloatLibm is false; tested on every host (tests/trig).
+EXOLEG_SINCOS_INLINE void sincos_own(float x, float& s, float& c) noexcept {
   // 2^-13 <= |x| <= 256 as one unsigned comparison of the representation (NaN and infinity
   // fall outside): |x|'s bits minus those of 2^-13, against the span up to 256.
   std::uint32_t u;
@@ -382,13 +392,37 @@ EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
   constexpr std::uint32_t kLowBits = 0x39000000u;   // 2^-13
   constexpr std::uint32_t kHighBits = 0x43800000u;  // 256 = kSincosReduceMaxF
   if ((u & 0x7fffffffu) - kLowBits > kHighBits - kLowBits) {
-    detail::sincos_special(x, s, c);
+    sincos_special(x, s, c);
     return;
   }
 #if defined(__ARM_FEATURE_FMA) || defined(__FP_FAST_FMAF)
-  detail::sincos_fma_kernel(x, s, c);  // fused multiply-adds in hardware (Cortex-M4F: VFMA)
+  sincos_fma_kernel(x, s, c);  // fused multiply-adds in hardware (Cortex-M4F: VFMA)
 #else
-  detail::sincos_plain_kernel(x, s, c);
+  sincos_plain_kernel(x, s, c);
+#endif
+}
+}  // namespace detail
+
+#if defined(__x86_64__) && defined(__GLIBC__)
+#define EXOLEG_SINCOS_FLOAT_LIBM 1
+#else
+#define EXOLEG_SINCOS_FLOAT_LIBM 0
+#endif
+/// Whether sincos(float) is the C library's sincosf: on x86-64 with glibc, whose float sincosf
+/// (double arithmetic inside, its FMA variant picked at run time; < 1 ulp, the tests measure
+/// it) is faster than exoleg's own float kernel compiled for baseline x86-64 (bench/RESULTS.md,
+/// `exoleg/sincos_own/float` against `exoleg/sincos/float`). Everywhere else (the firmware,
+/// other C libraries) it is detail::sincos_own.
+inline constexpr bool kSincosFloatLibm = EXOLEG_SINCOS_FLOAT_LIBM != 0;
+
+/// sin x and cos x [1] of one angle x [rad] in float, within 2 ulp (see the file comment):
+/// glibc's sincosf on x86-64 (kSincosFloatLibm), detail::sincos_own elsewhere (pure float
+/// arithmetic for |x| <= kSincosReduceMaxF: the firmware's path).
+EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
+#if EXOLEG_SINCOS_FLOAT_LIBM
+  ::sincosf(x, &s, &c);
+#else
+  detail::sincos_own(x, s, c);
 #endif
 }
 
