@@ -69,10 +69,10 @@
 // for about the price of one; on the firmware it replaces newlib's cosf/sinf
 // (firmware/REPORT.md). In float, exoleg's own kernel is built for the Cortex-M4F's
 // single-precision FPU; on the x86-64 desktop glibc's sincosf (double arithmetic inside, its
-// FMA variant picked at run time) is faster (5.4 against 9.8 ns a call, and forward_dynamics
-// in float 19.5 against 28.6 ns: medians of 6 alternating runs on an AMD EPYC, 2026-12-22)
-// and more accurate, so sincos(float) is glibc's there (kSincosFloatLibm): the faster of the
-// two within the bound. sincos2 reads its constants through an opaque pointer
+// FMA variant picked at run time) is faster (5.5 against 10.4 ns a call, and forward_dynamics
+// in float 19.6 against 29.4 ns: the median of 6 alternating rounds' medians on an AMD EPYC,
+// 2026-12-22) and more accurate, so sincos(float) is glibc's there (kSincosFloatLibm): the
+// faster of the two within the bound. sincos2 reads its constants through an opaque pointer
 // (detail::opaque): GCC 12 otherwise rebuilt each from an 8-byte scalar with two instructions
 // and spilled registers to the stack; forward_dynamics went from 53.3 to 47.8 ns (medians of 60
 // alternating runs, 2026-12-18), the same bits.
