@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "common/cli.hpp"
 #include "harness.hpp"
+#include "io/bounded_read.hpp"
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -37,21 +37,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const fs::path& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    if (!in) {
-      std::fprintf(stderr, "exoleg_fuzz_replay: cannot open %s\n", f.string().c_str());
+    // The tool's one way to read a file (src/io/bounded_read.hpp): a clear error, exit 2.
+    std::string bytes;
+    try {
+      bytes = exoleg::cli::read_text_file(f.string(), "exoleg_fuzz_replay");
+    } catch (const exoleg::cli::UsageError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
       return 2;
     }
-    // Read through rdbuf(): GCC 12 at -O3 flags the istreambuf_iterator constructor of a string
-    // with -Wnull-dereference inside libstdc++ (a false positive that broke the release preset).
-    // An empty file leaves `content` empty (and its failbit set, which is not an error here).
-    std::ostringstream content;
-    content << in.rdbuf();
-    if (in.bad()) {
-      std::fprintf(stderr, "exoleg_fuzz_replay: cannot read %s\n", f.string().c_str());
-      return 2;
-    }
-    const std::string bytes = content.str();
     h(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   }
   std::printf("%s: %zu inputs, every contract held\n", argv[1], files.size());

@@ -55,29 +55,18 @@ void check(double x, Worst& w) {
 }
 
 /// A float sin/cos under test: exoleg::sincos (what the library calls: glibc's sincosf on
-/// x86-64 with glibc, exoleg's kernel elsewhere) or exoleg's own kernel, detail::sincos_own
-/// (the firmware's; tested on every host, whichever sincos(float) is).
+/// x86-64 with glibc, exoleg's kernel elsewhere), exoleg's own kernel, detail::sincos_own
+/// (tested on every host, whichever sincos(float) is), or its fused multiply-add kernel.
 using FloatSincos = void (*)(float, float&, float&);
 void library_float(float x, float& s, float& c) { exoleg::sincos(x, s, c); }
 void own_float(float x, float& s, float& c) { exoleg::detail::sincos_own(x, s, c); }
+/// The firmware's float kernel (fused multiply-adds; on this host through the C library's exact
+/// software fmaf), for |x| <= kSincosReduceMaxF.
+void fma_float(float x, float& s, float& c) { exoleg::detail::sincos_fma_kernel(x, s, c); }
 
 void check(float x, Worst& w, FloatSincos f = library_float) {
   float s, c;
   f(x, s, c);
-  const double xd = static_cast<double>(x);
-  const double e = std::max(float_ulp_error(s, std::sin(xd)), float_ulp_error(c, std::cos(xd)));
-  ++w.n;
-  if (!(e <= w.ulp)) {
-    w.ulp = e;
-    w.x = static_cast<double>(x);
-  }
-}
-
-/// The firmware's float kernel (fused multiply-adds; on this host through the C library's exact
-/// software fmaf), for |x| <= kSincosReduceMaxF.
-void check_fma(float x, Worst& w) {
-  float s, c;
-  exoleg::detail::sincos_fma_kernel(x, s, c);
   const double xd = static_cast<double>(x);
   const double e = std::max(float_ulp_error(s, std::sin(xd)), float_ulp_error(c, std::cos(xd)));
   ++w.n;
@@ -207,19 +196,19 @@ TEST_CASE("sincos float, fused multiply-add kernel (the Cortex-M4F's): within 2 
   std::uniform_real_distribution<float> u(-4.0f * 3.14159265f, 4.0f * 3.14159265f);
   std::uniform_real_distribution<float> wide(-exoleg::kSincosReduceMaxF, exoleg::kSincosReduceMaxF);
   Worst w;
-  for (int i = 0; i < 4000000; ++i) check_fma(u(rng), w);
-  for (int i = 0; i < 1000000; ++i) check_fma(wide(rng), w);
+  for (int i = 0; i < 4000000; ++i) check(u(rng), w, fma_float);
+  for (int i = 0; i < 1000000; ++i) check(wide(rng), w, fma_float);
   for (long k = 1; k <= 163; ++k) {  // every k pi/2 inside the kernel's range, both neighbours
     float x = static_cast<float>(static_cast<long double>(k) * kHalfPiL);
     for (int j = 0; j < 64; ++j) x = std::nextafter(x, 0.0f);
     for (int j = 0; j < 129; ++j, x = std::nextafter(x, 1e30f)) {
-      check_fma(x, w);
-      check_fma(-x, w);
+      check(x, w, fma_float);
+      check(-x, w, fma_float);
     }
   }
   for (float x = 0x1p-13f; x < 1.0f; x *= 1.001f) {
-    check_fma(x, w);
-    check_fma(-x, w);
+    check(x, w, fma_float);
+    check(-x, w, fma_float);
   }
   report("float fma kernel", w);
 }
