@@ -23,7 +23,7 @@ target_link_libraries(exoleg_cli_lib PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann
                       PRIVATE exoleg::warnings)
 # The analysis/CARE instantiations compiled once (cmake/instances.cmake), declared through the
 # precompiled header (common/pch.hpp), which must be the first file a source sees.
-exoleg_use_instances(exoleg_cli_lib NO_FORCE_INCLUDE)
+exoleg_use_instances(exoleg_cli_lib NO_FORCE_INCLUDE DOUBLE_ONLY)
 target_precompile_headers(exoleg_cli_lib PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common/pch.hpp")
 if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_cli_lib PUBLIC exoleg::cvode)
