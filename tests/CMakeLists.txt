@@ -7,17 +7,47 @@ include(Catch)
 #   cli/                                     the built `exoleg` tool, end to end
 #   noalloc/                                 the no-allocation proofs (replaced operator new)
 #   noexceptions/  firmware/  package/       the firmware's flags, its host tests, consumers
+# Tests tagged [slow] in Catch2 (the soaks, the one-hour sessions, the 10^7-argument accuracy
+# scans, the longest simulations) get the ctest label `slow`: the quick suite of scripts/test
+# (test preset test) leaves them out; scripts/test --sanitize (CI) runs them.
+# exoleg_discover_tests(target prefix [ALL_SLOW]): ALL_SLOW for a program of slow tests alone
+# (Catch2 warns about a test list that a spec leaves empty).
+function(exoleg_discover_tests target prefix)
+  get_target_property(sources ${target} SOURCES)
+  set(has_slow OFF)
+  foreach(source ${sources})
+    get_filename_component(source "${source}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    file(STRINGS "${source}" tagged REGEX "\\[slow\\]")
+    if(tagged)
+      set(has_slow ON)
+    endif()
+  endforeach()
+  if(NOT "ALL_SLOW" IN_LIST ARGN)
+    catch_discover_tests(${target} TEST_SPEC "~[slow]" TEST_PREFIX "${prefix}")
+  endif()
+  if(has_slow)
+    catch_discover_tests(${target} TEST_SPEC "[slow]" TEST_PREFIX "${prefix}"
+                         PROPERTIES LABELS slow)
+  endif()
+endfunction()
+
 function(exoleg_add_test_group group)
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${group}/test_*.cpp")
   set(target "exoleg_${group}_tests")
-  add_executable(${target} ${sources} ${ARGN})
+  set(extra ${ARGN})
+  list(REMOVE_ITEM extra ALL_SLOW)
+  add_executable(${target} ${sources} ${extra})
   target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${target} PRIVATE exoleg::exoleg exoleg::warnings Catch2::Catch2WithMain)
   if(TARGET exoleg::cvode)
     target_link_libraries(${target} PRIVATE exoleg::cvode)
     target_compile_definitions(${target} PRIVATE EXOLEG_TEST_WITH_CVODE=1)
   endif()
-  catch_discover_tests(${target} TEST_PREFIX "${group}: ")
+  if("ALL_SLOW" IN_LIST ARGN)
+    exoleg_discover_tests(${target} "${group}: " ALL_SLOW)
+  else()
+    exoleg_discover_tests(${target} "${group}: ")
+  endif()
   set(EXOLEG_LAST_TEST_TARGET ${target} PARENT_SCOPE)
 endfunction()
 
@@ -68,22 +98,26 @@ target_compile_options(exoleg_ident_tests PRIVATE -O1)
 # header, with the project's warnings. A header that leans on what another header included
 # before it fails the build (sincos.hpp once included <emmintrin.h> inside namespace exoleg:
 # it compiled only where Eigen came first, as in the precompiled header).
-file(GLOB_RECURSE exoleg_public_headers CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
-     "${PROJECT_SOURCE_DIR}/include/exoleg/*.hpp")
-set(exoleg_header_check_sources "")
-foreach(header ${exoleg_public_headers})
-  if(header STREQUAL "exoleg/sim/cvode.hpp" AND NOT TARGET exoleg::cvode)
-    continue()  # needs SUNDIALS
+# The sanitizer build (preset dev) compiles them; the quick test build (preset test) does not.
+option(EXOLEG_HEADER_CHECK "Compile every public header alone (exoleg_header_check)" ON)
+if(EXOLEG_HEADER_CHECK)
+  file(GLOB_RECURSE exoleg_public_headers CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
+       "${PROJECT_SOURCE_DIR}/include/exoleg/*.hpp")
+  set(exoleg_header_check_sources "")
+  foreach(header ${exoleg_public_headers})
+    if(header STREQUAL "exoleg/sim/cvode.hpp" AND NOT TARGET exoleg::cvode)
+      continue()  # needs SUNDIALS
+    endif()
+    string(MAKE_C_IDENTIFIER "${header}" id)
+    set(source "${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp")
+    file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
+    list(APPEND exoleg_header_check_sources "${source}")
+  endforeach()
+  add_library(exoleg_header_check OBJECT ${exoleg_header_check_sources})
+  target_link_libraries(exoleg_header_check PRIVATE exoleg::exoleg exoleg::warnings)
+  if(TARGET exoleg::cvode)
+    target_link_libraries(exoleg_header_check PRIVATE exoleg::cvode)
   endif()
-  string(MAKE_C_IDENTIFIER "${header}" id)
-  set(source "${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp")
-  file(CONFIGURE OUTPUT "${source}" CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
-  list(APPEND exoleg_header_check_sources "${source}")
-endforeach()
-add_library(exoleg_header_check OBJECT ${exoleg_header_check_sources})
-target_link_libraries(exoleg_header_check PRIVATE exoleg::exoleg exoleg::warnings)
-if(TARGET exoleg::cvode)
-  target_link_libraries(exoleg_header_check PRIVATE exoleg::cvode)
 endif()
 
 # The no-allocation proofs: one program, with the counting operator new linked in once.
@@ -96,7 +130,7 @@ exoleg_test_speedups(exoleg_noalloc_tests)
 # Not instrumented by the dev preset's sanitizers: under ASan + UBSan the five hours took 9 min
 # of CI's 2 cores (85 s each, 12 times the plain build); the same loops' code is checked by the
 # sanitizers in the control, noalloc and firmware groups' shorter sessions.
-exoleg_add_test_group(longrun support/counting_allocator.cpp)
+exoleg_add_test_group(longrun support/counting_allocator.cpp ALL_SLOW)
 exoleg_use_instances(exoleg_longrun_tests)
 target_compile_options(exoleg_longrun_tests PRIVATE -O2 -fno-sanitize=all)
 
@@ -126,7 +160,7 @@ if(TARGET exoleg_cli)
            COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_animate.py"
                    "$<TARGET_FILE:exoleg_cli>" "${CMAKE_CURRENT_BINARY_DIR}/animate")
   set_tests_properties("cli: animate writes a GIF of one frame every 1/fps s, rejects bad input"
-                       PROPERTIES TIMEOUT 300)
+                       PROPERTIES TIMEOUT 300 LABELS slow)
 endif()
 
 add_subdirectory(noexceptions)

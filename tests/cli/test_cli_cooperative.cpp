@@ -65,7 +65,7 @@ TEST_CASE(
 }
 
 TEST_CASE("exoleg control: the cooperative targets end to end (--json measures)",
-          "[cli][control][cooperative]") {
+          "[cli][control][cooperative][slow]") {
   const std::vector<std::string> knee = {"--reference", "minjerk:ankle-to=0", "--t-end", "5"};
   auto with = [](std::vector<std::string> a, const std::vector<std::string>& more) {
     a.insert(a.end(), more.begin(), more.end());
@@ -94,7 +94,7 @@ TEST_CASE("exoleg control: the cooperative targets end to end (--json measures)"
 }
 
 TEST_CASE("exoleg control: assist-as-needed reports each repetition",
-          "[cli][control][cooperative]") {
+          "[cli][control][cooperative][slow]") {
   std::vector<std::string> args = base("assist-as-needed");
   for (const char* a : {"--reference", "sine:period=2", "--t-end", "20", "--patient",
                         "effort=0.8,fatigue=0.3@12"}) {

@@ -394,7 +394,7 @@ pid_t spawn_cli(const std::vector<std::string>& args) {
 TEST_CASE(
     "exoleg control/simulate --output: interrupted at any moment, the file is whole or "
     "absent, never partial, and no temporary file is left",
-    "[cli][files]") {
+    "[cli][files][slow]") {
   const ScratchDir dir("exoleg_interrupt_cli");
   const std::string path = dir / "session.csv";
   // Runs of a fraction of a second in Debug: the early signals land in the computation or the

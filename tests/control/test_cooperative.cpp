@@ -307,7 +307,7 @@ TEMPLATE_TEST_CASE(
 TEMPLATE_TEST_CASE(
     "assist-as-needed: support fades over 20 repetitions at effort 0.8 with the "
     "error bounded, and returns within 5 repetitions when effort drops to 0.3",
-    "[cooperative]", float, double) {
+    "[cooperative][slow]", float, double) {
   using S = TestType;
   const Legs<S> l = legs<S>();
   const double period = 2;

@@ -12,7 +12,7 @@ target_link_libraries(exoleg_firmware_tests PRIVATE exoleg::exoleg exoleg::warni
                                                     Catch2::Catch2WithMain)
 # The 10^7-tick robustness test needs an optimized build to run in seconds, also in Debug.
 target_compile_options(exoleg_firmware_tests PRIVATE -O2)
-catch_discover_tests(exoleg_firmware_tests TEST_PREFIX "firmware: ")
+exoleg_discover_tests(exoleg_firmware_tests "firmware: ")
 
 # The SIL session computed on the host in double by the library (scripts/ci/fw.sh compares
 # the firmware's trace with it).

@@ -195,14 +195,14 @@ void soak(bool identify) {
 TEST_CASE(
     "10^7 ticks (10^6 sanitized) of random, extreme, NaN and infinite readings: torque always "
     "finite and limited, every fault latched in the tick that shows it",
-    "[firmware][loop]") {
+    "[firmware][loop][slow]") {
   soak(false);
 }
 
 TEST_CASE(
     "10^7 ticks (10^6 sanitized) of random, extreme, NaN and infinite readings with the on-line "
     "identification and the fast trigonometry: the same, and the parameter estimate stays finite",
-    "[firmware][loop][ident]") {
+    "[firmware][loop][ident][slow]") {
   soak(true);
 }
 

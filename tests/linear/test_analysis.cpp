@@ -216,7 +216,7 @@ TEMPLATE_TEST_CASE("Rank tolerance: max(rows, cols) eps sigma_max", "[analysis]"
   CHECK(numerical_rank(M, S(0.01)).rank == 2);
 }
 
-TEMPLATE_TEST_CASE("Gramians solve the Lyapunov equation and equal the time integral", "[analysis]",
+TEMPLATE_TEST_CASE("Gramians solve the Lyapunov equation and equal the time integral", "[analysis][slow]",
                    float, double) {
   // Wc = int_0^T e^(At) B B' e^(A't) dt is the solution at T of W' = A W + W A' + B B',
   // W(0) = 0; integrated here by RK4 until e^(AT) is negligible, independently of the

@@ -119,7 +119,8 @@ TEST_CASE("Frictionless leg: no equilibrium is asymptotically stable", "[equilib
   CHECK(eq.branch[0].eigenvalues.real().cwiseAbs().maxCoeff() < 1e-9);
 }
 
-TEST_CASE("Long damped simulations settle at the stable equilibrium", "[equilibria][simulation]") {
+TEST_CASE("Long damped simulations settle at the stable equilibrium",
+          "[equilibria][simulation][slow]") {
   // From the hanging rest with a constant torque, RK4 for 120 s: the leg must end at rest on
   // try_stable_equilibrium, independently computed from G(q) = tau.
   const LegModeld m = test::paper_model<double>();

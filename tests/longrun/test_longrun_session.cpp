@@ -145,7 +145,7 @@ LegModeld patient_leg() {
 }  // namespace
 
 TEST_CASE("One hour at 1 kHz with a patient: transparent, impedance, assist-as-needed",
-          "[longrun]") {
+          "[longrun][slow]") {
   const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
   const LegModeld pl = patient_leg();
   one_hour_with_patient("transparent", Transparent<double>(leg, pl), pl, 1.0, 1.0);
@@ -160,23 +160,23 @@ TEST_CASE("One hour at 1 kHz with a patient: transparent, impedance, assist-as-n
                         1.5);
 }
 
-TEST_CASE("One hour at 1 kHz: gravity compensation", "[longrun]") {
+TEST_CASE("One hour at 1 kHz: gravity compensation", "[longrun][slow]") {
   SafetyLimits<double> s;
   s.check_tracking = false;  // it does not track (as `exoleg control --controller gravity`)
   one_hour("gravity", GravityCompensation<double>(make_leg_model(Subject<double>{1.75, 70.0})), s);
 }
 
-TEST_CASE("One hour at 1 kHz: PD + gravity", "[longrun]") {
+TEST_CASE("One hour at 1 kHz: PD + gravity", "[longrun][slow]") {
   one_hour("pd-gravity", PdGravity<double>(make_leg_model(Subject<double>{1.75, 70.0})),
            SafetyLimits<double>{});
 }
 
-TEST_CASE("One hour at 1 kHz: computed torque", "[longrun]") {
+TEST_CASE("One hour at 1 kHz: computed torque", "[longrun][slow]") {
   one_hour("computed-torque", ComputedTorque<double>(make_leg_model(Subject<double>{1.75, 70.0})),
            SafetyLimits<double>{});
 }
 
-TEST_CASE("One hour at 1 kHz: LQR", "[longrun]") {
+TEST_CASE("One hour at 1 kHz: LQR", "[longrun][slow]") {
   const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
   const Eigen::Vector2d q0 = from_clinical(ClinicalAngles<double>{deg_to_rad(75.0), 0.0});
   const Result<LqrDesign<double>> d = design_lqr(leg, q0);

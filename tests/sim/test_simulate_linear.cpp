@@ -64,7 +64,7 @@ SimulationProblem<S> away_from(const State<S>& x0, const Vector2<S>& tau) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("RK4 on a linear model follows the matrix exponential", "[simulate][linear]",
+TEMPLATE_TEST_CASE("RK4 on a linear model follows the matrix exponential", "[simulate][linear][slow]",
                    float, double) {
   using S = TestType;
   test::Sampler<S> rng;

@@ -123,7 +123,7 @@ TEST_CASE("The double reduction's fast two-sum gives Knuth's two-sum's bits wher
   }
 }
 
-TEST_CASE("sincos double: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos]") {
+TEST_CASE("sincos double: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos][slow]") {
   std::mt19937_64 rng(11u);
   std::uniform_real_distribution<double> u(-4.0 * 3.141592653589793, 4.0 * 3.141592653589793);
   Worst w;
@@ -132,7 +132,7 @@ TEST_CASE("sincos double: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", 
 }
 
 TEST_CASE("sincos double: large arguments up to 1e6 rad and the closest multiples of pi/2",
-          "[sincos]") {
+          "[sincos][slow]") {
   std::mt19937_64 rng(12u);
   std::uniform_real_distribution<double> u(-1e6, 1e6);
   Worst w;
@@ -158,7 +158,7 @@ constexpr struct {
   FloatSincos f;
 } kFloatPaths[] = {{"float", library_float}, {"float own kernel", own_float}};
 
-TEST_CASE("sincos float: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos]") {
+TEST_CASE("sincos float: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "[sincos][slow]") {
   for (const auto& path : kFloatPaths) {
     std::mt19937 rng(13u);
     std::uniform_real_distribution<float> u(-4.0f * 3.14159265f, 4.0f * 3.14159265f);
@@ -169,7 +169,7 @@ TEST_CASE("sincos float: 10^7 random arguments in [-4 pi, 4 pi] within 2 ulp", "
 }
 
 TEST_CASE("sincos float: large arguments up to 1e6 rad and the closest multiples of pi/2",
-          "[sincos]") {
+          "[sincos][slow]") {
   for (const auto& path : kFloatPaths) {
     std::mt19937 rng(14u);
     std::uniform_real_distribution<float> u(-1e6f, 1e6f);
