@@ -13,7 +13,7 @@ include(cmake/ccache.cmake)
 # Tests, benchmarks and tools only when developing exoleg itself (cmake-init's pattern): a parent
 # project that adds exoleg with add_subdirectory or FetchContent builds none of them.
 option(EXOLEG_DEVELOPER_MODE "Build exoleg's tests, benchmarks and tools" OFF)
-# The dev preset (sanitizers) turns the benchmarks off: they are built and smoke-run in Release.
+# The test and dev presets turn the benchmarks off: the bench preset builds them, in Release.
 option(EXOLEG_BUILD_BENCHMARKS "With EXOLEG_DEVELOPER_MODE: build the benchmarks" ON)
 option(EXOLEG_BUILD_TOOLS "Build the exoleg command-line tool" ${PROJECT_IS_TOP_LEVEL})
 # The CVODE backend is on when SUNDIALS 6.4 is found (a plain `cmake -S . -B build` gets the

@@ -1,8 +1,8 @@
-"""Shared fixtures of the Python tests (scripts/test runs them after ctest).
+"""Shared fixtures of the Python tests (scripts/test-python runs them; CI: scripts/ci/python.sh).
 
-The `exoleg` CLI of the developer build is the reference for "the Python results equal the
-C++ ones": EXOLEG_CLI names it (scripts/test sets it to build/dev/src/exoleg); without it the
-tests look there, and fail if it is missing (a comparison that cannot run is not skipped
+The `exoleg` CLI of the quick test build is the reference for "the Python results equal the
+C++ ones": EXOLEG_CLI names it (scripts/test-python sets it to build/test/src/exoleg); without
+it the tests look there, and fail if it is missing (a comparison that cannot run is not skipped
 silently).
 """
 
@@ -19,7 +19,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def cli_path() -> str:
-    path = os.environ.get("EXOLEG_CLI") or str(ROOT / "build" / "dev" / "src" / "exoleg")
+    path = os.environ.get("EXOLEG_CLI") or str(ROOT / "build" / "test" / "src" / "exoleg")
     if not os.access(path, os.X_OK):
         pytest.fail(f"the exoleg CLI is needed for the comparison: {path} (set EXOLEG_CLI)")
     return path
