@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
-# CI: the benchmark executable builds in Release and runs in smoke mode (short grids, no
-# peers), and the scipy script and the report generator run on its output, so none of them
-# rots. Takes a couple of minutes on 2 cores; the real run is scripts/bench.
+# CI: the benchmark executable of preset bench (what scripts/bench builds: Release, warnings as
+# errors, with its peers Boost.Odeint, Pinocchio and MuJoCo) builds and runs in smoke mode
+# (short grids, each peer checked against exoleg), and the scipy script and the report
+# generator run on its output, so none of them rots. A few minutes on 2 cores; the real run
+# is scripts/bench.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 scripts/setup-deps core sim bench
-build=build/ci-bench
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DEXOLEG_DEVELOPER_MODE=ON \
-  -DEXOLEG_WARNINGS_AS_ERRORS=ON -DEXOLEG_WITH_SUNDIALS=ON -DEXOLEG_BENCH_PEERS=OFF >/dev/null
-cmake --build "$build" --target exoleg_bench -j2
+scripts/bench-peers >/dev/null
+cmake --preset bench >/dev/null
+cmake --build --preset bench --target exoleg_bench -j2
 run="$(mktemp -d)"
 trap 'rm -rf "$run"' EXIT
-exe="$build/bench/exoleg_bench"
+exe=build/bench/bench/exoleg_bench
 "$exe" --write-model "$run/model.json"
 "$exe" --smoke --benchmark_min_time=0.01 --benchmark_repetitions=2 \
   --benchmark_out="$run/gbench.json" --benchmark_out_format=json >/dev/null

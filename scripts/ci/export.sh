@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI: `exoleg export` against the real loaders (docs/export.md). Builds the tool (preset dev;
+# CI: `exoleg export` against the real loaders (docs/export.md). Builds the tool (preset test;
 # a no-op after scripts/test), sets up Pinocchio and MuJoCo from PyPI in the venv of
 # scripts/bench-peers, and runs scripts/ci/export/check_peers.py: for five subjects (the
 # paper's three, a bare child leg, every override) urdfdom's check_urdf, Pinocchio and MuJoCo
@@ -8,11 +8,11 @@
 # dynamics exoleg's, inside the range of motion).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-scripts/setup-deps core sim export
-cmake --preset dev >/dev/null
-cmake --build --preset dev --target exoleg_cli
+scripts/setup-deps core sim test export
+cmake --preset test >/dev/null
+cmake --build --preset test --target exoleg_cli
 venv="$(scripts/bench-peers)"
 work="build/ci-export"
 rm -rf "$work"
 mkdir -p "$work"
-"$venv/bin/python" scripts/ci/export/check_peers.py "$PWD/build/dev/src/exoleg" "$work"
+"$venv/bin/python" scripts/ci/export/check_peers.py "$PWD/build/test/src/exoleg" "$work"

@@ -4,16 +4,16 @@
 # the measured report (scripts/firmware-report).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-scripts/setup-deps fw
+scripts/setup-deps core sim test fw
 
 echo "-- firmware: cross build (preset firmware)"
 cmake --preset firmware >/dev/null
 cmake --build --preset firmware
 
 echo "-- firmware: host reference (double, the library's dynamics and rk4_step)"
-cmake --preset dev >/dev/null
-cmake --build --preset dev --target exoleg_fw_host_reference
-host=build/dev/tests/firmware/exoleg_fw_host_reference
+cmake --preset test >/dev/null
+cmake --build --preset test --target exoleg_fw_host_reference
+host=build/test/tests/firmware/exoleg_fw_host_reference
 images=build/firmware/firmware
 out=build/firmware/sil-output
 mkdir -p "$out"

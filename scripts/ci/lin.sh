@@ -30,9 +30,9 @@ c++ -std=c++17 -fsyntax-only -fno-exceptions -fno-rtti -Wall -Wextra -Wconversio
   -isystem /usr/include/eigen3 "$tmp/fw.cpp"
 
 echo "-- lin: exoleg linearize / equilibria JSON"
-cmake --preset dev >/dev/null
-cmake --build --preset dev --target exoleg_cli >/dev/null
-exe=build/dev/src/exoleg
+cmake --preset test >/dev/null
+cmake --build --preset test --target exoleg_cli >/dev/null
+exe=build/test/src/exoleg
 "$exe" linearize --height 1.9 --mass 90 --json >"$tmp/exact.json"
 "$exe" linearize --height 1.9 --mass 90 --paper-style --paper-m11 1.0839 --json >"$tmp/paper.json"
 "$exe" equilibria --height 1.9 --mass 90 --torque 0,0 --json >"$tmp/eq.json"

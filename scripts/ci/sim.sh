@@ -3,8 +3,9 @@
 #  1. the core package configures, builds (with the tool) and installs with
 #     EXOLEG_WITH_SUNDIALS=OFF, installs no cvode component, and its tool falls back to RK4;
 #  2. a configure that does not name EXOLEG_WITH_SUNDIALS turns it on when SUNDIALS is found,
-#     and says so; the installed package then provides find_package(exoleg COMPONENTS cvode),
-#     and a consumer built against the *installed* exoleg::cvode runs a CVODE simulation.
+#     and says so; a plain `cmake -S . -B build` is Release with the tool and CVODE (the build
+#     of scripts/run); the installed package then provides find_package(exoleg COMPONENTS
+#     cvode), and a consumer built against the *installed* exoleg::cvode runs a CVODE simulation.
 # Runs from the repository root after scripts/setup-deps.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
@@ -13,9 +14,11 @@ rm -rf "$work"
 mkdir -p "$work"
 
 echo "-- sim: core package without SUNDIALS"
-# Unoptimized, without debug information: this stage checks what the build contains, and the
-# tool's second build in CI should cost as little as it can.
+# Unoptimized, without debug information, with clang 14 (half GCC's time on these templates):
+# this stage checks what the build contains, and this build of the tool should cost as little
+# as it can (GCC builds the tool in the bare root's scripts/run, scripts/ci/bare-root.sh).
 cmake -S . -B "$work/nosundials" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g0 \
+  -DCMAKE_CXX_COMPILER=clang++-14 \
   -DEXOLEG_WITH_SUNDIALS=OFF -DEXOLEG_WARNINGS_AS_ERRORS=ON -DCMAKE_INSTALL_PREFIX="$PWD/$work/prefix-core" >/dev/null
 cmake --build "$work/nosundials" -j2
 cmake --install "$work/nosundials" >/dev/null
@@ -46,6 +49,17 @@ grep -q 'exoleg: integrators: rk4, cvode (SUNDIALS 6\.' "$work/withsundials.log"
   { echo "sim: the configure output does not name the cvode backend:" >&2; cat "$work/withsundials.log" >&2; exit 1; }
 grep -q 'exoleg: integrators: rk4; cvode off' <(cmake -S . -B "$work/nosundials" 2>&1) ||
   { echo "sim: the configure output of the core build does not say cvode is off" >&2; exit 1; }
+
+echo "-- sim: a user's plain configure (cmake -S . -B build) is scripts/run's build"
+# No generator, no build type, no option: Release, the tool, CVODE, no tests (prelude.cmake).
+cmake -S . -B "$work/plain" >"$work/plain.log"
+for want in CMAKE_BUILD_TYPE:STRING=Release EXOLEG_WITH_SUNDIALS:BOOL=ON \
+            EXOLEG_BUILD_TOOLS:BOOL=ON EXOLEG_DEVELOPER_MODE:BOOL=OFF; do
+  grep -q "^$want\$" "$work/plain/CMakeCache.txt" ||
+    { echo "sim: a plain configure did not give $want" >&2; exit 1; }
+done
+[ ! -e "$work/plain/tests" ] && [ ! -e "$work/plain/bench" ] ||
+  { echo "sim: a plain configure set up the tests or the benchmarks" >&2; exit 1; }
 
 echo "-- sim: installed exoleg::cvode component"
 cmake --build "$work/withsundials" -j2
