@@ -11,13 +11,12 @@ if(NOT TARGET exoleg_warnings)
   include("${PROJECT_SOURCE_DIR}/cmake/warnings.cmake")
 endif()
 
-# The heavy analysis/CARE templates compiled once, as cmake/instances.cmake does for the tool,
-# but for double only: the package never instantiates them for float, and the float file is
-# one of the two heaviest translation units of the build.
+# The heavy analysis/CARE templates compiled once (cmake/instances.cmake), the double ones
+# alone, as for the tool: the package never instantiates them for float.
+if(NOT COMMAND exoleg_use_instances)
+  include("${PROJECT_SOURCE_DIR}/cmake/instances.cmake")
+endif()
 set(inst "${PROJECT_SOURCE_DIR}/cmake/instances")
-add_library(exoleg_py_instances STATIC "${inst}/instances_double.cpp")
-target_include_directories(exoleg_py_instances PRIVATE "${inst}")
-target_link_libraries(exoleg_py_instances PUBLIC exoleg::exoleg PRIVATE exoleg::warnings)
 
 # The part of the CLI's library (src/) that the package uses: its parsers and error messages,
 # JSON and CSV, the integrator by name, and the subcommands it runs in process. Not the CLI's
@@ -52,7 +51,7 @@ add_library(
 target_include_directories(exoleg_py_cli PUBLIC "${src}")
 target_link_libraries(exoleg_py_cli PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE exoleg::warnings)
-target_link_libraries(exoleg_py_cli PRIVATE exoleg_py_instances)
+target_link_libraries(exoleg_py_cli PRIVATE exoleg_instances_double)
 if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_py_cli PUBLIC exoleg::cvode)
   target_compile_definitions(exoleg_py_cli PUBLIC EXOLEG_CLI_WITH_CVODE=1)

@@ -33,7 +33,7 @@ steps=${BARE_ROOT_STEPS:-run configure}
 run_target=${RUN_TARGET:-600}
 IMAGE=g++,cmake,ninja-build,git,python3,python3-venv,python3-pip,ca-certificates
 
-work=$(mktemp -d /tmp/exoleg-bare-root.XXXXXX)
+work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT  # the clone and the copied-out results only; the root is mmdebstrap's
 git clone -q --no-local . "$work/exoleg"
 git -C "$work/exoleg" checkout -q "$(git rev-parse HEAD)"

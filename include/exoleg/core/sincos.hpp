@@ -61,21 +61,13 @@
 // precision; never -ffast-math, which would fold the two-sums and the rounding trick away);
 // fused multiply-add contraction is harmless (every product in the reduction is exact).
 //
-// Speed (bench/RESULTS.md, `exoleg/sincos/*`, `libm/sincos/*`; with the fast two-sum and the
-// polynomials of r_hi, forward_dynamics took 40.9 ns against 47.7 ns, the best of 8 alternating
-// runs each, 2026-12-17, on a machine whose load spreads single runs by +-20 %): on the x86-64
-// desktop, built for baseline x86-64 (SSE2, no FMA), one exoleg::sincos takes about what
-// glibc's sincos takes with its run-time FMA/AVX2 variant, and sincos2 gives both joint angles
-// for about the price of one; on the firmware it replaces newlib's cosf/sinf
-// (firmware/REPORT.md). In float, exoleg's own kernel is built for the Cortex-M4F's
-// single-precision FPU; on the x86-64 desktop glibc's sincosf (double arithmetic inside, its
-// FMA variant picked at run time) is faster (5.5 against 10.4 ns a call, and forward_dynamics
-// in float 19.6 against 29.4 ns: the median of 6 alternating rounds' medians on an AMD EPYC,
-// 2026-12-22) and more accurate, so sincos(float) is glibc's there (kSincosFloatLibm): the
-// faster of the two within the bound. sincos2 reads its constants through an opaque pointer
-// (detail::opaque): GCC 12 otherwise rebuilt each from an 8-byte scalar with two instructions
-// and spilled registers to the stack; forward_dynamics went from 53.3 to 47.8 ns (medians of 60
-// alternating runs, 2026-12-18), the same bits.
+// Which kernel serves which scalar, and why (the measurements: docs/benchmarks.md, "sincos"):
+// double is exoleg's own kernel everywhere (faster than glibc's sincos on baseline x86-64, and
+// newlib's on the firmware); float is exoleg's own kernel on the Cortex-M4F and wherever the C
+// library is not glibc, and glibc's sincosf on x86-64 with glibc (kSincosFloatLibm), which is
+// faster there and within the same bound. sincos2 reads its lane constants through an opaque
+// pointer (detail::opaque), so that GCC loads them instead of rebuilding each from a scalar;
+// the bits are those of two sincos calls.
 //
 // Generic scalars (Eigen's AutoDiffScalar) use std::sin and std::cos (the template overload).
 #pragma once
