@@ -10,6 +10,7 @@
 #pragma once
 
 #include "exoleg/core/config.hpp"            // IWYU pragma: export
+#include "exoleg/core/error.hpp"             // IWYU pragma: export
 #include "exoleg/core/constants.hpp"         // IWYU pragma: export
 #include "exoleg/core/types.hpp"             // IWYU pragma: export
 #include "exoleg/dynamics/coefficients.hpp"  // IWYU pragma: export

@@ -17,7 +17,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
-#include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/types.hpp"
 
 namespace exoleg::control {

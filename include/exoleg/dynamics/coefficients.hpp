@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/types.hpp"
 #include "exoleg/model/leg_model.hpp"
 

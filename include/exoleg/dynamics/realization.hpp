@@ -26,6 +26,7 @@
 #include <string_view>
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/dynamics/coefficients.hpp"
 #include "exoleg/model/leg_model.hpp"
 

@@ -24,6 +24,7 @@
 #include <system_error>
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
 #include "exoleg/model/anthropometry.hpp"
 #include "exoleg/model/clinical.hpp"

@@ -25,7 +25,7 @@
 #include <cmath>
 #include <limits>
 
-#include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/ident/regressor.hpp"
 
 namespace exoleg::ident {

@@ -33,7 +33,7 @@
 #include <utility>
 #include <vector>
 
-#include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
 #include "exoleg/ident/least_squares.hpp"
 #include "exoleg/ident/regressor.hpp"

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
 
 namespace exoleg {

@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
 #include "exoleg/core/types.hpp"
 

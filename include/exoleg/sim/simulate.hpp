@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "exoleg/core/config.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
 #include "exoleg/linear/linearize.hpp"
 #include "exoleg/sim/rk4.hpp"
