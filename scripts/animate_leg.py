@@ -62,6 +62,12 @@ def read_run(path, names, rows):
         raise BadInput(f"--columns, --rows: '{','.join(names)}', {rows} is not what exoleg "
                        "animate hands over")
     size = rows * len(names) * 8
+    if path == "-":  # the numbers on stdin (exoleg.animate from another interpreter)
+        raw = sys.stdin.buffer.read(size + 1)
+        if len(raw) != size:
+            raise BadInput(f"--data: stdin holds {len(raw)} bytes, not {size}")
+        table = np.frombuffer(raw, dtype=np.float64).reshape(rows, len(names))
+        return {n: table[:, i] for i, n in enumerate(names)}
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
         with os.fdopen(fd, "rb") as f:
@@ -90,24 +96,37 @@ def interp(ts, t, y):
     return np.interp(ts, t, y)
 
 
-def animate(args):
-    fps = args.fps
+def check(fps, lengths, limits, out):
+    """The drawing's options: fps in (0, 120], 3 positive lengths, 2 positive limits, an output
+    ending in .gif or .mp4 (returned: "gif" or "mp4"). BadInput otherwise."""
     if not (math.isfinite(fps) and 0 < fps <= 120):
         raise BadInput(f"--fps: {fps:g} is out of range; allowed: (0, 120] frames per second")
-    lengths = numbers(args.lengths, "--lengths")
     if len(lengths) != 3 or min(lengths) <= 0:
         raise BadInput(f"--lengths: expected 3 positive lengths thigh,shank,foot [m], got "
-                       f"'{args.lengths}'")
-    limits = numbers(args.torque_limit, "--torque-limit")
+                       f"'{','.join(map(str, lengths))}'")
     if len(limits) != 2 or min(limits) <= 0:
         raise BadInput(f"--torque-limit: expected 2 positive limits knee,ankle [N m], got "
-                       f"'{args.torque_limit}'")
-    out = args.output
+                       f"'{','.join(map(str, limits))}'")
     kind = "mp4" if out.lower().endswith(".mp4") else "gif" if out.lower().endswith(".gif") else ""
     if not kind:
         raise BadInput(f"--output: '{out}' must end in .gif or .mp4")
-    run = read_run(args.data, args.columns.split(","), args.rows)
+    return kind
 
+
+def animate(args):
+    lengths = numbers(args.lengths, "--lengths")
+    limits = numbers(args.torque_limit, "--torque-limit")
+    check(args.fps, lengths, limits, args.output)
+    run = read_run(args.data, args.columns.split(","), args.rows)
+    return draw(run, args.output, args.fps, lengths, limits, args.thigh_angle, args.title)
+
+
+def draw(run, out, fps, lengths, limits, thigh_angle=0.0, title=""):
+    """Draws the run ({name: array}: t, theta1, theta2 [s, rad], tau1, tau2 [N m] and
+    ref_theta1, ref_theta2 [rad] when present; checked: finite, t strictly increasing) into
+    `out` (.gif or .mp4) and returns the number of frames. The options as check() wants them.
+    """
+    kind = check(fps, lengths, limits, out)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -131,7 +150,7 @@ def animate(args):
 
     def pose(a1, a2):
         """Hip, knee, ankle and toe (x, y) [m] for the angles [rad] (docs/model.md eq. 6)."""
-        hip = (-lt * math.cos(args.thigh_angle), -lt * math.sin(args.thigh_angle))
+        hip = (-lt * math.cos(thigh_angle), -lt * math.sin(thigh_angle))
         ankle = (l1 * math.cos(a1), l1 * math.sin(a1))
         toe = (ankle[0] + l2 * math.cos(a1 + a2), ankle[1] + l2 * math.sin(a1 + a2))
         return [hip[0], 0.0, ankle[0], toe[0]], [hip[1], 0.0, ankle[1], toe[1]]
@@ -146,8 +165,8 @@ def animate(args):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(True, alpha=0.3)
-    if args.title:
-        ax.set_title(args.title, fontsize=10)
+    if title:
+        ax.set_title(title, fontsize=10)
     ghost = None
     if has_ref:
         # Wide and translucent, above the leg: visible also where the leg tracks it closely.
@@ -195,7 +214,8 @@ def animate(args):
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--data", required=True, help="the checked run: native doubles")
+    p.add_argument("--data", required=True,
+                   help="the checked run: native doubles in this file, or on stdin for -")
     p.add_argument("--columns", required=True, help="its columns, comma-separated")
     p.add_argument("--rows", type=int, required=True, help="its rows")
     p.add_argument("--output", required=True)

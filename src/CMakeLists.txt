@@ -58,6 +58,7 @@ target_link_libraries(exoleg_cli PRIVATE exoleg_cli_lib exoleg::warnings)
 if(EXOLEG_INSTALL)
   install(PROGRAMS "${PROJECT_SOURCE_DIR}/scripts/plot_figures.py"
                    "${PROJECT_SOURCE_DIR}/scripts/animate_leg.py"
+                   "${PROJECT_SOURCE_DIR}/scripts/plot_identification.py"
           DESTINATION "${CMAKE_INSTALL_DATADIR}/exoleg")
   install(TARGETS exoleg_cli RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()

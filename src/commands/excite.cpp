@@ -12,11 +12,10 @@
 #include "common/cli.hpp"
 #include "exoleg/ident/excitation.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 
 namespace exoleg::cli {
 namespace {
-
-constexpr double kRate = 200;  ///< rows per second of the written trajectory [Hz]
 
 struct ExciteArgs {
   ModelArgs model;
@@ -29,41 +28,32 @@ struct ExciteArgs {
 
 void run_excite(const ExciteArgs& a, std::ostream& out) {
   const LegModeld m = a.model.model();
-  if (!(a.duration >= 1) || a.duration > 3600) throw UsageError("--duration: allowed 1 to 3600 s");
-  if (a.harmonics < 1 || a.harmonics > 20) throw UsageError("--harmonics: allowed 1 to 20");
-  if (!(a.base_frequency >= 0.01) || a.base_frequency > 2) {
-    throw UsageError("--base-frequency: allowed 0.01 to 2 Hz");
-  }
-  if (a.output.empty()) throw UsageError("--output: required (the trajectory's CSV file)");
   ident::ExcitationOptions o;
   o.harmonics = a.harmonics;
   o.base_frequency = a.base_frequency;
   o.max_torque = m.torque_limit;
   o.seed = a.seed;
+  if (const Error e = exoleg::detail::check_range("duration", a.duration, 1.0, 3600.0, "s")) {
+    throw UsageError(describe(e));
+  }
+  if (const Error e = ident::validate(o)) throw UsageError(describe(e));
+  if (a.output.empty()) throw UsageError("--output: required (the trajectory's CSV file)");
   const ident::ExcitationDesign d = ident::design_excitation(coefficients(m), o);
   if (d.violation > 0) {
     throw RunFailure("no trajectory inside the limits was found (largest violation " +
                      std::to_string(d.violation) + "); try fewer --harmonics or another --seed");
   }
-  std::ostringstream csv;
-  csv << "t,theta1,theta2\n";
-  const long n = std::lround(a.duration * kRate);
-  Vector2<double> q, qd, qdd;
+  const std::string csv =
+      excitation_csv(ident::try_sample_excitation(d.trajectory, a.duration).value());
   char buf[128];
-  for (long i = 0; i <= n; ++i) {
-    const double t = static_cast<double>(i) / kRate;
-    d.trajectory.evaluate(t, q, qd, qdd);
-    std::snprintf(buf, sizeof buf, "%.6g,%.10g,%.10g\n", t, q(0), q(1));
-    csv << buf;
-  }
   std::snprintf(buf, sizeof buf, "excitation: %d harmonics of %.3g Hz, condition number %.4g",
                 a.harmonics, a.base_frequency, d.condition_number);
   if (a.output == "-") {  // the CSV on stdout, the summary on stderr
-    out << csv.str();
+    out << csv;
     std::cerr << buf << "\n";
     return;
   }
-  write_file_atomically(a.output, csv.str(), "--output");
+  write_file_atomically(a.output, csv, "--output");
   out << buf << ", written to " << a.output << "\n";
 }
 

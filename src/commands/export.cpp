@@ -2,7 +2,6 @@
 // the mapping: docs/export.md), on stdout or --output.
 #include <memory>
 #include <ostream>
-#include <sstream>
 
 #include "common/cli.hpp"
 #include "exoleg/export/robot_description.hpp"
@@ -17,29 +16,14 @@ struct ExportArgs {
   std::string output;
 };
 
-/// The provenance line: the subject and every model value the file carries.
-std::string provenance(const Anthropometry<double>& a, const LegModeld& m,
-                       const ModelArgs& args) {
-  std::ostringstream s;
-  s.precision(10);
-  s << "exoleg export: ";
-  if (args.has_coefficients()) {
-    s << "identified coefficients " << args.coefficients_file << " realized on the masses of ";
-  }
-  s << "subject height " << a.subject.height << " m, mass " << a.subject.mass
-    << " kg; exoskeleton hardware shank " << a.hardware.shank_mass << " kg, foot "
-    << a.hardware.foot_mass << " kg; friction " << m.friction(0) << ", " << m.friction(1)
-    << " N m s/rad; gravity " << m.gravity << " m/s^2; torque limit " << m.torque_limit(0) << ", "
-    << m.torque_limit(1) << " N m";
-  return s.str();
-}
-
 void run(const ExportArgs& a, std::ostream& out) {
   const LegModeld m = a.model.model();
   const Anthropometry<double> anth = a.model.anthropometry();
   if (!a.output.empty()) require_writable_output(a.output, "--output");
   RobotDescriptionOptions o = robot_description_options(anth);
-  o.comment = provenance(anth, m, a.model);
+  // The provenance line: the subject and every model value the file carries.
+  o.comment =
+      provenance_comment(anth, m, a.model.has_coefficients() ? a.model.coefficients_file : "");
   const Result<std::string> text =
       a.format == "urdf" ? try_export_urdf(m, o) : try_export_mjcf(m, o);
   if (!text.ok()) throw UsageError(a.model.describe(text.error()));

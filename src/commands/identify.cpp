@@ -16,7 +16,7 @@
 #include "commands/identify.hpp"
 #include "commands/identify_log.hpp"
 #include "common/cli.hpp"
-#include "exoleg/ident/log_identification.hpp"
+#include "exoleg/ident/identify.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bounded_read.hpp"
 #include "reproduce/plot.hpp"
@@ -42,27 +42,19 @@ nlohmann::json parameters_json(const Eigen::VectorXd& v) {
 }
 
 /// Writes the figure: measured vs predicted torques for the prior and the estimate.
-void plot_torques(const std::string& file, const ident::FilteredLog& f,
-                  const Eigen::VectorXd& theta, const Eigen::VectorXd* prior, int P) {
+void plot_torques(const std::string& file, const ident::Identification& id) {
   namespace fs = std::filesystem;
+  const ident::FilteredLog& f = id.filtered;
+  const bool has_prior = id.prior_mean.size() > 0;
   std::ostringstream csv;
   csv << "t,tau1,tau2,fit1,fit2,prior1,prior2\n";
   for (std::size_t i = 0; i < f.t.size(); ++i) {
-    Eigen::VectorXd y1(P), y2(P);
-    if (P == ident::kCoulombParameters) {
-      const auto Y = ident::regressor<double, 9>(f.q[i], f.qd[i], f.qdd[i]);
-      y1 = Y.row(0).transpose();
-      y2 = Y.row(1).transpose();
-    } else {
-      const auto Y = ident::regressor<double, 7>(f.q[i], f.qd[i], f.qdd[i]);
-      y1 = Y.row(0).transpose();
-      y2 = Y.row(1).transpose();
-    }
-    const double p1 = prior != nullptr ? y1.dot(*prior) : std::nan("");
-    const double p2 = prior != nullptr ? y2.dot(*prior) : std::nan("");
+    const Vector2<double> fit = id.predicted(i, id.theta);
+    const Vector2<double> pr = has_prior ? id.predicted(i, id.prior_mean)
+                                         : Vector2<double>::Constant(std::nan(""));
     char buf[256];
     std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", f.t[i], f.tau_raw[i](0),
-                  f.tau_raw[i](1), y1.dot(theta), y2.dot(theta), p1, p2);
+                  f.tau_raw[i](1), fit(0), fit(1), pr(0), pr(1));
     csv << buf;
   }
   std::error_code ec;
@@ -73,30 +65,9 @@ void plot_torques(const std::string& file, const ident::FilteredLog& f,
   const std::string data = (dir / "torques.csv").string();
   const std::string png = (dir / "torques.png").string();
   write_file_atomically(data, csv.str(), "--plot");
-  static const char* kScript = R"PY(
-import csv, sys, math
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.DictReader(open(sys.argv[1])))
-t = [float(r["t"]) for r in rows]
-fig, axes = plt.subplots(2, 1, sharex=True, figsize=(9, 6))
-for k, name in enumerate(["knee", "ankle"]):
-    ax = axes[k]
-    ax.plot(t, [float(r["tau%d" % (k + 1)]) for r in rows], color="0.6", lw=0.6, label="measured")
-    prior = [float(r["prior%d" % (k + 1)]) for r in rows]
-    if not all(math.isnan(p) for p in prior):
-        ax.plot(t, prior, "--", color="tab:red", lw=1, label="prior (anthropometric)")
-    ax.plot(t, [float(r["fit%d" % (k + 1)]) for r in rows], color="tab:blue", lw=1, label="identified")
-    ax.set_ylabel(name + " torque [N m]")
-    ax.grid(True, alpha=0.3)
-axes[0].legend(loc="upper right")
-axes[1].set_xlabel("t [s]")
-fig.suptitle("exoleg identify: measured and predicted joint torques")
-fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=110)
-)PY";
-  run_python("/usr/bin/python3", {"-c", kScript, data, png}, "the identify figure (matplotlib)");
+  // The figure's one source, also the Python package's (scripts/plot_identification.py).
+  const std::string script = find_script("", "plot_identification.py", "--plot");
+  run_python("/usr/bin/python3", {script, data, png}, "the identify figure (matplotlib)");
   const std::string image = read_text_file(png, "--plot");
   fs::remove_all(dir, ec);
   write_file_atomically(file, image, "--plot");
@@ -110,22 +81,29 @@ Subject<double> subject_of(const IdentifyArgs& a) {
   return m.subject();
 }
 
-template <int P>
-void run_with(const IdentifyArgs& a, const LogFile& file, const ident::Prior<double, P>* prior,
-              std::ostream& out) {
-  ident::LogIdentificationOptions<P> o;
-  o.cutoff_hz = a.cutoff;
-  o.prior = prior;
-  const auto r = ident::identify_log<P>(file.log, o);
-  if (!r.ok()) throw UsageError(describe_log_error(r.error(), file, a.input));
-  const ident::Estimate<double, P>& e = r.value().estimate;
-  const Eigen::VectorXd theta = e.theta;
-  const Eigen::VectorXd se = e.std_errors;
-  Eigen::VectorXd prior_mean;
-  if (prior != nullptr) prior_mean = prior->mean;
-  if (!a.plot.empty()) {
-    plot_torques(a.plot, r.value().filtered, theta, prior != nullptr ? &prior_mean : nullptr, P);
+void run_identify(const IdentifyArgs& a, std::ostream& out) {
+  if (a.height.empty() != a.mass.empty()) {
+    throw UsageError("--height and --mass: give both (for the prior) or neither");
   }
+  if (!(a.prior_weight >= 0) || a.prior_weight > 1e12) {
+    throw UsageError("--prior-weight: allowed 0 to 1e12 (0: no prior)");
+  }
+  ident::IdentifyOptions o;
+  o.has_prior = !a.height.empty();
+  if (o.has_prior) o.prior_subject = subject_of(a);  // a bad subject is an error before the log
+  o.prior_weight = a.prior_weight;
+  o.coulomb = a.coulomb;
+  o.cutoff_hz = a.cutoff;
+  const LogFile file = parse_log(read_text_file(a.input, "--input"), a.input);
+  const Result<ident::Identification> r = ident::identify(file.log, o);
+  if (!r.ok()) throw UsageError(describe_log_error(r.error(), file, a.input));
+  const ident::Identification& e = r.value();
+  const int P = e.parameters();
+  const Eigen::VectorXd& theta = e.theta;
+  const Eigen::VectorXd& se = e.std_errors;
+  const bool with_prior = e.prior_mean.size() > 0;
+  const Eigen::VectorXd& prior_mean = e.prior_mean;
+  if (!a.plot.empty()) plot_torques(a.plot, e);
   if (a.json) {
     nlohmann::json j;
     j["parameters"] = parameters_json(theta);
@@ -133,11 +111,10 @@ void run_with(const IdentifyArgs& a, const LogFile& file, const ident::Prior<dou
     j["condition_number"] = e.condition_number;
     j["samples"] = e.samples;
     j["rms_residual"] = {e.rms_residual(0), e.rms_residual(1)};
-    if (prior != nullptr) j["prior"] = parameters_json(prior_mean);
+    if (with_prior) j["prior"] = parameters_json(prior_mean);
     // The subject, so that --coefficients can realize the leg on its masses (cli.hpp, model()).
-    if (!a.height.empty()) {
-      const Subject<double> s = subject_of(a);
-      j["subject"] = {{"height", s.height}, {"mass", s.mass}};
+    if (o.has_prior) {
+      j["subject"] = {{"height", o.prior_subject.height}, {"mass", o.prior_subject.mass}};
     }
     out << j.dump(2) << "\n";
     return;
@@ -149,18 +126,18 @@ void run_with(const IdentifyArgs& a, const LogFile& file, const ident::Prior<dou
   std::snprintf(buf, sizeof buf,
                 "  %ld samples used (cut-off %.3g Hz, every %d-th of the filtered log), condition "
                 "number %.3g\n",
-                e.samples, r.value().filtered.cutoff_hz, r.value().filtered.stride,
+                e.samples, e.filtered.cutoff_hz, e.filtered.stride,
                 e.condition_number);
   out << buf;
   std::snprintf(buf, sizeof buf, "  rms residual: knee %.4g N m, ankle %.4g N m\n\n",
                 e.rms_residual(0), e.rms_residual(1));
   out << buf;
   std::snprintf(buf, sizeof buf, "  %-4s %-10s %12s %12s %12s %9s\n", "", "unit",
-                prior != nullptr ? "prior" : "", "estimate", "std error", "change");
+                with_prior ? "prior" : "", "estimate", "std error", "change");
   out << buf;
   for (int j = 0; j < P; ++j) {
     char pbuf[32] = "", cbuf[32] = "";
-    if (prior != nullptr) {
+    if (with_prior) {
       std::snprintf(pbuf, sizeof pbuf, "%.5g", prior_mean(j));
       if (prior_mean(j) != 0) {
         std::snprintf(cbuf, sizeof cbuf, "%+.1f %%", 100 * (theta(j) / prior_mean(j) - 1));
@@ -169,32 +146,6 @@ void run_with(const IdentifyArgs& a, const LogFile& file, const ident::Prior<dou
     std::snprintf(buf, sizeof buf, "  %-4s %-10s %12s %12.5g %12.3g %9s\n",
                   ident::kParameterNames[j], units[j], pbuf, theta(j), se(j), cbuf);
     out << buf;
-  }
-}
-
-void run_identify(const IdentifyArgs& a, std::ostream& out) {
-  if (a.height.empty() != a.mass.empty()) {
-    throw UsageError("--height and --mass: give both (for the prior) or neither");
-  }
-  if (!(a.prior_weight >= 0) || a.prior_weight > 1e12) {
-    throw UsageError("--prior-weight: allowed 0 to 1e12 (0: no prior)");
-  }
-  if (!a.height.empty()) (void)subject_of(a);  // a bad subject is an error before the log
-  const LogFile log = parse_log(read_text_file(a.input, "--input"), a.input);
-  const bool with_prior = !a.height.empty() && a.prior_weight > 0;
-  BaseParameters<double> model{};
-  if (with_prior) {
-    ModelArgs m;
-    m.height = a.height;
-    m.mass = a.mass;
-    model = base_parameters(coefficients(m.model()));
-  }
-  if (a.coulomb) {
-    const auto p = ident::relative_prior<double, 9>(model, a.prior_weight);
-    run_with<9>(a, log, with_prior ? &p : nullptr, out);
-  } else {
-    const auto p = ident::relative_prior<double, 7>(model, a.prior_weight);
-    run_with<7>(a, log, with_prior ? &p : nullptr, out);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "commands/lin_common.hpp"
+#include "exoleg/linear/operating_point.hpp"
 #include "io/json.hpp"
 
 namespace exoleg::cli {
@@ -25,38 +26,42 @@ struct LinearizeArgs {
 
 template <int NY>
 StateSpace<double, NY> build(const LinearizeArgs& a, const LegModeld& m, std::string& kind) {
+  OperatingPoint<double> p;
+  if (a.paper_style) {
+    p.kind = OperatingPointKind::paper_style;
+    if (!a.paper_m11.empty()) p.paper_m11 = parse_number(a.paper_m11, "--paper-m11");
+  } else if (!a.equilibrium_for.empty()) {
+    p.kind = OperatingPointKind::equilibrium;
+    p.torque = parse_vector2(a.equilibrium_for, "--equilibrium-for", "tau1,tau2 in N m");
+  } else {
+    if (!a.state.empty()) p.state = parse_vector4(a.state, "--state", "theta1,omega1,theta2,omega2");
+    if (!a.torque.empty()) p.torque = parse_vector2(a.torque, "--torque", "tau1,tau2 in N m");
+  }
+  const Result<StateSpace<double, NY>> ss = try_linearize<NY>(m, p);
+  if (!ss.ok()) {
+    const Error& e = ss.error();
+    if (p.kind == OperatingPointKind::equilibrium) {
+      lin::throw_no_equilibrium(e, "--equilibrium-for");
+    }
+    Error named = e;
+    named.field = "--paper-m11";
+    throw UsageError(to_string(named));
+  }
   if (a.paper_style) {
     PaperStyleInertia<double> inertia = paper_style_inertia(m);
-    if (!a.paper_m11.empty()) {
-      inertia.m11_at_zero = parse_number(a.paper_m11, "--paper-m11");
-      if (const Error e =
-              detail::check_range("--paper-m11", inertia.m11_at_zero, 1e-6, 1000.0, "kg m^2")) {
-        throw UsageError(to_string(e));
-      }
-    }
+    if (!a.paper_m11.empty()) inertia.m11_at_zero = p.paper_m11;
     kind =
         "PAPER-STYLE approximation (eq. 24/31: no inertial coupling M12, M11 frozen at theta2 = "
         "0; M11(0) = " +
         std::to_string(inertia.m11_at_zero) + ", M22 = " + std::to_string(inertia.m22) +
         " kg m^2). For reproducing the paper only: design controllers on the exact model.";
-    return paper_style_state_space<NY>(m, inertia);
-  }
-  State<double> x0 = hanging_rest<double>();
-  Eigen::Vector2d u0 = Eigen::Vector2d::Zero();
-  kind = "exact linearization (analytic Jacobian of the full nonlinear model)";
-  if (!a.equilibrium_for.empty()) {
-    u0 = parse_vector2(a.equilibrium_for, "--equilibrium-for", "tau1,tau2 in N m");
-    const Result<Eigen::Vector2d> q = try_stable_equilibrium(m, u0);
-    if (!q.ok()) lin::throw_no_equilibrium(q.error(), "--equilibrium-for");
-    x0 = make_state<double>(q.value(), Eigen::Vector2d::Zero());
-    kind += " at the stable static equilibrium for the given torque";
   } else {
-    if (!a.state.empty()) {
-      x0 = parse_vector4(a.state, "--state", "theta1,omega1,theta2,omega2");
+    kind = "exact linearization (analytic Jacobian of the full nonlinear model)";
+    if (p.kind == OperatingPointKind::equilibrium) {
+      kind += " at the stable static equilibrium for the given torque";
     }
-    if (!a.torque.empty()) u0 = parse_vector2(a.torque, "--torque", "tau1,tau2 in N m");
   }
-  return linearize<NY>(m, x0, u0);
+  return ss.value();
 }
 
 template <class Derived>

@@ -127,6 +127,9 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"initial_step", "--initial-step"},
     {"min_step", "--min-step"},
     {"taylor_order", "--taylor-order (0: from the tolerance)"},
+    {"duration", "--duration"},
+    {"harmonics", "--harmonics"},
+    {"base_frequency", "--base-frequency"},
 };
 }  // namespace
 

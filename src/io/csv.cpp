@@ -23,4 +23,16 @@ std::string trajectory_csv(const Trajectory<double>& tr) {
   return csv.str();
 }
 
+std::string excitation_csv(const ident::ExcitationSamples& s) {
+  std::string csv = "t,theta1,theta2\n";
+  csv.reserve(csv.size() + 40 * s.t.size());
+  char buf[128];
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    const int n =
+        std::snprintf(buf, sizeof buf, "%.6g,%.10g,%.10g\n", s.t[i], s.q[i](0), s.q[i](1));
+    csv.append(buf, static_cast<std::size_t>(n));
+  }
+  return csv;
+}
+
 }  // namespace exoleg::cli

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "exoleg/ident/excitation.hpp"
 #include "exoleg/sim/simulate.hpp"
 
 namespace exoleg::cli {
@@ -17,5 +18,9 @@ void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr);
 
 /// The header line and the rows of one or more trajectories, one after the other.
 std::string trajectory_csv(const Trajectory<double>& tr);
+
+/// The `mirror:` reference CSV of an excitation (`exoleg excite`): the header t,theta1,theta2
+/// and one row per sample, t [s] to 6 significant digits, the angles [rad] to 10.
+std::string excitation_csv(const ident::ExcitationSamples& s);
 
 }  // namespace exoleg::cli

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <system_error>
 
@@ -354,6 +355,28 @@ inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
   }
   s += "  </actuator>\n";
   s += "</mujoco>\n";
+  return s;
+}
+
+/// The provenance comment of an exported description: the subject, the hardware, friction,
+/// gravity and torque limits [SI units], 10 significant digits; `realized_from` names the
+/// identified coefficients the leg was realized from (empty: the anthropometric leg).
+inline std::string provenance_comment(const Anthropometry<double>& a, const LegModel<double>& m,
+                                      const std::string& realized_from = "") {
+  auto n = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return std::string(buf);
+  };
+  std::string s = "exoleg export: ";
+  if (!realized_from.empty()) {
+    s += "identified coefficients " + realized_from + " realized on the masses of ";
+  }
+  s += "subject height " + n(a.subject.height) + " m, mass " + n(a.subject.mass) +
+       " kg; exoskeleton hardware shank " + n(a.hardware.shank_mass) + " kg, foot " +
+       n(a.hardware.foot_mass) + " kg; friction " + n(m.friction(0)) + ", " + n(m.friction(1)) +
+       " N m s/rad; gravity " + n(m.gravity) + " m/s^2; torque limit " + n(m.torque_limit(0)) +
+       ", " + n(m.torque_limit(1)) + " N m";
   return s;
 }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "exoleg/core/constants.hpp"
+#include "exoleg/core/error.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
 #include "exoleg/ident/regressor.hpp"
 #include "exoleg/model/clinical.hpp"
@@ -242,6 +243,40 @@ inline ExcitationDesign design_excitation(const DynamicsCoefficients<double>& k,
   const std::size_t arg =
       static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
   return evaluate_excitation(detail::unpack(simplex[arg], o), k, o);
+}
+
+/// The options a user chooses, checked: harmonics in [1, 20], base_frequency [Hz] in
+/// [0.01, 2] (periods of 0.5 to 100 s). The limits (range, speed, torque) are the caller's.
+inline Error validate(const ExcitationOptions& o) noexcept {
+  if (Error e = exoleg::detail::check_range("harmonics", o.harmonics, 1.0, 20.0, "")) return e;
+  return exoleg::detail::check_range("base_frequency", o.base_frequency, 0.01, 2.0, "Hz");
+}
+
+/// Rows per second of a sampled excitation (the `mirror:` reference file of `exoleg excite`).
+inline constexpr double kExcitationRate = 200;  ///< [Hz]
+
+/// An excitation trajectory's angles at t_i = i / rate, i = 0 ... round(duration rate).
+struct ExcitationSamples {
+  std::vector<double> t;              ///< [s]
+  std::vector<Vector2<double>> q;     ///< theta1, theta2 [rad]
+};
+
+/// Samples `tr` for `duration` [s], allowed [1, 3600], at kExcitationRate.
+inline Result<ExcitationSamples> try_sample_excitation(const FourierTrajectory& tr,
+                                                       double duration) {
+  if (Error e = exoleg::detail::check_range("duration", duration, 1.0, 3600.0, "s")) return e;
+  ExcitationSamples s;
+  const long n = std::lround(duration * kExcitationRate);
+  s.t.reserve(static_cast<std::size_t>(n + 1));
+  s.q.reserve(static_cast<std::size_t>(n + 1));
+  Vector2<double> q, qd, qdd;
+  for (long i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / kExcitationRate;
+    tr.evaluate(t, q, qd, qdd);
+    s.t.push_back(t);
+    s.q.push_back(q);
+  }
+  return s;
 }
 
 }  // namespace exoleg::ident
