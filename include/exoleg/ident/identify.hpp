@@ -31,7 +31,9 @@ struct IdentifyOptions {
 
 /// Checks the options: prior_weight in [0, 1e12], the prior's subject (validate(Subject)).
 inline Error validate(const IdentifyOptions& o) noexcept {
-  if (Error e = exoleg::detail::check_range("prior_weight", o.prior_weight, 0.0, 1e12, "")) return e;
+  if (Error e = exoleg::detail::check_range("prior_weight", o.prior_weight, 0.0, 1e12, "")) {
+    return e;
+  }
   if (o.has_prior) return validate(o.prior_subject);
   return Error{};
 }

@@ -1,0 +1,56 @@
+// try_linearize at an OperatingPoint (linear/operating_point.hpp), the one entry point of
+// `exoleg linearize` and Python's exoleg.linearize, against the functions it chooses between.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "exoleg/linear/operating_point.hpp"
+
+using namespace exoleg;
+
+TEMPLATE_TEST_CASE("try_linearize takes each operating point to its linearization", "[linear]",
+                   float, double) {
+  using S = TestType;
+  const LegModel<S> m = make_leg_model(Subject<double>{1.8, 80}).template cast<S>();
+  OperatingPoint<S> p;
+  p.state = State<S>(S(-1.2), S(0.5), S(0.3), S(-0.2));
+  p.torque = Vector2<S>(S(2), S(0.5));
+  const auto at_state = try_linearize<4>(m, p);
+  REQUIRE(at_state.ok());
+  CHECK(at_state.value().A == linearize<4>(m, p.state, p.torque).A);
+
+  p.kind = OperatingPointKind::equilibrium;
+  const auto at_eq = try_linearize<2>(m, p);
+  REQUIRE(at_eq.ok());
+  const Vector2<S> q = try_stable_equilibrium(m, p.torque).value();
+  CHECK(at_eq.value().x0 == make_state<S>(q, Vector2<S>::Zero()));
+  // An equilibrium: f(x0, u0) = 0 to the scalar's round-off (G ~ 15 N m over M22 ~ 0.05 kg m^2).
+  CHECK(at_eq.value().xdot0.norm() < S(1000) * std::numeric_limits<S>::epsilon());
+
+  p.kind = OperatingPointKind::paper_style;
+  const auto paper = try_linearize<2>(m, p);
+  REQUIRE(paper.ok());
+  CHECK(paper.value().A == paper_style_state_space<2>(m).A);
+  p.paper_m11 = S(1.0839);
+  const auto printed = try_linearize<2>(m, p);
+  REQUIRE(printed.ok());
+  CHECK(printed.value().B(1, 0) == S(1) / S(1.0839));
+}
+
+TEST_CASE("try_linearize names what it rejects", "[linear]") {
+  const LegModeld m = make_leg_model(Subject<double>{1.8, 80});
+  OperatingPoint<double> p;
+  p.state(2) = std::nan("");
+  CHECK(std::string(try_linearize<2>(m, p).error().field) == "state");
+  p = OperatingPoint<double>{};
+  p.kind = OperatingPointKind::equilibrium;
+  p.torque = Vector2<double>(0, 50);  // beyond m2 lc2 g: the foot turns over
+  const Error e = try_linearize<2>(m, p).error();
+  CHECK(std::string(e.field) == "ankle_torque");
+  CHECK(e.code == Errc::out_of_range);
+  p = OperatingPoint<double>{};
+  p.kind = OperatingPointKind::paper_style;
+  p.paper_m11 = 0;
+  CHECK(std::string(try_linearize<2>(m, p).error().field) == "paper_m11");
+}
