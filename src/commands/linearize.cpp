@@ -34,7 +34,9 @@ StateSpace<double, NY> build(const LinearizeArgs& a, const LegModeld& m, std::st
     p.kind = OperatingPointKind::equilibrium;
     p.torque = parse_vector2(a.equilibrium_for, "--equilibrium-for", "tau1,tau2 in N m");
   } else {
-    if (!a.state.empty()) p.state = parse_vector4(a.state, "--state", "theta1,omega1,theta2,omega2");
+    if (!a.state.empty()) {
+      p.state = parse_vector4(a.state, "--state", "theta1,omega1,theta2,omega2");
+    }
     if (!a.torque.empty()) p.torque = parse_vector2(a.torque, "--torque", "tau1,tau2 in N m");
   }
   const Result<StateSpace<double, NY>> ss = try_linearize<NY>(m, p);
