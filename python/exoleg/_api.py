@@ -1,9 +1,9 @@
 """The Python API of exoleg (docs/python.md): the C++ library's names, NumPy in and out.
 
-Every argument is validated by the code the ``exoleg`` command-line tool runs (its parsers and
-the library's ``Error`` vocabulary, in the extension ``exoleg._core``): bad input raises
-``ValueError`` naming the argument, its value and the allowed range, with the CLI's message
-and the argument written as in Python (``--t-end`` -> ``t_end``).
+Every function calls the C++ library through the extension ``exoleg._core`` (nanobind), which
+binds the library's functions and returns its typed results; the library validates every
+number (its ``Error`` vocabulary): bad input raises ``ValueError`` naming the argument (as in
+Python), its value and the allowed range. This layer checks only types and shapes.
 
 Conventions (docs/model.md): SI units, radians; ``theta1`` is the shank's absolute angle from
 the horizontal, ``theta2`` the foot's angle relative to the shank; the leg hangs at rest at
@@ -14,14 +14,9 @@ the horizontal, ``theta2`` the foot's angle relative to the shank; the leg hangs
 from __future__ import annotations
 
 import importlib.util
-import io
-import json
 import os
-import re
-import shutil
-import stat
+import subprocess
 import sys
-import tempfile
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -54,27 +49,51 @@ __all__ = [
     "Excitation",
     "excite",
     "identify",
+    "Identification",
     "INTEGRATORS",
+    "STATE_ORDER",
+    "INPUT_ORDER",
 ]
 
-#: The integrators of simulate() in this build (the CLI's list).
-INTEGRATORS: Tuple[str, ...] = tuple(n.strip() for n in _core.integrator_names.split(","))
+#: The integrators of simulate() in this build (sim/integrator.hpp).
+INTEGRATORS: Tuple[str, ...] = tuple(_core.integrators)
 
 
-def _text(value: Any) -> str:
-    """The CLI text of an argument: '' for None, floats by repr (exact round trip), vectors
-    comma-separated. Anything that is not a number is passed on as its str(), so that the
-    CLI's parser names it in its message."""
-    if value is None:
-        return ""
-    if isinstance(value, str):
-        return value
-    if np.ndim(value) == 0:
-        try:
-            return repr(float(value))
-        except (TypeError, ValueError):
-            return str(value)
-    return ",".join(_text(v) for v in np.asarray(value, dtype=object).ravel())
+def _number(name: str, value: Any) -> float:
+    """A scalar argument as a float (NaN and infinities pass: the library names them)."""
+    if isinstance(value, (bool, np.bool_)) or np.ndim(value) != 0:
+        raise ValueError(f"{name}: expected a number, got {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number, got {value!r}") from None
+
+
+def _integer(name: str, value: Any) -> int:
+    """An integer argument (a float with an integral value is refused, as the CLI does)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
+def _vector(name: str, value: Any, n: int, unit: str) -> np.ndarray:
+    """A vector argument of n numbers as a float64 array."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected {n} numbers [{unit}], got {value!r}") from None
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected {n} numbers [{unit}], got {value!r}")
+    return a
+
+
+def _or(value: Any, default: Any) -> Any:
+    return default if value is None else value
+
+
+def _check_leg(leg: Any) -> None:
+    if not isinstance(leg, LegModel):
+        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
 
 
 class LegModel:
@@ -114,34 +133,51 @@ class LegModel:
             gravity=gravity,
             torque_limit=torque_limit,
         )
+        d = _core.model_defaults()
         self._model = _core.make_model(
-            _text(height),
-            _text(mass),
-            _text(exo_mass_shank),
-            _text(exo_mass_foot),
-            _text(friction),
-            _text(gravity),
-            _text(torque_limit),
+            _number("height", height),
+            _number("mass", mass),
+            _number("exo_mass_shank", _or(exo_mass_shank, d[0])),
+            _number("exo_mass_foot", _or(exo_mass_foot, d[1])),
+            _vector("friction", _or(friction, d[2:4]), 2, "N m s/rad"),
+            _number("gravity", _or(gravity, d[4])),
+            _vector("torque_limit", _or(torque_limit, d[5:7]), 2, "N m"),
         )
-        self._params: Optional[Dict[str, Any]] = None
 
     @property
     def cli_args(self) -> Tuple[str, ...]:
-        """The options of the ``exoleg`` CLI that make the same model."""
-        return tuple(self._model.args)
+        """The options of the ``exoleg`` CLI that make the same model (floats by repr)."""
+        names = {
+            "height": "--height",
+            "mass": "--mass",
+            "exo_mass_shank": "--exo-mass-shank",
+            "exo_mass_foot": "--exo-mass-foot",
+            "friction": "--friction",
+            "gravity": "--gravity",
+            "torque_limit": "--torque-limit",
+        }
+        args = []
+        for key, option in names.items():
+            value = self._kwargs[key]
+            if value is not None:
+                text = ",".join(repr(float(v)) for v in np.ravel(value))
+                args += [option, text]
+        return tuple(args)
 
-    def params(self) -> Dict[str, Any]:
-        """Segment parameters and model coefficients: a dict with the keys and values of
-        ``exoleg params --json`` (SI units: lengths [m], masses [kg], inertias [kg m^2],
-        friction [N m s/rad], gravity [m/s^2], torque_limit [N m])."""
-        if self._params is None:
-            self._params = json.loads(_core.run_cli(["params", *self._model.args, "--json"])[0])
-        return json.loads(json.dumps(self._params))  # a fresh copy for the caller
+    def params(self) -> Any:
+        """The segment parameters and the model's coefficients (C++ ``exoleg::Anthropometry``,
+        ``LegModel``, ``DynamicsCoefficients``): ``subject`` (height [m], mass [kg]),
+        ``hardware`` (shank_mass, foot_mass [kg]), ``density`` [kg/m^3], ``shank`` and ``foot``
+        (length, segment_mass, mass, com, inertia, radius_proximal, radius_distal [m, kg,
+        kg m^2]), ``thigh`` (length, mass, radius_proximal, radius_distal), ``friction``
+        [N m s/rad], ``gravity`` [m/s^2], ``torque_limit`` [N m], ``coefficients`` (k1 ... k5,
+        h [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad]): the values of ``exoleg params``."""
+        return self._model
 
     @property
     def torque_limit(self) -> np.ndarray:
         """Motor peak torque (knee, ankle) [N m]."""
-        return np.array(self.params()["torque_limit"], dtype=np.float64)
+        return np.array(self._model.torque_limit, dtype=np.float64)
 
     def __getstate__(self) -> Dict[str, Any]:  # picklable (process pools, Dask)
         return self._kwargs
@@ -157,8 +193,7 @@ class LegModel:
 def _rows(leg: LegModel, args: Sequence[Tuple[str, Any, int, str]]) -> Tuple[Tuple[int, ...], list]:
     """Validates and broadcasts (..., width) arrays: the common batch shape and each argument
     as a C-contiguous (n, width) float64 copy."""
-    if not isinstance(leg, LegModel):
-        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
+    _check_leg(leg)
     arrays = []
     for name, value, width, unit in args:
         try:
@@ -262,21 +297,21 @@ def state_derivative(leg: LegModel, x: ArrayLike, tau: ArrayLike) -> np.ndarray:
 
 class Simulation:
     """One run of simulate(): ``t`` (n,) [s], ``x`` (n, 4) [rad, rad/s], ``tau`` (n, 2)
-    [N m], ``energy`` (n,) [J], ``stats`` (the integrator's statistics, the keys of
-    ``exoleg simulate --stats``); ``to_csv(path)`` writes the CSV of ``exoleg simulate``."""
+    [N m], ``energy`` (n,) [J], ``stats`` (the integrator's statistics, C++
+    ``IntegratorStats``: method, steps, rhs_evals, ..., t_reached); ``to_csv(path)`` writes
+    the CSV of ``exoleg simulate``."""
 
     def __init__(self, result: Any) -> None:
         self._result = result
-        self.t: np.ndarray
-        self.x: np.ndarray
-        self.tau: np.ndarray
-        self.energy: np.ndarray
-        self.t, self.x, self.tau, self.energy = result.columns()
-        self.stats: Dict[str, Any] = json.loads(result.stats_json)
+        self.t: np.ndarray = result.t
+        self.x: np.ndarray = result.x
+        self.tau: np.ndarray = result.tau
+        self.energy: np.ndarray = result.energy
+        self.stats: Any = result.stats
 
     def to_csv(self, path: Union[str, os.PathLike]) -> None:
         """Writes t,theta1,omega1,theta2,omega2,tau1,tau2,energy as ``exoleg simulate
-        --output`` does (atomically: a failed write leaves no file)."""
+        --output`` does (the io target's writer: atomically, a failed write leaves no file)."""
         self._result.to_csv(os.fspath(path))
 
     def __len__(self) -> int:
@@ -300,7 +335,9 @@ def simulate(
     initial_step: Optional[float] = None,
     min_step: Optional[float] = None,
 ) -> Simulation:
-    """Simulates the full nonlinear model, as ``exoleg simulate`` with the same defaults.
+    """Simulates the full nonlinear model, as ``exoleg simulate`` with the same defaults
+    (C++ ``exoleg::simulate`` with an ``IntegratorKind`` and ``IntegratorSettings``,
+    sim/integrator.hpp).
 
     Args:
         leg: the model.
@@ -320,31 +357,33 @@ def simulate(
     The integration runs in C++ without the GIL. ValueError for bad input (named as the
     argument), RuntimeError when the integrator stops early.
     """
-    if not isinstance(leg, LegModel):
-        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
-    if integrator is not None and not isinstance(integrator, str):
+    _check_leg(leg)
+    name = _core.default_integrator if integrator is None else integrator
+    if not isinstance(name, str) or name not in INTEGRATORS:
         raise ValueError(
-            f"integrator: expected one of {', '.join(INTEGRATORS)}, got {integrator!r}"
+            f"integrator: {integrator!r} is not one of {', '.join(INTEGRATORS)} (this build)"
         )
+    opt = lambda n, v: None if v is None else _number(n, v)  # noqa: E731
     r = _core.simulate(
         leg._model,
-        _text(state),
-        _text(torque),
-        _text(t_end),
-        _text(dt_out),
-        integrator or "",
-        _text(rk4_step),
-        _text(rtol),
-        _text(atol),
-        _text(max_steps),
-        _text(initial_step),
-        _text(min_step),
+        _vector("state", state, 4, "rad, rad/s"),
+        _vector("torque", torque, 2, "N m"),
+        _number("t_end", t_end),
+        _number("dt_out", dt_out),
+        name,
+        opt("rk4_step", rk4_step),
+        opt("rtol", rtol),
+        opt("atol", atol),
+        None if max_steps is None else _integer("max_steps", max_steps),
+        opt("initial_step", initial_step),
+        opt("min_step", min_step),
     )
     return Simulation(r)
 
 
-def _complex(values: Sequence[Dict[str, float]]) -> np.ndarray:
-    return np.array([complex(v["re"], v["im"]) for v in values], dtype=np.complex128)
+#: The order of the state and of the input of linearize() (docs/model.md).
+STATE_ORDER: Tuple[str, ...] = ("theta1", "omega1", "theta2", "omega2")
+INPUT_ORDER: Tuple[str, ...] = ("tau1", "tau2")
 
 
 def linearize(
@@ -355,11 +394,15 @@ def linearize(
     outputs: str = "angles",
     paper_style: bool = False,
     paper_m11: Optional[float] = None,
-) -> Dict[str, Any]:
-    """The state-space model at an operating point, as ``exoleg linearize --json``: a dict
-    with its keys (state_order, input_order, operating_point {state, torque}, A, B, C, D,
-    eigenvalues [1/s] (complex), controllability and observability {rank, singular_values}),
-    the matrices and vectors as NumPy arrays.
+) -> Any:
+    """The state-space model at an operating point with its analysis, as ``exoleg linearize``
+    (C++ ``exoleg::try_linearize`` and ``exoleg::analyze``): a ``Linearization`` with
+    ``state`` [rad, rad/s], ``torque`` [N m] (the operating point), ``xdot0``, ``A``, ``B``,
+    ``C``, ``D`` (NumPy), ``eigenvalues`` [1/s] (complex, ascending modulus),
+    ``natural_frequency`` [rad/s], ``damping_ratio``, ``stable``, ``controllability`` and
+    ``observability`` (``rank``, ``singular_values``, ``tolerance``), ``input_rank``,
+    ``output_rank``, ``controllability_gramian``, ``observability_gramian`` (None unless A is
+    stable). The state's order is STATE_ORDER, the input's INPUT_ORDER.
 
     Args:
         state: operating [theta1, omega1, theta2, omega2] [rad, rad/s] (default: the
@@ -370,42 +413,27 @@ def linearize(
         paper_style: the paper's approximation (eq. 24/31), for reproducing the paper only;
             paper_m11: its M11(0) [kg m^2].
     """
-    argv = ["linearize", *leg._model.args, "--json", "--outputs", _text(outputs)]
-    for option, value in (
-        ("--state", state),
-        ("--torque", torque),
-        ("--equilibrium-for", equilibrium_for),
-        ("--paper-m11", paper_m11),
-    ):
-        if value is not None:
-            argv += [option, _text(value)]
-    if paper_style:
-        argv.append("--paper-style")
-    j = json.loads(_core.run_cli(argv)[0])
-    for key in ("A", "B", "C", "D"):
-        j[key] = np.array(j[key], dtype=np.float64)
-    j["operating_point"] = {
-        k: np.array(v, dtype=np.float64) for k, v in j["operating_point"].items()
-    }
-    j["eigenvalues"] = _complex(j["eigenvalues"])
-    for key in ("controllability", "observability"):
-        j[key]["singular_values"] = np.array(j[key]["singular_values"], dtype=np.float64)
-    return j
+    _check_leg(leg)
+    if outputs not in ("angles", "full"):
+        raise ValueError(f"outputs: expected 'angles' or 'full', got {outputs!r}")
+    kind = 2 if paper_style else (1 if equilibrium_for is not None else 0)
+    x0 = _vector("state", _or(state, (-np.pi / 2, 0.0, 0.0, 0.0)), 4, "rad, rad/s")
+    if equilibrium_for is not None:
+        u0 = _vector("equilibrium_for", equilibrium_for, 2, "N m")
+    else:
+        u0 = _vector("torque", _or(torque, (0.0, 0.0)), 2, "N m")
+    m11 = np.nan if paper_m11 is None else _number("paper_m11", paper_m11)
+    return _core.linearize(leg._model, kind, x0, u0, m11, outputs == "full")
 
 
-def equilibria(leg: LegModel, torque: ArrayLike) -> Dict[str, Any]:
+def equilibria(leg: LegModel, torque: ArrayLike) -> Any:
     """Every static equilibrium G(q) = tau for constant torques [N m], as ``exoleg
-    equilibria --json``: {torque, equilibria: [{angles [rad], stable, eigenvalues [1/s]}],
-    max_ankle_torque [N m]}, vectors as NumPy arrays. ValueError beyond the torques that have
-    an equilibrium."""
-    j = json.loads(
-        _core.run_cli(["equilibria", *leg._model.args, "--torque", _text(torque), "--json"])[0]
-    )
-    j["torque"] = np.array(j["torque"], dtype=np.float64)
-    for e in j["equilibria"]:
-        e["angles"] = np.array(e["angles"], dtype=np.float64)
-        e["eigenvalues"] = _complex(e["eigenvalues"])
-    return j
+    equilibria`` (C++ ``exoleg::try_equilibria``): ``torque``, ``equilibria`` (a list, each
+    with ``angles`` [rad], ``stable``, ``eigenvalues`` [1/s]), ``min_ankle_torque`` and
+    ``max_ankle_torque`` [N m] (the ankle torques with an equilibrium at this knee torque).
+    ValueError beyond the torques that have an equilibrium."""
+    _check_leg(leg)
+    return _core.equilibria(leg._model, _vector("torque", torque, 2, "N m"))
 
 
 class ControlSession:
@@ -437,16 +465,12 @@ class ControlSession:
 
 
 def _export(leg: LegModel, fmt: str, path: Optional[Union[str, os.PathLike]]) -> str:
-    if not isinstance(leg, LegModel):
-        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
-    argv = ["export", *leg._model.args, "--format", fmt]
-    text = _core.run_cli(argv)[0]
+    _check_leg(leg)
+    text = _core.export_text(leg._model, fmt)
     if path is not None:
-        # The CLI's writer puts the same text at `path` (docs/inputs.md, "Outputs": atomically;
-        # a character device or FIFO written through; anything else that is not a regular file
-        # refused, ValueError). Nothing is read back: the package reads no file
-        # (docs/python.md).
-        _core.run_cli([*argv, "--output", os.fspath(path)])
+        # The io target's writer (docs/inputs.md, "Outputs": atomically; a character device or
+        # FIFO written through; anything else that is not a regular file refused, ValueError).
+        _core.write_file(os.fspath(path), text, "path")
     return text
 
 
@@ -472,6 +496,24 @@ def _animation_python() -> str:
     return "/usr/bin/python3"
 
 
+def _run_columns(run: Any) -> Dict[str, np.ndarray]:
+    """The columns animate() draws, in the order scripts/animate_leg.py takes them: t, theta1,
+    theta2, then tau1, tau2 and ref_theta1, ref_theta2 when the run has them."""
+    if isinstance(run, Simulation):
+        return {"t": run.t, "theta1": run.x[:, 0], "theta2": run.x[:, 2], "tau1": run.tau[:, 0],
+                "tau2": run.tau[:, 1]}
+    if isinstance(run, ControlSession):
+        names = ["t", "theta1", "theta2", "tau1", "tau2", "ref_theta1", "ref_theta2"]
+        return {n: getattr(run, n) for n in names}
+    if isinstance(run, (str, os.PathLike)):
+        names, values = _core.read_animation_run(os.fspath(run), "run")
+        return {n: np.ascontiguousarray(values[:, i]) for i, n in enumerate(names)}
+    raise TypeError(
+        "run: expected a Simulation, a ControlSession or the path of a CSV, got "
+        f"{type(run).__name__}"
+    )
+
+
 def animate(
     leg: LegModel,
     run: Union[str, os.PathLike, "Simulation", "ControlSession"],
@@ -486,80 +528,55 @@ def animate(
     Args:
         leg: the model whose lengths [m] are drawn.
         run: a Simulation or ControlSession, or the path of an ``exoleg simulate`` /
-            ``exoleg control`` CSV.
+            ``exoleg control`` CSV (read by the io target's reader, as the CLI reads it).
         output: ``.gif`` (matplotlib with Pillow) or ``.mp4`` (needs ffmpeg); written
-            atomically.
+            atomically (the io target's writer).
         fps: frames per second of the run's time, (0, 120].
         python: the interpreter with matplotlib and Pillow (default: this one if it has them,
-            else /usr/bin/python3).
+            else /usr/bin/python3); another interpreter gets the numbers on its stdin.
 
-    Returns the number of frames. ValueError for bad input (the CLI's one-line message),
-    RuntimeError when drawing fails.
+    Returns the number of frames. ValueError for bad input, RuntimeError when drawing fails.
     """
-    if not isinstance(leg, LegModel):
-        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
-    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "animate_leg.py")
-    with tempfile.TemporaryDirectory(prefix="exoleg-animate-") as tmp:
-        if isinstance(run, (Simulation, ControlSession)):
-            source = os.path.join(tmp, "run.csv")
-            run.to_csv(source)
-        elif isinstance(run, (str, os.PathLike)):
-            source = os.fspath(run)
-        else:
-            raise TypeError(
-                "run: expected a Simulation, a ControlSession or the path of a CSV, got "
-                f"{type(run).__name__}"
+    _check_leg(leg)
+    from . import animate_leg  # the drawing's one source (scripts/animate_leg.py)
+
+    fps = _number("fps", fps)
+    out = os.fspath(output)
+    columns = _run_columns(run)
+    p = leg.params()
+    lengths = [p.thigh.length, p.shank.length, p.foot.length]
+    limits = [float(v) for v in p.torque_limit]
+    title = f"exoleg: {p.subject.height:g} m, {p.subject.mass:g} kg"
+    if isinstance(run, (str, os.PathLike)):
+        title += ", " + os.fspath(run)
+    try:
+        kind = animate_leg.check(fps, lengths, limits, out)
+    except animate_leg.BadInput as e:
+        raise ValueError(str(e).lstrip("-")) from None
+    t = columns["t"]
+    frames = len(animate_leg.frame_times(float(t[0]), float(t[-1]), fps))
+    interpreter = python or _animation_python()
+
+    def produce(tmp: str) -> None:
+        if interpreter == sys.executable:
+            animate_leg.draw(columns, tmp, fps, lengths, limits, 0.0, title)
+            return
+        names = list(columns)
+        table = np.ascontiguousarray(np.column_stack([columns[n] for n in names]))
+        argv = [interpreter, animate_leg.__file__, "--data", "-", "--columns", ",".join(names),
+                "--rows", str(table.shape[0]), "--output", tmp, "--fps", repr(fps),
+                "--lengths", ",".join(map(repr, lengths)), "--torque-limit",
+                ",".join(map(repr, limits)), "--title", title]
+        done = subprocess.run(argv, input=table.tobytes(), capture_output=True)
+        if done.returncode != 0:
+            lines = done.stderr.decode(errors="replace").strip().splitlines()
+            raise RuntimeError(
+                f"{interpreter} {animate_leg.__file__} failed (exit status {done.returncode})"
+                + (": " + lines[-1] if lines else "")
             )
-        argv = ["animate", *leg._model.args, "--input", source, "--output", os.fspath(output)]
-        argv += ["--fps", _text(fps), "--python", python or _animation_python()]
-        argv += ["--script", script]
-        out = _core.run_cli(argv)[0]
-    # The CLI's report: "OUTPUT: N frames at FPS frames/s".
-    return int(out.rsplit(": ", 1)[1].split()[0])
 
-
-def _write_atomically(path: str, data: Union[str, bytes], what: str = "path") -> None:
-    """Writes `data` at `path` by the CLI's output rules (docs/inputs.md): a new or regular file
-    (also behind a symbolic link, which stays) through a temporary file next to it, fsynced and
-    renamed over it, so it appears whole or not at all; an existing character device or FIFO
-    (/dev/null, /dev/stdout) written through, never replaced; anything else (a directory, a
-    socket, a block device, a dangling link) refused with ValueError naming `what`."""
-    raw = data.encode("utf-8") if isinstance(data, str) else data
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        st = None
-        if os.path.islink(path):
-            raise ValueError(
-                f"{what}: '{path}' is a dangling symbolic link, not a regular file; it is not "
-                "replaced"
-            ) from None
-    if st is not None and (stat.S_ISCHR(st.st_mode) or stat.S_ISFIFO(st.st_mode)):
-        with open(path, "wb") as f:
-            f.write(raw)
-        return
-    if st is not None and not stat.S_ISREG(st.st_mode):
-        mode = st.st_mode
-        kind = (
-            "a directory" if stat.S_ISDIR(mode)
-            else "a socket" if stat.S_ISSOCK(mode)
-            else "a block device" if stat.S_ISBLK(mode)
-            else "a special file"
-        )
-        raise ValueError(f"{what}: '{path}' exists and is {kind}, not a regular file; it is not "
-                         "replaced")
-    target = os.path.realpath(path)
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(target), prefix=".exoleg-")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(raw)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    _core.produce_file(out, "." + kind, produce, "output")
+    return frames
 
 
 def control(
@@ -605,36 +622,33 @@ def control(
     return ControlSession(out, err)
 
 
-def _integer_text(value: Any) -> str:
-    """The CLI text of an integer option: "3" for 3 (repr(float) would give "3.0", which the
-    CLI's integer options refuse); anything else as _text, for the CLI to name."""
-    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
-        return str(int(value))
-    return _text(value)
-
-
 class Excitation:
-    """An excitation trajectory of excite(): ``t`` (n,) [s], ``theta1``, ``theta2`` (n,) [rad]
-    (the rows of the ``mirror:`` reference CSV that ``exoleg excite`` writes, 200 per second),
-    ``condition_number`` (of the column-scaled regressor over one period, as the CLI prints
-    it: 4 significant digits), ``summary`` (the CLI's line), ``to_csv(path)``."""
+    """An excitation trajectory of excite() (C++ ``ident::design_excitation``): ``t`` (n,)
+    [s], ``theta1``, ``theta2`` (n,) [rad] (200 samples per second: the rows of the
+    ``mirror:`` reference CSV that ``exoleg excite`` writes), ``condition_number`` (of the
+    column-scaled regressor over one period), ``harmonics``, ``base_frequency`` [Hz],
+    ``summary`` (the line ``exoleg excite`` prints), ``to_csv(path)``."""
 
-    def __init__(self, csv: str, summary: str) -> None:
-        self._csv = csv
-        self.summary = summary.strip()
-        match = re.search(r"condition number ([0-9.eE+-]+)", self.summary)
-        self.condition_number = float(match.group(1)) if match else float("nan")
-        header, _, body = csv.partition("\n")
-        self.columns: Tuple[str, ...] = tuple(header.strip().split(","))
-        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=np.float64)
-        self.t: np.ndarray = np.ascontiguousarray(data[:, 0])
-        self.theta1: np.ndarray = np.ascontiguousarray(data[:, 1])
-        self.theta2: np.ndarray = np.ascontiguousarray(data[:, 2])
+    def __init__(self, design: Any, output: Optional[str] = None) -> None:
+        self._design = design
+        self.t: np.ndarray = design.t
+        self.theta1: np.ndarray = design.theta1
+        self.theta2: np.ndarray = design.theta2
+        self.condition_number: float = design.condition_number
+        self.harmonics: int = design.harmonics
+        self.base_frequency: float = design.base_frequency
+        self.columns: Tuple[str, ...] = ("t", "theta1", "theta2")
+        self.summary = (
+            f"excitation: {self.harmonics} harmonics of {self.base_frequency:.3g} Hz, "
+            f"condition number {self.condition_number:.4g}"
+        )
+        if output is not None:
+            self.summary += ", written to " + output
 
     def to_csv(self, path: Union[str, os.PathLike]) -> None:
         """Writes the trajectory exactly as ``exoleg excite --output`` does (atomically): the
         file for ``control(..., reference="mirror:PATH")``."""
-        _write_atomically(os.fspath(path), self._csv)
+        _core.write_excitation_csv(os.fspath(path), self._design, "path")
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -660,53 +674,111 @@ def excite(
     dorsiflexion), below 90 deg/s per joint and below 80 % of the leg's `torque_limit` [N m]
     (by inverse dynamics of `leg`), for `duration` [s] (1 to 3600, default 20). The design
     checks the limits at 100 points per period; between them a value may exceed its bound
-    slightly (docs/python.md). With
-    `output`, the CSV is also written there (atomically). ValueError for bad input (the CLI's
-    message), RuntimeError when no trajectory inside the limits is found."""
-    if not isinstance(leg, LegModel):
-        raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
-    argv = ["excite", *leg._model.args, "--output", "-"]  # the CSV on stdout
-    for option, value in (
-        ("--duration", _text(duration) if duration is not None else None),
-        ("--harmonics", _integer_text(harmonics) if harmonics is not None else None),
-        ("--base-frequency", _text(base_frequency) if base_frequency is not None else None),
-        ("--seed", _integer_text(seed) if seed is not None else None),
-    ):
-        if value is not None:
-            argv += [option, value]
-    csv, summary = _core.run_cli(argv)
-    summary = summary.strip()
-    if output is not None:  # as the CLI's --output FILE: the file, and its name in the summary
-        _write_atomically(os.fspath(output), csv, "output")
-        summary += ", written to " + os.fspath(output)
-    return Excitation(csv, summary)
+    slightly (docs/python.md). With `output`, the CSV is also written there (atomically).
+    ValueError for bad input, RuntimeError when no trajectory inside the limits is found."""
+    _check_leg(leg)
+    design = _core.excite(
+        leg._model,
+        _number("duration", _or(duration, 20.0)),
+        _integer("harmonics", _or(harmonics, 5)),
+        _number("base_frequency", _or(base_frequency, 0.2)),
+        _integer("seed", _or(seed, 1)),
+    )
+    ex = Excitation(design, None if output is None else os.fspath(output))
+    if output is not None:
+        ex.to_csv(output)
+    return ex
+
+
+class Identification:
+    """What identify() found (C++ ``ident::Identification``): ``parameters`` and
+    ``std_errors`` (dicts k1, k4, k5 [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad], with Coulomb
+    friction fc1, fc2 [N m]), ``prior`` (the prior's mean, a dict; None without a prior),
+    ``condition_number``, ``samples``, ``rms_residual`` (knee, ankle) [N m], ``cutoff`` [Hz]
+    (the low-pass filter's), ``theta`` (the estimate as an array), ``t``, ``tau`` (the
+    filtered samples and their measured torques) and ``predicted(parameters)``."""
+
+    def __init__(self, result: Any) -> None:
+        self._result = result
+        names = _core.parameter_names[: len(result.theta)]
+        self.theta: np.ndarray = result.theta
+        self.parameters: Dict[str, float] = dict(zip(names, map(float, result.theta)))
+        self.std_errors: Dict[str, float] = dict(zip(names, map(float, result.std_errors)))
+        self.prior: Optional[Dict[str, float]] = (
+            dict(zip(names, map(float, result.prior_mean))) if len(result.prior_mean) else None
+        )
+        self.condition_number: float = result.condition_number
+        self.samples: int = int(result.samples)
+        self.rms_residual: np.ndarray = result.rms_residual
+        self.cutoff: float = result.cutoff
+        self.t: np.ndarray = result.t
+        self.tau: np.ndarray = result.tau
+
+    def predicted(self, parameters: Optional[ArrayLike] = None) -> np.ndarray:
+        """The torques [N m] (n, 2) the regressor predicts at ``t`` with `parameters` (default
+        the estimate ``theta``)."""
+        p = self.theta if parameters is None else np.asarray(parameters, dtype=np.float64)
+        return self._result.predicted(p)
+
+    def __repr__(self) -> str:
+        return f"Identification({self.samples} samples, parameters={self.parameters})"
 
 
 #: The columns identify() reads from a log (omega1, omega2 used when both are given).
 _LOG_COLUMNS = ("t", "theta1", "omega1", "theta2", "omega2", "tau1", "tau2")
 
 
-def _log_csv(log: Mapping[str, Any]) -> str:
-    """The CSV text of a log given as columns (floats by repr: an exact round trip)."""
-    columns = [name for name in log if name in _LOG_COLUMNS]
-    arrays = []
-    for name in columns:
+def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """t (n,), q (n, 2), tau (n, 2), qd (n, 2) or (0, 2) of a log given as a Simulation, a
+    ControlSession or a dict of columns (equal-length 1-D arrays of numbers)."""
+    if isinstance(log, Simulation):
+        x = log.x
+        return log.t, x[:, [0, 2]], log.tau, x[:, [1, 3]]
+    if isinstance(log, ControlSession):
+        columns = {name: getattr(log, name) for name in log.columns}
+    elif isinstance(log, Mapping):
+        columns = dict(log)
+    else:
+        raise TypeError(
+            "log: expected a path, a Simulation, a ControlSession or a dict of columns, "
+            f"got {type(log).__name__}"
+        )
+    arrays = {}
+    for name in _LOG_COLUMNS:
+        if name not in columns:
+            continue
         try:
-            a = np.asarray(log[name], dtype=np.float64)
+            a = np.asarray(columns[name], dtype=np.float64)
         except (TypeError, ValueError):
-            raise ValueError(f"log[{name!r}]: expected numbers, got {log[name]!r}") from None
+            raise ValueError(f"log[{name!r}]: expected numbers, got {columns[name]!r}") from None
         if a.ndim != 1:
             raise ValueError(f"log[{name!r}]: expected a 1-D array, got shape {a.shape}")
-        arrays.append(a)
-    for name, a in zip(columns, arrays):
-        if a.shape != arrays[0].shape:
+        arrays[name] = a
+    for name in ("t", "theta1", "theta2", "tau1", "tau2"):
+        if name not in arrays:
             raise ValueError(
-                f"log[{name!r}] has {a.shape[0]} values, log[{columns[0]!r}] {arrays[0].shape[0]}"
+                f"log: no column {name!r}; needed: t, theta1, theta2, tau1, tau2 [s, rad, N m] "
+                "(omega1, omega2 [rad/s] optional)"
             )
-    lines = [",".join(columns)]
-    if arrays:
-        lines += [",".join(repr(float(v)) for v in row) for row in zip(*arrays)]
-    return "\n".join(lines) + "\n"
+    first = next(iter(arrays))
+    for name, a in arrays.items():
+        if a.shape != arrays[first].shape:
+            raise ValueError(
+                f"log[{name!r}] has {a.shape[0]} values, log[{first!r}] {arrays[first].shape[0]}"
+            )
+    for name, a in arrays.items():
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"log[{name!r}][{i}] = {a[i]!r} is not a finite number")
+    n = arrays["t"].shape[0]
+    q = np.column_stack([arrays["theta1"], arrays["theta2"]])
+    tau = np.column_stack([arrays["tau1"], arrays["tau2"]])
+    if "omega1" in arrays and "omega2" in arrays:
+        qd = np.column_stack([arrays["omega1"], arrays["omega2"]])
+    else:
+        qd = np.zeros((0, 2))
+    return arrays["t"], q.reshape(n, 2), tau.reshape(n, 2), qd
 
 
 def identify(
@@ -717,67 +789,49 @@ def identify(
     coulomb: bool = False,
     cutoff: Optional[float] = None,
     plot: Optional[Union[str, os.PathLike]] = None,
-) -> Dict[str, Any]:
-    """The leg's base parameters from a logged session, as ``exoleg identify --json``
-    (docs/identification.md): zero-phase low-pass filtering (cut-off [Hz] chosen by
-    cross-validation unless `cutoff` is given), least squares on the regressor of the base
-    parameters, with the anthropometric prior of a `height` [m] and `mass` [kg] (both or
-    neither) weighted by `prior_weight` (W, default 10: relative SD 1/sqrt(W); 0: no prior).
+) -> Identification:
+    """The leg's base parameters from a logged session, as ``exoleg identify``
+    (docs/identification.md; C++ ``ident::identify``): zero-phase low-pass filtering (cut-off
+    [Hz] chosen by cross-validation unless `cutoff` is given), least squares on the regressor
+    of the base parameters, with the anthropometric prior of a `height` [m] and `mass` [kg]
+    (both or neither) weighted by `prior_weight` (W, default 10: relative SD 1/sqrt(W); 0: no
+    prior).
 
     Args:
         log: the CSV file of a session (``exoleg simulate``/``control`` output: a header naming
-            t, theta1, theta2, tau1, tau2 [s, rad, N m], omega1, omega2 [rad/s] optional), a
-            Simulation or ControlSession, or a dict of equal-length 1-D arrays with those keys
-            (written to a temporary ``log.csv``; its line N is row N - 2 of the arrays).
+            t, theta1, theta2, tau1, tau2 [s, rad, N m], omega1, omega2 [rad/s] optional; read
+            by the io target's log reader), a Simulation or ControlSession, or a dict of
+            equal-length 1-D arrays with those keys (no file is written).
         coulomb: also identify Coulomb friction fc1, fc2 [N m].
-        plot: write a PNG of measured vs predicted torques there (needs /usr/bin/python3 with
-            matplotlib, as the CLI).
+        plot: write a PNG of measured vs predicted torques there (matplotlib).
 
-    Returns a dict with the keys of the CLI's JSON: ``parameters`` and ``std_errors`` (dicts
-    k1, k4, k5 [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad], with `coulomb` fc1, fc2 [N m]),
-    ``condition_number``, ``samples`` (int), ``rms_residual`` (knee, ankle) [N m] as a NumPy
-    array, and ``prior`` (the prior's mean, with a prior only). ValueError with the CLI's
-    message (``--input`` written as ``log``) for a bad log or argument.
+    Returns an Identification. ValueError for a bad log (naming it ``log``) or argument.
     """
-    directory = tempfile.mkdtemp(prefix="exoleg-identify-")
-    try:
-        if isinstance(log, (str, os.PathLike)):
-            path = os.fspath(log)
-        else:
-            path = os.path.join(directory, "log.csv")
-            if hasattr(log, "to_csv"):
-                log.to_csv(path)
-            elif isinstance(log, Mapping):
-                with open(path, "w", encoding="utf-8", newline="") as f:
-                    f.write(_log_csv(log))
-            else:
-                raise TypeError(
-                    "log: expected a path, a Simulation, a ControlSession or a dict of columns, "
-                    f"got {type(log).__name__}"
-                )
-        argv = ["identify", "--input", path, "--json"]
-        for option, value in (
-            ("--height", height),
-            ("--mass", mass),
-            ("--prior-weight", prior_weight),
-            ("--cutoff", cutoff),
-            ("--plot", None if plot is None else os.fspath(plot)),
-        ):
-            if value is not None:
-                argv += [option, _text(value)]
-        if coulomb:
-            argv.append("--coulomb")
-        try:
-            out = _core.run_cli(argv)[0]
-        except ValueError as e:
-            message = str(e).replace(directory + os.sep, "")
-            if message.startswith("input: "):
-                message = "log: " + message[len("input: ") :]
-            raise ValueError(message) from None
-    finally:
-        shutil.rmtree(directory, ignore_errors=True)
-    j = json.loads(out)
-    j["rms_residual"] = np.array(j["rms_residual"], dtype=np.float64)
-    j["samples"] = int(j["samples"])
-    j["condition_number"] = float(j["condition_number"])
-    return j
+    if (height is None) != (mass is None):
+        raise ValueError("height and mass: give both (for the prior) or neither")
+    if isinstance(log, (str, os.PathLike)):
+        t, q, tau, qd = _core.read_session_log(os.fspath(log), "log")
+    else:
+        t, q, tau, qd = _log_arrays(log)
+    r = _core.identify(
+        np.ascontiguousarray(t, dtype=np.float64),
+        np.ascontiguousarray(q, dtype=np.float64),
+        np.ascontiguousarray(tau, dtype=np.float64),
+        np.ascontiguousarray(qd, dtype=np.float64),
+        height is not None,
+        _number("height", _or(height, 1.75)),
+        _number("mass", _or(mass, 70.0)),
+        _number("prior_weight", _or(prior_weight, 10.0)),
+        bool(coulomb),
+        _number("cutoff", _or(cutoff, 0.0)),
+    )
+    result = Identification(r)
+    if plot is not None:
+        from . import plot_identification  # the CLI's figure (scripts/plot_identification.py)
+
+        png = plot_identification.figure_png(
+            result.t, result.tau, result.predicted(), r.predicted(r.prior_mean) if result.prior
+            else None
+        )
+        _core.write_file(os.fspath(plot), png, "plot")
+    return result

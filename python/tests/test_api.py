@@ -56,7 +56,24 @@ def test_params_are_the_cli_json(cli, kwargs, options):
     expected = cli.json(
         "params", "--height", repr(kwargs["height"]), "--mass", repr(kwargs["mass"]), *options
     )
-    assert leg.params() == expected
+    p = leg.params()
+    assert {"height": p.subject.height, "mass": p.subject.mass} == expected["subject"]
+    assert p.density == expected["density"]
+    link_keys = ("length", "segment_mass", "mass", "com", "inertia", "radius_proximal",
+                 "radius_distal")
+    for name in ("shank", "foot"):
+        assert {k: getattr(getattr(p, name), k) for k in link_keys} == expected[name]
+    thigh_keys = ("length", "mass", "radius_proximal", "radius_distal")
+    assert {k: getattr(p.thigh, k) for k in thigh_keys} == expected["thigh"]
+    assert p.friction.tolist() == expected["friction"]
+    assert p.gravity == expected["gravity"]
+    assert p.torque_limit.tolist() == expected["torque_limit"]
+    assert {k: getattr(p.coefficients, k) for k in expected["coefficients"]} == expected[
+        "coefficients"
+    ]
+    # The typed result has every key of the CLI's JSON and nothing is left out.
+    assert set(expected) == {"subject", "density", "shank", "foot", "thigh", "friction",
+                             "gravity", "torque_limit", "coefficients"}
 
 
 def test_dynamics_equal_the_cli_eval(cli):
@@ -159,23 +176,31 @@ def test_linearize_and_equilibria_equal_the_cli(cli):
     ]:
         r = exoleg.linearize(leg, **kw)
         j = cli.json("linearize", "--height", "1.9", "--mass", "90", *opts)
-        assert set(r) == set(j)
+        assert list(exoleg.STATE_ORDER) == j["state_order"]
+        assert list(exoleg.INPUT_ORDER) == j["input_order"]
+        np.testing.assert_array_equal(r.state, j["operating_point"]["state"])
+        np.testing.assert_array_equal(r.torque, j["operating_point"]["torque"])
         for key in ("A", "B", "C", "D"):
-            assert isinstance(r[key], np.ndarray)
-            np.testing.assert_array_equal(r[key], np.array(j[key]))
-        np.testing.assert_array_equal(r["eigenvalues"].real, [e["re"] for e in j["eigenvalues"]])
-        np.testing.assert_array_equal(r["eigenvalues"].imag, [e["im"] for e in j["eigenvalues"]])
-        assert r["controllability"]["rank"] == j["controllability"]["rank"]
+            assert isinstance(getattr(r, key), np.ndarray)
+            np.testing.assert_array_equal(getattr(r, key), np.array(j[key]))
+        np.testing.assert_array_equal(r.eigenvalues.real, [e["re"] for e in j["eigenvalues"]])
+        np.testing.assert_array_equal(r.eigenvalues.imag, [e["im"] for e in j["eigenvalues"]])
+        for key in ("controllability", "observability"):
+            assert getattr(r, key).rank == j[key]["rank"]
+            np.testing.assert_array_equal(getattr(r, key).singular_values,
+                                          j[key]["singular_values"])
     e = exoleg.equilibria(leg, torque=(0, 1))
     j = cli.json("equilibria", "--height", "1.9", "--mass", "90", "--torque", "0,1")
-    assert set(e) == set(j) and len(e["equilibria"]) == len(j["equilibria"])
-    for a, b in zip(e["equilibria"], j["equilibria"]):
-        np.testing.assert_array_equal(a["angles"], b["angles"])
-        assert a["stable"] == b["stable"]
-    assert e["max_ankle_torque"] == j["max_ankle_torque"]
+    assert len(e.equilibria) == len(j["equilibria"]) > 0
+    np.testing.assert_array_equal(e.torque, j["torque"])
+    for a, b in zip(e.equilibria, j["equilibria"]):
+        np.testing.assert_array_equal(a.angles, b["angles"])
+        assert a.stable == b["stable"]
+        np.testing.assert_array_equal(a.eigenvalues.real, [v["re"] for v in b["eigenvalues"]])
+    assert e.max_ankle_torque == j["max_ankle_torque"]
     # Physics: at each equilibrium the gravity torque is the applied torque.
-    for b in e["equilibria"]:
-        np.testing.assert_allclose(exoleg.gravity(leg, b["angles"]), [0, 1], atol=1e-9)
+    for b in e.equilibria:
+        np.testing.assert_allclose(exoleg.gravity(leg, b.angles), [0, 1], atol=1e-9)
 
 
 def test_control_session_is_the_cli_csv(cli, tmp_path):
@@ -349,16 +374,16 @@ def pinocchio_model(leg: exoleg.LegModel):
     pin = pytest.importorskip("pinocchio")
     p = leg.params()
     model = pin.Model()
-    model.gravity.linear = np.array([0.0, -p["gravity"], 0.0])
+    model.gravity.linear = np.array([0.0, -p.gravity, 0.0])
     placement = pin.SE3.Identity()
     parent = 0
-    for name, link in (("shank", p["shank"]), ("foot", p["foot"])):
+    for name, link in (("shank", p.shank), ("foot", p.foot)):
         joint = model.addJoint(parent, pin.JointModelRZ(), placement, name)
         inertia = pin.Inertia(
-            link["mass"], np.array([link["com"], 0.0, 0.0]), np.diag([0.0, 0.0, link["inertia"]])
+            link.mass, np.array([link.com, 0.0, 0.0]), np.diag([0.0, 0.0, link.inertia])
         )
         model.appendBodyToJoint(joint, inertia, pin.SE3.Identity())
-        placement = pin.SE3(np.eye(3), np.array([link["length"], 0.0, 0.0]))
+        placement = pin.SE3(np.eye(3), np.array([link.length, 0.0, 0.0]))
         parent = joint
     return pin, model
 

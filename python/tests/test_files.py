@@ -1,6 +1,6 @@
-"""What the package reads and writes (docs/python.md, docs/inputs.md): it reads no file (the
-exports' text comes from the CLI's output, not from reading the written file back), and the
-exports follow the CLI's output rules: a regular file written atomically, a character device
+"""What the package reads and writes (docs/python.md, docs/inputs.md): its modules open no file
+(the exports' text comes from the library, not from reading the written file back; files are
+written and read through the io target, the CLI's), and the exports follow the CLI's rules: a regular file written atomically, a character device
 or FIFO written through and never replaced, anything else refused with one clear ValueError."""
 
 from __future__ import annotations
@@ -18,36 +18,38 @@ import exoleg
 PACKAGE = pathlib.Path(exoleg.__file__).resolve().parent
 
 
-def test_the_package_opens_no_file_for_reading():
-    """Every open of a file in the package's sources writes (mode 'w'/'wb', or os.open with
-    O_WRONLY/O_RDWR...): a reader added later must be bounded as docs/inputs.md says."""
-    opened = 0
+#: The drawing scripts installed beside the package (scripts/): the figures' one source, which
+#: the CLI runs as programs. Their file access is the CLI's path (the tool's checked data file,
+#: the identify figure's data); as modules of the package they are called with arrays.
+SCRIPTS = ("animate_leg.py", "plot_identification.py")
+
+
+def test_the_package_opens_no_file():
+    """The package's own modules open no file, for reading or writing: every file goes through
+    the io target (exoleg._core.write_file, produce_file, read_session_log,
+    read_animation_run), so the CLI's rules hold for both faces (docs/inputs.md)."""
+    modules = 0
     for source in sorted(PACKAGE.rglob("*.py")):
         text = source.read_text(encoding="utf-8")
-        if source.name == "animate_leg.py":
-            # The drawing script that the CLI's animate runs (installed beside the package for
-            # exoleg.animate): it reads only the tool's checked data file, opened without
-            # blocking, and only a regular file of exactly the expected size (docs/inputs.md).
-            assert "O_NONBLOCK" in text and "S_ISREG" in text and "st_size != size" in text
+        if source.name in SCRIPTS:
+            if source.name == "animate_leg.py":
+                # Only a regular file of exactly the expected size, opened without blocking.
+                assert "O_NONBLOCK" in text and "S_ISREG" in text and "st_size != size" in text
             continue
+        modules += 1
         tree = ast.parse(text)
         for node in ast.walk(tree):
             if not isinstance(node, ast.Call):
                 continue
             f = node.func
             name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
-            if name in ("open", "fdopen", "read_text", "read_bytes", "load", "loadtxt",
-                        "genfromtxt", "fromfile"):
-                # np.loadtxt of an in-memory string (io.StringIO) is not a file read.
-                args = [ast.unparse(a) for a in node.args]
-                where = f"{source.name}:{node.lineno}: {ast.unparse(node)}"
-                if name in ("loadtxt", "genfromtxt") and args and "StringIO" in args[0]:
-                    continue
-                assert name in ("open", "fdopen"), where
-                mode = args[1] if len(args) > 1 else "'r'"
-                assert "w" in mode, where
-                opened += 1
-    assert opened > 0  # the writers were seen: the scan looks at the right files
+            where = f"{source.name}:{node.lineno}: {ast.unparse(node)}"
+            assert name not in ("open", "fdopen", "read_text", "read_bytes", "write_text",
+                                "write_bytes", "loadtxt", "genfromtxt", "fromfile", "mkstemp",
+                                "mkdtemp", "TemporaryDirectory", "NamedTemporaryFile"), where
+            if name == "savefig":  # a figure is drawn into memory, then written through io
+                assert "BytesIO" in text and "png" in ast.unparse(node.args[0]), where
+    assert modules >= 4  # _api, __init__, population's two: the scan sees the package
 
 
 def test_export_to_a_path_returns_the_text_written_there(tmp_path):
@@ -87,8 +89,8 @@ def test_export_over_a_directory_is_one_clear_error(tmp_path):
 
 
 def test_the_packages_own_writers_follow_the_same_rules(tmp_path):
-    """ControlSession.to_csv and excite(output=...) write through Python's one writer
-    (_write_atomically): a regular file whole, a device or FIFO written through and never
+    """ControlSession.to_csv and excite(output=...) write through the io target's writer (the
+    CLI's, exoleg._core.write_file): a regular file whole, a device or FIFO written through and never
     replaced, a directory refused with one line, a link's target replaced and the link kept."""
     leg = exoleg.LegModel(1.75, 70)
     s = exoleg.control(leg, "pd-gravity", t_end=0.2)
@@ -120,7 +122,7 @@ def test_the_packages_own_writers_follow_the_same_rules(tmp_path):
     dangling.symlink_to(tmp_path / "nowhere" / "x.csv")
     with pytest.raises(ValueError, match="dangling"):
         s.to_csv(dangling)
-    # excite: the CSV comes from the CLI's stdout (--output -), nothing is read back.
+    # excite: the CSV of the library's samples, written through io; nothing is read back.
     ex = exoleg.excite(leg, duration=1, harmonics=1, output="/dev/null")
     assert len(ex) == 201 and ex.summary.endswith(", written to /dev/null")
     assert sorted(p.name for p in tmp_path.iterdir()) == [

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import pathlib
-import re
 
 import numpy as np
 import pytest
@@ -26,10 +25,9 @@ NAMES = ("k1", "k4", "k5", "g1", "g2", "b1", "b2")
 
 def base_parameters(leg: exoleg.LegModel) -> dict:
     """k1, k4, k5 [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad] of a model (`exoleg params`)."""
-    p = leg.params()
-    c = p["coefficients"]
-    b1, b2 = p["friction"]
-    return dict(k1=c["k1"], k4=c["k4"], k5=c["k5"], g1=c["g1"], g2=c["g2"], b1=b1, b2=b2)
+    c = leg.params().coefficients
+    b1, b2 = leg.params().friction
+    return dict(k1=c.k1, k4=c.k4, k5=c.k5, g1=c.g1, g2=c.g2, b1=b1, b2=b2)
 
 
 @pytest.fixture(scope="module")
@@ -53,30 +51,27 @@ def session(tmp_path_factory):
 def test_identify_recovers_the_plant_from_a_package_session(session):
     _, _, s = session
     j = exoleg.identify(s, height=BELIEVED["height"], mass=BELIEVED["mass"], cutoff=5)
-    assert set(j) == {
-        "parameters",
-        "std_errors",
-        "condition_number",
-        "samples",
-        "rms_residual",
-        "prior",
-        "subject",  # written with height and mass: the prior of --coefficients
-    }
-    assert j["subject"] == {"height": BELIEVED["height"], "mass": BELIEVED["mass"]}
+    assert isinstance(j, exoleg.Identification)
+    assert set(j.parameters) == set(j.std_errors) == set(j.prior) == set(NAMES)
     truth = base_parameters(exoleg.LegModel(**PLANT))
     # The prior is the anthropometric leg of --height and --mass with the default options.
     believed = base_parameters(exoleg.LegModel(height=BELIEVED["height"], mass=BELIEVED["mass"]))
     for name in NAMES:
-        got = j["parameters"][name]
+        got = j.parameters[name]
         # Within 3 % of the plant from this 10 s, 3-harmonic session (the CLI test's bound),
         # and the plant is far enough from the believed leg that the prior alone would fail.
         assert abs(got - truth[name]) < 0.03 * abs(truth[name]), (name, got, truth[name])
-        assert j["std_errors"][name] > 0
-        assert j["prior"][name] == pytest.approx(believed[name], rel=1e-12)
+        assert j.std_errors[name] > 0
+        assert j.prior[name] == pytest.approx(believed[name], rel=1e-12)
     assert abs(believed["g1"] - truth["g1"]) > 0.1 * truth["g1"]
-    assert isinstance(j["samples"], int) and j["samples"] >= len(NAMES)
-    assert j["rms_residual"].shape == (2,) and j["rms_residual"].dtype == np.float64
-    assert math.isfinite(j["condition_number"]) and j["condition_number"] >= 1
+    assert isinstance(j.samples, int) and j.samples >= len(NAMES)
+    assert j.rms_residual.shape == (2,) and j.rms_residual.dtype == np.float64
+    assert math.isfinite(j.condition_number) and j.condition_number >= 1
+    # The estimate predicts the measured torques: much better than the prior does.
+    assert j.predicted().shape == j.tau.shape == (len(j.t), 2)
+    fit = np.sqrt(np.mean((j.predicted() - j.tau) ** 2))
+    prior = np.sqrt(np.mean((j.predicted([j.prior[n] for n in NAMES]) - j.tau) ** 2))
+    assert fit < 0.5 * prior, (fit, prior)
 
 
 def test_identify_takes_a_path_a_session_or_columns_alike(session, tmp_path, cli):
@@ -93,15 +88,20 @@ def test_identify_takes_a_path_a_session_or_columns_alike(session, tmp_path, cli
     want = cli.json(
         "identify", "--input", str(path), "--height", "1.75", "--mass", "70", "--cutoff", "5"
     )
-    for r in (a, b, c):
-        assert r["parameters"] == want["parameters"]
-        assert r["std_errors"] == want["std_errors"]
-        assert r["condition_number"] == want["condition_number"]
-        assert r["samples"] == want["samples"]
-        assert r["rms_residual"].tolist() == want["rms_residual"]
+    for r in (a,):
+        assert r.parameters == want["parameters"]
+        assert r.std_errors == want["std_errors"]
+        assert r.condition_number == want["condition_number"]
+        assert r.samples == want["samples"]
+        assert r.rms_residual.tolist() == want["rms_residual"]
+    # The session's own arrays (b, and c of its columns) are not the CSV's rounded text: close
+    # to the file's result, and b and c equal to each other (the same numbers in).
+    assert b.parameters == c.parameters
+    for name in NAMES:
+        assert b.parameters[name] == pytest.approx(want["parameters"][name], rel=1e-5)
     # Coulomb friction adds fc1, fc2.
     coulomb = exoleg.identify(path, coulomb=True, **args)
-    assert set(coulomb["parameters"]) == set(NAMES) | {"fc1", "fc2"}
+    assert set(coulomb.parameters) == set(NAMES) | {"fc1", "fc2"}
 
 
 def test_excite_stays_inside_its_limits(session):
@@ -152,63 +152,51 @@ def test_excite_is_the_clis_file(session, tmp_path, cli):
     assert f"condition number {ex.condition_number:.4g}," in p.stdout
 
 
-def _python_message(cli_stderr: str) -> str:
-    """The CLI's one stderr line as the package says it: no "exoleg: ", options as arguments."""
-    line = cli_stderr.strip()
-    assert line.count("\n") == 0, cli_stderr
-    line = line[len("exoleg: ") :] if line.startswith("exoleg: ") else line
-    return re.sub(r"--([a-z0-9][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_"), line)
-
-
-def test_bad_input_raises_the_clis_message(session, tmp_path, cli):
+def test_bad_input_is_named_as_the_argument_and_refused_by_the_cli_too(session, tmp_path, cli):
+    """The library rejects the same values for both faces: the package's ValueError names the
+    argument and the allowed range, and the CLI exits 2 on the same input."""
     _, _, s = session
     log = tmp_path / "session.csv"
     s.to_csv(log)
     leg = exoleg.LegModel(height=1.75, mass=70)
     cases = [
-        (lambda: exoleg.excite(leg, duration=0.5), ["--duration", "0.5"], "duration: allowed 1"),
-        (lambda: exoleg.excite(leg, harmonics=0), ["--harmonics", "0"], "harmonics: allowed 1"),
-        (
-            lambda: exoleg.excite(leg, base_frequency=5),
-            ["--base-frequency", "5"],
-            "base_frequency: allowed 0.01 to 2 Hz",
-        ),
-        (
-            lambda: exoleg.identify(log, height=1.75),
-            ["--input", str(log), "--height", "1.75"],
-            "height and mass: give both",
-        ),
-        (
-            lambda: exoleg.identify(log, prior_weight=-1),
-            ["--input", str(log), "--prior-weight", "-1"],
-            "prior_weight: allowed 0 to 1e12",
-        ),
-        (
-            lambda: exoleg.identify(log, cutoff=1000),
-            ["--input", str(log), "--cutoff", "1000"],
-            "cutoff: 1000 Hz; allowed (0, ",
-        ),
+        (lambda: exoleg.excite(leg, duration=0.5), ["--duration", "0.5"],
+         ["duration = 0.5 s", "[1, 3600] s"]),
+        (lambda: exoleg.excite(leg, harmonics=0), ["--harmonics", "0"],
+         ["harmonics = 0", "[1, 20]"]),
+        (lambda: exoleg.excite(leg, base_frequency=5), ["--base-frequency", "5"],
+         ["base_frequency = 5 Hz", "[0.01, 2] Hz"]),
+        (lambda: exoleg.identify(log, height=1.75), ["--input", str(log), "--height", "1.75"],
+         ["height and mass: give both"]),
+        (lambda: exoleg.identify(log, prior_weight=-1),
+         ["--input", str(log), "--prior-weight", "-1"], ["prior_weight = -1", "allowed"]),
+        (lambda: exoleg.identify(log, cutoff=1000), ["--input", str(log), "--cutoff", "1000"],
+         ["cutoff = 1000 Hz", "allowed"]),
     ]
     for call, argv, words in cases:
         with pytest.raises(ValueError) as e:
             call()
+        for w in words:
+            assert w in str(e.value), (w, str(e.value))
+        assert "--" not in str(e.value)
         sub = "excite" if argv[0] != "--input" else "identify"
         extra = []
         if sub == "excite":
             extra = ["--height", "1.75", "--mass", "70", "--output", str(tmp_path / "x.csv")]
         p = cli.run(sub, *extra, *argv, check=False)
         assert p.returncode == 2, p.stderr
-        assert str(e.value) == _python_message(p.stderr)
-        assert words in str(e.value), (words, str(e.value))
     assert not (tmp_path / "x.csv").exists()
 
-    # The log's own defects: the file named (--input written as log), its line and column.
+
+def test_bad_logs_are_named(tmp_path, cli):
+    # A missing file: the io target's reader, the CLI's, names it (as `log`, not `--input`).
     missing = tmp_path / "missing.csv"
     with pytest.raises(ValueError) as e:
         exoleg.identify(missing)
     assert str(e.value).startswith("log: ") and "cannot open" in str(e.value)
+    assert str(missing) in str(e.value)
     p = cli.run("identify", "--input", str(missing), check=False)
-    assert "log" + _python_message(p.stderr)[len("input") :] == str(e.value)
+    assert p.returncode == 2 and "cannot open" in p.stderr
 
     n = 2000
     t = np.arange(n) * 1e-3
@@ -220,14 +208,12 @@ def test_bad_input_raises_the_clis_message(session, tmp_path, cli):
         tau2=np.full(n, 0.5),
     )
     no_theta2 = {k: v for k, v in good.items() if k != "theta2"}
-    with pytest.raises(ValueError, match=r"^log: 'log.csv' has no column 'theta2'"):
+    with pytest.raises(ValueError, match=r"^log: no column 'theta2'"):
         exoleg.identify(no_theta2)
     bad = dict(good)
     bad["theta1"] = good["theta1"].copy()
     bad["theta1"][5] = np.nan
-    # Row 5 of the arrays is line 7 of the file (line 1: the header).
-    nan_line = r"^log: log.csv line 7 \(theta1\): 'nan' is not a finite"
-    with pytest.raises(ValueError, match=nan_line):
+    with pytest.raises(ValueError, match=r"^log\['theta1'\]\[5\] = nan is not a finite number"):
         exoleg.identify(bad)
     back = dict(good)
     back["t"] = good["t"].copy()

@@ -64,7 +64,7 @@ def test_knee_extension_physics():
             [r["peak_tau1"][i], r["peak_tau2"][i]], np.abs(tau).max(axis=0), rtol=1e-12
         )
         # Holding the shank horizontal (theta1 = 0, foot at right angles) takes G1 = g1.
-        g1 = leg.params()["coefficients"]["g1"]
+        g1 = leg.params().coefficients.g1
         assert r["peak_tau1"][i] >= g1 * (1 - 1e-12)
     # The numbers: ~19 N m for 1.90 m, 90 kg, beyond the 15 N m motor.
     assert 18 < r["peak_tau1"][0] < 21 and not r["feasible"][0]

@@ -196,7 +196,7 @@ class KneeExtension:
         self.samples_per_second = samples_per_second
         self.model_options = dict(model_options)
         like = self._like()  # validates the options once, here
-        self.torque_limit = tuple(like.params()["torque_limit"])
+        self.torque_limit = tuple(float(v) for v in like.torque_limit)
 
     def _like(self) -> LegModel:
         # Height and mass of this model are not used: each subject brings its own.

@@ -11,15 +11,15 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import contextlib
+import io
 import json
 import os
 import sys
-import tempfile
 from typing import Any, Dict, Iterator, List, Optional
 
 import numpy as np
 
-from .._api import _write_atomically
+from .. import _core
 from . import KneeExtension, sample_subjects, sweep
 
 QUANTILES = ("50", "90", "95", "99")
@@ -156,17 +156,12 @@ def histogram_png(result: Dict[str, np.ndarray], torque_limit: List[float], path
     )
     ax.legend()
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=".exoleg-", suffix=".png")
-    os.close(fd)
+    png = io.BytesIO()
     try:
-        fig.savefig(tmp, metadata={"Software": None})
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        fig.savefig(png, format="png", metadata={"Software": None})
     finally:
         plt.close(fig)
+    _core.write_file(path, png.getvalue(), "--out")
 
 
 @contextlib.contextmanager
@@ -228,10 +223,11 @@ def run(args: argparse.Namespace) -> None:
         if bar is not None:
             bar.close()
     limit = list(task.torque_limit)
-    _write_atomically(os.path.join(out, "subjects.csv"), subjects_csv(subjects, result).encode())
-    _write_atomically(
-        os.path.join(out, "summary.json"),
-        (json.dumps(summary(result, limit), indent=2) + "\n").encode(),
+    # Every file through the io target's writer (atomically), as the CLI writes its files.
+    _core.write_file(os.path.join(out, "subjects.csv"), subjects_csv(subjects, result), "--out")
+    _core.write_file(
+        os.path.join(out, "summary.json"), json.dumps(summary(result, limit), indent=2) + "\n",
+        "--out",
     )
     histogram_png(result, limit, os.path.join(out, "histogram.png"))
 
@@ -246,6 +242,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 2
     except OSError as e:
         print(f"python -m exoleg.population: --out: {e}", file=sys.stderr)
+        return 3
+    except RuntimeError as e:  # the io target's writer failed (the system's reason)
+        print(f"python -m exoleg.population: {e}", file=sys.stderr)
         return 3
     return 0
 

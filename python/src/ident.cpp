@@ -1,0 +1,185 @@
+// exoleg._core: identification (ident/): the optimal excitation of a leg
+// (ident/excitation.hpp) and the base parameters from a session's samples (ident/identify.hpp),
+// as typed results, the numerical work without the GIL.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "binding.hpp"
+#include "exoleg/ident/excitation.hpp"
+#include "exoleg/ident/identify.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+
+namespace exoleg::python {
+namespace {
+
+/// A designed excitation sampled at kExcitationRate.
+struct Excitation {
+  ident::ExcitationDesign design;
+  ident::ExcitationSamples samples;
+  int harmonics = 0;
+  double base_frequency = 0;
+};
+
+Excitation excite(const Model& m, double duration, int harmonics, double base_frequency,
+                  unsigned seed) {
+  ident::ExcitationOptions o;
+  o.harmonics = harmonics;
+  o.base_frequency = base_frequency;
+  o.max_torque = m.leg.torque_limit;
+  o.seed = seed;
+  if (Error e = detail::check_range("duration", duration, 1.0, 3600.0, "s")) raise_value_error(e);
+  if (Error e = ident::validate(o)) raise_value_error(e);
+  Excitation x;
+  x.harmonics = harmonics;
+  x.base_frequency = base_frequency;
+  {
+    nb::gil_scoped_release release;
+    x.design = ident::design_excitation(m.k, o);
+  }
+  if (x.design.violation > 0) {
+    throw std::runtime_error(
+        "no trajectory inside the limits was found (largest violation " +
+        std::to_string(x.design.violation) + "); try fewer harmonics or another seed");
+  }
+  x.samples = ident::try_sample_excitation(x.design.trajectory, duration).value();
+  return x;
+}
+
+Array column(const std::vector<double>& v) {
+  double* out = nullptr;
+  Array a = new_array({v.size()}, out);
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i];
+  return a;
+}
+
+template <class V>
+Array joint(const std::vector<V>& v, Eigen::Index j) {
+  double* out = nullptr;
+  Array a = new_array({v.size()}, out);
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i](j);
+  return a;
+}
+
+/// A session's samples as the library's SessionLog: t (n,) [s], q (n, 2) [rad], tau (n, 2)
+/// [N m], qd (n, 2) [rad/s] or an empty (0, 2) array (then differentiated from q).
+ident::SessionLog session_log(const Column& t, const Rows& q, const Rows& tau, const Rows& qd) {
+  const std::size_t n = t.shape(0);
+  if (q.shape(0) != n || tau.shape(0) != n || (qd.shape(0) != 0 && qd.shape(0) != n) ||
+      q.shape(1) != 2 || tau.shape(1) != 2 || qd.shape(1) != 2) {
+    throw nb::value_error("internal: log columns of unequal lengths");
+  }
+  ident::SessionLog log;
+  log.t.assign(t.data(), t.data() + n);
+  log.q.resize(n);
+  log.tau.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    log.q[i] = Vector2<double>(q.data()[2 * i], q.data()[2 * i + 1]);
+    log.tau[i] = Vector2<double>(tau.data()[2 * i], tau.data()[2 * i + 1]);
+  }
+  if (qd.shape(0) == n) {
+    log.qd.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      log.qd[i] = Vector2<double>(qd.data()[2 * i], qd.data()[2 * i + 1]);
+    }
+  }
+  return log;
+}
+
+ident::Identification identify(const Column& t, const Rows& q, const Rows& tau, const Rows& qd,
+                               bool has_prior, double height, double mass, double prior_weight,
+                               bool coulomb, double cutoff) {
+  ident::IdentifyOptions o;
+  o.has_prior = has_prior;
+  o.prior_subject = Subject<double>{height, mass};
+  o.prior_weight = prior_weight;
+  o.coulomb = coulomb;
+  o.cutoff_hz = cutoff;
+  if (Error e = ident::validate(o)) raise_value_error(e);
+  const ident::SessionLog log = session_log(t, q, tau, qd);
+  Result<ident::Identification> r = Error{};
+  {
+    nb::gil_scoped_release release;
+    r = ident::identify(log, o);
+  }
+  if (!r.ok()) raise_value_error(r.error(), "log");
+  return r.value();
+}
+
+/// Writes the excitation's `mirror:` CSV (io's excitation_csv, as `exoleg excite --output`).
+void write_excitation_csv(const std::string& path, const Excitation& x,
+                          const std::string& argument) {
+  try {
+    io::write_file_atomically(path, io::excitation_csv(x.samples), argument);
+  } catch (const io::InputError& e) {
+    throw nb::value_error(e.what());
+  }
+}
+
+}  // namespace
+
+void bind_ident(nb::module_& mod) {
+  nb::class_<Excitation>(mod, "Excitation", "An excitation trajectory (ident/excitation.hpp)")
+      .def_prop_ro("t", [](const Excitation& x) { return column(x.samples.t); }, "[s]")
+      .def_prop_ro("theta1", [](const Excitation& x) { return joint(x.samples.q, 0); }, "[rad]")
+      .def_prop_ro("theta2", [](const Excitation& x) { return joint(x.samples.q, 1); }, "[rad]")
+      .def_prop_ro("condition_number",
+                   [](const Excitation& x) { return x.design.condition_number; },
+                   "of the column-scaled regressor over one period")
+      .def_ro("harmonics", &Excitation::harmonics)
+      .def_ro("base_frequency", &Excitation::base_frequency, "[Hz]")
+      .def("__len__", [](const Excitation& x) { return x.samples.t.size(); });
+  mod.def("excite", &excite, nb::arg("model"), nb::arg("duration"), nb::arg("harmonics"),
+          nb::arg("base_frequency"), nb::arg("seed"),
+          "ident::design_excitation for the model's leg and torque limit, sampled at 200 Hz");
+  mod.def("write_excitation_csv", &write_excitation_csv, nb::arg("path"), nb::arg("excitation"),
+          nb::arg("argument"), "Writes the trajectory as `exoleg excite --output` does");
+  mod.def("excitation_rate", [] { return ident::kExcitationRate; });
+
+  using I = ident::Identification;
+  nb::class_<I>(mod, "Identification", "The base parameters of a log (ident/identify.hpp)")
+      .def_ro("theta", &I::theta, "the estimate, in `parameter_names`' order")
+      .def_ro("std_errors", &I::std_errors)
+      .def_ro("prior_mean", &I::prior_mean, "empty without a prior")
+      .def_ro("condition_number", &I::condition_number)
+      .def_ro("samples", &I::samples)
+      .def_ro("rms_residual", &I::rms_residual, "knee, ankle [N m]")
+      .def_prop_ro("cutoff", [](const I& i) { return i.filtered.cutoff_hz; }, "[Hz]")
+      .def_prop_ro("t", [](const I& i) { return column(i.filtered.t); },
+                   "the filtered samples' times [s]")
+      .def_prop_ro("tau", [](const I& i) {
+        double* out = nullptr;
+        Array a = new_array({i.filtered.t.size(), 2}, out);
+        for (std::size_t k = 0; k < i.filtered.t.size(); ++k) {
+          out[2 * k] = i.filtered.tau_raw[k](0);
+          out[2 * k + 1] = i.filtered.tau_raw[k](1);
+        }
+        return a;
+      }, "the measured torques at those times [N m] (n, 2)")
+      .def("predicted", [](const I& i, const Eigen::VectorXd& p) {
+        if (p.size() != i.parameters()) throw nb::value_error("parameters: wrong length");
+        double* out = nullptr;
+        Array a = new_array({i.filtered.t.size(), 2}, out);
+        for (std::size_t k = 0; k < i.filtered.t.size(); ++k) {
+          const Vector2<double> y = i.predicted(k, p);
+          out[2 * k] = y(0);
+          out[2 * k + 1] = y(1);
+        }
+        return a;
+      }, nb::arg("parameters"), "the torques [N m] (n, 2) the regressor predicts with them");
+  mod.def("identify", &identify, nb::arg("t"), nb::arg("q"), nb::arg("tau"), nb::arg("qd"),
+          nb::arg("has_prior"), nb::arg("height"), nb::arg("mass"), nb::arg("prior_weight"),
+          nb::arg("coulomb"), nb::arg("cutoff"),
+          "ident::identify of a session's samples; ValueError for a rejected log or option");
+  std::vector<std::string> names(ident::kParameterNames,
+                                 ident::kParameterNames + ident::kCoulombParameters);
+  mod.attr("parameter_names") = names;
+}
+
+}  // namespace exoleg::python
