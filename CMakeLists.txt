@@ -53,7 +53,14 @@ if(EXOLEG_DEVELOPER_MODE OR EXOLEG_BUILD_TOOLS)
   include(cmake/instances.cmake)
 endif()
 
-if(EXOLEG_BUILD_TOOLS)
+# The file readers and writers (io/, exoleg::io) of every face that reads or writes a file: the
+# tool, the fuzzers and the Python extension.
+if(EXOLEG_BUILD_TOOLS OR EXOLEG_BUILD_FUZZERS OR SKBUILD)
+  add_subdirectory(io)
+endif()
+
+# The tool; the fuzz build configures only its parsers (src/CMakeLists.txt: exoleg_cli_inputs).
+if(EXOLEG_BUILD_TOOLS OR EXOLEG_BUILD_FUZZERS)
   add_subdirectory(src)
 endif()
 

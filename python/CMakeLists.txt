@@ -27,12 +27,6 @@ set(src "${PROJECT_SOURCE_DIR}/src")
 add_library(
   exoleg_py_cli STATIC
   "${src}/common/cli.cpp"
-  "${src}/io/atomic_file.cpp"
-  "${src}/io/bounded_read.cpp"
-  "${src}/io/coefficients_file.cpp"
-  "${src}/io/csv.cpp"
-  "${src}/io/csv_reader.cpp"
-  "${src}/io/json.cpp"
   "${src}/commands/integrator.cpp"
   "${src}/commands/params.cpp"
   "${src}/commands/linearize.cpp"
@@ -51,7 +45,7 @@ add_library(
 target_include_directories(exoleg_py_cli PUBLIC "${src}")
 target_link_libraries(exoleg_py_cli PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE exoleg::warnings)
-target_link_libraries(exoleg_py_cli PRIVATE exoleg_instances_double)
+target_link_libraries(exoleg_py_cli PUBLIC exoleg::io PRIVATE exoleg_instances_double)
 if(TARGET exoleg::cvode)
   target_link_libraries(exoleg_py_cli PUBLIC exoleg::cvode)
   target_compile_definitions(exoleg_py_cli PUBLIC EXOLEG_CLI_WITH_CVODE=1)

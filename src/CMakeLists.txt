@@ -1,7 +1,7 @@
-# The `exoleg` command-line tool (desktop, double precision): a thin layer over the library.
+# The `exoleg` command-line tool (desktop, double precision): a thin layer over the library, its
+# files read and written by the io target (io/, exoleg::io).
 #   common/     errors and exit codes, strict number parsing (and its CLI11 validator), the one
 #               map from library Error fields to options, the model options of every command
-#   io/         the one atomic file writer, the bounded file reader, JSON helpers, trajectory CSV
 #   commands/   one file per subcommand (params, eval, simulate, linearize, equilibria,
 #               control + its --reference parser, export, animate, batch, identify,
 #               excite) and the integrator chosen by name
@@ -10,24 +10,43 @@
 #               the tool starts a process: plot_figures.py, animate_leg.py)
 #   main.cpp    registers the subcommands and turns errors into exit codes
 # Everything but main.cpp is the static library exoleg_cli_lib, which the tool and the CLI
-# tests (tests/cli) link.
+# tests (tests/cli) link; its parsers of the input surfaces are exoleg_cli_inputs, which the
+# fuzzers (fuzz/) link alone (the fuzz build configures this folder without the tool).
 find_package(CLI11 CONFIG REQUIRED)
-find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+
+# The parsers of what a user gives the tool: numbers, vectors and the model options
+# (common/cli.cpp), --reference (control_reference.cpp), the logs and CSVs of identify, batch
+# and animate. Listed here, once; every other source is the rest of the tool.
+set(EXOLEG_CLI_INPUT_SOURCES
+    "${CMAKE_CURRENT_SOURCE_DIR}/common/cli.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/commands/animate_run.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/commands/batch_subjects.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/commands/control_reference.cpp"
+    "${CMAKE_CURRENT_SOURCE_DIR}/commands/identify_log.cpp")
+add_library(exoleg_cli_inputs STATIC ${EXOLEG_CLI_INPUT_SOURCES})
+target_include_directories(exoleg_cli_inputs PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(exoleg_cli_inputs PUBLIC exoleg::exoleg exoleg::io CLI11::CLI11
+                      PRIVATE exoleg::warnings)
+if(NOT EXOLEG_BUILD_TOOLS)
+  return()  # the fuzz build: the parsers alone (fuzz/CMakeLists.txt instruments them)
+endif()
 
 file(GLOB_RECURSE EXOLEG_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp"
-     "${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp"
-     "${CMAKE_CURRENT_SOURCE_DIR}/reproduce/*.cpp")
+     "${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/reproduce/*.cpp")
+list(REMOVE_ITEM EXOLEG_CLI_SOURCES ${EXOLEG_CLI_INPUT_SOURCES})
 add_library(exoleg_cli_lib STATIC ${EXOLEG_CLI_SOURCES})
-target_include_directories(exoleg_cli_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(exoleg_cli_lib PUBLIC exoleg::exoleg CLI11::CLI11 nlohmann_json::nlohmann_json
-                      PRIVATE exoleg::warnings)
+target_link_libraries(exoleg_cli_lib PUBLIC exoleg_cli_inputs PRIVATE exoleg::warnings)
 # The analysis/CARE instantiations compiled once (cmake/instances.cmake), declared through the
-# precompiled header (common/pch.hpp), which must be the first file a source sees.
-exoleg_use_instances(exoleg_cli_lib NO_FORCE_INCLUDE DOUBLE_ONLY)
-target_precompile_headers(exoleg_cli_lib PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common/pch.hpp")
+# precompiled header (common/pch.hpp), which must be the first file a source sees; the two
+# libraries share one (same flags: the CVODE definition is the parsers' too).
+foreach(t exoleg_cli_inputs exoleg_cli_lib)
+  exoleg_use_instances(${t} NO_FORCE_INCLUDE DOUBLE_ONLY)
+endforeach()
+target_precompile_headers(exoleg_cli_inputs PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/common/pch.hpp")
+target_precompile_headers(exoleg_cli_lib REUSE_FROM exoleg_cli_inputs)
 if(TARGET exoleg::cvode)
-  target_link_libraries(exoleg_cli_lib PUBLIC exoleg::cvode)
-  target_compile_definitions(exoleg_cli_lib PUBLIC EXOLEG_CLI_WITH_CVODE=1)
+  target_link_libraries(exoleg_cli_inputs PUBLIC exoleg::cvode)
+  target_compile_definitions(exoleg_cli_inputs PUBLIC EXOLEG_CLI_WITH_CVODE=1)
 endif()
 # `exoleg reproduce` draws its figures with scripts/plot_figures.py, `exoleg animate` (and
 # reproduce's GIF) with scripts/animate_leg.py: the source tree's copies for a build-tree tool,

@@ -8,25 +8,25 @@
 #include <Eigen/Core>
 #include <functional>
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "exoleg/exoleg.hpp"
+#include "io/error.hpp"
 
 namespace exoleg::cli {
 
-/// Bad input from the user: exit status 2, one line on stderr, nothing on stdout.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// The tool's file readers and writers are the io target's (io/, exoleg::io): its names are
+// the tool's own, unqualified.
+using namespace exoleg::io;
 
-/// A computation that failed at run time (e.g. the integrator gave up): exit status 3.
-class RunFailure : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// Bad input from the user: exit status 2, one line on stderr, nothing on stdout. The same type
+/// as the io target's rejected input, so that a file the io code refuses exits 2 as well.
+using UsageError = io::InputError;
+
+/// A computation that failed at run time (e.g. the integrator gave up): exit status 3. The same
+/// type as the io target's failed read or write.
+using RunFailure = io::IoFailure;
 
 /// What a subcommand does once its options are parsed: it writes its whole output to `out`
 /// (main prints it only if the action succeeded, so a failure leaves stdout empty).

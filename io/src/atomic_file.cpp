@@ -14,10 +14,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "common/cli.hpp"
+#include "io/error.hpp"
 #include "io/bounded_read.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 namespace detail {
 void (*after_partial_write)() = nullptr;
@@ -96,12 +96,12 @@ class TempFile {
       }
     }
     if (slot_ < 0 || name_.size() > PATH_MAX) {
-      throw RunFailure(who + "cannot create a file next to '" + target + "': " +
+      throw IoFailure(who + "cannot create a file next to '" + target + "': " +
                        (slot_ < 0 ? "too many files open for writing" : "the name is too long"));
     }
     fd_ = ::mkstemps(name_.data(), static_cast<int>(suffix.size()));
     if (fd_ < 0) {
-      throw RunFailure(who + "cannot create a file next to '" + target +
+      throw IoFailure(who + "cannot create a file next to '" + target +
                        "': " + std::strerror(errno));
     }
     std::memcpy(g_temp[slot_], name_.c_str(), name_.size() + 1);
@@ -177,10 +177,10 @@ Existing examine(const std::string& path, const std::string& who) {
     const int err = errno;
     struct stat lst {};
     if (err == ENOENT && ::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
-      throw UsageError(who + "'" + path + "' is a symbolic link to a missing file; not written");
+      throw InputError(who + "'" + path + "' is a symbolic link to a missing file; not written");
     }
     if (err != ENOENT) {
-      throw RunFailure(who + "cannot write '" + path + "': " + std::strerror(err));
+      throw IoFailure(who + "cannot write '" + path + "': " + std::strerror(err));
     }
     return e;
   }
@@ -191,7 +191,7 @@ Existing examine(const std::string& path, const std::string& who) {
     const std::unique_ptr<char, decltype(&std::free)> real(::realpath(path.c_str(), nullptr),
                                                            &std::free);
     if (real == nullptr) {
-      throw RunFailure(who + "cannot resolve the link '" + path + "': " + std::strerror(errno));
+      throw IoFailure(who + "cannot resolve the link '" + path + "': " + std::strerror(errno));
     }
     e.real = real.get();
   }
@@ -199,7 +199,7 @@ Existing examine(const std::string& path, const std::string& who) {
 }
 
 void refuse(const std::string& who, const std::string& path, mode_t mode) {
-  throw UsageError(who + "'" + path + "' exists and is " + file_kind(static_cast<unsigned>(mode)) +
+  throw InputError(who + "'" + path + "' exists and is " + file_kind(static_cast<unsigned>(mode)) +
                    ", not a regular file; it is not replaced (allowed: a new path, a regular "
                    "file, a character device or a FIFO)");
 }
@@ -217,7 +217,7 @@ void check_output_path(const std::string& path, const std::string& option, bool 
   if (!e.exists || S_ISREG(e.mode)) return;
   if (write_through && (S_ISCHR(e.mode) || S_ISFIFO(e.mode))) return;
   if (!write_through && (S_ISCHR(e.mode) || S_ISFIFO(e.mode))) {
-    throw UsageError(who + "'" + path + "' exists and is " +
+    throw InputError(who + "'" + path + "' exists and is " +
                      file_kind(static_cast<unsigned>(e.mode)) +
                      ", not a regular file; it is not replaced (allowed here: a new path or a "
                      "regular file)");
@@ -237,7 +237,7 @@ struct StreamedOutput::Impl {
     if (through_fd >= 0) ::close(through_fd);
   }
   [[noreturn]] void fail(int err) const {
-    throw RunFailure(who + "cannot write '" + path + "': " + std::strerror(err));
+    throw IoFailure(who + "cannot write '" + path + "': " + std::strerror(err));
   }
 };
 
@@ -251,7 +251,7 @@ StreamedOutput::StreamedOutput(const std::string& path, const std::string& optio
     // Written through (no O_CREAT: if it vanished since, nothing is created in its place).
     m.through_fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
     if (m.through_fd < 0) {
-      throw RunFailure(m.who + "cannot open '" + path + "': " + std::strerror(errno));
+      throw IoFailure(m.who + "cannot open '" + path + "': " + std::strerror(errno));
     }
     return;
   }
@@ -268,7 +268,7 @@ StreamedOutput::~StreamedOutput() = default;
 
 void StreamedOutput::write(const char* data, std::size_t n) {
   Impl& m = *impl_;
-  if (m.committed) throw RunFailure(m.who + "'" + m.path + "' is already complete");
+  if (m.committed) throw IoFailure(m.who + "'" + m.path + "' is already complete");
   const int fd = m.tmp != nullptr ? m.tmp->fd() : m.through_fd;
   if (!write_all(fd, data, n, m.tmp != nullptr ? &m.announced : nullptr)) m.fail(errno);
 }
@@ -314,7 +314,7 @@ ScratchFile::ScratchFile(const std::string& suffix, const std::string& content,
   impl_->tmp = std::make_unique<TempFile>(dir + "/exoleg", who, suffix, dir);
   TempFile& t = *impl_->tmp;
   if (!write_all(t.fd(), content.data(), content.size(), nullptr) || t.close() != 0) {
-    throw RunFailure(who + "cannot write the temporary file '" + t.name() +
+    throw IoFailure(who + "cannot write the temporary file '" + t.name() +
                      "': " + std::strerror(errno));
   }
 }
@@ -326,19 +326,19 @@ const std::string& ScratchFile::path() const { return impl_->tmp->name(); }
 void require_writable_output(const std::string& path, const std::string& option) {
   namespace fs = std::filesystem;
   const std::string who = option.empty() ? "" : option + ": ";
-  if (path.empty()) throw UsageError(who + "the output path is empty");
+  if (path.empty()) throw InputError(who + "the output path is empty");
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw UsageError(who + "'" + path + "' is a directory");
+  if (fs::is_directory(path, ec)) throw InputError(who + "'" + path + "' is a directory");
   check_output_path(path, option);
   const Existing e = examine(path, who);
   if (e.exists && (S_ISCHR(e.mode) || S_ISFIFO(e.mode))) return;  // written through
   fs::path dir = fs::path(e.real).parent_path();
   if (dir.empty()) dir = ".";
   if (!fs::is_directory(dir, ec)) {
-    throw UsageError(who + "cannot write '" + path + "': no directory '" + dir.string() + "'");
+    throw InputError(who + "cannot write '" + path + "': no directory '" + dir.string() + "'");
   }
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    throw UsageError(who + "cannot write '" + path + "': the directory '" + dir.string() +
+    throw InputError(who + "cannot write '" + path + "': the directory '" + dir.string() +
                      "' is not writable (" + std::strerror(errno) + ")");
   }
 }
@@ -363,7 +363,7 @@ void produce_file_atomically(const std::string& path, const std::string& suffix,
   produce(tmp.name());
   struct stat st {};
   if (::stat(tmp.name().c_str(), &st) != 0 || st.st_size == 0) {
-    throw RunFailure(who + "nothing was written to '" + path + "'");
+    throw IoFailure(who + "nothing was written to '" + path + "'");
   }
   if (through) {  // copied into the device or FIFO; the temporary file goes with `tmp`
     write_file_atomically(
@@ -375,8 +375,8 @@ void produce_file_atomically(const std::string& path, const std::string& suffix,
   struct stat now {};
   if (::stat(e.real.c_str(), &now) == 0 && !S_ISREG(now.st_mode)) refuse(who, path, now.st_mode);
   if (tmp.rename_to(e.real) != 0) {
-    throw RunFailure(who + "cannot write '" + path + "': " + std::strerror(errno));
+    throw IoFailure(who + "cannot write '" + path + "': " + std::strerror(errno));
   }
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

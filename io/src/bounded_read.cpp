@@ -7,9 +7,9 @@
 #include <cerrno>
 #include <cstring>
 
-#include "common/cli.hpp"
+#include "io/error.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 const char* file_kind(unsigned mode) noexcept {
   switch (mode & S_IFMT) {
@@ -64,18 +64,18 @@ int open_checked(const std::string& path, const std::string& what, std::size_t l
   // reads the same with or without it.
   Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)};
   if (f.fd < 0) {
-    throw UsageError(who + "cannot open '" + path + "': " + std::strerror(errno));
+    throw InputError(who + "cannot open '" + path + "': " + std::strerror(errno));
   }
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) {
-    throw UsageError(who + "cannot read '" + path + "': " + std::strerror(errno));
+    throw InputError(who + "cannot read '" + path + "': " + std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode)) {
-    throw UsageError(who + "'" + path + "' is not a regular file (it is " +
+    throw InputError(who + "'" + path + "' is not a regular file (it is " +
                      file_kind(static_cast<unsigned>(st.st_mode)) + ")");
   }
   if (st.st_size < 0 || static_cast<unsigned long long>(st.st_size) > limit) {
-    throw UsageError(too_large(path, what, limit));
+    throw InputError(too_large(path, what, limit));
   }
   size = static_cast<std::size_t>(st.st_size);
   const int fd = f.fd;
@@ -100,11 +100,11 @@ std::string read_text_file(const std::string& path, const std::string& what, std
     const ssize_t n = ::read(f.fd, dst, room);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw UsageError(who + "cannot read '" + path + "': " + std::strerror(errno));
+      throw InputError(who + "cannot read '" + path + "': " + std::strerror(errno));
     }
     if (n == 0) break;
     if (dst == spill) {
-      if (got + static_cast<std::size_t>(n) > limit) throw UsageError(too_large_text);
+      if (got + static_cast<std::size_t>(n) > limit) throw InputError(too_large_text);
       text.append(spill, static_cast<std::size_t>(n));
     }
     got += static_cast<std::size_t>(n);
@@ -113,4 +113,4 @@ std::string read_text_file(const std::string& path, const std::string& what, std
   return text;
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

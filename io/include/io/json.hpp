@@ -1,4 +1,4 @@
-// exoleg CLI: the JSON helpers of every subcommand — Eigen vectors as flat arrays, matrices
+// exoleg io: the JSON helpers of every subcommand — Eigen vectors as flat arrays, matrices
 // as nested arrays (rows first), complex eigenvalues as {re, im}, integrator statistics.
 #pragma once
 
@@ -8,7 +8,7 @@
 
 #include "exoleg/sim/simulate.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 /// A matrix as nested JSON arrays, rows first.
 template <class Derived>
@@ -44,4 +44,4 @@ nlohmann::json complex_json(const Eigen::MatrixBase<Derived>& ev) {
 /// The integrator statistics of a simulation (sim/simulate.hpp, IntegratorStats).
 nlohmann::json stats_json(const IntegratorStats& s);
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,4 +1,4 @@
-// exoleg CLI: trajectories as CSV (SI units, radians), the format of `simulate` and of
+// exoleg io: trajectories as CSV (SI units, radians), the format of `simulate` and of
 // every data file `reproduce` writes (the readers: io/csv_reader.hpp).
 #pragma once
 
@@ -7,7 +7,7 @@
 
 #include "exoleg/sim/simulate.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 /// The CSV header of a trajectory.
 inline constexpr const char* kTrajectoryHeader = "t,theta1,omega1,theta2,omega2,tau1,tau2,energy";
@@ -18,4 +18,4 @@ void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr);
 /// The header line and the rows of one or more trajectories, one after the other.
 std::string trajectory_csv(const Trajectory<double>& tr);
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr) {
   char buf[512];
@@ -23,4 +23,4 @@ std::string trajectory_csv(const Trajectory<double>& tr) {
   return csv.str();
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,4 +1,4 @@
-// exoleg CLI: the identified coefficients that `exoleg identify --json` writes, read back for
+// exoleg io: the identified coefficients that `exoleg identify --json` writes, read back for
 // `--coefficients FILE` (docs/identification.md, "Using the result").
 #pragma once
 
@@ -7,8 +7,9 @@
 
 #include "exoleg/dynamics/coefficients.hpp"
 #include "exoleg/model/anthropometry.hpp"
+#include "io/error.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 /// What a coefficients file holds: the identified leg and, when identify was given --height
 /// and --mass, the subject of its prior.
@@ -20,13 +21,13 @@ struct CoefficientsFile {
 /// The one parser: `text` is the file's content, `where` ("--coefficients leg.json") begins
 /// every message. "parameters" k1, k4, k5, g1, g2, b1, b2 must be finite numbers that pass
 /// try_make_coefficients; "subject", if present, an object of a finite "height" and "mass"
-/// that pass validate(Subject); other keys are ignored. Throws UsageError (one line naming
+/// that pass validate(Subject); other keys are ignored. Throws InputError (one line naming
 /// `where` and the key) otherwise.
 CoefficientsFile parse_coefficients_file(const std::string& text, const std::string& where);
 
 /// parse_coefficients_file of the JSON in `path` (read bounded: io/bounded_read.hpp), with
-/// `where` = `option` + " " + `path`; throws UsageError.
+/// `where` = `option` + " " + `path`; throws InputError.
 CoefficientsFile read_coefficients_file(const std::string& path,
                                         const std::string& option = "--coefficients");
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

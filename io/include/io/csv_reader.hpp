@@ -1,4 +1,4 @@
-// exoleg CLI: the one reader of a CSV text with a header line (the log of `identify --input`,
+// exoleg io: the one reader of a CSV text with a header line (the log of `identify --input`,
 // the recording of `control --reference mirror:`): the header's names, then the rows one at a
 // time with the line of the file each came from. It splits and trims only: which columns a
 // file needs, how a field is parsed and what a defect is called belong to its caller.
@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace exoleg::cli {
+#include "io/error.hpp"
+
+namespace exoleg::io {
 
 /// The fields of one CSV line: split at every comma (no quoting: exoleg's files have none),
 /// each trimmed of spaces, tabs and '\r' (CRLF files): "a, b\r" -> "a", "b"; "a,,b" has 3
@@ -45,4 +47,4 @@ class CsvReader {
   long line_ = 0;
 };
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

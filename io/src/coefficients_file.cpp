@@ -3,23 +3,23 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "common/cli.hpp"
+#include "io/error.hpp"
 #include "exoleg/ident/regressor.hpp"
 #include "io/bounded_read.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 namespace {
 
-/// The finite number `object`.`key`, or UsageError naming `where`, `name` (the object) and key.
+/// The finite number `object`.`key`, or InputError naming `where`, `name` (the object) and key.
 double finite_member(const nlohmann::json& object, const char* key, const std::string& where,
                      const std::string& name, const std::string& needs) {
   if (!object.contains(key)) {
-    throw UsageError(where + ": \"" + name + "\" has no \"" + key + "\" (needs " + needs + ")");
+    throw InputError(where + ": \"" + name + "\" has no \"" + key + "\" (needs " + needs + ")");
   }
   const nlohmann::json& x = object[key];
   if (!x.is_number() || !std::isfinite(x.get<double>())) {
-    throw UsageError(where + ": \"" + name + "\".\"" + key + "\" must be a finite number");
+    throw InputError(where + ": \"" + name + "\".\"" + key + "\" must be a finite number");
   }
   return x.get<double>();
 }
@@ -29,10 +29,10 @@ double finite_member(const nlohmann::json& object, const char* key, const std::s
 CoefficientsFile parse_coefficients_file(const std::string& text, const std::string& where) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) {
-    throw UsageError(where + ": not valid JSON (expected the output of exoleg identify --json)");
+    throw InputError(where + ": not valid JSON (expected the output of exoleg identify --json)");
   }
   if (!j.is_object() || !j.contains("parameters") || !j["parameters"].is_object()) {
-    throw UsageError(where +
+    throw InputError(where +
                      ": no \"parameters\" object (expected the output of exoleg "
                      "identify --json)");
   }
@@ -44,17 +44,17 @@ CoefficientsFile parse_coefficients_file(const std::string& text, const std::str
   }
   const BaseParameters<double> b{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
   const Result<DynamicsCoefficients<double>> k = try_make_coefficients(b);
-  if (!k.ok()) throw UsageError(where + ": " + to_string(k.error()));
+  if (!k.ok()) throw InputError(where + ": " + to_string(k.error()));
   CoefficientsFile file{k.value(), std::nullopt};
   if (j.contains("subject")) {
     const nlohmann::json& s = j["subject"];
     if (!s.is_object()) {
-      throw UsageError(where + ": \"subject\" must be an object {\"height\", \"mass\"}");
+      throw InputError(where + ": \"subject\" must be an object {\"height\", \"mass\"}");
     }
     const Subject<double> subject{finite_member(s, "height", where, "subject", "height, mass"),
                                   finite_member(s, "mass", where, "subject", "height, mass")};
     if (const Error e = validate(subject)) {
-      throw UsageError(where + ": \"subject\"." + to_string(e));
+      throw InputError(where + ": \"subject\"." + to_string(e));
     }
     file.subject = subject;
   }
@@ -65,4 +65,4 @@ CoefficientsFile read_coefficients_file(const std::string& path, const std::stri
   return parse_coefficients_file(read_text_file(path, option), option + " " + path);
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

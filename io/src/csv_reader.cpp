@@ -1,9 +1,9 @@
-// exoleg CLI: the CSV reader of io/csv_reader.hpp.
+// exoleg io: the CSV reader of io/csv_reader.hpp.
 #include "io/csv_reader.hpp"
 
 #include <algorithm>
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   constexpr const char* kSpace = " \t\r";
@@ -55,4 +55,4 @@ bool CsvReader::next_row() {
   return false;
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,6 +1,6 @@
 #include "io/json.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 nlohmann::json stats_json(const IntegratorStats& s) {
   return {{"method", s.method},
@@ -16,4 +16,4 @@ nlohmann::json stats_json(const IntegratorStats& s) {
           {"t_reached", s.t_reached}};
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io
