@@ -3,7 +3,7 @@
 // then the library's checks, ident::validate and ident::identify_log, whose errors
 // describe_log_error words). Input: the CSV text. Contract: rejected by the reader ->
 // UsageError starting with "--input: " naming the missing column ("no column 't'"), the line
-// ("line N") or the emptiness; rejected by the library -> a message starting with "--input: "
+// ("--input: log.csv:N: ", the CSV reader's one format) or the emptiness; rejected by the library -> a message starting with "--input: "
 // that names the line of the offending sample (t not increasing, sampling not uniform) or the
 // quantity (samples, motion, regressor); accepted -> every value finite, t strictly increasing
 // and uniform within 1 %, the angles moving by at least kMinMotion, and an identification that
@@ -33,7 +33,7 @@ EXOLEG_FUZZ_TARGET(ident_log) {
   } catch (const exoleg::cli::UsageError& e) {
     const std::string m = e.what();
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: "), m);
-    EXOLEG_FUZZ_CHECK(contains(m, "log.csv line ") || contains(m, "has no column '") ||
+    EXOLEG_FUZZ_CHECK(starts_with(m, "--input: log.csv:") || contains(m, "has no column '") ||
                           contains(m, "is empty") || contains(m, " rows"),
                       m);
     return 0;
@@ -56,7 +56,7 @@ EXOLEG_FUZZ_TARGET(ident_log) {
     if (field == "t" || field == "sampling") {
       const auto i = static_cast<std::size_t>(e.value);
       EXOLEG_FUZZ_CHECK(i >= 1 && i < n, m);
-      EXOLEG_FUZZ_CHECK(contains(m, "log.csv line " + std::to_string(f.line[i]) + ":"), m);
+      EXOLEG_FUZZ_CHECK(contains(m, "--input: log.csv:" + std::to_string(f.line[i]) + ": "), m);
       if (field == "t") EXOLEG_FUZZ_CHECK(!(log.t[i] > log.t[i - 1]), m);
     } else {
       EXOLEG_FUZZ_CHECK(field == "samples" || field == "motion", m);

@@ -1,8 +1,9 @@
 // Harness: the subjects CSV of `exoleg batch --subjects FILE` (src/commands/batch_subjects.hpp:
 // parse_subjects, the text batch gets from io/bounded_read.hpp). Input: the CSV text.
-// Contract: rejected -> UsageError "subjects.csv:LINE: ..." naming the column, the field count
-// or the out-of-range field (height, mass, initial_state, torque), or "--subjects:
-// 'subjects.csv' has no header line or no subject rows"; accepted -> at least one case, each
+// Contract: rejected -> UsageError "--subjects: subjects.csv:LINE: ..." (the CSV reader's one
+// format) naming the column, the field count or the out-of-range field (height, mass,
+// initial_state, torque), or "--subjects: 'subjects.csv' has no header line or no subject
+// rows"; accepted -> at least one case, each
 // with a finite subject and problem within the documented ranges (validate), the shared
 // options and end time kept, and a leg model that builds (the batch cannot fail later on it).
 #include <cctype>
@@ -41,7 +42,7 @@ EXOLEG_FUZZ_TARGET(subjects) {
     if (m.rfind("--subjects: 'subjects.csv' has no header line or no subject rows", 0) == 0) {
       return 0;
     }
-    const std::string prefix = "subjects.csv:";
+    const std::string prefix = "--subjects: subjects.csv:";
     EXOLEG_FUZZ_CHECK(m.rfind(prefix, 0) == 0, m);
     std::size_t i = prefix.size();
     while (i < m.size() && std::isdigit(static_cast<unsigned char>(m[i])) != 0) ++i;

@@ -27,10 +27,10 @@ struct AnimationRun {
 
 /// The run from the file's text: a header naming t, theta1, theta2 (other columns and their
 /// order free), then at least one data row with as many fields as the header; blank lines
-/// skipped; fields trimmed of spaces, tabs and '\r' (io/csv.hpp); every field of a drawn
-/// column a finite number; t strictly increasing; at most kMaxAnimationRows rows. Throws
-/// UsageError, one line starting with "--input: " that names the file, and the line and column
-/// of the defect.
+/// skipped; fields trimmed of spaces, tabs and '\r' (the CSV reader, io/csv_reader.hpp); every
+/// field of a drawn column a finite number; t strictly increasing; at most kMaxAnimationRows
+/// rows. Throws UsageError, one line starting with "--input: " that names the file, and for a
+/// defect of a row "--input: FILE:LINE: " and the column.
 AnimationRun parse_animation_run(const std::string& text, const std::string& path);
 
 /// parse_animation_run of the file (io/bounded_read.hpp: a regular file of at most 64 MB).

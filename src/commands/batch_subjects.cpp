@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <iterator>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,56 +21,44 @@ const char* const kColumns[] = {"height", "mass",   "theta1", "omega1",
 std::vector<BatchCase<double>> parse_subjects(const std::string& text, const std::string& path,
                                               const SimulationProblem<double>& base,
                                               const ModelOptions<double>& model_options) {
-  std::istringstream in(text);
+  CsvReader csv(text, path, "--subjects", /*comments=*/true);
   std::vector<int> column;  // index into kColumns of each file column
   std::vector<BatchCase<double>> cases;
-  std::string line;
-  long line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    if (is_blank_csv_line(line) || line[0] == '#') continue;
-    const std::vector<std::string> fields = split_csv_line(line);
-    if (column.empty()) {
-      bool has[8] = {};
-      for (const std::string& f : fields) {
-        const auto it = std::find_if(std::begin(kColumns), std::end(kColumns),
-                                     [&f](const char* c) { return f == c; });
-        if (it == std::end(kColumns)) {
-          throw UsageError(where + "unknown column '" + f +
-                           "'; allowed: height,mass (required), theta1,omega1,theta2,omega2 "
-                           "[rad, rad/s], tau1,tau2 [N m]");
-        }
-        const int k = static_cast<int>(it - std::begin(kColumns));
-        if (has[k]) throw UsageError(where + "column '" + f + "' appears twice");
-        has[k] = true;
-        column.push_back(k);
+  if (csv.read_header()) {
+    bool has[8] = {};
+    for (const std::string& f : csv.header()) {
+      const auto it = std::find_if(std::begin(kColumns), std::end(kColumns),
+                                   [&f](const char* c) { return f == c; });
+      if (it == std::end(kColumns)) {
+        csv.fail("unknown column '" + f +
+                 "'; allowed: height,mass (required), theta1,omega1,theta2,omega2 [rad, rad/s], "
+                 "tau1,tau2 [N m]");
       }
-      if (!has[0] || !has[1]) {
-        throw UsageError(where + "the header must name the columns height and mass");
-      }
-      continue;
+      const int k = static_cast<int>(it - std::begin(kColumns));
+      if (has[k]) csv.fail("column '" + f + "' appears twice");
+      has[k] = true;
+      column.push_back(k);
     }
-    if (fields.size() != column.size()) {
-      throw UsageError(where + "expected " + std::to_string(column.size()) + " fields, got " +
-                       std::to_string(fields.size()));
-    }
+    if (!has[0] || !has[1]) csv.fail("the header must name the columns height and mass");
+  }
+  while (csv.next_row()) {
+    csv.require_header_width();
     if (cases.size() >= kMaxSubjects) {
-      throw UsageError(where + "more than " + std::to_string(kMaxSubjects) + " subjects");
+      csv.fail("more than " + std::to_string(kMaxSubjects) + " subjects");
     }
     BatchCase<double> c;
     c.model_options = model_options;
     c.problem = base;
-    for (std::size_t i = 0; i < fields.size(); ++i) {
+    for (std::size_t i = 0; i < column.size(); ++i) {
       const int k = column[i];
-      const double v = parse_number(fields[i], where + "column " + kColumns[k]);
+      const double v = parse_number(csv.fields()[i], csv.where() + "column " + kColumns[k]);
       if (k == 0) c.subject.height = v;
       if (k == 1) c.subject.mass = v;
       if (k >= 2 && k <= 5) c.problem.initial_state(k - 2) = v;
       if (k >= 6) c.problem.torque.constant(k - 6) = v;
     }
-    if (const Error e = validate(c.subject)) throw UsageError(where + to_string(e));
-    if (const Error e = validate(c.problem)) throw UsageError(where + to_string(e));
+    if (const Error e = validate(c.subject)) csv.fail(to_string(e));
+    if (const Error e = validate(c.problem)) csv.fail(to_string(e));
     cases.push_back(c);
   }
   if (column.empty() || cases.empty()) {

@@ -20,8 +20,9 @@ inline constexpr std::size_t kMaxSubjects = 1000000;
 /// starting with '#' are skipped. Every case has `model_options` and `base` with its row's
 /// values, and passes validate(subject) and validate(problem) (the subject's and the state's and
 /// torque's documented ranges). `path` names the file in the messages. Throws UsageError
-/// "PATH:LINE: ..." naming the column (unknown, twice, missing, a bad field: "column theta1")
-/// or the field count, or "--subjects: 'PATH' has no header line or no subject rows".
+/// "--subjects: PATH:LINE: ..." (io/csv_reader.hpp) naming the column (unknown, twice,
+/// missing, a bad field: "column theta1") or the field count, or "--subjects: 'PATH' has no
+/// header line or no subject rows".
 std::vector<BatchCase<double>> parse_subjects(const std::string& text, const std::string& path,
                                               const SimulationProblem<double>& base,
                                               const ModelOptions<double>& model_options);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/cli.hpp"
+#include "io/csv_reader.hpp"
 #include "io/json.hpp"
 
 namespace exoleg::cli {
@@ -46,12 +47,8 @@ double number(const std::string& key, const std::string& text, double lo, double
 
 control::PatientOptions<double> parse_patient(const std::string& spec, double dt) {
   std::map<std::string, std::string> kv;
-  std::size_t start = 0;
   if (spec.empty()) bad("empty specification");
-  while (true) {
-    const std::size_t comma = spec.find(',', start);
-    const std::string item =
-        spec.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string& item : split_list(spec)) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
       bad("expected key=value, got '" + item + "'");
@@ -63,8 +60,6 @@ control::PatientOptions<double> parse_patient(const std::string& spec, double dt
     }
     if (kv.count(key) != 0) bad("key '" + key + "' given twice");
     kv[key] = item.substr(eq + 1);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   if (kv.count("effort") == 0) bad("effort=F is required");
   control::PatientOptions<double> p;

@@ -29,12 +29,8 @@ using Params = std::map<std::string, std::string>;
 Params parse_params(const std::string& text, const std::string& kind,
                     const std::vector<std::string>& allowed, std::string* first_positional) {
   Params p;
-  std::size_t start = 0;
   bool first = true;
-  while (start <= text.size() && !text.empty()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+  for (const std::string& item : text.empty() ? std::vector<std::string>{} : split_list(text)) {
     const std::size_t eq = item.find('=');
     if (first && first_positional != nullptr) {
       if (eq != std::string::npos || item.empty()) {
@@ -59,8 +55,6 @@ Params parse_params(const std::string& text, const std::string& kind,
       p[key] = item.substr(eq + 1);
     }
     first = false;
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   if (first_positional != nullptr && first_positional->empty()) {
     throw UsageError("--reference " + kind + ": missing FILE.csv");
@@ -98,7 +92,7 @@ Eigen::Vector2d Recording::at(double time) const {
 }
 
 Recording parse_recording(const std::string& text, const std::string& path) {
-  CsvReader csv(text);
+  CsvReader csv(text, path, "--reference mirror");
   if (!csv.read_header()) throw UsageError("--reference mirror: '" + path + "' is empty");
   const long ct = csv.column("t");
   long c1 = csv.column("theta1");
@@ -118,12 +112,15 @@ Recording parse_recording(const std::string& text, const std::string& path) {
   const std::size_t need = static_cast<std::size_t>(std::max(ct, std::max(c1, c2)));
   while (csv.next_row()) {
     const std::vector<std::string>& f = csv.fields();
-    const std::string where = "--reference mirror: " + path + " line " + std::to_string(csv.line());
-    if (f.size() <= need) throw UsageError(where + ": too few columns");
-    const double t = parse_number(f[static_cast<std::size_t>(ct)], where);
-    const double a = parse_number(f[static_cast<std::size_t>(c1)], where);
-    const double b = parse_number(f[static_cast<std::size_t>(c2)], where);
-    if (!r.t.empty() && !(t > r.t.back())) throw UsageError(where + ": t must increase");
+    if (f.size() <= need) csv.fail("too few columns");
+    auto num = [&](long c) {
+      const auto i = static_cast<std::size_t>(c);
+      return parse_number(f[i], csv.where() + "column " + csv.header()[i]);
+    };
+    const double t = num(ct);
+    const double a = num(c1);
+    const double b = num(c2);
+    if (!r.t.empty() && !(t > r.t.back())) csv.fail("t must increase");
     r.t.push_back(t);
     r.q.push_back(clinical ? seated_deg(a, b) : Eigen::Vector2d(a, b));
   }

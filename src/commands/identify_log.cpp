@@ -12,7 +12,7 @@
 namespace exoleg::cli {
 
 LogFile parse_log(const std::string& content, const std::string& path) {
-  CsvReader csv(content);
+  CsvReader csv(content, path, "--input");
   if (!csv.read_header()) throw UsageError("--input: '" + path + "' is empty");
   const std::vector<std::string>& header = csv.header();
   const char* required[] = {"t", "theta1", "theta2", "tau1", "tau2"};
@@ -37,11 +37,11 @@ LogFile parse_log(const std::string& content, const std::string& path) {
                        " rows");
     }
     const std::vector<std::string>& f = csv.fields();
-    const std::string where = "--input: " + path + " line " + std::to_string(csv.line());
-    if (static_cast<long>(f.size()) <= need) throw UsageError(where + ": too few columns");
+    if (static_cast<long>(f.size()) <= need) csv.fail("too few columns");
+    const std::string where = csv.where() + "column ";
     auto num = [&](long col) {
-      const std::string& text = f[static_cast<std::size_t>(col)];
-      return parse_number(text, where + " (" + header[static_cast<std::size_t>(col)] + ")");
+      const auto i = static_cast<std::size_t>(col);
+      return parse_number(f[i], where + header[i]);
     };
     log.t.push_back(num(c[0]));
     log.q.emplace_back(num(c[1]), num(c[2]));
@@ -54,10 +54,12 @@ LogFile parse_log(const std::string& content, const std::string& path) {
 
 std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path) {
   const std::string field = e.field == nullptr ? "" : e.field;
-  // e.value is the sample's index; blank lines are skipped, so its line is looked up.
-  const auto line = [&] {
+  // e.value is the sample's index; blank lines are skipped, so its line is looked up. The
+  // message begins as the CSV reader's do: "--input: FILE:LINE: ".
+  const auto at_line = [&] {
     const auto i = static_cast<std::size_t>(e.value >= 0 ? e.value : 0);
-    return std::to_string(i < file.line.size() ? file.line[i] : static_cast<long>(i) + 2);
+    return where_in_file("--input", path,
+                         i < file.line.size() ? file.line[i] : static_cast<long>(i) + 2);
   };
   char buf[256];
   if (field == "samples") {
@@ -65,11 +67,10 @@ std::string describe_log_error(const Error& e, const LogFile& file, const std::s
                   e.value, *e.unit != '\0' ? " after filtering and decimation" : "", e.min);
     return "--input: '" + path + "' " + buf;
   }
-  if (field == "t") return "--input: " + path + " line " + line() + ": t must increase";
-  if (field == "finite") return "--input: " + path + " line " + line() + ": a value is not finite";
+  if (field == "t") return at_line() + "t must increase";
+  if (field == "finite") return at_line() + "a value is not finite";
   if (field == "sampling") {
-    return "--input: " + path + " line " + line() +
-           ": the sampling interval is not uniform (allowed: within 1 % of the mean)";
+    return at_line() + "the sampling interval is not uniform (allowed: within 1 % of the mean)";
   }
   if (field == "motion") {
     std::snprintf(buf, sizeof buf,

@@ -24,13 +24,15 @@ struct LogFile {
 /// [s, rad, N m] (any order, other columns ignored; omega1, omega2 [rad/s] used when both exist),
 /// then one row per sample, every used field a finite number (blank lines skipped). `path` names
 /// the log in the messages. Throws UsageError starting with "--input: " that names the missing
-/// column or the line and column of the bad field ("--input: PATH line N (theta1): ...").
+/// column or the line and column of the bad field ("--input: PATH:N: column theta1: ...",
+/// io/csv_reader.hpp).
 /// Does not check time order or sampling: ident::validate does (describe_log_error).
 LogFile parse_log(const std::string& text, const std::string& path);
 
 /// A library Error about the log (ident::validate, ident::identify_log) as one line starting
 /// with "--input: " (or "--cutoff: " for the cut-off), naming the line of `file` where there is
-/// one (the Error's value is the sample's index).
+/// one as the CSV reader does ("--input: PATH:N: t must increase"; the Error's value is the
+/// sample's index).
 std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path);
 
 }  // namespace exoleg::cli

@@ -1,6 +1,7 @@
 #include "common/cli.hpp"
 
 #include "io/coefficients_file.hpp"
+#include "io/csv_reader.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -28,14 +29,7 @@ double parse_number(const std::string& text, const std::string& option) {
 
 std::vector<double> parse_vector(const std::string& text, std::size_t count,
                                  const std::string& option, const std::string& meaning) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    fields.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string> fields = split_list(text);
   if (fields.size() != count) {
     throw UsageError(option + ": expected " + std::to_string(count) + " comma-separated numbers (" +
                      meaning + "), got " + std::to_string(fields.size()) + " in '" + text + "'");

@@ -29,25 +29,26 @@ void run_plot_script(const std::string& python, const std::string& script, const
   run_python(python, {script, "--data", dir, "--out", dir}, script);
 }
 
-void run_python(const std::string& python, const std::vector<std::string>& arguments,
-                const std::string& what) {
+namespace {
+
+/// Starts `python` with `arguments` (posix_spawn, with `actions`) and registers it with
+/// set_output_child, so that an interrupting signal is passed on to the script (which removes
+/// its temporary files). posix_spawn's result: 0, or the error number.
+int spawn_python(const std::string& python, const std::vector<std::string>& arguments,
+                 const posix_spawn_file_actions_t& actions, pid_t& pid) {
   std::vector<std::string> args = {python};
   args.insert(args.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  pid_t pid = 0;
   const int rc = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    throw RunFailure("cannot run " + python + ": " + std::strerror(rc) +
-                     " (install python3-matplotlib: scripts/setup-deps sim)");
-  }
-  // An interrupting signal is passed on to the script, which removes its temporary files.
-  set_output_child(pid);
+  if (rc == 0) set_output_child(pid);
+  return rc;
+}
+
+/// Waits for the script spawn_python started, then unregisters it; its wait status. Throws
+/// RunFailure if waiting fails.
+int wait_for_python(pid_t pid, const std::string& python) {
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
@@ -56,6 +57,24 @@ void run_python(const std::string& python, const std::vector<std::string>& argum
     }
   }
   set_output_child(0);
+  return status;
+}
+
+}  // namespace
+
+void run_python(const std::string& python, const std::vector<std::string>& arguments,
+                const std::string& what) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  pid_t pid = 0;
+  const int rc = spawn_python(python, arguments, actions, pid);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    throw RunFailure("cannot run " + python + ": " + std::strerror(rc) +
+                     " (install python3-matplotlib: scripts/setup-deps sim)");
+  }
+  const int status = wait_for_python(pid, python);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw RunFailure(what + " failed (exit status " +
                      std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
@@ -84,11 +103,6 @@ std::string find_script(const std::string& given, const std::string& name,
 }
 
 ScriptRun run_script(const std::string& python, const std::vector<std::string>& args) {
-  std::vector<std::string> all = {python};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
   int fds[2];
   if (::pipe(fds) != 0)
     throw RunFailure(std::string("cannot create a pipe: ") + std::strerror(errno));
@@ -99,7 +113,7 @@ ScriptRun run_script(const std::string& python, const std::vector<std::string>& 
   posix_spawn_file_actions_addclose(&actions, fds[0]);
   posix_spawn_file_actions_addclose(&actions, fds[1]);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = spawn_python(python, args, actions, pid);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[1]);
   if (rc != 0) {
@@ -107,8 +121,6 @@ ScriptRun run_script(const std::string& python, const std::vector<std::string>& 
     throw RunFailure("cannot run " + python + ": " + std::strerror(rc) +
                      " (install python3-matplotlib and python3-pil: scripts/setup-deps animate)");
   }
-  // An interrupting signal is passed on to the script, which removes its temporary files.
-  set_output_child(pid);
   ScriptRun run;
   char buf[4096];
   for (;;) {
@@ -120,14 +132,7 @@ ScriptRun run_script(const std::string& python, const std::vector<std::string>& 
     }
   }
   ::close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      set_output_child(0);
-      throw RunFailure("waiting for " + python + " failed");
-    }
-  }
-  set_output_child(0);
+  const int status = wait_for_python(pid, python);
   run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
 }

@@ -158,6 +158,8 @@ TEST_CASE("exoleg batch: bad subjects files exit 2 naming the file and line", "[
     CHECK(r.status == 2);
     CHECK(r.out.empty());
     CHECK(r.err.find(message) != std::string::npos);
+    // A defect of a line: "--subjects: FILE:LINE: ..." (the CSV reader's one format).
+    if (message[0] == ':') CHECK(r.err.rfind("exoleg: --subjects: " + file + message, 0) == 0);
     std::remove(file.c_str());
   }
   const CliResult missing = run_cli({"batch", "--subjects", "/nonexistent/subjects.csv"});

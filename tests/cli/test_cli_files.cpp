@@ -182,6 +182,45 @@ TEST_CASE("CsvReader: the header's columns, the rows with the lines of the file"
   CHECK(split_csv_line("a,") == std::vector<std::string>{"a", ""});
 }
 
+TEST_CASE("CsvReader: every defect of a row begins FILE:LINE:, after the option if any",
+          "[cli][files]") {
+  CsvReader csv("a,b\n1,2\n\n3\n", "f.csv", "--input");
+  REQUIRE(csv.read_header());
+  CHECK(csv.where() == "--input: f.csv:1: ");
+  REQUIRE(csv.next_row());
+  CHECK_NOTHROW(csv.require_header_width());
+  REQUIRE(csv.next_row());
+  CHECK(csv.where() == "--input: f.csv:4: ");
+  CHECK(message_of([&] { csv.require_header_width(); }) ==
+        "usage: --input: f.csv:4: expected 2 fields, got 1");
+  CHECK(message_of([&] { csv.fail("t must increase"); }) ==
+        "usage: --input: f.csv:4: t must increase");
+  CHECK(where_in_file("", "s.csv", 12) == "s.csv:12: ");
+  // With comments, '#' lines are skipped like blank ones, before the header too; without,
+  // a '#' line is a row.
+  CsvReader commented("# subjects\n\nh,m\n# a note\n1,2\n", "s.csv", "", true);
+  REQUIRE(commented.read_header());
+  CHECK(commented.header() == std::vector<std::string>{"h", "m"});
+  CHECK(commented.line() == 3);
+  REQUIRE(commented.next_row());
+  CHECK(commented.fields() == std::vector<std::string>{"1", "2"});
+  CHECK(commented.line() == 5);
+  CsvReader plain("h,m\n# a note\n");
+  REQUIRE(plain.read_header());
+  REQUIRE(plain.next_row());
+  CHECK(plain.fields() == std::vector<std::string>{"# a note"});
+}
+
+TEST_CASE("split_list: the one splitter of comma lists, every item kept as it is",
+          "[cli][files]") {
+  CHECK(split_list("-1.5708,0,0,0") == std::vector<std::string>{"-1.5708", "0", "0", "0"});
+  CHECK(split_list("a,,b") == std::vector<std::string>{"a", "", "b"});
+  CHECK(split_list(" a , b") == std::vector<std::string>{" a ", " b"});
+  CHECK(split_list("a,") == std::vector<std::string>{"a", ""});
+  CHECK(split_list(",") == std::vector<std::string>{"", ""});
+  CHECK(split_list("") == std::vector<std::string>{""});
+}
+
 TEST_CASE("parse_recording: the mirror's CSV from text, each defect named with its line",
           "[cli][files]") {
   const Recording r = parse_recording("t,theta1,theta2\n0,-1,0.1\n\n1,-1.5,0.2\r\n", "m.csv");
@@ -193,9 +232,10 @@ TEST_CASE("parse_recording: the mirror's CSV from text, each defect named with i
       {"", "'m.csv' is empty"},
       {"a,b\n0,1\n", "needs a header"},
       {"t,theta1,theta2\n0,1,2\n", "fewer than 2 rows"},
-      {"t,theta1,theta2\n0,1,2\n0,1,2\n", "line 3: t must increase"},
-      {"t,theta1,theta2\n0,1,2\n1,nan,2\n", "line 3: 'nan' is not a finite number"},
-      {"t,theta1,theta2\n0,1,2\n1,2\n", "line 3: too few columns"},
+      {"t,theta1,theta2\n0,1,2\n0,1,2\n", "m.csv:3: t must increase"},
+      {"t,theta1,theta2\n0,1,2\n1,nan,2\n",
+       "m.csv:3: column theta1: 'nan' is not a finite number"},
+      {"t,theta1,theta2\n0,1,2\n1,2\n", "m.csv:3: too few columns"},
   };
   for (const auto& b : bad) {
     INFO(b.text);
@@ -233,11 +273,12 @@ TEST_CASE("parse_animation_run: the animated run from text, each defect named wi
       {"", "'r.csv' is empty"},
       {"t,theta1,omega1\n0,1,2\n", "has no column theta2"},
       {"t,theta1,theta2\n\n", "has a header but no data rows"},
-      {"t,theta1,theta2\n0,1,2\n0,1,2\n", "line 3: t must increase"},
-      {"t,theta1,theta2\n0,1,2\n\n1,inf,2\n", "line 4 (theta1): 'inf' is not a finite number"},
-      {"t,theta1,theta2,tau1\n0,1,2\n", "line 2: 3 fields, the header has 4"},
-      {"t,theta1,theta2\n0,1,2,3\n", "line 2: 4 fields, the header has 3"},
-      {"t,theta1,theta2\n0,x,2\n", "line 2 (theta1): 'x' is not a number"},
+      {"t,theta1,theta2\n0,1,2\n0,1,2\n", "r.csv:3: t must increase"},
+      {"t,theta1,theta2\n0,1,2\n\n1,inf,2\n",
+       "r.csv:4: column theta1: 'inf' is not a finite number"},
+      {"t,theta1,theta2,tau1\n0,1,2\n", "r.csv:2: expected 4 fields, got 3"},
+      {"t,theta1,theta2\n0,1,2,3\n", "r.csv:2: expected 3 fields, got 4"},
+      {"t,theta1,theta2\n0,x,2\n", "r.csv:2: column theta1: 'x' is not a number"},
   };
   for (const auto& b : bad) {
     INFO(b.text);

@@ -100,14 +100,14 @@ TEST_CASE("exoleg identify: bad logs exit 2 with one line", "[cli][identify]") {
   expect_bad("t,theta1,theta2,tau1,tau2\n0,1,2,3,4\n0.001,1,2,3,4\n", "too few samples");
   std::string back = good;
   back.replace(back.find("\n0.005"), 6, "\n0.003");
-  expect_bad(back, "line 7: t must increase");  // sample 5; line 1 is the header
+  expect_bad(back, "--input: " + path + ":7: t must increase");  // sample 5; line 1 is the header
   // Blank lines are skipped and counted: the message names the file's line, not the sample's.
   std::string blank = back;
   blank.insert(blank.find('\n') + 1, "\n  \n");
-  expect_bad(blank, "line 9: t must increase");
+  expect_bad(blank, "--input: " + path + ":9: t must increase");
   std::string nan = good;
   nan.replace(nan.find(",1,0.5\n"), 7, ",nan,0.5\n");
-  expect_bad(nan, "not a finite number");
+  expect_bad(nan, "--input: " + path + ":2: column tau1: 'nan' is not a finite number");
   std::string still = "t,theta1,theta2,tau1,tau2\n";
   for (int i = 0; i < 2000; ++i) still += std::to_string(i * 0.001) + ",-1.5,1.5,0,0\n";
   expect_bad(still, "does not move");
