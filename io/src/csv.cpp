@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr) {
   char buf[512];
@@ -35,4 +35,4 @@ std::string excitation_csv(const ident::ExcitationSamples& s) {
   return csv;
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,4 +1,4 @@
-// exoleg CLI: trajectories as CSV (SI units, radians), the format of `simulate` and of
+// exoleg io: trajectories as CSV (SI units, radians), the format of `simulate` and of
 // every data file `reproduce` writes (the readers: io/csv_reader.hpp).
 #pragma once
 
@@ -8,7 +8,7 @@
 #include "exoleg/ident/excitation.hpp"
 #include "exoleg/sim/simulate.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 /// The CSV header of a trajectory.
 inline constexpr const char* kTrajectoryHeader = "t,theta1,omega1,theta2,omega2,tau1,tau2,energy";
@@ -23,4 +23,4 @@ std::string trajectory_csv(const Trajectory<double>& tr);
 /// and one row per sample, t [s] to 6 significant digits, the angles [rad] to 10.
 std::string excitation_csv(const ident::ExcitationSamples& s);
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io
