@@ -51,6 +51,9 @@ using Column = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::
 /// A new NumPy float64 array owned by Python.
 using Array = nb::ndarray<nb::numpy, double>;
 
+/// The return policy of a property that makes a new array (the array owns its memory).
+inline constexpr auto kNew = nb::rv_policy::move;
+
 /// A new C-contiguous float64 array of `shape`; `data` points at its elements.
 inline Array new_array(std::initializer_list<std::size_t> shape, double*& data) {
   std::size_t n = 1;

@@ -126,9 +126,12 @@ void write_excitation_csv(const std::string& path, const Excitation& x,
 
 void bind_ident(nb::module_& mod) {
   nb::class_<Excitation>(mod, "Excitation", "An excitation trajectory (ident/excitation.hpp)")
-      .def_prop_ro("t", [](const Excitation& x) { return column(x.samples.t); }, "[s]")
-      .def_prop_ro("theta1", [](const Excitation& x) { return joint(x.samples.q, 0); }, "[rad]")
-      .def_prop_ro("theta2", [](const Excitation& x) { return joint(x.samples.q, 1); }, "[rad]")
+      .def_prop_ro(
+          "t", [](const Excitation& x) { return column(x.samples.t); }, kNew, "[s]")
+      .def_prop_ro(
+          "theta1", [](const Excitation& x) { return joint(x.samples.q, 0); }, kNew, "[rad]")
+      .def_prop_ro(
+          "theta2", [](const Excitation& x) { return joint(x.samples.q, 1); }, kNew, "[rad]")
       .def_prop_ro("condition_number",
                    [](const Excitation& x) { return x.design.condition_number; },
                    "of the column-scaled regressor over one period")
@@ -151,7 +154,7 @@ void bind_ident(nb::module_& mod) {
       .def_ro("samples", &I::samples)
       .def_ro("rms_residual", &I::rms_residual, "knee, ankle [N m]")
       .def_prop_ro("cutoff", [](const I& i) { return i.filtered.cutoff_hz; }, "[Hz]")
-      .def_prop_ro("t", [](const I& i) { return column(i.filtered.t); },
+      .def_prop_ro("t", [](const I& i) { return column(i.filtered.t); }, kNew,
                    "the filtered samples' times [s]")
       .def_prop_ro("tau", [](const I& i) {
         double* out = nullptr;
@@ -161,7 +164,7 @@ void bind_ident(nb::module_& mod) {
           out[2 * k + 1] = i.filtered.tau_raw[k](1);
         }
         return a;
-      }, "the measured torques at those times [N m] (n, 2)")
+      }, kNew, "the measured torques at those times [N m] (n, 2)")
       .def("predicted", [](const I& i, const Eigen::VectorXd& p) {
         if (p.size() != i.parameters()) throw nb::value_error("parameters: wrong length");
         double* out = nullptr;

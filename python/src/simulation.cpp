@@ -85,7 +85,7 @@ void bind_simulation(nb::module_& mod) {
   nb::class_<Sim>(mod, "SimResult", "One simulation run (exoleg::Simulation<double>)")
       .def_prop_ro("t", [](const Sim& r) {
         return column(r.trajectory, [&](std::size_t i) { return r.trajectory.time[i]; });
-      }, "[s] (n,)")
+      }, kNew, "[s] (n,)")
       .def_prop_ro("x", [](const Sim& r) {
         double* out = nullptr;
         Array a = new_array({r.trajectory.size(), 4}, out);
@@ -95,7 +95,7 @@ void bind_simulation(nb::module_& mod) {
           }
         }
         return a;
-      }, "[rad, rad/s] (n, 4)")
+      }, kNew, "[rad, rad/s] (n, 4)")
       .def_prop_ro("tau", [](const Sim& r) {
         double* out = nullptr;
         Array a = new_array({r.trajectory.size(), 2}, out);
@@ -104,10 +104,10 @@ void bind_simulation(nb::module_& mod) {
           out[2 * i + 1] = r.trajectory.torque[i](1);
         }
         return a;
-      }, "[N m] (n, 2)")
+      }, kNew, "[N m] (n, 2)")
       .def_prop_ro("energy", [](const Sim& r) {
         return column(r.trajectory, [&](std::size_t i) { return r.trajectory.energy[i]; });
-      }, "T + V [J] (n,)")
+      }, kNew, "T + V [J] (n,)")
       .def_ro("stats", &Sim::stats)
       .def(
           "to_csv",
