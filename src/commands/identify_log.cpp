@@ -3,6 +3,7 @@
 #include "commands/identify_log.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -54,22 +55,25 @@ LogFile parse_log(const std::string& content, const std::string& path) {
 
 std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path) {
   const std::string field = e.field == nullptr ? "" : e.field;
-  // e.value is the sample's index; blank lines are skipped, so its line is looked up.
+  // A bad row's index is its sample; blank lines are skipped, so its line is looked up.
   const auto line = [&] {
-    const auto i = static_cast<std::size_t>(e.value >= 0 ? e.value : 0);
+    const auto i = static_cast<std::size_t>(e.index >= 0 ? e.index : 0);
     return std::to_string(i < file.line.size() ? file.line[i] : static_cast<long>(i) + 2);
   };
   char buf[256];
-  if (field == "samples") {
+  if (field == "samples" && (e.code == Errc::out_of_range || e.code == Errc::decimated)) {
     std::snprintf(buf, sizeof buf, "has too few samples (%.0f%s; at least %.0f are needed)",
-                  e.value, *e.unit != '\0' ? " after filtering and decimation" : "", e.min);
+                  e.value, e.code == Errc::decimated ? " after filtering and decimation" : "",
+                  e.min);
     return "--input: '" + path + "' " + buf;
   }
-  if (field == "t") return "--input: " + path + " line " + line() + ": t must increase";
-  if (field == "finite") return "--input: " + path + " line " + line() + ": a value is not finite";
-  if (field == "sampling") {
-    return "--input: " + path + " line " + line() +
-           ": the sampling interval is not uniform (allowed: within 1 % of the mean)";
+  if (e.code == Errc::bad_row) {
+    const std::string where = "--input: " + path + " line " + line();
+    if (!std::isfinite(e.value)) return where + ": a value is not finite";
+    if (field == "t") return where + ": t must increase";
+    if (field == "dt") {
+      return where + ": the sampling interval is not uniform (allowed: within 1 % of the mean)";
+    }
   }
   if (field == "motion") {
     std::snprintf(buf, sizeof buf,

@@ -30,7 +30,7 @@ LogFile parse_log(const std::string& text, const std::string& path);
 
 /// A library Error about the log (ident::validate, ident::identify_log) as one line starting
 /// with "--input: " (or "--cutoff: " for the cut-off), naming the line of `file` where there is
-/// one (the Error's value is the sample's index).
+/// one (a bad_row Error's index is the sample's).
 std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path);
 
 }  // namespace exoleg::cli

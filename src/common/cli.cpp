@@ -218,7 +218,12 @@ LegModeld ModelArgs::model() const {
     std::ostringstream text;
     text << "--coefficients " << coefficients_file
          << ": no leg with the foot length of the prior (" << s.height << " m, " << s.mass
-         << " kg) has these coefficients: " << to_string(m.error());
+         << " kg) has these coefficients: ";
+    // The prior and theta are valid here: the field is g, g2 or a solved quantity, named with
+    // its formula (one line of the library's, realization_formula).
+    Error named = m.error();
+    if (const char* formula = realization_formula(named.field)) named.field = formula;
+    text << to_string(named);
     throw UsageError(text.str());
   }
   return m.value();

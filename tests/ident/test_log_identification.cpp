@@ -7,6 +7,7 @@
 // excitation inside the range of motion) and an open-loop multi-sine torque run.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "exoleg/ident/excitation.hpp"
 #include "exoleg/ident/log_identification.hpp"
@@ -164,15 +165,53 @@ TEST_CASE("Bad logs are rejected with the field that is wrong", "[ident][e2e]") 
   test::SimulatedSession s = multisine_session(1);
   ident::SessionLog few = head(s.log, 0.005);
   CHECK(ident::validate(few).field == std::string("samples"));
+  CHECK(ident::validate(few).code == Errc::out_of_range);
+  CHECK(ident::validate(few).value == Approx(static_cast<double>(few.t.size())));
+  // A bad row: Errc::bad_row, its sample in `index` (a row, from 0), its column in `field`.
   ident::SessionLog back = s.log;
   back.t[500] = back.t[499];
-  CHECK(ident::validate(back).field == std::string("t"));
+  const Error eb = ident::validate(back);
+  CHECK(eb.code == Errc::bad_row);
+  CHECK(eb.field == std::string("t"));
+  CHECK(eb.index == 500);
+  CHECK(eb.index_kind == IndexKind::row);
+  CHECK(eb.value == back.t[500]);
+  CHECK(eb.min == back.t[499]);
   ident::SessionLog nan = s.log;
   nan.tau[100](1) = std::nan("");
-  CHECK(ident::validate(nan).field == std::string("finite"));
+  const Error en = ident::validate(nan);
+  CHECK(en.code == Errc::bad_row);
+  CHECK(en.field == std::string("tau"));
+  CHECK(en.index == 100);
+  CHECK(std::isnan(en.value));
+  ident::SessionLog inf = s.log;
+  inf.q[7](0) = -std::numeric_limits<double>::infinity();
+  CHECK(ident::validate(inf).field == std::string("q"));
+  CHECK(ident::validate(inf).index == 7);
+  // One sample 5 % late: the interval before it is too long, found at that row.
+  ident::SessionLog jitter = s.log;
+  const double dt = s.log.t[1] - s.log.t[0];
+  jitter.t[300] += 0.05 * dt;
+  const Error ej = ident::validate(jitter);
+  CHECK(ej.code == Errc::bad_row);
+  CHECK(ej.field == std::string("dt"));
+  CHECK(ej.index == 300);
+  CHECK(ej.value == Approx(1.05 * dt).epsilon(1e-6));
+  CHECK(ej.max < ej.value);
+  CHECK(to_string(ej).find("dt of row 300") == 0);
+  // Columns of different lengths: the column named, its length against t's.
+  ident::SessionLog shorter = s.log;
+  shorter.tau.pop_back();
+  const Error ec = ident::validate(shorter);
+  CHECK(ec.code == Errc::out_of_range);
+  CHECK(ec.field == std::string("tau"));
+  CHECK(ec.value == Approx(static_cast<double>(s.log.t.size() - 1)));
+  CHECK(ec.min == Approx(static_cast<double>(s.log.t.size())));
+  CHECK(ec.index_kind == IndexKind::none);
   ident::SessionLog still = s.log;
   for (auto& q : still.q) q = Vector2<double>(-1.0, 1.5);
   CHECK(ident::validate(still).field == std::string("motion"));
+  CHECK(ident::validate(still).min < ident::validate(still).max);
   // A log that moves only the ankle: without a prior the condition number is over the limit.
   ident::SessionLog ankle = s.log;
   for (std::size_t i = 0; i < ankle.q.size(); ++i) ankle.q[i](0) = -kPi / 2;

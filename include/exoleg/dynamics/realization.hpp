@@ -32,15 +32,47 @@
 
 namespace exoleg {
 
+/// The formula and the reason behind an Error of try_realize_on_masses or try_realize whose
+/// theta and prior are valid (validate() passes: then the Error's field names g, g2 or a
+/// quantity solved for the realized leg), e.g. for "foot.com": "foot.com lc2 = g2 / (m2 g)
+/// (beyond the prior's foot length L2 with its foot mass m2)"; nullptr for any other field.
+/// For a face's message: the Error keeps only the quantity's name (its LegModel member).
+constexpr const char* realization_formula(std::string_view field) noexcept {
+  if (field == "gravity") return "gravity (the prior's g; L1 = g k4 / g2 needs g > 0)";
+  if (field == "g2") {
+    return "g2 (m2 lc2 g; at g2 = 0 the shank length L1 = g k4 / g2 is undetermined)";
+  }
+  if (field == "foot.com") {
+    return "foot.com lc2 = g2 / (m2 g) (beyond the prior's foot length L2 with its foot mass m2)";
+  }
+  if (field == "shank.length") return "shank.length L1 = g k4 / g2";
+  if (field == "foot.inertia") {
+    return "foot.inertia I2 = k5 - m2 lc2^2 (k5 below m2 lc2^2 with the prior's foot mass m2)";
+  }
+  if (field == "shank.com") {
+    return "shank.com lc1 = (g1 / g - m2 L1) / m1 (outside the shank [0, L1] with the prior's "
+           "masses m1, m2)";
+  }
+  if (field == "shank.inertia") {
+    return "shank.inertia I1 = k1 - k5 - m1 lc1^2 - m2 L1^2 (k1 too small for the prior's masses)";
+  }
+  if (field == "foot.mass") {
+    return "foot.mass m2 (its lower bound max(g2 / (g L2), (g2 / g)^2 / k5), from lc2 <= L2 and "
+           "I2 >= 0 with the prior's foot length L2, is above its upper bound min(g1 / (g L1), "
+           "(k1 - k5) / L1^2), from lc1 >= 0 and I1 >= 0)";
+  }
+  return nullptr;
+}
+
 /// The LegModel with exactly the masses m1, m2 [kg], the foot length L2 [m], the gravity g
 /// [m/s^2] and the torque limits [N m] of `prior`, the friction (b1, b2) [N m s/rad] of
 /// `theta`, and the shank length L1 [m], centres of mass lc1, lc2 [m] and inertias I1, I2
 /// [kg m^2] solved from theta (the file comment's equations), so that coefficients(result)
 /// equals theta to rounding. The first failure is an Error: theta not physical
 /// (validate(theta)), the prior invalid (validate(prior)) or with g = 0, g2 = 0 (L1
-/// undetermined), or a solved quantity outside the LegModel invariant, its field naming the
-/// quantity and the formula, e.g. "foot.inertia I2 = k5 - m2 lc2^2 (k5 below m2 lc2^2 with
-/// the prior's foot mass m2)".
+/// undetermined: fields "gravity", "g2"), or a solved quantity outside the LegModel invariant,
+/// its field naming the quantity ("foot.com", "shank.length", "foot.inertia", "shank.com",
+/// "shank.inertia"; realization_formula() gives the formula that solved it).
 template <class Scalar>
 Result<LegModel<Scalar>> try_realize_on_masses(const BaseParameters<Scalar>& theta,
                                                const LegModel<Scalar>& prior) noexcept {
@@ -48,13 +80,12 @@ Result<LegModel<Scalar>> try_realize_on_masses(const BaseParameters<Scalar>& the
   if (Error e = validate(prior)) return e;
   const Scalar g = prior.gravity;
   if (!(g > Scalar(0))) {
-    return Error{Errc::out_of_range, "gravity (the prior's g; L1 = g k4 / g2 needs g > 0)",
-                 static_cast<double>(g), 1e-9, kMaxGravity, "m/s^2"};
+    return Error{Errc::out_of_range, "gravity", static_cast<double>(g), 1e-9, kMaxGravity,
+                 "m/s^2"};
   }
   if (!(theta.g2 > Scalar(0))) {
-    return Error{Errc::out_of_range,
-                 "g2 (m2 lc2 g; at g2 = 0 the shank length L1 = g k4 / g2 is undetermined)",
-                 static_cast<double>(theta.g2), 1e-12, kMaxGravityCoefficient, "N m"};
+    return Error{Errc::out_of_range, "g2",           static_cast<double>(theta.g2),
+                 1e-12,              kMaxGravityCoefficient, "N m"};
   }
   const Scalar m1 = prior.shank.mass;
   const Scalar m2 = prior.foot.mass;
@@ -64,24 +95,13 @@ Result<LegModel<Scalar>> try_realize_on_masses(const BaseParameters<Scalar>& the
   const Scalar lc1 = (theta.g1 / g - m2 * L1) / m1;
   const Scalar I1 = theta.k1 - theta.k5 - m1 * lc1 * lc1 - m2 * L1 * L1;
   // The ranges of validate(LegModel), each with the formula that gave the value.
-  if (Error e = detail::check_range(
-          "foot.com lc2 = g2 / (m2 g) (beyond the prior's foot length L2 with its foot mass m2)",
-          lc2, 0.0, static_cast<double>(prior.foot.length), "m"))
+  if (Error e = detail::check_range("foot.com", lc2, 0.0, static_cast<double>(prior.foot.length),
+                                    "m"))
     return e;
-  if (Error e = detail::check_range("shank.length L1 = g k4 / g2", L1, 1e-6, 10.0, "m")) return e;
-  if (Error e = detail::check_range(
-          "foot.inertia I2 = k5 - m2 lc2^2 (k5 below m2 lc2^2 with the prior's foot mass m2)", I2,
-          0.0, 1000.0, "kg m^2"))
-    return e;
-  if (Error e = detail::check_range(
-          "shank.com lc1 = (g1 / g - m2 L1) / m1 (outside the shank [0, L1] with the prior's "
-          "masses m1, m2)",
-          lc1, 0.0, static_cast<double>(L1), "m"))
-    return e;
-  if (Error e = detail::check_range(
-          "shank.inertia I1 = k1 - k5 - m1 lc1^2 - m2 L1^2 (k1 too small for the prior's masses)",
-          I1, 0.0, 1000.0, "kg m^2"))
-    return e;
+  if (Error e = detail::check_range("shank.length", L1, 1e-6, 10.0, "m")) return e;
+  if (Error e = detail::check_range("foot.inertia", I2, 0.0, 1000.0, "kg m^2")) return e;
+  if (Error e = detail::check_range("shank.com", lc1, 0.0, static_cast<double>(L1), "m")) return e;
+  if (Error e = detail::check_range("shank.inertia", I1, 0.0, 1000.0, "kg m^2")) return e;
   LegModel<Scalar> m = prior;
   m.shank = Link<Scalar>{L1, m1, lc1, I1};
   m.foot = Link<Scalar>{prior.foot.length, m2, lc2, I2};
@@ -97,18 +117,17 @@ Result<LegModel<Scalar>> try_realize_on_masses(const BaseParameters<Scalar>& the
 /// bound, each a tenth of the interval's width, or of the bound, inside it). The dynamics
 /// (M, c, G, B) are theta's whichever masses are chosen; only geometry (export, animate, params)
 /// depends on them. Errors: those of try_realize_on_masses before any mass matters (theta,
-/// prior, g, g2, L1), and "foot.mass m2" when the interval is empty (no foot mass gives both a
-/// foot and a shank with the prior's foot length L2).
+/// prior, g, g2, L1), and "foot.mass" (value: its lower bound, max: its upper bound [kg]) when
+/// the interval is empty (no foot mass gives both a foot and a shank with the prior's foot
+/// length L2).
 template <class Scalar>
 Result<LegModel<Scalar>> try_realize(const BaseParameters<Scalar>& theta,
                                      const LegModel<Scalar>& prior) noexcept {
   const Result<LegModel<Scalar>> kept = try_realize_on_masses(theta, prior);
   if (kept.ok()) return kept;
   const char* field = kept.error().field;
-  if (field == nullptr || (std::string_view(field).rfind("shank.com", 0) != 0 &&
-                           std::string_view(field).rfind("shank.inertia", 0) != 0 &&
-                           std::string_view(field).rfind("foot.com", 0) != 0 &&
-                           std::string_view(field).rfind("foot.inertia", 0) != 0)) {
+  const std::string_view f = field == nullptr ? std::string_view() : std::string_view(field);
+  if (f != "shank.com" && f != "shank.inertia" && f != "foot.com" && f != "foot.inertia") {
     return kept;  // not a matter of the masses
   }
   const Scalar g = prior.gravity;
@@ -121,11 +140,8 @@ Result<LegModel<Scalar>> try_realize(const BaseParameters<Scalar>& theta,
   const Scalar lo2 = max(a / L2, a * a / theta.k5);
   const Scalar hi2 = min(theta.g1 / (g * L1), room / (L1 * L1));
   if (!(lo2 < hi2)) {
-    return Error{Errc::out_of_range,
-                 "foot.mass m2 (its lower bound max(g2 / (g L2), (g2 / g)^2 / k5), from lc2 <= "
-                 "L2 and I2 >= 0 with the prior's foot length L2, is above its upper bound "
-                 "min(g1 / (g L1), (k1 - k5) / L1^2), from lc1 >= 0 and I1 >= 0)",
-                 static_cast<double>(lo2), 0.0, static_cast<double>(max(hi2, Scalar(0))), "kg"};
+    return Error{Errc::out_of_range, "foot.mass", static_cast<double>(lo2), 0.0,
+                 static_cast<double>(max(hi2, Scalar(0))), "kg"};
   }
   const Scalar inset = (hi2 - lo2) / Scalar(10);
   const Scalar m2 = min(max(prior.foot.mass, lo2 + inset), hi2 - inset);

@@ -171,8 +171,8 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   for (int pass = 0; pass < 3; ++pass) {
     if (!solve_weighted(Scalar(1) / var[0], Scalar(1) / var[1], theta, cov)) {
       // value: the condition number; a parameter is neither excited nor in the prior.
-      return Error{
-          Errc::singular, "regressor", static_cast<double>(e.condition_number), 1.0, 0.0, ""};
+      return exoleg::detail::computation_error("regressor", Errc::singular,
+                                               static_cast<double>(e.condition_number));
     }
     if (pass == 2) break;
     for (int k = 0; k < 2; ++k) {

@@ -125,11 +125,19 @@ struct FilteredLog {
 };
 
 /// Checks a log: sizes, finiteness, increasing and uniform time, enough samples, motion.
-/// Fields of the Error: "samples" (too few), "t" (value: the row), "finite" (row), "motion".
+/// Errors: out_of_range "q", "qd" or "tau" (value: its length, allowed: t's length) when the
+/// columns differ in length; out_of_range "samples" (too few); bad_row with `index` the sample
+/// (IndexKind::row, from 0) and `field` the column: not finite (value NaN or inf, in "t", "q",
+/// "qd" or "tau"), "t" not after the previous time (value t [s], min the previous t), "dt" the
+/// sampling interval t[i] - t[i-1] outside 1 % of the mean (value and [min, max] [s]);
+/// out_of_range "motion" (value: the largest angle range [rad], min kMinMotion).
 inline Error validate(const SessionLog& log) noexcept {
   const std::size_t n = log.t.size();
-  if (log.q.size() != n || log.tau.size() != n || (!log.qd.empty() && log.qd.size() != n)) {
-    return Error{Errc::out_of_range, "columns", static_cast<double>(n), 0, 0, ""};
+  const auto nd = static_cast<double>(n);
+  const std::pair<const char*, std::size_t> columns[] = {
+      {"q", log.q.size()}, {"tau", log.tau.size()}, {"qd", log.qd.empty() ? n : log.qd.size()}};
+  for (const auto& [name, size] : columns) {
+    if (size != n) return Error{Errc::out_of_range, name, static_cast<double>(size), nd, nd, ""};
   }
   if (static_cast<long>(n) < kMinSamples + 2 * kFilterOrder) {
     return Error{Errc::out_of_range,
@@ -139,18 +147,32 @@ inline Error validate(const SessionLog& log) noexcept {
                  1e12,
                  ""};
   }
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
-    const bool finite = std::isfinite(log.t[i]) && log.q[i].allFinite() && log.tau[i].allFinite() &&
-                        (log.qd.empty() || log.qd[i].allFinite());
-    if (!finite) return Error{Errc::not_finite, "finite", static_cast<double>(i), 0, 0, ""};
+    const auto row = static_cast<long>(i);
+    // The first non-finite value of the row, in the order t, q, qd, tau.
+    auto nonfinite = [row](const char* name, double v) {
+      return at(Error{Errc::bad_row, name, v, -kInf, kInf, ""}, row, IndexKind::row);
+    };
+    if (!std::isfinite(log.t[i])) return nonfinite("t", log.t[i]);
+    for (int j = 0; j < 2; ++j) {
+      if (!std::isfinite(log.q[i](j))) return nonfinite("q", log.q[i](j));
+      if (!log.qd.empty() && !std::isfinite(log.qd[i](j))) return nonfinite("qd", log.qd[i](j));
+    }
+    for (int j = 0; j < 2; ++j) {
+      if (!std::isfinite(log.tau[i](j))) return nonfinite("tau", log.tau[i](j));
+    }
     if (i > 0 && !(log.t[i] > log.t[i - 1])) {
-      return Error{Errc::out_of_range, "t", static_cast<double>(i), 0, 0, ""};
+      return at(Error{Errc::bad_row, "t", log.t[i], log.t[i - 1], kInf, "s"}, row, IndexKind::row);
     }
   }
   const double dt = (log.t[n - 1] - log.t[0]) / static_cast<double>(n - 1);
   for (std::size_t i = 1; i < n; ++i) {
-    if (std::abs(log.t[i] - log.t[i - 1] - dt) > kSamplingTolerance * dt) {
-      return Error{Errc::out_of_range, "sampling", static_cast<double>(i), 0, 0, "s"};
+    const double interval = log.t[i] - log.t[i - 1];
+    if (std::abs(interval - dt) > kSamplingTolerance * dt) {
+      return at(Error{Errc::bad_row, "dt", interval, dt * (1 - kSamplingTolerance),
+                      dt * (1 + kSamplingTolerance), "s"},
+                static_cast<long>(i), IndexKind::row);
     }
   }
   Vector2<double> lo = log.q[0], hi = log.q[0];
@@ -160,7 +182,7 @@ inline Error validate(const SessionLog& log) noexcept {
   }
   const double motion = (hi - lo).maxCoeff();
   if (!(motion >= kMinMotion))
-    return Error{Errc::out_of_range, "motion", motion, kMinMotion, 0, "rad"};
+    return Error{Errc::out_of_range, "motion", motion, kMinMotion, kInf, "rad"};
   return Error{};
 }
 
@@ -293,7 +315,8 @@ struct LogIdentificationOptions {
 
 /// Identifies the base parameters (P = 7) or with Coulomb friction (P = 9) from a log.
 /// Errors: those of validate(log); "cutoff" (out of range: value the cut-off, max fs / 2);
-/// "samples" when the filter leaves too few; "regressor" (singular: the condition number) when
+/// out_of_range "samples" when the filter leaves too few, decimated "samples" (value: the
+/// decimated samples, min: those needed) when decimation leaves too few; "regressor" (singular: the condition number) when
 /// the system cannot be solved or, without a prior, its condition number is above
 /// kMaxConditionNumber.
 template <int P>
@@ -321,12 +344,12 @@ Result<LogIdentification<P>> identify_log(const SessionLog& log,
   const auto ne = normal_equations<P>(
       out.filtered, [](std::size_t) { return true; }, o.velocity_scale);
   if (ne.samples < kMinSamplesPerParameter * P) {
-    return Error{Errc::out_of_range,
+    return Error{Errc::decimated,
                  "samples",
                  static_cast<double>(ne.samples),
                  static_cast<double>(kMinSamplesPerParameter * P),
                  1e12,
-                 "decimated"};
+                 ""};
   }
   const Result<Estimate<double, P>> r = solve(ne, o.prior);
   if (!r.ok()) return r.error();
