@@ -287,12 +287,14 @@ TEST_CASE("Batch with Taylor: the same bits for 1 and 2 threads and as simulate(
 
 TEST_CASE("Rejections and failures: what was wrong and the time reached", "[taylor][failure]") {
   const LegModeld m = test::paper_model<double>();
-  SECTION("a torque law is rejected, naming the integrator that takes one") {
+  SECTION("a torque law is rejected as unsupported, naming the problem's law") {
     SimulationProblem<double> p = release(1.0, 0.1);
     p.torque.law = [](double, const State<double>&) { return Vector2<double>(0.1, 0.0); };
     const Simulation<double> s = simulate(m, p, taylor(1e-8));
     CHECK(s.status == SimulationStatus::invalid_input);
-    CHECK(to_string(s.input_error).find("dop853") != std::string::npos);
+    CHECK(s.input_error.code == Errc::unsupported);
+    CHECK(std::string(s.input_error.field) == "torque.law");
+    CHECK(s.error().code == Errc::unsupported);
     CHECK(s.trajectory.size() == 0);
   }
   SECTION("orders outside [4, 30] and bad tolerances are rejected") {

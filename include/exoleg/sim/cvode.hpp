@@ -96,6 +96,23 @@ inline std::string seconds_text(double t) {
   return buf;
 }
 
+/// The kind of failure of a CVODE return flag: CV_TOO_MUCH_WORK too_much_work; CV_TOO_MUCH_ACC
+/// (more accuracy asked than double gives: the step at the round-off limit) step_too_small; the
+/// right-hand side's failures (a non-finite torque, a law that threw) nonfinite_state; any
+/// other (error test, convergence, set-up, memory) integrator_failed.
+inline Errc cvode_errc(int flag) noexcept {
+  switch (flag) {
+    case CV_SUCCESS: return Errc::ok;
+    case CV_TOO_MUCH_WORK: return Errc::too_much_work;
+    case CV_TOO_MUCH_ACC: return Errc::step_too_small;
+    case CV_RHSFUNC_FAIL:
+    case CV_FIRST_RHSFUNC_ERR:
+    case CV_REPTD_RHSFUNC_ERR:
+    case CV_UNREC_RHSFUNC_ERR: return Errc::nonfinite_state;
+    default: return Errc::integrator_failed;
+  }
+}
+
 /// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"); CVodeGetReturnFlagName mallocs it.
 inline std::string cvode_flag_name(int flag) {
   char* name = CVodeGetReturnFlagName(flag);
@@ -250,6 +267,7 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
 
   auto fail = [&sim, &ud](int flag, const std::string& what, double t) {
     sim.status = SimulationStatus::integrator_failure;
+    sim.failure.code = detail::cvode_errc(flag);
     sim.failure.flag = flag;
     sim.failure.flag_name = detail::cvode_flag_name(flag);
     sim.failure.t_reached = t;

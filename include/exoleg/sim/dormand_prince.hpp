@@ -357,6 +357,16 @@ enum class DormandPrinceStatus : std::int8_t {
   step_too_small = -3,  ///< the step fell below min_step or the round-off limit
 };
 
+/// The kind of failure a status is (Errc::ok for complete).
+constexpr Errc to_errc(DormandPrinceStatus s) noexcept {
+  switch (s) {
+    case DormandPrinceStatus::complete: return Errc::ok;
+    case DormandPrinceStatus::too_much_work: return Errc::too_much_work;
+    case DormandPrinceStatus::step_too_small: return Errc::step_too_small;
+  }
+  return Errc::integrator_failed;
+}
+
 /// What a driver run did.
 template <class Scalar>
 struct DormandPrinceResult {
@@ -726,6 +736,7 @@ struct DormandPrinceJob {
     sim.stats.t_reached = static_cast<double>(r.t_reached);
     if (r.status != DormandPrinceStatus::complete) {
       sim.status = SimulationStatus::integrator_failure;
+      sim.failure.code = to_errc(r.status);
       sim.failure.flag = static_cast<int>(r.status);
       sim.failure.t_reached = static_cast<double>(r.t_reached);
       char text[200];

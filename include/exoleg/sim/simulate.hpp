@@ -100,15 +100,18 @@ struct Trajectory {
   [[nodiscard]] std::size_t size() const noexcept { return time.size(); }
 };
 
-/// How a run ended.
+/// How a run ended (coarsely; Simulation::error() says why, as an Errc).
 enum class SimulationStatus : std::uint8_t {
   complete = 0,            ///< every output time was reached
   invalid_input = 1,       ///< the problem or options were rejected (see Simulation::input_error)
   integrator_failure = 2,  ///< the integrator stopped early (see Simulation::failure)
 };
 
-/// Why an integrator stopped early.
+/// Why an integrator stopped early: the kind (`code`, one of Errc's integrator failures, for a
+/// program) and the integrator's own report (flag, its name, message: for a person).
 struct IntegratorFailure {
+  Errc code = Errc::ok;    ///< too_much_work, step_too_small, nonfinite_state or
+                           ///< integrator_failed (each backend's flags mapped where it fails)
   int flag = 0;            ///< the integrator's return flag (CVODE's CV_... value; RK4: -1)
   std::string flag_name;   ///< e.g. "CV_TOO_MUCH_WORK", "RK4_NONFINITE_STATE"
   double t_reached = 0.0;  ///< time reached when it stopped [s]
@@ -126,6 +129,18 @@ struct Simulation {
   IntegratorStats stats;
 
   [[nodiscard]] bool ok() const noexcept { return status == SimulationStatus::complete; }
+
+  /// Why the run did not complete, as the one vocabulary of failure (the one place a run's
+  /// status becomes an Error): a default (falsy) Error when complete; `input_error` when
+  /// rejected; for an integrator failure, Error{failure.code, field: the method ("dopri5"),
+  /// value: the time reached [s], index: the steps taken (IndexKind::step)}.
+  [[nodiscard]] Error error() const noexcept {
+    if (status == SimulationStatus::invalid_input) return input_error;
+    if (status != SimulationStatus::integrator_failure) return Error{};
+    const Errc code = failure.code == Errc::ok ? Errc::integrator_failed : failure.code;
+    return at(Error{code, stats.method, failure.t_reached, 0.0, 0.0, "s"}, stats.steps,
+              IndexKind::step);
+  }
 };
 
 inline constexpr double kMaxSimulationTime = 1e6;   ///< [s]
@@ -330,6 +345,7 @@ Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative&
       if (!all_finite(next) ||
           !isfinite(static_cast<double>(total_energy(model, angles(next), velocities(next))))) {
         sim.status = SimulationStatus::integrator_failure;
+        sim.failure.code = Errc::nonfinite_state;
         sim.failure.flag = -1;
         sim.failure.flag_name = "RK4_NONFINITE_STATE";
         sim.failure.t_reached = static_cast<double>(t);

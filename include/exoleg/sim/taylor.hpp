@@ -96,8 +96,8 @@ struct TaylorOptions {
 
 /// Checks Taylor options against a (valid) problem, in this order. Fields: "rtol", "atol",
 /// "max_steps" (detail::check_tolerances, as for Dormand-Prince), "taylor_order" (0, or the
-/// order in [kTaylorMinOrder, kTaylorMaxOrder]), "max_step", "safety", and "torque_law" (a
-/// problem with a torque law).
+/// order in [kTaylorMinOrder, kTaylorMaxOrder]), "max_step", "safety", and Errc::unsupported
+/// "torque.law" (a problem with a torque law: the series of a law is not known; use dop853).
 template <class Scalar>
 Error validate(const TaylorOptions<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
   if (Error e = detail::check_tolerances(o.rtol, o.atol, o.max_steps)) return e;
@@ -112,9 +112,7 @@ Error validate(const TaylorOptions<Scalar>& o, const SimulationProblem<Scalar>& 
   if (Error e = detail::check_range("safety", o.safety, 0.1, 1.0, "")) return e;
   if (p.torque.law) {
     // The series of a torque law of (t, x) is not known: only a constant torque.
-    return Error{Errc::out_of_range,
-                 "torque_law (the taylor integrator takes a constant torque only; use dop853)",
-                 1.0, 0.0, 0.0, "laws"};
+    return Error{Errc::unsupported, "torque.law", 0.0, 0.0, 0.0, ""};  // use dop853
   }
   return Error{};
 }
@@ -522,6 +520,7 @@ struct TaylorRun {
     if (!running) return false;
     if (steps >= options.max_steps) {
       sim.status = SimulationStatus::integrator_failure;
+      sim.failure.code = Errc::too_much_work;
       sim.failure.flag = -2;
       sim.failure.flag_name = "TAYLOR_TOO_MUCH_WORK";
       char text[160];
@@ -541,6 +540,7 @@ struct TaylorRun {
     h = std::min(series.step(options.rtol, options.atol, options.safety), hmax);
     if (!(h > Scalar(0))) {  // NaN: the series is not finite
       sim.status = SimulationStatus::integrator_failure;
+      sim.failure.code = Errc::nonfinite_state;
       sim.failure.flag = -4;
       sim.failure.flag_name = "TAYLOR_NONFINITE";
       sim.failure.message =
