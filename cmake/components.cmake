@@ -14,6 +14,8 @@ if(EXOLEG_WITH_SUNDIALS)
   target_link_libraries(
     exoleg_cvode INTERFACE exoleg::exoleg SUNDIALS::cvode SUNDIALS::nvecserial
                            SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  # sim/integrator.hpp offers the CVODE kinds exactly where this is defined (installed too).
+  target_compile_definitions(exoleg_cvode INTERFACE EXOLEG_WITH_CVODE=1)
 
   if(EXOLEG_INSTALL)
     # Same cache entry as install-rules.cmake (the first definition wins; both agree).

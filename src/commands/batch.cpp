@@ -16,12 +16,9 @@
 #include "commands/integrator.hpp"
 #include "common/cli.hpp"
 #include "exoleg/sim/batch.hpp"
-#include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/integrator.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bounded_read.hpp"
-#ifdef EXOLEG_CLI_WITH_CVODE
-#include "exoleg/sim/cvode.hpp"
-#endif
 
 namespace exoleg::cli {
 namespace {
@@ -49,42 +46,15 @@ std::vector<BatchCase<double>> read_subjects(const BatchArgs& a,
   return parse_subjects(read_text_file(a.subjects, "--subjects"), a.subjects, base, model_options);
 }
 
-template <class Options>
-std::vector<BatchSummary<double>> run_all(const std::vector<BatchCase<double>>& cases,
-                                          const Options& o, unsigned threads,
-                                          const SimulationProblem<double>& probe) {
-  // The options are checked once, against the shared end time, before any thread starts.
-  if (const Error e = validate(o, probe)) throw UsageError(describe(e));
-  return simulate_batch(cases, o, threads);
-}
-
 std::vector<BatchSummary<double>> run_cases(const std::vector<BatchCase<double>>& cases,
                                             const IntegratorChoice& c, unsigned threads,
                                             const SimulationProblem<double>& probe) {
-  check_integrator_name(c.name);
-  if (c.name == "rk4") return run_all(cases, Rk4Options<double>{c.rk4_step}, threads, probe);
-  if (c.name == "dopri5" || c.name == "dop853") {
-    DormandPrinceOptions<double> o;
-    o.rtol = c.rtol;
-    o.atol = c.atol;
-    o.max_steps = c.max_steps;
-    o.initial_step = c.initial_step;
-    o.min_step = c.min_step;
-    if (c.name == "dopri5") return run_all(cases, Dopri5Options<double>{o}, threads, probe);
-    return run_all(cases, Dop853Options<double>{o}, threads, probe);
-  }
-  if (c.name == "taylor") return run_all(cases, taylor_options(c), threads, probe);
-#ifdef EXOLEG_CLI_WITH_CVODE
-  CvodeOptions o;
-  o.method = c.name == "cvode-bdf" ? CvodeMethod::bdf : CvodeMethod::adams;
-  o.rtol = c.rtol;
-  o.atol = c.atol;
-  o.max_steps = c.max_steps;
-  o.initial_step = c.initial_step;
-  return run_all(cases, o, threads, probe);
-#else
-  return {};  // unreachable: check_integrator_name refuses CVODE
-#endif
+  const IntegratorKind kind = integrator_kind(c.name);
+  // The settings are checked once, against the shared end time, before any thread starts.
+  if (const Error e = c.validate(kind, probe)) throw UsageError(describe(e));
+  return visit_integrator(kind, c, [&cases, threads](const auto& options) {
+    return simulate_batch(cases, options, threads);
+  });
 }
 
 /// The shortest of %.15g, %.16g, %.17g that reads back as v (1.9, not 1.8999999999999999).
