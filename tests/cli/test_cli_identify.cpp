@@ -105,6 +105,11 @@ TEST_CASE("exoleg identify: bad logs exit 2 with one line", "[cli][identify]") {
   std::string blank = back;
   blank.insert(blank.find('\n') + 1, "\n  \n");
   expect_bad(blank, "line 9: t must increase");
+  // Sample 10 logged 0.5 ms late: the interval before it is 1.5 times the mean (the library's
+  // Errc::bad_row, field "dt", index 10: line 12).
+  std::string late = good;
+  late.replace(late.find("\n0.010000,"), 10, "\n0.010500,");
+  expect_bad(late, "line 12: the sampling interval is not uniform");
   std::string nan = good;
   nan.replace(nan.find(",1,0.5\n"), 7, ",nan,0.5\n");
   expect_bad(nan, "not a finite number");
@@ -119,6 +124,13 @@ TEST_CASE("exoleg identify: bad logs exit 2 with one line", "[cli][identify]") {
         std::to_string(t) + ",-1.5," + std::to_string(1.5 + 0.2 * std::sin(5 * t)) + ",1,0.5\n";
   }
   expect_bad(ankle, "does not excite every parameter");
+  // A cut-off of 5 Hz decimates the 1 kHz log to one sample in 100: too few equations left
+  // (the library's Errc::decimated).
+  write(path, good);
+  const Run coarse = run_cli({"identify", "--input", path, "--cutoff", "5"});
+  CHECK(coarse.status == 2);
+  CHECK(coarse.err.find("after filtering and decimation; at least 35 are needed") !=
+        std::string::npos);
   const Run dir = run_cli({"identify", "--input", "."});
   CHECK(dir.status == 2);
   CHECK(dir.err.find("not a regular file") != std::string::npos);

@@ -67,10 +67,13 @@ TEST_CASE("Output times: dt_out grid ends at t_end, explicit times are hit exact
 
 TEST_CASE("Rejected problems name the field, the value and the allowed range", "[simulate]") {
   const LegModeld m = test::paper_model<double>();
-  auto field_of = [&m](const SimulationProblem<double>& p, double step = 1e-3) {
+  long index = -1;  // the rejected entry of a vector input (IndexKind::element), else -1
+  auto field_of = [&m, &index](const SimulationProblem<double>& p, double step = 1e-3) {
     const Simulation<double> s = simulate(m, p, Rk4Options<double>{step});
     CHECK(s.status == SimulationStatus::invalid_input);
     CHECK(s.trajectory.size() == 0);
+    CHECK((s.input_error.index_kind == IndexKind::element) == (s.input_error.index >= 0));
+    index = s.input_error.index;
     return std::string(s.input_error.field);
   };
   SimulationProblem<double> p;
@@ -82,16 +85,21 @@ TEST_CASE("Rejected problems name the field, the value and the allowed range", "
   p = {};
   p.initial_state(2) = std::nan("");
   CHECK(field_of(p) == "initial_state");
+  CHECK(index == 2);
   p = {};
   p.torque.constant(0) = std::numeric_limits<double>::infinity();
   CHECK(field_of(p) == "torque");
+  CHECK(index == 0);
   p = {};
   p.output_times = {0.5, 0.4};
   CHECK(field_of(p) == "output_times");
-  p.output_times = {0.5, 11};
+  CHECK(index == 1);
+  p.output_times = {0.2, 0.5, 11};
   CHECK(field_of(p) == "output_times");
+  CHECK(index == 2);
   p = {};
   CHECK(field_of(p, 0.0) == "rk4_step");
+  CHECK(index == -1);
   CHECK(field_of(p, 2.0) == "rk4_step");
 #if EXOLEG_HAS_EXCEPTIONS
   p = {};

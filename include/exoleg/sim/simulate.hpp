@@ -195,18 +195,19 @@ void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const 
 }  // namespace detail
 
 /// Checks a problem; a default (falsy) Error when it is valid. Fields: "initial_state",
-/// "torque", "t_end", "dt_out", "output_times".
+/// "torque", "t_end", "dt_out", "output_times" (the first three of a vector with the entry's
+/// index, IndexKind::element).
 template <class Scalar>
 Error validate(const SimulationProblem<Scalar>& p) noexcept {
   for (int i = 0; i < 4; ++i) {
     if (Error e = detail::check_range("initial_state", p.initial_state(i), -kMaxStateMagnitude,
                                       kMaxStateMagnitude, "rad, rad/s"))
-      return e;
+      return at(e, i, IndexKind::element);
   }
   for (int i = 0; i < 2; ++i) {
     if (Error e = detail::check_range("torque", p.torque.constant(i), -kMaxTorqueMagnitude,
                                       kMaxTorqueMagnitude, "N m"))
-      return e;
+      return at(e, i, IndexKind::element);
   }
   if (Error e = detail::check_range("t_end", p.t_end, 1e-9, kMaxSimulationTime, "s")) return e;
   const double t_end = static_cast<double>(p.t_end);
@@ -222,14 +223,19 @@ Error validate(const SimulationProblem<Scalar>& p) noexcept {
           kMaxOutputPoints,   "points"};
     }
     double previous = -1.0;  // the first time may be 0
-    for (const Scalar& ts : p.output_times) {
+    for (std::size_t i = 0; i < p.output_times.size(); ++i) {
+      const Scalar& ts = p.output_times[i];
+      const auto element = static_cast<long>(i);
       const double t = static_cast<double>(ts);
       // Strictly increasing inside [0, t_end]: the allowed interval of each time starts just
       // after the previous one.
       const double lo = previous < 0.0 ? 0.0 : previous;
-      if (Error e = detail::check_range("output_times", ts, lo, t_end, "s")) return e;
+      if (Error e = detail::check_range("output_times", ts, lo, t_end, "s")) {
+        return at(e, element, IndexKind::element);
+      }
       if (previous >= 0.0 && t <= previous) {
-        return Error{Errc::out_of_range, "output_times", t, previous, t_end, "s"};
+        return at(Error{Errc::out_of_range, "output_times", t, previous, t_end, "s"}, element,
+                  IndexKind::element);
       }
       previous = t;
     }
