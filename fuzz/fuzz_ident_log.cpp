@@ -53,9 +53,11 @@ EXOLEG_FUZZ_TARGET(ident_log) {
     const std::string m = exoleg::cli::describe_log_error(e, f, "log.csv");
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: "), m);
     const std::string field = e.field == nullptr ? "" : e.field;
-    if (field == "t" || field == "sampling") {
-      const auto i = static_cast<std::size_t>(e.value);
-      EXOLEG_FUZZ_CHECK(i >= 1 && i < n, m);
+    if (e.code == exoleg::Errc::bad_row) {  // t not increasing, or dt (sampling) not uniform
+      EXOLEG_FUZZ_CHECK(field == "t" || field == "dt", m);
+      EXOLEG_FUZZ_CHECK(e.index_kind == exoleg::IndexKind::row, m);
+      const auto i = static_cast<std::size_t>(e.index);
+      EXOLEG_FUZZ_CHECK(e.index >= 1 && i < n, m);
       EXOLEG_FUZZ_CHECK(contains(m, "log.csv line " + std::to_string(f.line[i]) + ":"), m);
       if (field == "t") EXOLEG_FUZZ_CHECK(!(log.t[i] > log.t[i - 1]), m);
     } else {
