@@ -3,6 +3,7 @@
 #include "commands/identify_log.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -54,23 +55,26 @@ LogFile parse_log(const std::string& content, const std::string& path) {
 
 std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path) {
   const std::string field = e.field == nullptr ? "" : e.field;
-  // e.value is the sample's index; blank lines are skipped, so its line is looked up. The
+  // A bad row's index is its sample; blank lines are skipped, so its line is looked up. The
   // message begins as the CSV reader's do: "--input: FILE:LINE: ".
   const auto at_line = [&] {
-    const auto i = static_cast<std::size_t>(e.value >= 0 ? e.value : 0);
+    const auto i = static_cast<std::size_t>(e.index >= 0 ? e.index : 0);
     return where_in_file("--input", path,
                          i < file.line.size() ? file.line[i] : static_cast<long>(i) + 2);
   };
   char buf[256];
-  if (field == "samples") {
+  if (field == "samples" && (e.code == Errc::out_of_range || e.code == Errc::decimated)) {
     std::snprintf(buf, sizeof buf, "has too few samples (%.0f%s; at least %.0f are needed)",
-                  e.value, *e.unit != '\0' ? " after filtering and decimation" : "", e.min);
+                  e.value, e.code == Errc::decimated ? " after filtering and decimation" : "",
+                  e.min);
     return "--input: '" + path + "' " + buf;
   }
-  if (field == "t") return at_line() + "t must increase";
-  if (field == "finite") return at_line() + "a value is not finite";
-  if (field == "sampling") {
-    return at_line() + "the sampling interval is not uniform (allowed: within 1 % of the mean)";
+  if (e.code == Errc::bad_row) {
+    if (!std::isfinite(e.value)) return at_line() + "a value is not finite";
+    if (field == "t") return at_line() + "t must increase";
+    if (field == "dt") {
+      return at_line() + "the sampling interval is not uniform (allowed: within 1 % of the mean)";
+    }
   }
   if (field == "motion") {
     std::snprintf(buf, sizeof buf,

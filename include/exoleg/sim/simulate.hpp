@@ -100,15 +100,18 @@ struct Trajectory {
   [[nodiscard]] std::size_t size() const noexcept { return time.size(); }
 };
 
-/// How a run ended.
+/// How a run ended (coarsely; Simulation::error() says why, as an Errc).
 enum class SimulationStatus : std::uint8_t {
   complete = 0,            ///< every output time was reached
   invalid_input = 1,       ///< the problem or options were rejected (see Simulation::input_error)
   integrator_failure = 2,  ///< the integrator stopped early (see Simulation::failure)
 };
 
-/// Why an integrator stopped early.
+/// Why an integrator stopped early: the kind (`code`, one of Errc's integrator failures, for a
+/// program) and the integrator's own report (flag, its name, message: for a person).
 struct IntegratorFailure {
+  Errc code = Errc::ok;    ///< too_much_work, step_too_small, nonfinite_state or
+                           ///< integrator_failed (each backend's flags mapped where it fails)
   int flag = 0;            ///< the integrator's return flag (CVODE's CV_... value; RK4: -1)
   std::string flag_name;   ///< e.g. "CV_TOO_MUCH_WORK", "RK4_NONFINITE_STATE"
   double t_reached = 0.0;  ///< time reached when it stopped [s]
@@ -126,6 +129,18 @@ struct Simulation {
   IntegratorStats stats;
 
   [[nodiscard]] bool ok() const noexcept { return status == SimulationStatus::complete; }
+
+  /// Why the run did not complete, as the one vocabulary of failure (the one place a run's
+  /// status becomes an Error): a default (falsy) Error when complete; `input_error` when
+  /// rejected; for an integrator failure, Error{failure.code, field: the method ("dopri5"),
+  /// value: the time reached [s], index: the steps taken (IndexKind::step)}.
+  [[nodiscard]] Error error() const noexcept {
+    if (status == SimulationStatus::invalid_input) return input_error;
+    if (status != SimulationStatus::integrator_failure) return Error{};
+    const Errc code = failure.code == Errc::ok ? Errc::integrator_failed : failure.code;
+    return at(Error{code, stats.method, failure.t_reached, 0.0, 0.0, "s"}, stats.steps,
+              IndexKind::step);
+  }
 };
 
 inline constexpr double kMaxSimulationTime = 1e6;   ///< [s]
@@ -180,18 +195,19 @@ void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const 
 }  // namespace detail
 
 /// Checks a problem; a default (falsy) Error when it is valid. Fields: "initial_state",
-/// "torque", "t_end", "dt_out", "output_times".
+/// "torque", "t_end", "dt_out", "output_times" (the first three of a vector with the entry's
+/// index, IndexKind::element).
 template <class Scalar>
 Error validate(const SimulationProblem<Scalar>& p) noexcept {
   for (int i = 0; i < 4; ++i) {
     if (Error e = detail::check_range("initial_state", p.initial_state(i), -kMaxStateMagnitude,
                                       kMaxStateMagnitude, "rad, rad/s"))
-      return e;
+      return at(e, i, IndexKind::element);
   }
   for (int i = 0; i < 2; ++i) {
     if (Error e = detail::check_range("torque", p.torque.constant(i), -kMaxTorqueMagnitude,
                                       kMaxTorqueMagnitude, "N m"))
-      return e;
+      return at(e, i, IndexKind::element);
   }
   if (Error e = detail::check_range("t_end", p.t_end, 1e-9, kMaxSimulationTime, "s")) return e;
   const double t_end = static_cast<double>(p.t_end);
@@ -207,14 +223,19 @@ Error validate(const SimulationProblem<Scalar>& p) noexcept {
           kMaxOutputPoints,   "points"};
     }
     double previous = -1.0;  // the first time may be 0
-    for (const Scalar& ts : p.output_times) {
+    for (std::size_t i = 0; i < p.output_times.size(); ++i) {
+      const Scalar& ts = p.output_times[i];
+      const auto element = static_cast<long>(i);
       const double t = static_cast<double>(ts);
       // Strictly increasing inside [0, t_end]: the allowed interval of each time starts just
       // after the previous one.
       const double lo = previous < 0.0 ? 0.0 : previous;
-      if (Error e = detail::check_range("output_times", ts, lo, t_end, "s")) return e;
+      if (Error e = detail::check_range("output_times", ts, lo, t_end, "s")) {
+        return at(e, element, IndexKind::element);
+      }
       if (previous >= 0.0 && t <= previous) {
-        return Error{Errc::out_of_range, "output_times", t, previous, t_end, "s"};
+        return at(Error{Errc::out_of_range, "output_times", t, previous, t_end, "s"}, element,
+                  IndexKind::element);
       }
       previous = t;
     }
@@ -330,6 +351,7 @@ Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative&
       if (!all_finite(next) ||
           !isfinite(static_cast<double>(total_energy(model, angles(next), velocities(next))))) {
         sim.status = SimulationStatus::integrator_failure;
+        sim.failure.code = Errc::nonfinite_state;
         sim.failure.flag = -1;
         sim.failure.flag_name = "RK4_NONFINITE_STATE";
         sim.failure.t_reached = static_cast<double>(t);
