@@ -20,16 +20,18 @@ EXOLEG_FUZZ_TARGET(reference) {
     EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference", 0) == 0, e.what());
     return 0;
   }
-  EXOLEG_FUZZ_CHECK(static_cast<bool>(src.sample) != static_cast<bool>(src.recording), spec);
-  if (src.recording) {
-    EXOLEG_FUZZ_CHECK(std::isfinite(src.mirror_options.cutoff) && src.mirror_options.cutoff > 0,
-                      spec);
-    EXOLEG_FUZZ_CHECK(src.mirror_options.scale.allFinite(), spec);
+  const exoleg::control::SessionReference& ref = src.reference;
+  const bool mirrored = ref.kind == exoleg::control::ReferenceKind::mirror;
+  EXOLEG_FUZZ_CHECK(mirrored == !ref.recording.t.empty(), spec);
+  if (mirrored) {
+    EXOLEG_FUZZ_CHECK(std::isfinite(ref.mirror.cutoff) && ref.mirror.cutoff > 0, spec);
+    EXOLEG_FUZZ_CHECK(ref.mirror.scale.allFinite(), spec);
+    EXOLEG_FUZZ_CHECK(!exoleg::control::validate(ref.recording), spec);
   }
   for (const double t : {0.0, 1e-3, 0.5, 1.0, 3.999, 10.0, 123.456, 3600.0}) {
-    EXOLEG_FUZZ_CHECK(src.angles_at(t).allFinite(), spec);
-    if (src.sample) {
-      const exoleg::control::Reference<double> r = src.sample(t);
+    EXOLEG_FUZZ_CHECK(ref.angles_at(t).allFinite(), spec);
+    if (!mirrored) {
+      const exoleg::control::Reference<double> r = ref.sample(t);
       EXOLEG_FUZZ_CHECK(r.q.allFinite() && r.qd.allFinite() && r.qdd.allFinite(), spec);
     }
   }

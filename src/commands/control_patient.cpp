@@ -26,20 +26,25 @@ namespace {
                    "[,fatigue=F2@T])");
 }
 
-double number(const std::string& key, const std::string& text, double lo, double hi,
-              const std::string& unit) {
-  double v = 0;
+/// The number of `key` (finite, else the --patient error).
+double number(const std::string& key, const std::string& text) {
   try {
-    v = parse_number(text, "--patient " + key);
+    return parse_number(text, "--patient " + key);
   } catch (const UsageError&) {
     bad(key + "='" + text + "' is not a finite number");
   }
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream o;
-    o << key << "=" << text << " is out of range [" << lo << ", " << hi << "]" << unit;
-    bad(o.str());
-  }
-  return v;
+}
+
+/// The library's check of the options so far (control::validate(PatientOptions, dt): its
+/// fields are checked in the order the keys are read, so the first bad one is the one just
+/// set), as the --patient error naming `key`, its `text` and the allowed interval.
+void check(const control::PatientOptions<double>& p, double dt, const std::string& key,
+           const std::string& text, const std::string& unit) {
+  const Error e = control::validate(p, dt);
+  if (!e) return;
+  std::ostringstream o;
+  o << key << "=" << text << " is out of range [" << e.min << ", " << e.max << "]" << unit;
+  bad(o.str());
 }
 
 }  // namespace
@@ -68,16 +73,19 @@ control::PatientOptions<double> parse_patient(const std::string& spec, double dt
   }
   if (kv.count("effort") == 0) bad("effort=F is required");
   control::PatientOptions<double> p;
-  p.effort = number("effort", kv["effort"], 0, 2, "");
+  p.effort = number("effort", kv["effort"]);
+  check(p, dt, "effort", kv["effort"], "");
   if (kv.count("delay") != 0) {
-    const double max_delay = static_cast<double>(control::kPatientDelayCapacity - 2) * dt;
-    p.delay = number("delay", kv["delay"], 0, max_delay, " s at this --rate");
+    p.delay = number("delay", kv["delay"]);
+    check(p, dt, "delay", kv["delay"], " s at this --rate");
   }
   if (kv.count("spasticity") != 0) {
-    p.spasticity = number("spasticity", kv["spasticity"], 0, 100, " N m s/rad");
+    p.spasticity = number("spasticity", kv["spasticity"]);
+    check(p, dt, "spasticity", kv["spasticity"], " N m s/rad");
   }
   if (kv.count("threshold") != 0) {
-    p.spastic_threshold = number("threshold", kv["threshold"], 0, 100, " rad/s");
+    p.spastic_threshold = number("threshold", kv["threshold"]);
+    check(p, dt, "threshold", kv["threshold"], " rad/s");
   }
   if (kv.count("passive") != 0) {
     const std::string& v = kv["passive"];
@@ -90,8 +98,18 @@ control::PatientOptions<double> parse_patient(const std::string& spec, double dt
     if (at == std::string::npos || at == 0 || at + 1 == v.size()) {
       bad("fatigue='" + v + "': expected F2@T (effort F2 from time T s on)");
     }
-    p.effort_after = number("fatigue effort", v.substr(0, at), 0, 2, "");
-    p.effort_switch_time = number("fatigue time", v.substr(at + 1), 0, 3600, " s");
+    p.effort_after = number("fatigue effort", v.substr(0, at));
+    check(p, dt, "fatigue effort", v.substr(0, at), "");
+    const std::string time = v.substr(at + 1);
+    p.effort_switch_time = number("fatigue time", time);
+    // A negative switch time is the library's "never"; as a fatigue time it is out of range.
+    if (p.effort_switch_time < 0) {
+      std::ostringstream o;
+      o << "fatigue time=" << time << " is out of range [0, " << control::kPatientMaxSwitchTime
+        << "] s";
+      bad(o.str());
+    }
+    check(p, dt, "fatigue time", time, " s");
   }
   return p;
 }
@@ -109,8 +127,8 @@ std::string patient_description(const control::PatientOptions<double>& p) {
   return o.str();
 }
 
-std::string cooperative_text(const CooperativeReport& r) {
-  const control::CooperativeMeasures<double>& m = r.total;
+std::string cooperative_text(const control::SessionSummary& r) {
+  const control::CooperativeMeasures<double>& m = r.measures;
   std::ostringstream o;
   o << std::setprecision(4);
   o << "  RMS exoskeleton torque: knee " << m.rms_exo()(0) << " N m, ankle " << m.rms_exo()(1)
@@ -130,7 +148,7 @@ std::string cooperative_text(const CooperativeReport& r) {
   return o.str();
 }
 
-nlohmann::json cooperative_json(const CooperativeReport& r) {
+nlohmann::json cooperative_json(const control::SessionSummary& r) {
   auto measures = [](const control::CooperativeMeasures<double>& m) {
     const Eigen::Vector2d e = m.rms_error();
     return nlohmann::json{
@@ -144,7 +162,7 @@ nlohmann::json cooperative_json(const CooperativeReport& r) {
         {"patient_work_share", m.patient_work_share()},
         {"samples", m.samples}};
   };
-  nlohmann::json j = measures(r.total);
+  nlohmann::json j = measures(r.measures);
   j["work_share_definition"] =
       "patient positive work / (patient + exoskeleton positive work), both joints, W = tau . dq "
       "per tick";

@@ -3,11 +3,10 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "exoleg/control/patient.hpp"
+#include "exoleg/control/simulate_session.hpp"
 
 namespace exoleg::cli {
 
@@ -22,18 +21,11 @@ control::PatientOptions<double> parse_patient(const std::string& spec, double dt
 /// One line describing the patient, for the summary.
 std::string patient_description(const control::PatientOptions<double>& p);
 
-/// The measures of a cooperative session: the whole run and each repetition (assist-as-needed
-/// or a periodic reference; empty otherwise).
-struct CooperativeReport {
-  control::CooperativeMeasures<double> total;
-  std::vector<control::CooperativeMeasures<double>> repetitions;
-  double period = 0;  ///< [s]; 0: no repetitions
-};
+/// The summary lines of a session's cooperative measures (RMS torques, work share, first and
+/// last repetition).
+std::string cooperative_text(const control::SessionSummary& r);
 
-/// The summary lines of the measures (RMS torques, work share, first and last repetition).
-std::string cooperative_text(const CooperativeReport& r);
-
-/// The measures as JSON (SI units; errors also in degrees).
-nlohmann::json cooperative_json(const CooperativeReport& r);
+/// A session's cooperative measures as JSON (SI units; errors also in degrees).
+nlohmann::json cooperative_json(const control::SessionSummary& r);
 
 }  // namespace exoleg::cli

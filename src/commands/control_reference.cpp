@@ -82,20 +82,7 @@ double param(const Params& p, const std::string& key, double fallback, double mi
   return v;
 }
 
-Eigen::Vector2d seated_deg(double knee_flexion, double dorsiflexion) {
-  return from_clinical(ClinicalAngles<double>{deg_to_rad(knee_flexion), deg_to_rad(dorsiflexion)});
-}
-
 }  // namespace
-
-Eigen::Vector2d Recording::at(double time) const {
-  if (time <= t.front()) return q.front();
-  if (time >= t.back()) return q.back();
-  const auto it = std::upper_bound(t.begin(), t.end(), time);
-  const std::size_t i = static_cast<std::size_t>(it - t.begin());
-  const double a = (time - t[i - 1]) / (t[i] - t[i - 1]);
-  return (1 - a) * q[i - 1] + a * q[i];
-}
 
 Recording parse_recording(const std::string& text, const std::string& path) {
   CsvReader csv(text);
@@ -125,7 +112,7 @@ Recording parse_recording(const std::string& text, const std::string& path) {
     const double b = parse_number(f[static_cast<std::size_t>(c2)], where);
     if (!r.t.empty() && !(t > r.t.back())) throw UsageError(where + ": t must increase");
     r.t.push_back(t);
-    r.q.push_back(clinical ? seated_deg(a, b) : Eigen::Vector2d(a, b));
+    r.q.push_back(clinical ? control::seated_angles_deg(a, b) : Eigen::Vector2d(a, b));
   }
   if (r.t.size() < 2) throw UsageError("--reference mirror: '" + path + "' has fewer than 2 rows");
   return r;
@@ -154,33 +141,26 @@ ReferenceSource parse_reference(const std::string& spec_in, const RecordingReade
     const double ankle = param(p, "ankle", 0, -90, 90, kind);
     const double ankle_amp = param(p, "ankle-amp", 10, 0, 90, kind);
     const double period = param(p, "period", 4, 0.05, 3600, kind);
-    control::Sinusoid<double> s;
-    s.center = seated_deg(knee, ankle);
-    // flexion = knee + amp cos(w t): theta1 = -flexion, so a negative knee amplitude.
-    s.amplitude = Eigen::Vector2d(-deg_to_rad(knee_amp), deg_to_rad(ankle_amp));
-    s.frequency = Eigen::Vector2d::Constant(1 / period);
-    s.phase = Eigen::Vector2d::Constant(kHalfPi);
-    src.sample = [s](double t) { return s.sample(t); };
-    src.period = period;
+    src.reference = control::sine_reference(knee, knee_amp, ankle, ankle_amp, period);
   } else if (kind == "minjerk") {
     const Params p = parse_params(
         rest, kind, {"knee-from", "knee-to", "ankle-from", "ankle-to", "start", "duration"},
         nullptr);
-    control::MinimumJerk<double> m;
-    m.from = seated_deg(param(p, "knee-from", 90, -30, 180, kind),
-                        param(p, "ankle-from", 0, -90, 90, kind));
-    m.to = seated_deg(param(p, "knee-to", 60, -30, 180, kind),
-                      param(p, "ankle-to", 10, -90, 90, kind));
-    m.start = param(p, "start", 0.5, 0, 3600, kind);
-    m.duration = param(p, "duration", 3, 0.01, 3600, kind);
-    src.sample = [m](double t) { return m.sample(t); };
+    const double knee_from = param(p, "knee-from", 90, -30, 180, kind);
+    const double ankle_from = param(p, "ankle-from", 0, -90, 90, kind);
+    const double knee_to = param(p, "knee-to", 60, -30, 180, kind);
+    const double ankle_to = param(p, "ankle-to", 10, -90, 90, kind);
+    const double start = param(p, "start", 0.5, 0, 3600, kind);
+    const double duration = param(p, "duration", 3, 0.01, 3600, kind);
+    src.reference =
+        control::minimum_jerk_reference(knee_from, knee_to, ankle_from, ankle_to, start, duration);
   } else if (kind == "mirror") {
     std::string file;
     const Params p = parse_params(rest, kind, {"cutoff", "knee-scale", "ankle-scale"}, &file);
-    src.mirror_options.cutoff = param(p, "cutoff", 2, 0.01, 1000, kind);
-    src.mirror_options.scale = Eigen::Vector2d(param(p, "knee-scale", 1, 0, 10, kind),
-                                               param(p, "ankle-scale", 1, 0, 10, kind));
-    src.recording = std::make_shared<Recording>(read(file));
+    const double cutoff = param(p, "cutoff", 2, 0.01, 1000, kind);
+    const double knee_scale = param(p, "knee-scale", 1, 0, 10, kind);
+    const double ankle_scale = param(p, "ankle-scale", 1, 0, 10, kind);
+    src.reference = control::mirror_reference(read(file), cutoff, knee_scale, ankle_scale);
   } else {
     throw UsageError("--reference: unknown kind '" + kind + "' (sine, minjerk or mirror:FILE.csv)");
   }

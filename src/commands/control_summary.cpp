@@ -1,6 +1,5 @@
 #include "commands/control_summary.hpp"
 
-#include <algorithm>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -9,24 +8,20 @@ namespace exoleg::cli {
 
 using control::Fault;
 
-void record(double t, const State<double>& x, const control::TickResult<double>& r, Summary& s,
-            std::string& csv) {
+void append_csv_row(const control::SessionRow& row, bool with_patient, std::string& csv) {
+  const State<double>& x = row.x;
+  const control::TickResult<double>& r = row.tick;
   char line[512];
-  const int n =
-      std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", t,
-                    x(0), x(1), x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0), r.torque(1),
-                    r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
+  int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
+                        row.t, x(0), x(1), x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0),
+                        r.torque(1), r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
   csv.append(line, static_cast<std::size_t>(n));
-  if (r.fault == Fault::none) {
-    s.sum_sq += (r.ref.q - angles(x)).cwiseAbs2();
-    ++s.samples;
-  } else if (s.fault == Fault::none) {
-    s.fault = r.fault;
-    s.fault_time = t;
+  if (with_patient) {
+    n = std::snprintf(line, sizeof line, ",%.9g,%.9g", row.patient_torque(0),
+                      row.patient_torque(1));
+    csv.append(line, static_cast<std::size_t>(n));
   }
-  s.peak_torque = s.peak_torque.cwiseMax(r.torque.cwiseAbs());
-  s.clipped_ticks += r.clipped != 0 ? 1 : 0;
-  s.saturated_ticks += r.command.is_saturated() ? 1 : 0;
+  csv.push_back('\n');
 }
 
 /// What the supervisor outputs after a fault (control/safety.hpp, SafetySupervisor::
@@ -40,10 +35,10 @@ std::string safe_output_text(const control::SafetyLimits<double>& safety) {
   return o.str();
 }
 
-std::string summary_text(const Summary& s, const std::string& what, double rate, double t_end,
-                         const std::string& plant, const control::SafetyLimits<double>& safety) {
-  const Eigen::Vector2d rms =
-      (s.sum_sq / static_cast<double>(std::max<long>(s.samples, 1))).cwiseSqrt();
+std::string summary_text(const control::SessionSummary& s, const std::string& what, double rate,
+                         double t_end, const std::string& plant) {
+  const control::SafetyLimits<double>& safety = s.safety;
+  const Eigen::Vector2d rms = s.rms_tracking_error();
   std::ostringstream sum;
   sum << std::setprecision(4);
   sum << "exoleg control: " << what << ", " << rate << " Hz for " << t_end << " s (plant: " << plant

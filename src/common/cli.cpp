@@ -127,6 +127,23 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"initial_step", "--initial-step"},
     {"min_step", "--min-step"},
     {"taylor_order", "--taylor-order (0: from the tolerance)"},
+    // The control session (control/simulate_session.hpp, control/patient.hpp).
+    {"rate", "--rate"},
+    {"substeps", "--substeps"},
+    {"initial", "--initial"},
+    {"safe_damping", "--safe-damping"},
+    {"stiffness", "--stiffness"},
+    {"damping", "--damping"},
+    {"forgetting", "--forgetting"},
+    {"learning_gain", "--learning-gain"},
+    {"initial_support", "--initial-support"},
+    {"reference_period", "--reference (period)"},
+    {"effort", "--patient effort"},
+    {"delay", "--patient delay"},
+    {"spasticity", "--patient spasticity"},
+    {"spastic_threshold", "--patient threshold"},
+    {"effort_after", "--patient fatigue effort"},
+    {"effort_switch_time", "--patient fatigue time"},
 };
 }  // namespace
 

@@ -1,4 +1,4 @@
-// run_closed_loop_checked (control/closed_loop.hpp) with the two plants of the library
+// run_closed_loop (control/closed_loop.hpp) with the two plants of the library
 // (sim/plant.hpp, sim/cvode.hpp): the same session on both gives the same trajectory, and a
 // failing plant stops the loop where it failed.
 #include <catch2/catch.hpp>
@@ -41,7 +41,7 @@ std::vector<State<double>> session_on(const Plant& plant, long ticks, ClosedLoop
   const Vector2<double> goal =
       from_clinical(ClinicalAngles<double>{deg_to_rad(80.0), deg_to_rad(5.0)});
   std::vector<State<double>> seen;
-  *run = run_closed_loop_checked(
+  *run = run_closed_loop(
       session, plant, make_state<double>(start, Vector2<double>::Zero()),
       [&](double, const State<double>&) { return set_point(goal); }, 0.001, ticks,
       [&](double, const State<double>& x, const TickResult<double>& r) {
@@ -53,7 +53,7 @@ std::vector<State<double>> session_on(const Plant& plant, long ticks, ClosedLoop
 
 }  // namespace
 
-TEST_CASE("run_closed_loop_checked: stops at the first non-finite plant state",
+TEST_CASE("run_closed_loop: stops at the first non-finite plant state",
           "[control][closed_loop]") {
   const LegModel<double> m = make_leg_model<double>(Subject<double>{1.75, 70});
   const FailingPlant plant{Rk4Plant<double>{m, 4}, 7};
@@ -72,7 +72,7 @@ TEST_CASE("run_closed_loop_checked: stops at the first non-finite plant state",
 }
 
 #ifdef EXOLEG_TEST_WITH_CVODE
-TEST_CASE("run_closed_loop_checked: the CVODE and RK4 plants give the same closed loop",
+TEST_CASE("run_closed_loop: the CVODE and RK4 plants give the same closed loop",
           "[control][closed_loop]") {
   // Two independent integrators of the same sampled loop over 1 s (1000 ticks): CVODE BDF at
   // rtol 1e-8 restarted every sample, and RK4 with 10 sub-steps of 0.1 ms.
@@ -93,7 +93,7 @@ TEST_CASE("run_closed_loop_checked: the CVODE and RK4 plants give the same close
   CHECK((angles(xr.back()) - angles(xr.front())).cwiseAbs().maxCoeff() > deg_to_rad(5.0));
 }
 
-TEST_CASE("run_closed_loop_checked: a failing CvodePlant stops the loop",
+TEST_CASE("run_closed_loop: a failing CvodePlant stops the loop",
           "[control][closed_loop]") {
   const LegModel<double> m = make_leg_model<double>(Subject<double>{1.75, 70});
   CvodeOptions starved;

@@ -70,7 +70,7 @@ CooperativeMeasures<S> run(const Controller& c, const Legs<S>& l, const PatientO
   };
   const State<S> x0 = ref(S(0), State<S>::Zero()).state();
   const ClosedLoopRun<S> out =
-      run_cooperative_loop(session, patient, plant, x0, ref, dt, ticks, observe);
+      run_closed_loop(session, plant, x0, ref, dt, ticks, observe, patient);
   REQUIRE(out.finite);
   if (saturated != nullptr) *saturated = sat;
   if (fault != nullptr) *fault = session.fault();

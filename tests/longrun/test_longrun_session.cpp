@@ -1,7 +1,7 @@
 // Long and unattended runs (docs/inputs.md, "Long runs"): the library's session loop
-// (control/session.hpp, run_closed_loop_checked of control/closed_loop.hpp, the RK4 plant of
+// (control/session.hpp, run_closed_loop of control/closed_loop.hpp, the RK4 plant of
 // sim/plant.hpp) for one hour at 1 kHz, 3.6e6 ticks, with every controller (the cooperative
-// ones with the simulated patient in the loop: run_cooperative_loop), run as fast as it goes. It must finish, stay finite, latch no fault on the default therapy (the sine of
+// ones with the simulated patient in the loop), run as fast as it goes. It must finish, stay finite, latch no fault on the default therapy (the sine of
 // `exoleg control`), allocate nothing in the loop (memory flat: the replaced operator new of
 // support/counting_allocator.cpp counts every allocation), and track as well in the last
 // minute as in the second (no drift of the controller's or the limiter's state over an hour).
@@ -64,7 +64,7 @@ void one_hour(const char* name, const Controller& c, SafetyLimits<double> safety
 
   const long before = g_allocations.load();
   const ClosedLoopRun<double> run =
-      run_closed_loop_checked(session, plant, x0, reference, kDt, kTicks, observe);
+      run_closed_loop(session, plant, x0, reference, kDt, kTicks, observe);
   const long allocations = g_allocations.load() - before;
 
   CHECK(run.ticks == kTicks);  // finished
@@ -84,7 +84,7 @@ void one_hour(const char* name, const Controller& c, SafetyLimits<double> safety
 
 /// The same hour for a patient-cooperative controller (control/cooperative.hpp) with the
 /// simulated patient of `exoleg control --patient effort=F` in the loop (control/patient.hpp,
-/// run_cooperative_loop): the plant is the real leg, the patient's torque adds to the motors'.
+/// run_closed_loop with it): the plant is the real leg, the patient's torque adds to the motors'.
 /// The tracking-error fault is off, as for these modes in `exoleg control` (transparent mode
 /// follows the patient, not the reference). Drift: the last minute's worst error is at most
 /// `growth` times the worst of minutes 2 to 59 (1: no drift at all).
@@ -122,7 +122,7 @@ void one_hour_with_patient(const char* name, const Controller& c, const LegModel
   };
   const long before = g_allocations.load();
   const ClosedLoopRun<double> run =
-      run_cooperative_loop(session, patient, plant, x0, reference, kDt, kTicks, observe);
+      run_closed_loop(session, plant, x0, reference, kDt, kTicks, observe, patient);
   const long allocations = g_allocations.load() - before;
   CHECK(run.finite);
   CHECK(all_finite(run.x));

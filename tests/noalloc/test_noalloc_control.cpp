@@ -1,5 +1,5 @@
 // No heap allocation in anything the control loop calls (every controller, the limiter, the
-// references, mirroring, the supervisor, the session tick, the RK4 plant) nor in the LQR
+// references, mirroring, the supervisor, the session tick, the closed-loop driver, the RK4 plant) nor in the LQR
 // design: Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) and a replaced global operator new.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <atomic>
@@ -52,7 +52,12 @@ TEMPLATE_TEST_CASE("Controllers, references, supervisor and session do not alloc
       const TickResult<S> tick = session.tick(x, r, S(0.001));
       x = plant.advance(x, tick.torque, t, S(0.001));
     }
-    sink += x.sum() + d.P.sum();
+    // The closed-loop driver without a patient (control/closed_loop.hpp).
+    const ClosedLoopRun<S> run = run_closed_loop(
+        session, plant, x, [&](const S& t, const State<S>&) noexcept { return sine.sample(t); },
+        S(0.001), 200L,
+        [&](const S&, const State<S>&, const TickResult<S>& r) noexcept { sink += r.torque.sum(); });
+    sink += x.sum() + run.x.sum() + d.P.sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_allocations.load();

@@ -1,6 +1,6 @@
 // No heap allocation in the patient-cooperative loop: the simulated patient (its delay line
 // lives in the object), transparent, impedance and assist-as-needed controllers, the measures
-// and control::run_cooperative_loop (Eigen's check and the replaced global operator new).
+// and control::run_closed_loop with the patient (Eigen's check and the replaced global operator new).
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -47,14 +47,15 @@ TEMPLATE_TEST_CASE("The cooperative controllers, the patient and their loop do n
     Impedance<S> imp(m, leg);
     CooperativeMeasures<S> measures;
     const Rk4Plant<S> plant{m, 4};
-    const ClosedLoopRun<S> run = run_cooperative_loop(
-        *session, *patient, plant, sine.sample(S(0)).state(),
+    const ClosedLoopRun<S> run = run_closed_loop(
+        *session, plant, sine.sample(S(0)).state(),
         [&](const S& t, const State<S>&) noexcept { return sine.sample(t); }, S(0.001), 200L,
         [&](const S&, const State<S>& x, const TickResult<S>& r, const Vector2<S>& tp) noexcept {
           measures.add(x, r.ref.q, r.torque, tp, session->controller().support());
           sink += tr.update(x, r.ref, S(0.001)).torque.sum() +
                   imp.update(x, r.ref, S(0.001)).torque.sum();
-        });
+        },
+        *patient);
     sink += run.x.sum() + measures.rms_error().sum() + measures.patient_work_share();
   }
   Eigen::internal::set_is_malloc_allowed(true);

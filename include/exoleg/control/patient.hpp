@@ -95,6 +95,42 @@ bool patient_delay_fits(const Scalar& delay, const Scalar& dt) noexcept {
          delay / dt + Scalar(0.5) < Scalar(kPatientDelayCapacity - 1);
 }
 
+/// The latest effort_switch_time [s] validate() allows (a session's longest length).
+inline constexpr double kPatientMaxSwitchTime = 3600;
+
+/// The first rejected patient option at tick period dt [s], or no error. Fields: "effort" and
+/// "effort_after" [-] in [0, 2]; "delay" [s] in [0, (kPatientDelayCapacity - 2) dt] (the delay
+/// line); "spasticity" [N m s/rad] and "spastic_threshold" [rad/s] in [0, 100];
+/// "effort_switch_time" [s] in [0, kPatientMaxSwitchTime] or negative (never); "patient_stiffness" [N m/rad] and
+/// "patient_damping" [N m s/rad] in [0, 10000]; "hip_flexion" [rad] in [0, pi].
+template <class Scalar>
+Error validate(const PatientOptions<Scalar>& p, const Scalar& dt) noexcept {
+  using exoleg::detail::check_range;
+  if (Error e = check_range("effort", p.effort, 0.0, 2.0, "")) return e;
+  const double max_delay = static_cast<double>(kPatientDelayCapacity - 2) * static_cast<double>(dt);
+  if (Error e = check_range("delay", p.delay, 0.0, max_delay, "s")) return e;
+  if (Error e = check_range("spasticity", p.spasticity, 0.0, 100.0, "N m s/rad")) return e;
+  if (Error e = check_range("spastic_threshold", p.spastic_threshold, 0.0, 100.0, "rad/s")) {
+    return e;
+  }
+  if (Error e = check_range("effort_after", p.effort_after, 0.0, 2.0, "")) return e;
+  if (!(p.effort_switch_time < Scalar(0))) {
+    if (Error e = check_range("effort_switch_time", p.effort_switch_time, 0.0,
+                                 kPatientMaxSwitchTime, "s")) {
+      return e;
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    if (Error e = check_range("patient_stiffness", p.stiffness(i), 0.0, 10000.0, "N m/rad")) {
+      return e;
+    }
+    if (Error e = check_range("patient_damping", p.damping(i), 0.0, 10000.0, "N m s/rad")) {
+      return e;
+    }
+  }
+  return check_range("hip_flexion", p.hip_flexion, 0.0, kPi, "rad");
+}
+
 /// Passive elastic joint moments of Riener & Edrich (1999) as model torques [tau1, tau2] [N m]
 /// at model angles q [rad] with the thigh at `posture` and the hip flexed by `hip_flexion`
 /// [rad] (see the header comment for the equations and the sign mapping).
@@ -204,35 +240,6 @@ class SimulatedPatient {
   std::size_t head_ = 0;
   std::size_t filled_ = 0;
 };
-
-/// Runs `ticks` controller samples of a session with a patient in the leg from x0 at t = 0:
-/// each tick the patient's torque is computed from the raw reference and the measured state,
-/// the session computes the exoskeleton's torque, the observer sees both, and the plant
-/// advances the leg under their sum (both held over the period). Stops early when the state is
-/// not finite. Allocation-free and noexcept when the plant, reference and observer are.
-/// \param[in] observer callable (t, x, const TickResult&, patient torque [N m])
-template <class Scalar, class Session, class Plant, class ReferenceFn, class Observer>
-ClosedLoopRun<Scalar> run_cooperative_loop(Session& session, SimulatedPatient<Scalar>& patient,
-                                           const Plant& plant, const State<Scalar>& x0,
-                                           ReferenceFn&& reference, const Scalar& dt, long ticks,
-                                           Observer&& observer) noexcept {
-  ClosedLoopRun<Scalar> run;
-  run.x = x0;
-  for (long k = 0; k < ticks; ++k) {
-    const Scalar t = Scalar(k) * dt;
-    const Reference<Scalar> raw = reference(t, run.x);
-    const Vector2<Scalar> tp = patient.torque(t, raw, run.x);
-    const TickResult<Scalar> r = session.tick(run.x, raw, dt);
-    observer(t, run.x, r, tp);
-    run.x = plant.advance(run.x, Vector2<Scalar>(r.torque + tp), t, dt);
-    run.ticks = k + 1;
-    if (!all_finite(run.x)) {
-      run.finite = false;
-      break;
-    }
-  }
-  return run;
-}
 
 /// The measures of a cooperative session (docs/control.md): RMS tracking error, RMS torque of
 /// the exoskeleton and of the patient, and the work each does on the leg. Work over a tick is

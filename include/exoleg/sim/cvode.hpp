@@ -375,7 +375,7 @@ struct CvodePlant {
   CvodeOptions options;  ///< tolerances and method of every restart
 
   /// The state at t + dt [rad, rad/s] from x at t with tau [N m] held. When CVODE fails or
-  /// rejects the step the result is not finite (run_closed_loop_checked stops there) and
+  /// rejects the step the result is not finite (run_closed_loop stops there) and
   /// `failure` holds the run that failed: its status, input_error or failure (flag name,
   /// message), with failure.t_reached relative to the start of the period.
   [[nodiscard]] State<double> advance(const State<double>& x, const Vector2<double>& tau,

@@ -4,7 +4,7 @@
 // A plant is any type with
 //   State<Scalar> advance(const State<Scalar>& x, const Vector2<Scalar>& tau,
 //                         const Scalar& t, const Scalar& dt) const
-// returning the state at t + dt (a non-finite state when it cannot: run_closed_loop_checked,
+// returning the state at t + dt (a non-finite state when it cannot: run_closed_loop,
 // control/closed_loop.hpp, stops there). Two plants ship: Rk4Plant (this file: fixed RK4
 // sub-steps, allocation-free and noexcept, float or double, the firmware's) and CvodePlant
 // (sim/cvode.hpp: adaptive BDF, double, desktop only).

@@ -26,7 +26,7 @@ S run_session(const C& controller, const LegModel<S>& m) noexcept {
       S(0.001), 10L,
       [&](const S&, const State<S>&, const TickResult<S>& r) noexcept {
         sum += r.torque.sum() + S(static_cast<int>(r.fault)) + S(r.clipped);
-      });
+      }).x;
   session.reset();
   sum += mj.sample(S(0.5)).q.sum() + x.sum() + S(fault_name(Fault::knee_tracking)[0]);
   return sum;

@@ -1,0 +1,531 @@
+// exoleg control: a simulated therapy session as one library function (docs/control.md,
+// "Closed-loop sessions"): what `exoleg control` runs, and what the Python package binds.
+//
+// simulate_session() takes the believed and the real leg (SessionLegs), the therapy reference
+// (SessionReference: a sine, a minimum-jerk move, or a recorded master leg mirrored), the
+// validated options (SessionOptions: the controller, the rate and length, the range of
+// motion, the gains, the optional simulated patient) and a plant, runs the closed loop
+// (control::run_closed_loop of closed_loop.hpp), hands every tick's row to the caller's sink
+// and returns the SessionSummary (tracking error, peak torque, saturation, the latched fault,
+// the cooperative measures, and whether the plant failed).
+//
+// Desktop simulation (std::vector, std::optional; not in the umbrella header); double only:
+// the loop itself (run_closed_loop) is the templated, allocation-free part. The plant is a
+// template parameter: Rk4Plant (sim/plant.hpp; the overload without a plant builds it from
+// SessionOptions::substeps) or CvodePlant (sim/cvode.hpp, which the caller includes).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "exoleg/control/closed_loop.hpp"
+#include "exoleg/control/controllers.hpp"
+#include "exoleg/control/cooperative.hpp"
+#include "exoleg/control/lqr.hpp"
+#include "exoleg/control/patient.hpp"
+#include "exoleg/core/error.hpp"
+#include "exoleg/model/clinical.hpp"
+
+namespace exoleg::control {
+
+/// The controller of a session (controllers.hpp, lqr.hpp, cooperative.hpp).
+enum class ControllerKind : std::uint8_t {
+  gravity,           ///< GravityCompensation (no tracking: the tracking-error check is off)
+  pd_gravity,        ///< PdGravity
+  computed_torque,   ///< ComputedTorque
+  lqr,               ///< Lqr designed about the mean reference posture (design_lqr)
+  transparent,       ///< Transparent (follows the patient: the tracking-error check is off)
+  impedance,         ///< Impedance
+  assist_as_needed,  ///< AssistAsNeeded (needs a periodic reference: a sine)
+};
+
+/// The controller's name as the command line spells it: "gravity", "pd-gravity",
+/// "computed-torque", "lqr", "transparent", "impedance", "assist-as-needed".
+constexpr const char* controller_name(ControllerKind k) noexcept {
+  switch (k) {
+    case ControllerKind::gravity: return "gravity";
+    case ControllerKind::pd_gravity: return "pd-gravity";
+    case ControllerKind::computed_torque: return "computed-torque";
+    case ControllerKind::lqr: return "lqr";
+    case ControllerKind::transparent: return "transparent";
+    case ControllerKind::impedance: return "impedance";
+    case ControllerKind::assist_as_needed: return "assist-as-needed";
+  }
+  return "unknown";
+}
+
+/// The kind of a controller_name() (also accepts '_' for '-'); nullopt for any other text.
+inline std::optional<ControllerKind> controller_kind(std::string_view name) noexcept {
+  for (const ControllerKind k :
+       {ControllerKind::gravity, ControllerKind::pd_gravity, ControllerKind::computed_torque,
+        ControllerKind::lqr, ControllerKind::transparent, ControllerKind::impedance,
+        ControllerKind::assist_as_needed}) {
+    const std::string_view n = controller_name(k);
+    if (n.size() != name.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < n.size() && same; ++i) {
+      same = name[i] == n[i] || (n[i] == '-' && name[i] == '_');
+    }
+    if (same) return k;
+  }
+  return std::nullopt;
+}
+
+/// Whether a controller is patient-cooperative (cooperative.hpp): its session reports the
+/// cooperative measures.
+constexpr bool is_cooperative(ControllerKind k) noexcept {
+  return k == ControllerKind::transparent || k == ControllerKind::impedance ||
+         k == ControllerKind::assist_as_needed;
+}
+
+/// A recorded master motion (mirroring): samples t [s] (strictly increasing, at least 2) and
+/// model angles q [rad], linearly interpolated and held before the first and after the last.
+struct RecordedMotion {
+  std::vector<double> t;           ///< [s]
+  std::vector<Vector2<double>> q;  ///< [theta1, theta2] [rad]
+
+  /// The angles at `time` [s] [rad]. Requires at least one sample.
+  [[nodiscard]] Vector2<double> at(double time) const noexcept {
+    if (time <= t.front()) return q.front();
+    if (time >= t.back()) return q.back();
+    const auto it = std::upper_bound(t.begin(), t.end(), time);
+    const auto i = static_cast<std::size_t>(it - t.begin());
+    const double a = (time - t[i - 1]) / (t[i] - t[i - 1]);
+    return (1 - a) * q[i - 1] + a * q[i];
+  }
+};
+
+/// What a session's reference is.
+enum class ReferenceKind : std::uint8_t { sine, minimum_jerk, mirror };
+
+/// The therapy reference of a session (reference.hpp), in model angles. Build it with
+/// sine_reference(), minimum_jerk_reference() or mirror_reference() (clinical degrees).
+struct SessionReference {
+  ReferenceKind kind = ReferenceKind::sine;
+  Sinusoid<double> sine{};              ///< kind sine
+  double period = 0;                    ///< [s] of the sine (its repetitions); 0 otherwise
+  MinimumJerk<double> minimum_jerk{};   ///< kind minimum_jerk
+  RecordedMotion recording;             ///< kind mirror: the master leg
+  MirrorOptions<double> mirror{};       ///< kind mirror (its `limits` are the session's)
+
+  /// The raw reference at t [s] of a sine or a minimum-jerk move (not of the mirror, whose
+  /// output depends on its filter's state).
+  [[nodiscard]] Reference<double> sample(double t) const noexcept {
+    return kind == ReferenceKind::sine ? sine.sample(t) : minimum_jerk.sample(t);
+  }
+  /// The raw angles at t [s] [rad]: the recording's, or sample(t).q.
+  [[nodiscard]] Vector2<double> angles_at(double t) const noexcept {
+    return kind == ReferenceKind::mirror ? recording.at(t) : sample(t).q;
+  }
+};
+
+/// Model angles [rad] of a seated knee flexion and ankle dorsiflexion [deg] (clinical.hpp).
+inline Vector2<double> seated_angles_deg(double knee_flexion, double dorsiflexion) noexcept {
+  return from_clinical(ClinicalAngles<double>{deg_to_rad(knee_flexion), deg_to_rad(dorsiflexion)});
+}
+
+/// Flexion-extension cycles in clinical degrees: flexion(t) = knee + knee_amp cos(2 pi t /
+/// period), dorsiflexion(t) = ankle + ankle_amp cos(2 pi t / period) [deg, s]; the default is
+/// `exoleg control`'s default session (knee 60..90 deg, ankle -10..10 deg, 4 s cycles).
+inline SessionReference sine_reference(double knee = 75, double knee_amp = 15, double ankle = 0,
+                                       double ankle_amp = 10, double period = 4) noexcept {
+  SessionReference r;
+  r.kind = ReferenceKind::sine;
+  r.sine.center = seated_angles_deg(knee, ankle);
+  // flexion = knee + amp cos(w t): theta1 = -flexion, so a negative knee amplitude.
+  r.sine.amplitude = Vector2<double>(-deg_to_rad(knee_amp), deg_to_rad(ankle_amp));
+  r.sine.frequency = Vector2<double>::Constant(1 / period);
+  r.sine.phase = Vector2<double>::Constant(kHalfPi);
+  r.period = period;
+  return r;
+}
+
+/// A minimum-jerk move (Flash & Hogan 1985) from (knee_from, ankle_from) to (knee_to,
+/// ankle_to) [deg of flexion, dorsiflexion], starting at `start` [s], lasting `duration` [s].
+inline SessionReference minimum_jerk_reference(double knee_from = 90, double knee_to = 60,
+                                               double ankle_from = 0, double ankle_to = 10,
+                                               double start = 0.5,
+                                               double duration = 3) noexcept {
+  SessionReference r;
+  r.kind = ReferenceKind::minimum_jerk;
+  r.minimum_jerk.from = seated_angles_deg(knee_from, ankle_from);
+  r.minimum_jerk.to = seated_angles_deg(knee_to, ankle_to);
+  r.minimum_jerk.start = start;
+  r.minimum_jerk.duration = duration;
+  return r;
+}
+
+/// Master-slave mirroring of a recorded leg: low-pass `cutoff` [Hz], scale about the seated
+/// rest (knee 90 deg, ankle 0 deg) per joint [-] (MirrorReference, reference.hpp).
+inline SessionReference mirror_reference(RecordedMotion recording, double cutoff = 2,
+                                         double knee_scale = 1, double ankle_scale = 1) {
+  SessionReference r;
+  r.kind = ReferenceKind::mirror;
+  r.recording = std::move(recording);
+  r.mirror.cutoff = cutoff;
+  r.mirror.scale = Vector2<double>(knee_scale, ankle_scale);
+  return r;
+}
+
+/// A recording fit for mirror_reference(): at least 2 samples, as many angles as times, every
+/// number finite, t strictly increasing. Fields: "recording" (value: samples; `index`-like
+/// value of the first bad sample in `value` for "recording_t", "recording_q").
+inline Error validate(const RecordedMotion& m) noexcept {
+  if (m.t.size() < 2 || m.q.size() != m.t.size()) {
+    return Error{Errc::out_of_range, "recording", static_cast<double>(m.t.size()), 2.0,
+                 static_cast<double>(m.q.size()), "samples"};
+  }
+  for (std::size_t i = 0; i < m.t.size(); ++i) {
+    if (!std::isfinite(m.t[i]) || (i > 0 && !(m.t[i] > m.t[i - 1]))) {
+      return Error{Errc::out_of_range, "recording_t", static_cast<double>(i), 0.0, 0.0, ""};
+    }
+    if (!all_finite(m.q[i])) {
+      return Error{Errc::not_finite, "recording_q", static_cast<double>(i), 0.0, 0.0, ""};
+    }
+  }
+  return Error{};
+}
+
+/// The longest session [controller samples]: t_end x rate at most this (an hour at 10 kHz).
+inline constexpr long kMaxSessionSamples = 36000000;
+
+/// Everything a session is run with besides the legs, the reference and the plant. Each
+/// number's allowed interval is checked by validate(); the defaults are `exoleg control`'s.
+struct SessionOptions {
+  ControllerKind controller = ControllerKind::pd_gravity;
+  double rate = 1000;  ///< controller sample rate [Hz], [10, 100000]
+  double t_end = 10;   ///< session length [s], (0, 3600]
+  /// RK4 steps of the plant per sample [1, 1000] (the overload of simulate_session() that
+  /// builds the Rk4Plant; a given plant has its own)
+  int substeps = Rk4Plant<double>{}.substeps;
+  RangeOfMotion<double> rom{};  ///< range of motion (validate(RangeOfMotion), clinical.hpp)
+  /// Damping D [N m s/rad] of the safe output after a fault, each in [0, 100] (0: zero torque)
+  Vector2<double> safe_damping = Vector2<double>::Zero();
+  /// Impedance and assist-as-needed virtual stiffness [N m/rad] in [0, 10000] and damping
+  /// [N m s/rad] in [0, 1000]
+  ImpedanceGains<double> gains{};
+  /// What the cooperative controllers cancel of the exoskeleton (TransparentOptions)
+  Compensation compensation = Compensation::full;
+  /// Assist-as-needed: forgetting in [1e-6, 0.999999], gain [N m/rad] in [0, 10000],
+  /// initial_support [-] in [0, 2]; `period` is ignored: it is the reference's
+  AssistOptions<double> assist{};
+  /// The state at t = 0 [rad, rad/s, rad, rad/s], finite; none: at rest on the limited
+  /// reference of t = 0
+  std::optional<State<double>> initial;
+  /// The simulated patient in the leg (validate(PatientOptions, dt), patient.hpp); none: the
+  /// exoskeleton alone
+  std::optional<PatientOptions<double>> patient;
+
+  /// The controller period [s]: 1 / rate.
+  [[nodiscard]] double dt() const noexcept { return 1 / rate; }
+  /// The controller samples of the session: round(t_end x rate) (a summary has one row more).
+  [[nodiscard]] long ticks() const noexcept { return std::lround(t_end * rate); }
+};
+
+namespace detail {
+inline Error check_vector2(const char* field, const Vector2<double>& v, double min, double max,
+                           const char* unit) noexcept {
+  if (Error e = exoleg::detail::check_range(field, v(0), min, max, unit)) return e;
+  return exoleg::detail::check_range(field, v(1), min, max, unit);
+}
+}  // namespace detail
+
+/// The first rejected option, or no error. Fields (snake_case, as the members): "rate",
+/// "t_end", "samples" (t_end x rate in [1, kMaxSessionSamples]), "substeps", the range of
+/// motion's ("knee_flexion_min", ...), "safe_damping", "stiffness", "damping", "forgetting",
+/// "learning_gain", "initial_support", "initial" (not_finite), and the patient's (validate of
+/// PatientOptions).
+inline Error validate(const SessionOptions& o) noexcept {
+  using exoleg::detail::check_range;
+  using control::detail::check_vector2;
+  if (Error e = check_range("rate", o.rate, 10.0, 100000.0, "Hz")) return e;
+  if (Error e = check_range("t_end", o.t_end, 0.0, 3600.0, "s")) return e;
+  if (!(o.t_end > 0)) return Error{Errc::out_of_range, "t_end", o.t_end, 0.0, 3600.0, "s"};
+  if (Error e = check_range("samples", static_cast<double>(o.ticks()), 1.0,
+                            static_cast<double>(kMaxSessionSamples), "")) {
+    return e;
+  }
+  if (Error e = check_range("substeps", o.substeps, 1.0, 1000.0, "")) return e;
+  if (Error e = validate(o.rom)) return e;
+  if (Error e = check_vector2("safe_damping", o.safe_damping, 0.0, 100.0, "N m s/rad")) return e;
+  if (o.initial && !all_finite(*o.initial)) {
+    return Error{Errc::not_finite, "initial", o.initial->sum(), 0.0, 0.0, ""};
+  }
+  if (o.patient) {
+    if (Error e = validate(*o.patient, o.dt())) return e;
+  }
+  if (Error e = check_vector2("stiffness", o.gains.stiffness, 0.0, 10000.0, "N m/rad")) return e;
+  if (Error e = check_vector2("damping", o.gains.damping, 0.0, 1000.0, "N m s/rad")) return e;
+  if (Error e = check_range("forgetting", o.assist.forgetting, 1e-6, 0.999999, "")) return e;
+  if (Error e = check_vector2("learning_gain", o.assist.gain, 0.0, 10000.0, "N m/rad")) return e;
+  return check_range("initial_support", o.assist.initial_support, 0.0, 2.0, "");
+}
+
+/// validate(options), then what the options ask of the reference: assist-as-needed needs a
+/// periodic one (field "reference_period": the reference's period [s], allowed > 0); a mirror
+/// needs a valid recording (validate(RecordedMotion)).
+inline Error validate(const SessionOptions& o, const SessionReference& r) noexcept {
+  if (Error e = validate(o)) return e;
+  if (r.kind == ReferenceKind::mirror) {
+    if (Error e = validate(r.recording)) return e;
+  }
+  if (o.controller == ControllerKind::assist_as_needed && !(r.period > 0)) {
+    return Error{Errc::out_of_range, "reference_period", r.period, 0.0, 3600.0, "s"};
+  }
+  return Error{};
+}
+
+/// The legs of a session.
+struct SessionLegs {
+  LegModel<double> believed;  ///< the controller's model of the leg (with the exoskeleton)
+  LegModel<double> real;      ///< the plant: the leg that moves (with the exoskeleton)
+  /// patient_leg_model() of the believed subject: what the cooperative controllers take for
+  /// the patient's leg alone (only they use it)
+  LegModel<double> believed_patient;
+  /// patient_leg_model() of the real subject: the simulated patient's leg (with a patient)
+  LegModel<double> real_patient;
+};
+
+/// One row of a session: the tick at t with the state the controller measured.
+struct SessionRow {
+  double t = 0;                                               ///< [s]
+  State<double> x = State<double>::Zero();                    ///< measured [rad, rad/s]
+  TickResult<double> tick;                                    ///< limited ref, torque, fault
+  Vector2<double> patient_torque = Vector2<double>::Zero();   ///< [N m] (zero: no patient)
+  Vector2<double> support = Vector2<double>::Zero();          ///< assist-as-needed [N m]
+};
+
+/// What a session gives back. Rows are the ticks 0..ticks (the last one measured, not
+/// advanced), fewer when the plant failed.
+struct SessionSummary {
+  long rows = 0;  ///< rows handed to the sink
+  /// sum over the rows before the fault of (ref.q - q)^2 [rad^2], and how many rows those are
+  Vector2<double> sum_sq_error = Vector2<double>::Zero();
+  long tracked_rows = 0;
+  Vector2<double> peak_torque = Vector2<double>::Zero();  ///< max |tau| over the rows [N m]
+  long saturated_ticks = 0;  ///< rows whose command was saturated at the torque limit
+  long clipped_ticks = 0;    ///< rows whose reference was clipped (ClipBit)
+  Fault fault = Fault::none;  ///< the fault that latched (none: none did)
+  double fault_time = 0;      ///< [s] of the first faulted row
+  bool plant_failed = false;  ///< the plant returned a non-finite state: the run stopped
+  double plant_failure_time = 0;  ///< [s] the sample that failed started at
+  /// The supervisor's limits (torque limit, safe damping, range) the session ran with
+  SafetyLimits<double> safety{};
+  /// The cooperative measures of the whole session (patient torque zero without a patient)
+  CooperativeMeasures<double> measures{};
+  /// The measures per repetition of `period` (assist-as-needed or a patient, with a periodic
+  /// reference; empty otherwise)
+  std::vector<CooperativeMeasures<double>> repetitions;
+  double period = 0;  ///< the reference's period [s] (0: not periodic)
+
+  /// RMS tracking error per joint [rad] over the rows before the fault.
+  [[nodiscard]] Vector2<double> rms_tracking_error() const noexcept {
+    return (sum_sq_error / static_cast<double>(std::max<long>(tracked_rows, 1))).cwiseSqrt();
+  }
+};
+
+/// The operating point of the LQR design of a session: the mean reference posture over
+/// t in [0, t_end] at min(ticks, 10000) + 1 even samples, limited to the range of motion [rad].
+inline Vector2<double> mean_reference(const SessionReference& r, const JointLimits<double>& range,
+                                      double t_end, long ticks) noexcept {
+  Vector2<double> mean = Vector2<double>::Zero();
+  const long n = std::min<long>(ticks, 10000);
+  for (long k = 0; k <= n; ++k) {
+    const double t = t_end * static_cast<double>(k) / static_cast<double>(n);
+    mean += range.clamp(r.angles_at(t));
+  }
+  return mean / static_cast<double>(n + 1);
+}
+
+namespace detail {
+
+/// The assist-as-needed support of the last tick [N m] (zero for the other controllers).
+template <class Controller>
+Vector2<double> support_of(const Controller&) noexcept {
+  return Vector2<double>::Zero();
+}
+inline Vector2<double> support_of(const AssistAsNeeded<double>& c) noexcept {
+  return c.support();
+}
+
+/// Adds a row to the summary.
+inline void add_row(const SessionRow& row, long k, long per, SessionSummary& s) {
+  const TickResult<double>& r = row.tick;
+  if (r.fault == Fault::none) {
+    s.sum_sq_error += (r.ref.q - angles(row.x)).cwiseAbs2();
+    ++s.tracked_rows;
+  } else if (s.fault == Fault::none) {
+    s.fault = r.fault;
+    s.fault_time = row.t;
+  }
+  s.peak_torque = s.peak_torque.cwiseMax(r.torque.cwiseAbs());
+  s.clipped_ticks += r.clipped != 0 ? 1 : 0;
+  s.saturated_ticks += r.command.is_saturated() ? 1 : 0;
+  s.measures.add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+  if (per > 0) {
+    if (k % per == 0) s.repetitions.emplace_back();
+    s.repetitions.back().add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+  }
+  ++s.rows;
+}
+
+/// The session with one controller on one plant (validated options).
+template <class Controller, class Plant, class RowSink>
+void run_session_with(const Controller& controller, const SessionLegs& legs,
+                      const SessionReference& src, const SessionOptions& o,
+                      const ReferenceLimits<double>& ref_limits,
+                      const SafetyLimits<double>& safety, const Plant& plant, RowSink& sink,
+                      SessionSummary& s) {
+  const double dt = o.dt();
+  const long ticks = o.ticks();
+  ControlSession<double, Controller> session(controller, ref_limits, safety);
+  MirrorOptions<double> mo = src.mirror;
+  mo.limits = ref_limits;
+  MirrorReference<double> mirror(mo);
+  const bool mirrored = src.kind == ReferenceKind::mirror;
+  auto raw = [&](double t, const State<double>&) {
+    if (mirrored) return mirror.update(src.recording.at(t), dt).ref;
+    return src.sample(t);
+  };
+  // Start at rest on the limited reference of t = 0 unless an initial state is given.
+  ReferenceLimiter<double> first(ref_limits);
+  const Reference<double> r0 =
+      mirrored ? set_point(first.limit(set_point(src.recording.at(0)), dt).ref.q)
+               : first.limit(src.sample(0), dt).ref;
+  const State<double> x0 = o.initial ? *o.initial : r0.state();
+  const bool with_patient = o.patient.has_value();
+  const long per = s.period > 0 && (with_patient || o.controller == ControllerKind::assist_as_needed)
+                       ? std::max<long>(1, std::lround(s.period / dt))
+                       : 0;
+  if (per > 0) s.repetitions.reserve(static_cast<std::size_t>(ticks / per + 2));
+  long k = 0;
+  auto observe = [&](double t, const State<double>& x, const TickResult<double>& r,
+                     const Vector2<double>& tp) {
+    SessionRow row;
+    row.t = t;
+    row.x = x;
+    row.tick = r;
+    row.patient_torque = tp;
+    row.support = support_of(session.controller());
+    add_row(row, k++, per, s);
+    sink(static_cast<const SessionRow&>(row));
+  };
+  ClosedLoopRun<double> run;
+  Vector2<double> last_tp = Vector2<double>::Zero();
+  const double t_last = static_cast<double>(ticks) * dt;
+  if (with_patient) {
+    // On the heap: the delay line holds kPatientDelayCapacity references.
+    auto patient =
+        std::make_unique<SimulatedPatient<double>>(legs.real_patient, *o.patient, dt);
+    run = run_closed_loop(session, plant, x0, raw, dt, ticks, observe, *patient);
+    if (!run.finite) {
+      s.plant_failed = true;
+      s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
+      return;
+    }
+    const Reference<double> last = raw(t_last, run.x);
+    last_tp = patient->torque(t_last, last, run.x);
+    observe(t_last, run.x, session.tick(run.x, last, dt), last_tp);
+    return;
+  }
+  run = run_closed_loop(session, plant, x0, raw, dt, ticks,
+                        [&](double t, const State<double>& x, const TickResult<double>& r) {
+                          observe(t, x, r, last_tp);
+                        });
+  if (!run.finite) {
+    s.plant_failed = true;
+    s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
+    return;
+  }
+  // The last sample is measured and recorded, not advanced.
+  observe(t_last, run.x, session.tick(run.x, raw(t_last, run.x), dt), last_tp);
+}
+
+}  // namespace detail
+
+/// Runs a simulated therapy session: `options.controller` (built on legs.believed, the
+/// cooperative ones also on legs.believed_patient) sampled at options.rate with zero-order
+/// hold, behind the reference limiter (range of motion options.rom, 90 deg/s) and the safety
+/// supervisor (torque limit of legs.believed, options.safe_damping), on `plant` (the real
+/// leg, legs.real: Rk4Plant or CvodePlant), with the simulated patient (options.patient, leg
+/// legs.real_patient) adding its torque when given. Ticks k = 0..ticks-1 at t = k dt advance
+/// the plant; the row of t = ticks dt is measured and not advanced.
+/// \param[in] legs the believed, real and patient legs (SessionLegs)
+/// \param[in] reference the therapy reference (sine_reference() and its kin)
+/// \param[in] options the session (validated here: validate(options, reference))
+/// \param[in] plant the real leg's integrator (its own model: build it on legs.real)
+/// \param[in,out] sink callable (const SessionRow&), given every row in time order as it is
+///            computed (the CLI writes CSV, Python collects arrays); an exception it throws
+///            ends the session and passes through
+/// \return the summary (with plant_failed and the rows so far when the plant failed), or the
+///         first rejected option (validate()) or the failed LQR design (field "lqr", ...)
+template <class Plant, class RowSink>
+Result<SessionSummary> simulate_session(const SessionLegs& legs,
+                                        const SessionReference& reference,
+                                        const SessionOptions& options, const Plant& plant,
+                                        RowSink&& sink) {
+  if (Error e = validate(options, reference)) return e;
+  ReferenceLimits<double> ref_limits;
+  ref_limits.range = joint_limits(options.rom);
+  SafetyLimits<double> safety;
+  safety.range = ref_limits.range;
+  safety.torque_limit = legs.believed.torque_limit;
+  safety.safe_damping = options.safe_damping;
+  // Gravity compensation does not track and transparent mode follows the patient, not the
+  // reference: their tracking-error check is off (docs/control.md).
+  SafetyLimits<double> untracked = safety;
+  untracked.check_tracking = false;
+  TransparentOptions<double> topt;
+  topt.compensation = options.compensation;
+  SessionSummary s;
+  s.safety = safety;
+  s.period = reference.period;
+  const LegModel<double>& m = legs.believed;
+  auto run = [&](const auto& controller, const SafetyLimits<double>& limits) {
+    detail::run_session_with(controller, legs, reference, options, ref_limits, limits, plant,
+                             sink, s);
+  };
+  switch (options.controller) {
+    case ControllerKind::gravity: run(GravityCompensation<double>(m), untracked); break;
+    case ControllerKind::pd_gravity: run(PdGravity<double>(m), safety); break;
+    case ControllerKind::computed_torque: run(ComputedTorque<double>(m), safety); break;
+    case ControllerKind::transparent:
+      run(Transparent<double>(m, legs.believed_patient, topt), untracked);
+      break;
+    case ControllerKind::impedance:
+      run(Impedance<double>(m, legs.believed_patient, options.gains, topt), safety);
+      break;
+    case ControllerKind::assist_as_needed: {
+      AssistOptions<double> aopt = options.assist;
+      aopt.period = reference.period;
+      run(AssistAsNeeded<double>(m, legs.believed_patient, options.gains, aopt, topt), safety);
+      break;
+    }
+    case ControllerKind::lqr: {
+      const Result<LqrDesign<double>> d = design_lqr(
+          m, mean_reference(reference, joint_limits(options.rom), options.t_end, options.ticks()));
+      if (!d.ok()) return d.error();
+      run(Lqr<double>(m, d.value().K), safety);
+      break;
+    }
+  }
+  return s;
+}
+
+/// simulate_session() on the RK4 plant of legs.real with options.substeps steps per sample
+/// (Rk4Plant, sim/plant.hpp).
+template <class RowSink>
+Result<SessionSummary> simulate_session(const SessionLegs& legs,
+                                        const SessionReference& reference,
+                                        const SessionOptions& options, RowSink&& sink) {
+  return simulate_session(legs, reference, options, Rk4Plant<double>{legs.real, options.substeps},
+                          std::forward<RowSink>(sink));
+}
+
+}  // namespace exoleg::control
