@@ -77,6 +77,21 @@ CooperativeMeasures<S> run(const Controller& c, const Legs<S>& l, const PatientO
   return m;
 }
 
+/// The minimum-jerk knee lift of the targets (docs/control.md): 90 -> 60 deg of flexion,
+/// ankle neutral, from 0.5 s for 3 s.
+template <class S>
+MinimumJerk<S> knee_lift() {
+  return MinimumJerk<S>{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
+}
+
+/// The default patient with effort F [-].
+template <class S>
+PatientOptions<S> with_effort(S effort) {
+  PatientOptions<S> po;
+  po.effort = effort;
+  return po;
+}
+
 template <class S>
 double deg(const Vector2<S>& v, int i) {
   return static_cast<double>(rad_to_deg(v(i)));
@@ -186,10 +201,9 @@ TEMPLATE_TEST_CASE(
     "[cooperative]", float, double) {
   using S = TestType;
   const Legs<S> l = legs<S>();
-  MinimumJerk<S> mj{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
+  const MinimumJerk<S> mj = knee_lift<S>();
   auto ref = [&](const S& t, const State<S>&) { return mj.sample(t); };
-  PatientOptions<S> po;
-  po.effort = S(1);
+  const PatientOptions<S> po = with_effort(S(1));
   const CooperativeMeasures<S> tr = run<S>(Transparent<S>(l.with_exo, l.patient), l, po, ref, 5.0);
   TransparentOptions<S> g;
   g.compensation = Compensation::gravity_only;
@@ -217,10 +231,9 @@ TEMPLATE_TEST_CASE(
     "[cooperative]", float, double) {
   using S = TestType;
   const Legs<S> l = legs<S>();
-  MinimumJerk<S> mj{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
+  const MinimumJerk<S> mj = knee_lift<S>();
   auto ref = [&](const S& t, const State<S>&) { return mj.sample(t); };
-  PatientOptions<S> po;
-  po.effort = S(0.5);
+  const PatientOptions<S> po = with_effort(S(0.5));
   long sat_t = 0;
   long sat_i = 0;
   const CooperativeMeasures<S> tr =
