@@ -124,6 +124,23 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"duration", "--duration"},
     {"harmonics", "--harmonics"},
     {"base_frequency", "--base-frequency"},
+    // The control session (control/simulate_session.hpp, control/patient.hpp).
+    {"rate", "--rate"},
+    {"substeps", "--substeps"},
+    {"initial", "--initial"},
+    {"safe_damping", "--safe-damping"},
+    {"stiffness", "--stiffness"},
+    {"damping", "--damping"},
+    {"forgetting", "--forgetting"},
+    {"learning_gain", "--learning-gain"},
+    {"initial_support", "--initial-support"},
+    {"reference_period", "--reference (period)"},
+    {"effort", "--patient effort"},
+    {"delay", "--patient delay"},
+    {"spasticity", "--patient spasticity"},
+    {"spastic_threshold", "--patient threshold"},
+    {"effort_after", "--patient fatigue effort"},
+    {"effort_switch_time", "--patient fatigue time"},
 };
 }  // namespace
 
