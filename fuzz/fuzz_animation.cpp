@@ -1,4 +1,4 @@
-// Harness: the run `exoleg animate` draws (src/commands/animate_run.hpp: parse_animation_run,
+// Harness: the run `exoleg animate` draws (io/animation_run.hpp: parse_animation_run,
 // the text read_animation_run gets from io/bounded_read.hpp; scripts/animate_leg.py is handed
 // only what it accepts). Input: the CSV text. Contract: accepted -> t, theta1, theta2, then
 // the pairs tau1,tau2 and ref_theta1,ref_theta2 only as pairs; one row per non-blank data
@@ -6,7 +6,7 @@
 // with "--input: ".
 #include <cmath>
 
-#include "commands/animate_run.hpp"
+#include "io/animation_run.hpp"
 #include "common/cli.hpp"
 #include "harness.hpp"
 
@@ -36,9 +36,9 @@ std::size_t non_blank_data_lines(const std::string& text) {
 EXOLEG_FUZZ_TARGET(animation) {
   exoleg::fuzz::Input in(data, size);
   const std::string text = in.rest();
-  exoleg::cli::AnimationRun run;
+  exoleg::io::AnimationRun run;
   try {
-    run = exoleg::cli::parse_animation_run(text, "run.csv");
+    run = exoleg::io::parse_animation_run(text, "run.csv");
   } catch (const exoleg::cli::UsageError& e) {
     const std::string what = e.what();
     EXOLEG_FUZZ_CHECK(what.rfind("--input: ", 0) == 0, what);
@@ -54,7 +54,7 @@ EXOLEG_FUZZ_TARGET(animation) {
                       text);
   }
   const std::size_t rows = run.rows();
-  EXOLEG_FUZZ_CHECK(rows >= 1 && rows <= exoleg::cli::kMaxAnimationRows, text);
+  EXOLEG_FUZZ_CHECK(rows >= 1 && rows <= exoleg::io::kMaxAnimationRows, text);
   EXOLEG_FUZZ_CHECK(run.values.size() == rows * c.size(), text);
   EXOLEG_FUZZ_CHECK(rows == non_blank_data_lines(text), text);
   for (std::size_t r = 0; r < rows; ++r) {

@@ -1,20 +1,20 @@
-// Harness: the `mirror:` recording reader (src/commands/control_reference.hpp: parse_recording,
+// Harness: the `mirror:` recording reader (io/session_reference.hpp: parse_recording,
 // the text read_recording gets from io/bounded_read.hpp). Input: the CSV text. Contract:
 // accepted -> at least 2 rows, t strictly increasing, every time and angle finite, the
-// interpolation exact at the rows and finite between them; rejected -> UsageError starting
+// interpolation exact at the rows and finite between them; rejected -> io::InputError starting
 // with "--reference mirror: ".
 #include <cmath>
 
-#include "commands/control_reference.hpp"
+#include "io/session_reference.hpp"
 #include "harness.hpp"
 
 EXOLEG_FUZZ_TARGET(mirror_csv) {
   exoleg::fuzz::Input in(data, size);
   const std::string text = in.rest();
-  exoleg::cli::Recording r;
+  exoleg::io::Recording r;
   try {
-    r = exoleg::cli::parse_recording(text, "master.csv");
-  } catch (const exoleg::cli::UsageError& e) {
+    r = exoleg::io::parse_recording(text, "master.csv");
+  } catch (const exoleg::io::InputError& e) {
     EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference mirror: ", 0) == 0, e.what());
     return 0;
   }

@@ -1,22 +1,22 @@
-// Harness: every --reference specification (src/commands/control_reference.hpp:
+// Harness: every --reference specification (io/session_reference.hpp:
 // parse_reference: sine, minjerk, mirror:FILE with its keys). Input: the specification, a NUL,
 // then the text of the mirror's file (read from memory: no file system). Contract: accepted ->
 // a source that gives finite angles (and, for sine and minjerk, finite rates) at every time of
-// a session, 0 to 3600 s; rejected -> UsageError starting with "--reference".
+// a session, 0 to 3600 s; rejected -> io::InputError starting with "--reference".
 #include <cmath>
 
-#include "commands/control_reference.hpp"
+#include "io/session_reference.hpp"
 #include "harness.hpp"
 
 EXOLEG_FUZZ_TARGET(reference) {
   exoleg::fuzz::Input in(data, size);
   const std::string spec = in.until('\0');
   const std::string csv = in.rest();
-  exoleg::cli::ReferenceSource src;
+  exoleg::io::ReferenceSource src;
   try {
-    src = exoleg::cli::parse_reference(
-        spec, [&csv](const std::string& file) { return exoleg::cli::parse_recording(csv, file); });
-  } catch (const exoleg::cli::UsageError& e) {
+    src = exoleg::io::parse_reference(
+        spec, [&csv](const std::string& file) { return exoleg::io::parse_recording(csv, file); });
+  } catch (const exoleg::io::InputError& e) {
     EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference", 0) == 0, e.what());
     return 0;
   }

@@ -14,12 +14,16 @@ endif()
 
 add_library(
   exoleg_io STATIC
+  src/animation_run.cpp
   src/atomic_file.cpp
   src/bounded_read.cpp
   src/coefficients_file.cpp
   src/csv.cpp
   src/csv_reader.cpp
-  src/json.cpp)
+  src/json.cpp
+  src/number.cpp
+  src/session_log.cpp
+  src/session_reference.cpp)
 add_library(exoleg::io ALIAS exoleg_io)
 target_include_directories(exoleg_io PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(exoleg_io PUBLIC exoleg::exoleg nlohmann_json::nlohmann_json

@@ -14,14 +14,13 @@
 # fuzzers (fuzz/) link alone (the fuzz build configures this folder without the tool).
 find_package(CLI11 CONFIG REQUIRED)
 
-# The parsers of what a user gives the tool: numbers, vectors and the model options
-# (common/cli.cpp), --reference (control_reference.cpp), the logs and CSVs of identify, batch
-# and animate. Listed here, once; every other source is the rest of the tool.
+# The parsers of what a user gives the tool that are the tool's own: the model options
+# (common/cli.cpp), the subjects of batch, the messages about a log (the numbers, the log, the
+# run, the reference and the recording are read by io/). Listed here, once; every other source
+# is the rest of the tool.
 set(EXOLEG_CLI_INPUT_SOURCES
     "${CMAKE_CURRENT_SOURCE_DIR}/common/cli.cpp"
-    "${CMAKE_CURRENT_SOURCE_DIR}/commands/animate_run.cpp"
     "${CMAKE_CURRENT_SOURCE_DIR}/commands/batch_subjects.cpp"
-    "${CMAKE_CURRENT_SOURCE_DIR}/commands/control_reference.cpp"
     "${CMAKE_CURRENT_SOURCE_DIR}/commands/identify_log.cpp")
 add_library(exoleg_cli_inputs STATIC ${EXOLEG_CLI_INPUT_SOURCES})
 target_include_directories(exoleg_cli_inputs PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -35,4 +35,26 @@ std::string excitation_csv(const ident::ExcitationSamples& s) {
   return csv;
 }
 
+std::string session_csv_header(bool with_patient) {
+  std::string h = "t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault";
+  h += with_patient ? ",tau_patient1,tau_patient2\n" : "\n";
+  return h;
+}
+
+void append_csv_row(const control::SessionRow& row, bool with_patient, std::string& csv) {
+  const State<double>& x = row.x;
+  const control::TickResult<double>& r = row.tick;
+  char line[512];
+  int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
+                        row.t, x(0), x(1), x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0),
+                        r.torque(1), r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
+  csv.append(line, static_cast<std::size_t>(n));
+  if (with_patient) {
+    n = std::snprintf(line, sizeof line, ",%.9g,%.9g", row.patient_torque(0),
+                      row.patient_torque(1));
+    csv.append(line, static_cast<std::size_t>(n));
+  }
+  csv.push_back('\n');
+}
+
 }  // namespace exoleg::io

@@ -440,16 +440,18 @@ class ControlSession:
     """A closed-loop session of control(): one NumPy array per column of the ``exoleg
     control`` CSV (``t`` [s], ``theta1``, ``omega1``, ``theta2``, ``omega2`` [rad, rad/s],
     ``ref_theta1``, ``ref_theta2`` [rad], ``tau1``, ``tau2`` [N m], ``clipped``, ``fault``),
-    ``columns`` (their names), ``summary`` (the text the CLI prints on stderr), ``to_csv``."""
+    ``columns`` (their names), ``summary`` (C++ ``control::SessionSummary``:
+    rms_tracking_error [rad], peak_torque [N m], saturated_ticks, clipped_ticks, fault,
+    fault_time [s]), ``reference`` (the specification), ``to_csv``."""
 
-    def __init__(self, csv: str, summary: str) -> None:
-        self._csv = csv
-        self.summary = summary
-        header, _, body = csv.partition("\n")
-        self.columns: Tuple[str, ...] = tuple(header.strip().split(","))
-        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=np.float64)
+    def __init__(self, run: Any) -> None:
+        self._run = run
+        self.summary: Any = run.summary
+        self.reference: str = run.reference
+        self.columns: Tuple[str, ...] = tuple(run.columns)
+        values = run.values
         for i, name in enumerate(self.columns):
-            setattr(self, name, np.ascontiguousarray(data[:, i]))
+            setattr(self, name, np.ascontiguousarray(values[:, i]))
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.columns:
@@ -457,8 +459,9 @@ class ControlSession:
         return getattr(self, name)
 
     def to_csv(self, path: Union[str, os.PathLike]) -> None:
-        """Writes the CSV exactly as ``exoleg control --output`` does (atomically)."""
-        _write_atomically(os.fspath(path), self._csv)
+        """Writes the CSV exactly as ``exoleg control --output`` does (the io target's writer:
+        atomically)."""
+        self._run.to_csv(os.fspath(path))
 
     def __repr__(self) -> str:
         return f"ControlSession({len(self.t)} samples, columns={self.columns})"
@@ -594,32 +597,34 @@ def control(
     safe_damping: Optional[ArrayLike] = None,
 ) -> ControlSession:
     """A closed-loop therapy session, as ``exoleg control`` with its defaults
-    (docs/control.md): controller "gravity", "pd-gravity", "computed-torque" or "lqr";
-    reference "sine:...", "minjerk:..." or "mirror:FILE.csv" (the CLI's syntax); rate [Hz];
-    t_end [s]; plant_height [m], plant_mass [kg] of the real leg; plant "cvode" or "rk4";
-    substeps; initial state [rad, rad/s]; rom [deg]; safe_damping [N m s/rad]."""
-    argv = ["control", *leg._model.args, "--controller", _text(controller)]
-    for option, value in (
-        ("--reference", reference),
-        ("--rate", rate),
-        ("--t-end", t_end),
-        ("--plant-height", plant_height),
-        ("--plant-mass", plant_mass),
-        ("--plant", plant),
-        ("--substeps", substeps),
-        ("--initial", initial),
-        ("--rom", rom),
-        ("--safe-damping", safe_damping),
-    ):
-        if value is not None:
-            text = (
-                str(int(value))
-                if option == "--substeps" and isinstance(value, int)
-                else _text(value)
-            )
-            argv += [option, text]
-    out, err = _core.run_cli(argv)
-    return ControlSession(out, err)
+    (docs/control.md; C++ ``control::simulate_session``): controller "gravity", "pd-gravity",
+    "computed-torque" or "lqr" (or a cooperative one: "transparent", "impedance",
+    "assist-as-needed"); reference "sine:...", "minjerk:..." or "mirror:FILE.csv" (the CLI's
+    syntax, parsed by the io target); rate [Hz]; t_end [s]; plant_height [m], plant_mass [kg]
+    of the real leg; plant "cvode" or "rk4"; substeps; initial state [rad, rad/s]; rom [deg]
+    (knee flexion min, max, dorsiflexion max, plantarflexion max); safe_damping [N m s/rad].
+    The session runs in C++ without the GIL."""
+    _check_leg(leg)
+    if not isinstance(controller, str):
+        raise ValueError(f"controller: expected a name, got {controller!r}")
+    if reference is not None and not isinstance(reference, str):
+        raise ValueError(f"reference: expected a specification (str), got {reference!r}")
+    rate_default, t_end_default, substeps_default = _core.control_defaults
+    run = _core.control(
+        leg._model,
+        controller,
+        reference or "",
+        _number("rate", _or(rate, rate_default)),
+        _number("t_end", _or(t_end, t_end_default)),
+        None if plant_height is None else _number("plant_height", plant_height),
+        None if plant_mass is None else _number("plant_mass", plant_mass),
+        _core.default_plant if plant is None else str(plant),
+        _integer("substeps", _or(substeps, int(substeps_default))),
+        None if initial is None else _vector("initial", initial, 4, "rad, rad/s"),
+        None if rom is None else _vector("rom", rom, 4, "deg"),
+        None if safe_damping is None else _vector("safe_damping", safe_damping, 2, "N m s/rad"),
+    )
+    return ControlSession(run)
 
 
 class Excitation:

@@ -1,4 +1,5 @@
-"""exoleg.animate: the CLI's `exoleg animate` from Python (docs/python.md).
+"""exoleg.animate: the drawing of `exoleg animate` (scripts/animate_leg.py) from Python
+(docs/python.md).
 
 The frame count is read back from the written GIF by Pillow in Debian's interpreter (the one
 that draws), and checked against the issue's rule (one frame every 1/fps s of the run, both
@@ -44,6 +45,10 @@ def test_animate_a_simulation_and_a_csv(tmp_path: pathlib.Path):
     gif2 = tmp_path / "csv.gif"
     assert exoleg.animate(leg, csv, gif2, fps=10, python=DEBIAN_PYTHON) == 21
     assert gif_frames(gif2)[0] == 21
+    # Drawn in this interpreter (it has matplotlib and Pillow: the package's dependencies).
+    gif3 = tmp_path / "here.gif"
+    assert exoleg.animate(leg, sim, gif3, fps=5) == 11
+    assert gif_frames(gif3)[0] == 11
 
 
 def test_animate_a_control_session_with_its_reference(tmp_path: pathlib.Path):

@@ -239,7 +239,16 @@ def test_control_session_is_the_cli_csv(cli, tmp_path):
         "fault",
     )
     assert s.t.shape == s.tau1.shape and s.t[0] == 0.0
-    assert s.summary.strip() == p.stderr.strip()
+    # The summary is the library's: the numbers of `exoleg control --json`.
+    j = cli.json("control", "--height", "1.75", "--mass", "70", "--controller", "lqr",
+                 "--reference", "sine:knee=70,period=2", "--t-end", "1.0", "--plant", "rk4")
+    assert s.summary.rms_tracking_error.tolist() == j["rms_tracking_error"]
+    assert s.summary.peak_torque.tolist() == j["peak_torque"]
+    assert s.summary.saturated_ticks == j["saturated_ticks"]
+    assert s.summary.clipped_ticks == j["clipped_ticks"]
+    assert s.summary.fault == j["fault"] and s.reference == j["reference"]
+    # The peak torque is the rows' largest |tau| (the summary agrees with the arrays).
+    assert s.summary.peak_torque.tolist() == [np.abs(s.tau1).max(), np.abs(s.tau2).max()]
 
 
 # ---- broadcasting ----

@@ -218,12 +218,13 @@ def test_bad_logs_are_named(tmp_path, cli):
     back = dict(good)
     back["t"] = good["t"].copy()
     back["t"][5] = back["t"][3]
-    with pytest.raises(ValueError, match=r"^log: log.csv line 7: t must increase"):
+    # The library's check of the samples (ident::validate): the row and its time.
+    with pytest.raises(ValueError, match=r"^log: t of row 5 = 0.003 s is out of range"):
         exoleg.identify(back)
     with pytest.raises(ValueError, match=r"log\['tau2'\] has 3 values"):
         exoleg.identify(dict(good, tau2=[1.0, 2.0, 3.0]))
     with pytest.raises(TypeError, match="log: expected a path"):
         exoleg.identify(42)
     still = dict(good, theta1=np.full(n, -1.5), theta2=np.full(n, 1.5))
-    with pytest.raises(ValueError, match="does not move"):
+    with pytest.raises(ValueError, match=r"^log: motion = 0 rad is out of range"):
         exoleg.identify(still)

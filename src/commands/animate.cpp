@@ -25,7 +25,7 @@ void run(const AnimateArgs& a, std::ostream& out) {
   AnimationRequest r;
   r.fps = parse_number(a.fps, "--fps");
   r.python = a.python;
-  r.input = a.input;  // read and checked by run_animation (commands/animate_run.hpp)
+  r.input = a.input;  // read and checked by run_animation (io/animation_run.hpp)
   r.output = a.output;
   // The lengths the dynamics use (LegModel) and the thigh's from Table 1 (anthropometry).
   r.lengths << anth.thigh.length, m.shank.length, m.foot.length;

@@ -11,17 +11,31 @@
 #include <sstream>
 
 #include "commands/control_patient.hpp"
-#include "commands/control_reference.hpp"
 #include "commands/control_summary.hpp"
 #include "common/cli.hpp"
 #include "exoleg/control/simulate_session.hpp"
 #include "io/atomic_file.hpp"
+#include "io/csv.hpp"
 #include "io/json.hpp"
+#include "io/session_reference.hpp"
 #if EXOLEG_CLI_WITH_CVODE
 #include "exoleg/sim/cvode.hpp"
 #endif
 
 namespace exoleg::cli {
+
+/// The help text of --reference: the kinds, their keys and defaults (io/session_reference.hpp).
+constexpr const char* kReferenceHelp =
+    "Therapy reference, clinical degrees and seconds (knee = flexion, ankle = dorsiflexion):\n"
+    "  sine[:knee=75,knee-amp=15,ankle=0,ankle-amp=10,period=4]\n"
+    "      flexion(t) = knee + knee-amp cos(2 pi t / period), likewise the ankle\n"
+    "      (the default session: knee 60..90 deg, ankle -10..10 deg, 4 s cycles)\n"
+    "  minjerk[:knee-from=90,knee-to=60,ankle-from=0,ankle-to=10,start=0.5,duration=3]\n"
+    "      minimum-jerk move (Flash & Hogan 1985), held before and after\n"
+    "  mirror:FILE.csv[,cutoff=2,knee-scale=1,ankle-scale=1]\n"
+    "      master-slave mirroring of a recorded healthy leg: CSV with a header naming the\n"
+    "      columns t and theta1,theta2 [s, rad] (or knee_flexion_deg,ankle_dorsiflexion_deg);\n"
+    "      linear interpolation, low-pass cutoff [Hz], scale about knee 90 / ankle 0 deg";
 namespace {
 
 /// A number as text that parse_number reads back as the same double.
@@ -230,8 +244,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
     csv.sink = [&out](const std::string& rows) { out << rows; };
   }
   csv.text.reserve(CsvRows::kChunk + 512);
-  csv.text.append("t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault");
-  csv.text.append(has_patient ? ",tau_patient1,tau_patient2\n" : "\n");
+  csv.text.append(session_csv_header(has_patient));
   auto row = [&](const control::SessionRow& r) {
     append_csv_row(r, has_patient, csv.text);
     csv.row_done();

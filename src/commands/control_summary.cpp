@@ -8,22 +8,6 @@ namespace exoleg::cli {
 
 using control::Fault;
 
-void append_csv_row(const control::SessionRow& row, bool with_patient, std::string& csv) {
-  const State<double>& x = row.x;
-  const control::TickResult<double>& r = row.tick;
-  char line[512];
-  int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
-                        row.t, x(0), x(1), x(2), x(3), r.ref.q(0), r.ref.q(1), r.torque(0),
-                        r.torque(1), r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
-  csv.append(line, static_cast<std::size_t>(n));
-  if (with_patient) {
-    n = std::snprintf(line, sizeof line, ",%.9g,%.9g", row.patient_torque(0),
-                      row.patient_torque(1));
-    csv.append(line, static_cast<std::size_t>(n));
-  }
-  csv.push_back('\n');
-}
-
 /// What the supervisor outputs after a fault (control/safety.hpp, SafetySupervisor::
 /// safe_torque): zero, or the damping torque -D qd saturated at the torque limit.
 std::string safe_output_text(const control::SafetyLimits<double>& safety) {

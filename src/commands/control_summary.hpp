@@ -9,9 +9,7 @@
 
 namespace exoleg::cli {
 
-/// Appends the CSV row of one tick (t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,
-/// tau1,tau2,clipped,fault, then tau_patient1,tau_patient2 when `with_patient`) to `csv`.
-void append_csv_row(const control::SessionRow& row, bool with_patient, std::string& csv);
+// The session's CSV rows are the io target's (io/csv.hpp: session_csv_header, append_csv_row).
 
 /// What the supervisor outputs after a fault, as the summary says it.
 std::string safe_output_text(const control::SafetyLimits<double>& safety);

@@ -1,6 +1,6 @@
-// exoleg identify: the log CSV of --input, parsed from its text (commands/identify_log.cpp), and
-// the library's log errors (exoleg/ident/log_identification.hpp) as one line. Separate from
-// commands/identify.cpp so that the fuzzer (fuzz/fuzz_ident_log.cpp) reaches the reader.
+// exoleg identify: the library's log errors (exoleg/ident/log_identification.hpp) as one line
+// naming the line of the log (read by io/session_log.hpp). Separate from commands/identify.cpp
+// so that the fuzzer (fuzz/fuzz_ident_log.cpp) reaches it.
 #pragma once
 
 #include <string>
@@ -8,26 +8,12 @@
 
 #include "common/cli.hpp"
 #include "exoleg/ident/log_identification.hpp"
+#include "io/session_log.hpp"
 
 namespace exoleg::cli {
 
-/// Largest number of rows of a log (a 1 kHz log of about 14 hours).
-inline constexpr std::size_t kMaxLogRows = 50000000;
-
-/// A parsed log: the samples and the line of the file each came from (1: the header).
-struct LogFile {
-  ident::SessionLog log;
-  std::vector<long> line;
-};
-
-/// The log's content as a SessionLog with its lines: a header naming t, theta1, theta2, tau1, tau2
-/// [s, rad, N m] (any order, other columns ignored; omega1, omega2 [rad/s] used when both exist),
-/// then one row per sample, every used field a finite number (blank lines skipped). `path` names
-/// the log in the messages. Throws UsageError starting with "--input: " that names the missing
-/// column or the line and column of the bad field ("--input: PATH:N: column theta1: ...",
-/// io/csv_reader.hpp).
-/// Does not check time order or sampling: ident::validate does (describe_log_error).
-LogFile parse_log(const std::string& text, const std::string& path);
+// The log's reader is the io target's (io/session_log.hpp: parse_log, LogFile), here
+// unqualified (common/cli.hpp).
 
 /// A library Error about the log (ident::validate, ident::identify_log) as one line starting
 /// with "--input: " (or "--cutoff: " for the cut-off), naming the line of `file` where there is

@@ -13,6 +13,7 @@
 
 #include "exoleg/exoleg.hpp"
 #include "io/error.hpp"
+#include "io/number.hpp"
 
 namespace exoleg::cli {
 
@@ -31,18 +32,6 @@ using RunFailure = io::IoFailure;
 /// What a subcommand does once its options are parsed: it writes its whole output to `out`
 /// (main prints it only if the action succeeded, so a failure leaves stdout empty).
 using Action = std::function<void(std::ostream& out)>;
-
-/// One finite number; `option` names the option in the error message.
-double parse_number(const std::string& text, const std::string& option);
-
-/// A comma-separated list of exactly `count` finite numbers ("-1.5708,0,0,0").
-std::vector<double> parse_vector(const std::string& text, std::size_t count,
-                                 const std::string& option, const std::string& meaning);
-
-Eigen::Vector2d parse_vector2(const std::string& text, const std::string& option,
-                              const std::string& meaning);
-Eigen::Vector4d parse_vector4(const std::string& text, const std::string& option,
-                              const std::string& meaning);
 
 /// A CLI11 validator for typed numeric options: the text must be one finite number, as
 /// parse_number() requires (CLI11 itself would accept "nan", "inf" and "1e999").

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "commands/animate_run.hpp"
+#include "io/animation_run.hpp"
 #include "common/cli.hpp"
 #include "io/atomic_file.hpp"
 
@@ -171,7 +171,7 @@ int run_animation(const AnimationRequest& r) {
     throw UsageError("--output: '" + r.output + "' must end in .gif or .mp4");
   }
   require_writable_output(r.output, "--output");
-  // The run is read and checked here, once (commands/animate_run.hpp); the script gets only
+  // The run is read and checked here, once (io/animation_run.hpp); the script gets only
   // its checked numbers: native doubles, row after row, in a registered temporary file.
   const AnimationRun run_data = read_animation_run(r.input);
   const std::string bytes(reinterpret_cast<const char*>(run_data.values.data()),

@@ -36,7 +36,7 @@ ScriptRun run_script(const std::string& python, const std::vector<std::string>& 
 struct AnimationRequest {
   std::string python = "/usr/bin/python3";
   std::string script;  ///< animate_leg.py (find_script)
-  std::string input;   ///< a CSV of exoleg simulate or exoleg control (commands/animate_run.hpp)
+  std::string input;   ///< a CSV of exoleg simulate or exoleg control (io/animation_run.hpp)
   std::string output;  ///< .gif or .mp4
   double fps = 25;     ///< [frames/s]
   Eigen::Vector3d lengths = Eigen::Vector3d::Zero();  ///< thigh, shank, foot [m]

@@ -26,8 +26,8 @@
 #include <thread>
 #include <vector>
 
-#include "commands/animate_run.hpp"
-#include "commands/control_reference.hpp"
+#include "io/animation_run.hpp"
+#include "io/session_reference.hpp"
 #include "common/cli.hpp"
 #include "io/atomic_file.hpp"
 #include "io/bounded_read.hpp"

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <string>
 
+#include "exoleg/control/simulate_session.hpp"
 #include "exoleg/ident/excitation.hpp"
 #include "exoleg/sim/simulate.hpp"
 
@@ -22,5 +23,14 @@ std::string trajectory_csv(const Trajectory<double>& tr);
 /// The `mirror:` reference CSV of an excitation (`exoleg excite`): the header t,theta1,theta2
 /// and one row per sample, t [s] to 6 significant digits, the angles [rad] to 10.
 std::string excitation_csv(const ident::ExcitationSamples& s);
+
+/// The header line of a session's CSV (`exoleg control`, Python's ControlSession.to_csv):
+/// t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault, then
+/// tau_patient1,tau_patient2 when `with_patient`, and the newline.
+std::string session_csv_header(bool with_patient);
+
+/// Appends the CSV row of one tick (the columns of session_csv_header) to `csv`: t [s] to the
+/// microsecond, the numbers to 9 significant digits, clipped 0/1, fault its code.
+void append_csv_row(const control::SessionRow& row, bool with_patient, std::string& csv);
 
 }  // namespace exoleg::io

@@ -1,23 +1,25 @@
-// exoleg animate: the run's CSV from its text (commands/animate_run.hpp).
-#include "commands/animate_run.hpp"
+// exoleg io: the run an animation draws (io/animation_run.hpp), read by the one CSV reader.
+#include "io/animation_run.hpp"
 
 #include <cstdio>
 
-#include "common/cli.hpp"
 #include "io/bounded_read.hpp"
 #include "io/csv_reader.hpp"
+#include "io/error.hpp"
+#include "io/number.hpp"
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
-AnimationRun parse_animation_run(const std::string& text, const std::string& path) {
-  CsvReader csv(text, path, "--input");
+AnimationRun parse_animation_run(const std::string& text, const std::string& path,
+                                 const std::string& option) {
+  CsvReader csv(text, path, option);
   if (!csv.read_header()) {
-    throw UsageError("--input: '" + path + "' is empty (expected a CSV with a header line)");
+    throw InputError(option + ": '" + path + "' is empty (expected a CSV with a header line)");
   }
   AnimationRun run;
   for (const char* name : {"t", "theta1", "theta2"}) {
     if (csv.column(name) < 0) {
-      throw UsageError("--input: '" + path + "' has no column " + name +
+      throw InputError(option + ": '" + path + "' has no column " + name +
                        " (needs t, theta1, theta2: a CSV of exoleg simulate or exoleg control)");
     }
     run.columns.emplace_back(name);
@@ -38,7 +40,7 @@ AnimationRun parse_animation_run(const std::string& text, const std::string& pat
   double t_prev = 0;
   while (csv.next_row()) {
     if (run.rows() >= kMaxAnimationRows) {
-      throw UsageError("--input: '" + path + "' has more than " +
+      throw InputError(option + ": '" + path + "' has more than " +
                        std::to_string(kMaxAnimationRows) + " rows");
     }
     csv.require_header_width();
@@ -55,13 +57,13 @@ AnimationRun parse_animation_run(const std::string& text, const std::string& pat
     t_prev = t;
   }
   if (run.rows() == 0) {
-    throw UsageError("--input: '" + path + "' has a header but no data rows");
+    throw InputError(option + ": '" + path + "' has a header but no data rows");
   }
   return run;
 }
 
-AnimationRun read_animation_run(const std::string& path) {
-  return parse_animation_run(read_text_file(path, "--input"), path);
+AnimationRun read_animation_run(const std::string& path, const std::string& option) {
+  return parse_animation_run(read_text_file(path, option), path, option);
 }
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,4 +1,4 @@
-// exoleg animate: the run it draws (a CSV of exoleg simulate or exoleg control), read and
+// exoleg io: the run `exoleg animate` and exoleg.animate draw (a CSV of exoleg simulate or exoleg control), read and
 // checked once, here; scripts/animate_leg.py is handed only the checked numbers
 // (reproduce/plot.hpp: run_animation; docs/inputs.md, "The animated run").
 #pragma once
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace exoleg::cli {
+namespace exoleg::io {
 
 /// The most data rows an animated run may have (a 64 MB input holds about 500 000 rows of
 /// exoleg control's CSV; the largest simulate output is 1e6 rows, kMaxOutputPoints).
@@ -29,11 +29,12 @@ struct AnimationRun {
 /// order free), then at least one data row with as many fields as the header; blank lines
 /// skipped; fields trimmed of spaces, tabs and '\r' (the CSV reader, io/csv_reader.hpp); every
 /// field of a drawn column a finite number; t strictly increasing; at most kMaxAnimationRows
-/// rows. Throws UsageError, one line starting with "--input: " that names the file, and for a
+/// rows. Throws InputError, one line starting with "--input: " that names the file, and for a
 /// defect of a row "--input: FILE:LINE: " and the column.
-AnimationRun parse_animation_run(const std::string& text, const std::string& path);
+AnimationRun parse_animation_run(const std::string& text, const std::string& path,
+                                 const std::string& option = "--input");
 
 /// parse_animation_run of the file (io/bounded_read.hpp: a regular file of at most 64 MB).
-AnimationRun read_animation_run(const std::string& path);
+AnimationRun read_animation_run(const std::string& path, const std::string& option = "--input");
 
-}  // namespace exoleg::cli
+}  // namespace exoleg::io

@@ -1,0 +1,163 @@
+#include "io/session_reference.hpp"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include "io/bounded_read.hpp"
+#include "io/csv_reader.hpp"
+#include "io/error.hpp"
+#include "io/number.hpp"
+
+namespace exoleg::io {
+
+
+namespace {
+
+/// key=value pairs of a reference specification.
+using Params = std::map<std::string, std::string>;
+
+Params parse_params(const std::string& text, const std::string& kind,
+                    const std::vector<std::string>& allowed, std::string* first_positional,
+                    const std::string& option) {
+  Params p;
+  bool first = true;
+  for (const std::string& item : text.empty() ? std::vector<std::string>{} : split_list(text)) {
+    const std::size_t eq = item.find('=');
+    if (first && first_positional != nullptr) {
+      if (eq != std::string::npos || item.empty()) {
+        throw InputError(option + " " + kind + ": expected a file name first, got '" + item +
+                         "'");
+      }
+      *first_positional = item;
+    } else {
+      if (eq == std::string::npos || eq == 0) {
+        throw InputError(option + " " + kind + ": expected key=value, got '" + item + "'");
+      }
+      const std::string key = item.substr(0, eq);
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError(option + " " + kind + ": unknown key '" + key + "' (allowed: " + list +
+                         ")");
+      }
+      if (p.count(key) != 0) {
+        throw InputError(option + " " + kind + ": key '" + key + "' given twice");
+      }
+      p[key] = item.substr(eq + 1);
+    }
+    first = false;
+  }
+  if (first_positional != nullptr && first_positional->empty()) {
+    throw InputError(option + " " + kind + ": missing FILE.csv");
+  }
+  return p;
+}
+
+double param(const Params& p, const std::string& key, double fallback, double min, double max,
+             const std::string& kind, const std::string& option) {
+  const auto it = p.find(key);
+  if (it == p.end()) return fallback;
+  const double v = parse_number(it->second, option + " " + kind + " " + key);
+  if (v < min || v > max) {
+    std::ostringstream s;
+    s << option << " " << kind << ": " << key << " = " << v << " is out of range; allowed: ["
+      << min << ", " << max << "]";
+    throw InputError(s.str());
+  }
+  return v;
+}
+
+}  // namespace
+
+Recording parse_recording(const std::string& text, const std::string& path,
+                          const std::string& option) {
+  CsvReader csv(text, path, option + " mirror");
+  if (!csv.read_header()) throw InputError(option + " mirror: '" + path + "' is empty");
+  const long ct = csv.column("t");
+  long c1 = csv.column("theta1");
+  long c2 = csv.column("theta2");
+  bool clinical = false;
+  if (c1 < 0 || c2 < 0) {
+    c1 = csv.column("knee_flexion_deg");
+    c2 = csv.column("ankle_dorsiflexion_deg");
+    clinical = true;
+  }
+  if (ct < 0 || c1 < 0 || c2 < 0) {
+    throw InputError(option + " mirror: '" + path +
+                     "' needs a header with columns t,theta1,theta2 or "
+                     "t,knee_flexion_deg,ankle_dorsiflexion_deg");
+  }
+  Recording r;
+  const std::size_t need = static_cast<std::size_t>(std::max(ct, std::max(c1, c2)));
+  while (csv.next_row()) {
+    const std::vector<std::string>& f = csv.fields();
+    if (f.size() <= need) csv.fail("too few columns");
+    auto num = [&](long c) {
+      const auto i = static_cast<std::size_t>(c);
+      return parse_number(f[i], csv.where() + "column " + csv.header()[i]);
+    };
+    const double t = num(ct);
+    const double a = num(c1);
+    const double b = num(c2);
+    if (!r.t.empty() && !(t > r.t.back())) csv.fail("t must increase");
+    r.t.push_back(t);
+    r.q.push_back(clinical ? control::seated_angles_deg(a, b) : Eigen::Vector2d(a, b));
+  }
+  if (r.t.size() < 2) throw InputError(option + " mirror: '" + path + "' has fewer than 2 rows");
+  return r;
+}
+
+Recording read_recording(const std::string& path, const std::string& option) {
+  return parse_recording(read_text_file(path, option + " mirror"), path, option);
+}
+
+ReferenceSource parse_reference(const std::string& spec_in, const std::string& option) {
+  return parse_reference(
+      spec_in, [&option](const std::string& file) { return read_recording(file, option); },
+      option);
+}
+
+ReferenceSource parse_reference(const std::string& spec_in, const RecordingReader& read,
+                                const std::string& option) {
+  const std::string spec = spec_in.empty() ? "sine" : spec_in;
+  const std::size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  ReferenceSource src;
+  src.description = spec;
+  if (kind == "sine") {
+    const Params p =
+        parse_params(rest, kind, {"knee", "knee-amp", "ankle", "ankle-amp", "period"}, nullptr, option);
+    const double knee = param(p, "knee", 75, -30, 180, kind, option);
+    const double knee_amp = param(p, "knee-amp", 15, 0, 180, kind, option);
+    const double ankle = param(p, "ankle", 0, -90, 90, kind, option);
+    const double ankle_amp = param(p, "ankle-amp", 10, 0, 90, kind, option);
+    const double period = param(p, "period", 4, 0.05, 3600, kind, option);
+    src.reference = control::sine_reference(knee, knee_amp, ankle, ankle_amp, period);
+  } else if (kind == "minjerk") {
+    const Params p = parse_params(
+        rest, kind, {"knee-from", "knee-to", "ankle-from", "ankle-to", "start", "duration"},
+        nullptr, option);
+    const double knee_from = param(p, "knee-from", 90, -30, 180, kind, option);
+    const double ankle_from = param(p, "ankle-from", 0, -90, 90, kind, option);
+    const double knee_to = param(p, "knee-to", 60, -30, 180, kind, option);
+    const double ankle_to = param(p, "ankle-to", 10, -90, 90, kind, option);
+    const double start = param(p, "start", 0.5, 0, 3600, kind, option);
+    const double duration = param(p, "duration", 3, 0.01, 3600, kind, option);
+    src.reference =
+        control::minimum_jerk_reference(knee_from, knee_to, ankle_from, ankle_to, start, duration);
+  } else if (kind == "mirror") {
+    std::string file;
+    const Params p = parse_params(rest, kind, {"cutoff", "knee-scale", "ankle-scale"}, &file, option);
+    const double cutoff = param(p, "cutoff", 2, 0.01, 1000, kind, option);
+    const double knee_scale = param(p, "knee-scale", 1, 0, 10, kind, option);
+    const double ankle_scale = param(p, "ankle-scale", 1, 0, 10, kind, option);
+    src.reference = control::mirror_reference(read(file), cutoff, knee_scale, ankle_scale);
+  } else {
+    throw InputError(option + ": unknown kind '" + kind + "' (sine, minjerk or mirror:FILE.csv)");
+  }
+  return src;
+}
+
+}  // namespace exoleg::io

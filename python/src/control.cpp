@@ -1,0 +1,204 @@
+// exoleg._core: a closed-loop therapy session (control/simulate_session.hpp: the one session
+// driver), the reference parsed by the io target (io/session_reference.hpp, the CLI's syntax),
+// the rows kept as arrays and as the CSV of `exoleg control` (io/csv.hpp), the run without the
+// GIL.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "binding.hpp"
+#include "exoleg/control/simulate_session.hpp"
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+#include "io/error.hpp"
+#include "io/session_reference.hpp"
+#if EXOLEG_WITH_CVODE
+#include "exoleg/sim/cvode.hpp"
+#endif
+
+namespace exoleg::python {
+namespace {
+
+/// The columns of a session's rows (io::session_csv_header without a patient).
+const std::vector<std::string> kColumns = {"t",          "theta1",     "omega1", "theta2",
+                                           "omega2",     "ref_theta1", "ref_theta2", "tau1",
+                                           "tau2",       "clipped",    "fault"};
+
+/// One session: its rows (values, row after row, and the CSV text) and the summary.
+struct ControlRun {
+  std::vector<double> values;
+  std::string csv;
+  control::SessionSummary summary;
+  std::string reference;  ///< the specification as given ("sine" when empty)
+};
+
+/// A subject of the believed leg's options: the real leg of the session (plant_height,
+/// plant_mass), ValueError naming the plant_ argument.
+LegModeld leg_of(const Model& like, const Subject<double>& s) {
+  const Result<LegModeld> leg = try_make_leg_model(s, like.options);
+  if (!leg.ok()) {
+    const std::string field = leg.error().field == nullptr ? "" : leg.error().field;
+    Error named = leg.error();
+    const std::string argument = "plant_" + field;
+    if (field == "height" || field == "mass") named.field = argument.c_str();
+    raise_value_error(named);
+  }
+  return leg.value();
+}
+
+LegModeld patient_leg(const Subject<double>& s, const ModelOptions<double>& o) {
+  const Result<LegModeld> leg = control::patient_leg_model(s, o);
+  if (!leg.ok()) raise_value_error(leg.error());
+  return leg.value();
+}
+
+ControlRun run_control(const Model& m, const std::string& controller,
+                       const std::string& reference, double rate, double t_end,
+                       std::optional<double> plant_height, std::optional<double> plant_mass,
+                       const std::string& plant, int substeps,
+                       std::optional<Eigen::Vector4d> initial,
+                       std::optional<Eigen::Vector4d> rom_deg,
+                       std::optional<Eigen::Vector2d> safe_damping) {
+  const std::optional<control::ControllerKind> kind = control::controller_kind(controller);
+  if (!kind) {
+    throw nb::value_error(("controller: '" + controller +
+                           "' is not one of gravity, pd-gravity, computed-torque, lqr, "
+                           "transparent, impedance, assist-as-needed")
+                              .c_str());
+  }
+  control::SessionOptions o;
+  o.controller = *kind;
+  o.rate = rate;
+  o.t_end = t_end;
+  o.substeps = substeps;
+  if (initial) o.initial = State<double>(*initial);
+  if (rom_deg) {
+    o.rom = RangeOfMotion<double>{deg_to_rad((*rom_deg)(0)), deg_to_rad((*rom_deg)(1)),
+                                  deg_to_rad((*rom_deg)(2)), deg_to_rad((*rom_deg)(3))};
+  }
+  if (safe_damping) o.safe_damping = *safe_damping;
+  const Subject<double> real{plant_height.value_or(m.subject.height),
+                             plant_mass.value_or(m.subject.mass)};
+  control::SessionLegs legs;
+  legs.believed = m.leg;
+  legs.real = (plant_height || plant_mass) ? leg_of(m, real) : m.leg;
+  legs.believed_patient = patient_leg(m.subject, m.options);
+  legs.real_patient = patient_leg(real, m.options);
+  io::ReferenceSource src;
+  try {
+    src = io::parse_reference(reference, "reference");
+  } catch (const io::InputError& e) {
+    throw nb::value_error(e.what());
+  }
+  if (Error e = control::validate(o, src.reference)) raise_value_error(e);
+#if !EXOLEG_WITH_CVODE
+  if (plant == "cvode") {
+    throw nb::value_error("plant: 'cvode': this exoleg is built without SUNDIALS");
+  }
+#endif
+  if (plant != "cvode" && plant != "rk4") {
+    throw nb::value_error(("plant: '" + plant + "' is not one of rk4, cvode").c_str());
+  }
+  ControlRun run;
+  run.reference = src.description;
+  run.csv = io::session_csv_header(false);
+  const std::size_t rows = static_cast<std::size_t>(o.ticks()) + 1;
+  run.values.reserve(rows * kColumns.size());
+  auto sink = [&run](const control::SessionRow& r) {
+    const State<double>& x = r.x;
+    const double row[] = {r.t,         x(0),         x(1),         x(2),
+                          x(3),        r.tick.ref.q(0), r.tick.ref.q(1), r.tick.torque(0),
+                          r.tick.torque(1), r.tick.clipped != 0 ? 1.0 : 0.0,
+                          static_cast<double>(r.tick.fault)};
+    run.values.insert(run.values.end(), std::begin(row), std::end(row));
+    io::append_csv_row(r, false, run.csv);
+  };
+  Result<control::SessionSummary> s = Error{};
+  {
+    nb::gil_scoped_release release;
+#if EXOLEG_WITH_CVODE
+    if (plant == "cvode") {
+      s = control::simulate_session(legs, src.reference, o, CvodePlant{legs.real, CvodeOptions{}},
+                                    sink);
+    } else {
+      s = control::simulate_session(legs, src.reference, o, sink);
+    }
+#else
+    s = control::simulate_session(legs, src.reference, o, sink);
+#endif
+  }
+  if (!s.ok()) raise_runtime_error(s.error(), "LQR design failed");
+  if (s.value().plant_failed) {
+    throw std::runtime_error("the plant failed on the sample at t = " +
+                             std::to_string(s.value().plant_failure_time) + " s");
+  }
+  run.summary = s.value();
+  return run;
+}
+
+}  // namespace
+
+void bind_control(nb::module_& mod) {
+  using S = control::SessionSummary;
+  nb::class_<S>(mod, "SessionSummary", "What a session gives back (control::SessionSummary)")
+      .def_ro("rows", &S::rows)
+      .def_prop_ro("rms_tracking_error",
+                   [](const S& s) { return Eigen::Vector2d(s.rms_tracking_error()); },
+                   "per joint, over the rows before a fault [rad]")
+      .def_prop_ro("peak_torque", [](const S& s) { return Eigen::Vector2d(s.peak_torque); },
+                   "max |tau| [N m]")
+      .def_ro("saturated_ticks", &S::saturated_ticks)
+      .def_ro("clipped_ticks", &S::clipped_ticks)
+      .def_prop_ro("fault", [](const S& s) { return std::string(control::fault_name(s.fault)); },
+                   "the latched fault's name (\"none\" when none latched)")
+      .def_ro("fault_time", &S::fault_time, "[s] of the first faulted row")
+      .def_prop_ro("patient_work_share",
+                   [](const S& s) { return s.measures.patient_work_share(); });
+
+  nb::class_<ControlRun>(mod, "ControlRun", "One session's rows and summary")
+      .def_ro("summary", &ControlRun::summary)
+      .def_ro("reference", &ControlRun::reference)
+      .def_prop_ro("columns", [](const ControlRun&) { return kColumns; })
+      .def_prop_ro(
+          "values",
+          [](const ControlRun& r) {
+            double* out = nullptr;
+            const std::size_t n = r.values.size() / kColumns.size();
+            Array a = new_array({n, kColumns.size()}, out);
+            std::copy(r.values.begin(), r.values.end(), out);
+            return a;
+          },
+          kNew, "(rows, columns)")
+      .def(
+          "to_csv",
+          [](const ControlRun& r, const std::string& path) {
+            try {
+              io::write_file_atomically(path, r.csv, "path");
+            } catch (const io::InputError& e) {
+              throw nb::value_error(e.what());
+            }
+          },
+          nb::arg("path"), "Writes the CSV of `exoleg control` (the io target's writer)");
+  mod.def("control", &run_control, nb::arg("model"), nb::arg("controller"), nb::arg("reference"),
+          nb::arg("rate"), nb::arg("t_end"), nb::arg("plant_height").none(),
+          nb::arg("plant_mass").none(), nb::arg("plant"), nb::arg("substeps"),
+          nb::arg("initial").none(), nb::arg("rom").none(), nb::arg("safe_damping").none(),
+          "control::simulate_session of the model's leg (the real leg of plant_height, "
+          "plant_mass with the model's options); ValueError for rejected input");
+  const control::SessionOptions defaults;
+  mod.attr("control_defaults") =
+      std::vector<double>{defaults.rate, defaults.t_end, static_cast<double>(defaults.substeps)};
+#if EXOLEG_WITH_CVODE
+  mod.attr("default_plant") = "cvode";
+#else
+  mod.attr("default_plant") = "rk4";
+#endif
+}
+
+}  // namespace exoleg::python
