@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <ostream>
 
 #include "io/error.hpp"
 #include "io/bounded_read.hpp"
@@ -299,6 +300,15 @@ void write_file_atomically(const std::string& path, const std::string& content,
   StreamedOutput out(path, option);
   out.write(content);
   out.commit();
+}
+
+void write_output(const std::string& path, const std::string& content, std::ostream& out,
+                  const std::string& option) {
+  if (path.empty()) {
+    out << content;
+  } else {
+    write_file_atomically(path, content, option);
+  }
 }
 
 struct ScratchFile::Impl {

@@ -137,11 +137,7 @@ void run(const BatchArgs& a, std::ostream& out) {
         << num(s.initial_energy) << ',' << num(s.final_energy) << ',' << s.stats.steps << ','
         << s.stats.error_test_failures << ',' << s.stats.rhs_evals << '\n';
   }
-  if (a.output.empty()) {
-    out << csv.str();
-  } else {
-    write_file_atomically(a.output, csv.str(), "--output");
-  }
+  write_output(a.output, csv.str(), out);
 }
 
 }  // namespace

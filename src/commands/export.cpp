@@ -43,11 +43,7 @@ void run(const ExportArgs& a, std::ostream& out) {
   const Result<std::string> text =
       a.format == "urdf" ? try_export_urdf(m, o) : try_export_mjcf(m, o);
   if (!text.ok()) throw UsageError(a.model.describe(text.error()));
-  if (a.output.empty()) {
-    out << text.value();
-  } else {
-    write_file_atomically(a.output, text.value(), "--output");
-  }
+  write_output(a.output, text.value(), out);
 }
 
 }  // namespace

@@ -35,12 +35,7 @@ void run(const SimulateArgs& a, std::ostream& out) {
   p.t_end = a.t_end;
   p.dt_out = a.dt_out;
   const Simulation<double> sim = run_simulation(m, p, a.integrator);
-  const std::string csv = trajectory_csv(sim.trajectory);
-  if (a.output.empty()) {
-    out << csv;
-  } else {
-    write_file_atomically(a.output, csv, "--output");
-  }
+  write_output(a.output, trajectory_csv(sim.trajectory), out);
   if (a.stats) std::cerr << stats_json(sim.stats).dump() << "\n";
 }
 

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -287,6 +288,20 @@ TEST_CASE("parse_animation_run: the animated run from text, each defect named wi
     CHECK(m.find(b.says) != std::string::npos);
     CHECK(m.find('\n') == std::string::npos);
   }
+}
+
+TEST_CASE("write_output: standard output without a path, the file whole with one",
+          "[cli][files]") {
+  const ScratchDir dir("exoleg_write_output");
+  std::ostringstream out;
+  write_output("", "a,b\n1,2\n", out);
+  CHECK(out.str() == "a,b\n1,2\n");
+  std::ostringstream nothing;
+  write_output(dir / "o.csv", "a,b\n1,2\n", nothing);
+  CHECK(nothing.str().empty());
+  CHECK(test::read_file(dir / "o.csv") == "a,b\n1,2\n");
+  CHECK(message_of([&] { write_output(dir.path.string(), "x", nothing, "--out"); })
+            .rfind("usage: --out: '" + dir.path.string() + "' exists and is a directory", 0) == 0);
 }
 
 TEST_CASE(

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,12 @@ namespace exoleg::io {
 /// (exit 3) naming `option` (e.g. "--output") and the system's reason; `path` is left as it was.
 void write_file_atomically(const std::string& path, const std::string& content,
                            const std::string& option = "");
+
+/// The output of a command that writes to `out` (its standard output) unless given a file:
+/// `content` to `out` when `path` is empty, else to `path` by write_file_atomically (failures
+/// naming `option`).
+void write_output(const std::string& path, const std::string& content, std::ostream& out,
+                  const std::string& option = "--output");
 
 /// A file written in pieces as they are computed (the rows of a long `control` session), by
 /// the rules of write_file_atomically: for a new path or a regular file, the pieces go to the
