@@ -1,12 +1,17 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# The unit suite, grouped as the library is (README, "Layout"): one Catch2 program per folder,
-# so that the groups compile in parallel and a change rebuilds only its group.
-#   model/ dynamics/ linear/ sim/ control/   the library, layer by layer
+# The unit suite, grouped as the library is (README, "Layout"): tests/<folder>/ tests
+# include/exoleg/<folder>/, one Catch2 program per folder, so that the groups compile in
+# parallel and a change rebuilds only its group.
+#   core/ model/ dynamics/ linear/ sim/ export/ ident/ control/   the library, layer by layer
+#                                            (paper/ is checked end to end by cli: reproduce)
+#   batch/                                   sim/batch.hpp, a program of its own for ThreadSanitizer
 #   cli/                                     the built `exoleg` tool, end to end
-#   noalloc/                                 the no-allocation proofs (replaced operator new)
-#   noexceptions/  firmware/  package/       the firmware's flags, its host tests, consumers
+#   noalloc/  longrun/                       the no-allocation proofs (replaced operator new),
+#                                            the hour-long sessions
+#   noexceptions/  firmware/  package/       the firmware's flags, its loop's host tests, consumers
+#   structure/                               the layout's dependency rules
 # Tests tagged [slow] in Catch2 (the soaks, the one-hour sessions, the 10^7-argument accuracy
 # scans, the longest simulations) get the ctest label `slow`: the quick suite of scripts/test
 # (test preset test) leaves them out; scripts/test --sanitize (CI) runs them.
@@ -72,15 +77,22 @@ function(exoleg_test_speedups target)
   endif()
 endfunction()
 
-foreach(group model dynamics linear sim control)
+foreach(group model dynamics linear sim export control)
   exoleg_add_test_group(${group})
   exoleg_test_speedups(exoleg_${group}_tests)
 endforeach()
+# The trigonometry scans (FastTrig on 10^6 arguments, the kernel on exoleg::sincos and its
+# anchored RK4 stages over 10^5 steps) are built with optimisation whatever the build type, as
+# in their former programs, so that they take seconds, not minutes; hence without the shared
+# precompiled header (built at -O0).
+set_source_files_properties(dynamics/test_fast_trig.cpp dynamics/test_kernel_trig.cpp
+                            sim/test_kernel_rk4.cpp
+                            PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
 
-# exoleg::sincos against correctly rounded references (10^7 arguments per scalar): built with
-# optimisation whatever the build type, so the group takes seconds, not minutes.
-exoleg_add_test_group(trig)
-target_compile_options(exoleg_trig_tests PRIVATE -O2)
+# core/: exoleg::sincos against correctly rounded references (10^7 arguments per scalar): built
+# with optimisation whatever the build type, so the group takes seconds, not minutes.
+exoleg_add_test_group(core)
+target_compile_options(exoleg_core_tests PRIVATE -O2)
 
 # The batch (sim/batch.hpp): its own program without the precompiled header or the
 # instantiations, so that scripts/ci/tsan.sh builds only it with ThreadSanitizer.

@@ -1,11 +1,10 @@
 # Host tests of the firmware's portable loop core (firmware/core, firmware/sil) with a mock
-# hardware context, the fast trigonometry and the dynamics kernel; host compiler only.
+# hardware context; host compiler only. The fast trigonometry and the dynamics kernel it runs
+# are library headers, tested in tests/dynamics and tests/sim (test_kernel_rk4.cpp).
 set(EXOLEG_FIRMWARE_DIR "${PROJECT_SOURCE_DIR}/firmware")
 
-add_executable(exoleg_firmware_tests test_fast_trig.cpp test_dynamics_kernel.cpp
-                                     test_motor_loop.cpp test_effort_estimator.cpp
-                                     test_cooperative_loop.cpp
-                                     test_identification_loop.cpp)
+add_executable(exoleg_firmware_tests test_motor_loop.cpp test_effort_estimator.cpp
+                                     test_cooperative_loop.cpp test_identification_loop.cpp)
 target_include_directories(exoleg_firmware_tests PRIVATE "${EXOLEG_FIRMWARE_DIR}"
                                                          "${PROJECT_SOURCE_DIR}/tests")
 target_link_libraries(exoleg_firmware_tests PRIVATE exoleg::exoleg exoleg::warnings
