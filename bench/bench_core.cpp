@@ -12,6 +12,7 @@
 #include "bench_common.hpp"
 #include "bench_register.hpp"
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 
 namespace exoleg::bench {
 namespace {
@@ -158,7 +159,7 @@ void bm_rk4_step(benchmark::State& st) {
   benchmark::DoNotOptimize(&kern);
   std::size_t i = 0;
   for (auto _ : st) {
-    auto r = kern.rk4_step(make_state(s[i].q, s[i].qd), s[i].tau, Scalar(1e-3));
+    auto r = exoleg::rk4_step(kern, make_state(s[i].q, s[i].qd), s[i].tau, Scalar(1e-3));
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
     i = next_sample(i, s.size());
@@ -258,7 +259,7 @@ void profile_rk4_step(long n) {
   benchmark::DoNotOptimize(&kern);
   for (long j = 0; j < n; ++j) {
     const SampleT<double>& x = s[static_cast<std::size_t>(j) % s.size()];
-    auto r = kern.rk4_step(make_state(x.q, x.qd), x.tau, 1e-3);
+    auto r = exoleg::rk4_step(kern, make_state(x.q, x.qd), x.tau, 1e-3);
     benchmark::DoNotOptimize(r);
     benchmark::ClobberMemory();
   }

@@ -13,6 +13,7 @@
 #include "bench_common.hpp"
 #include "bench_register.hpp"
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 
 namespace exoleg::bench {
 namespace {
@@ -97,7 +98,7 @@ void check_mujoco() {
     check_close("MuJoCo mj_step (RK4, 1 ms) vs exoleg rk4_step", next.data(), theirs, 4, 1e-9);
     // The step that is timed: DynamicsKernel<double>::rk4_step (exoleg/rk4_step/double).
     const State<double> kern =
-        DynamicsKernel<double>::make(p.leg).rk4_step(make_state(s.q, s.qd), s.tau, 1e-3);
+        exoleg::rk4_step(DynamicsKernel<double>::make(p.leg), make_state(s.q, s.qd), s.tau, 1e-3);
     check_close("MuJoCo mj_step (RK4, 1 ms) vs exoleg DynamicsKernel rk4_step", kern.data(), theirs,
                 4, 1e-9);
   }

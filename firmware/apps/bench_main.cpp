@@ -22,7 +22,7 @@ Vector2<float> g_u;
 volatile float g_sink;
 
 __attribute__((noinline)) void rk4_fast() noexcept {
-  const State<float> y = g_fast.rk4_step(g_x, g_u, 1e-3f);
+  const State<float> y = exoleg::rk4_step(g_fast, g_x, g_u, 1e-3f);
   g_sink = y(0) + y(1) + y(2) + y(3);
 }
 /// The library's own path in float: exoleg::rk4_step over exoleg::state_derivative (newlib's
@@ -35,7 +35,7 @@ __attribute__((noinline)) void rk4_naive() noexcept {
   g_sink = y(0) + y(1) + y(2) + y(3);
 }
 __attribute__((noinline)) void rk4_std_kernel() noexcept {
-  const State<float> y = g_std_kernel.rk4_step(g_x, g_u, 1e-3f);
+  const State<float> y = exoleg::rk4_step(g_std_kernel, g_x, g_u, 1e-3f);
   g_sink = y(0) + y(1) + y(2) + y(3);
 }
 control::Reference<float> g_ref;

@@ -73,7 +73,7 @@ int main() {
   const sil::Summary<float> sum = sil::run<float, Trig>(
       g_setup, injection,
       [](const State<float>& x, const Vector2<float>& tau, float dt) noexcept {
-        return g_leg.rk4_step(x, tau, dt);
+        return exoleg::rk4_step(g_leg, x, tau, dt);
       },
       [](const sil::Sample<float>& s) noexcept {
         Line line;

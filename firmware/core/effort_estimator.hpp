@@ -11,6 +11,7 @@
 #pragma once
 
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 
 namespace exoleg::fw {
 
@@ -39,7 +40,7 @@ class EffortEstimator {
   void predict(const State<Scalar>& x, const typename Kernel::AngleTrig& base,
                const Vector2<Scalar>& u) noexcept {
     cos_theta2_from_ = base.c2;
-    x_pred_ = dyn_.rk4_step(base, x, u, dt_);
+    x_pred_ = exoleg::rk4_step(dyn_, base, x, u, dt_);
     have_prediction_ = true;
   }
 

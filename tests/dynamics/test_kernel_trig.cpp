@@ -10,6 +10,7 @@
 #include <random>
 
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 #include "exoleg/model/anthropometry.hpp"
 
 namespace {
@@ -70,8 +71,8 @@ TEST_CASE("Dynamics on exoleg::sincos agree with the std::sin/std::cos kernel to
     const Vector2<double> b = ref.forward_dynamics(q, qd, tau);
     for (int j = 0; j < 2; ++j) worst_fd = std::max(worst_fd, rel(a(j), b(j)));
     const State<double> x = make_state(q, qd);
-    const State<double> y = fast.rk4_step(x, tau, 1e-3);
-    const State<double> z = ref.rk4_step(x, tau, 1e-3);
+    const State<double> y = exoleg::rk4_step(fast, x, tau, 1e-3);
+    const State<double> z = exoleg::rk4_step(ref, x, tau, 1e-3);
     for (int j = 0; j < 4; ++j) worst_rk4 = std::max(worst_rk4, rel(y(j), z(j)));
   }
   INFO("forward dynamics " << worst_fd << ", RK4 step " << worst_rk4);

@@ -9,6 +9,7 @@
 #include "apps/session_setup.hpp"
 #include "exoleg/control/cooperative.hpp"
 #include "exoleg/control/patient.hpp"
+#include "mock_context.hpp"
 
 using namespace exoleg;
 using namespace exoleg::fw;
@@ -16,12 +17,7 @@ using namespace exoleg::fw;
 namespace {
 
 /// The encoders read the simulated leg; the command is held for the plant step.
-struct LegContext {
-  Vector2<float> q = Vector2<float>::Zero();
-  Vector2<float> command = Vector2<float>::Zero();
-  Vector2<float> read_joint_angles() noexcept { return q; }
-  void command_torque(const Vector2<float>& t) noexcept { command = t; }
-};
+using LegContext = exoleg::test::MockContext<float>;
 
 struct Outcome {
   double rms_error = 0;         ///< knee [rad]
@@ -48,7 +44,7 @@ Outcome run(const Controller& controller, const LegModel<float>& model, const Le
   double se = 0, sf = 0, sp = 0;
   long n = 0;
   for (long k = 0; k < ticks; ++k) {
-    ctx.q = angles(x).cast<float>();
+    ctx.next = angles(x).cast<float>();
     loop->ISR_tick();
     const control::Reference<float> ref =
         setup.therapy.at(static_cast<std::uint32_t>(k), config.dt);
@@ -62,7 +58,7 @@ Outcome run(const Controller& controller, const LegModel<float>& model, const Le
       sp += static_cast<double>(tp(0) * tp(0));
       ++n;
     }
-    x = plant.advance(x, Vector2<double>((ctx.command + tp).cast<double>()), 0.0, 1e-3);
+    x = plant.advance(x, Vector2<double>((ctx.torque + tp).cast<double>()), 0.0, 1e-3);
   }
   o.rms_error = std::sqrt(se / static_cast<double>(n));
   o.rms_effort_error = std::sqrt(sf / static_cast<double>(n));

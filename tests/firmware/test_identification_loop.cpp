@@ -8,19 +8,14 @@
 
 #include "apps/session_setup.hpp"
 #include "exoleg/sim/rk4.hpp"
+#include "mock_context.hpp"
 
 using namespace exoleg;
 using namespace exoleg::fw;
 
 namespace {
 
-/// Records the last command; returns the angles the test puts in `next`.
-struct Context {
-  Vector2<float> next = Vector2<float>::Zero();
-  Vector2<float> torque = Vector2<float>::Zero();
-  Vector2<float> read_joint_angles() noexcept { return next; }
-  void command_torque(const Vector2<float>& t) noexcept { torque = t; }
-};
+using Context = exoleg::test::MockContext<float>;
 
 /// An exciting therapy: each joint a sum of two (1 - cos) terms at incommensurate frequencies,
 /// starting at rest from the seated rest posture, inside the seated range of motion.

@@ -8,6 +8,7 @@
 
 #include "exoleg/sim/rk4.hpp"
 #include "apps/session_setup.hpp"
+#include "mock_context.hpp"
 #include "support/sanitizers.hpp"
 
 using namespace exoleg;
@@ -15,22 +16,25 @@ using namespace exoleg::fw;
 
 namespace {
 
-/// Records every command; returns whatever angles the test puts in `next`.
-template <class Scalar>
-struct MockContext {
-  Vector2<Scalar> next = Vector2<Scalar>::Zero();
-  Vector2<Scalar> last_command = Vector2<Scalar>::Zero();
-  std::uint64_t commands = 0;
-  Vector2<Scalar> read_joint_angles() noexcept { return next; }
-  void command_torque(const Vector2<Scalar>& t) noexcept {
-    last_command = t;
-    ++commands;
-  }
-};
+using exoleg::test::MockContext;
 
 template <class Scalar, class Trig>
 using MockLoop = MotorLoop<MockContext<Scalar>, control::PdGravity<Scalar>,
                            KneeSineTherapy<Scalar, Trig>, Scalar, Trig>;
+
+/// The SIL session's set-up (apps/session_setup.hpp) in float with FastTrig, and its loop on a
+/// mock context: what the single-tick tests start from.
+struct SilLoop {
+  sil::Setup<float, FastTrig> setup = made_setup();
+  MockContext<float> ctx;
+  MockLoop<float, FastTrig> loop{ctx, setup.model, setup.controller, setup.therapy, setup.config};
+
+  static sil::Setup<float, FastTrig> made_setup() {
+    sil::Setup<float, FastTrig> s;
+    REQUIRE(sil::make_setup(s));
+    return s;
+  }
+};
 
 constexpr FaultCode kNotFinite = code(Fault::sensor_not_finite);
 bool is_range_fault(FaultCode f) {
@@ -148,8 +152,8 @@ void soak(bool identify) {
       // Exactly one command per tick, finite and within the limit.
       REQUIRE(ctx.commands == before + 1);
       for (int i = 0; i < 2; ++i) {
-        REQUIRE(std::isfinite(ctx.last_command(i)));
-        REQUIRE(std::abs(ctx.last_command(i)) <= limit(i));
+        REQUIRE(std::isfinite(ctx.torque(i)));
+        REQUIRE(std::abs(ctx.torque(i)) <= limit(i));
       }
       if (!latched && st.mode == Mode::fault) {
         latched = true;
@@ -159,8 +163,8 @@ void soak(bool identify) {
       }
       if (!latched) ++running_ticks;
       if (latched) {
-        REQUIRE(ctx.last_command(0) == 0.0f);
-        REQUIRE(ctx.last_command(1) == 0.0f);
+        REQUIRE(ctx.torque(0) == 0.0f);
+        REQUIRE(ctx.torque(1) == 0.0f);
       }
       // A bad reading latches its fault in the tick that shows it (unless an earlier one did).
       // An out-of-range jump as large as FLT_MAX makes the velocity estimate infinite, which
@@ -208,10 +212,8 @@ TEST_CASE(
 
 TEST_CASE("A stuck encoder latches in the first tick that repeats a reading while moving",
           "[firmware][loop]") {
-  sil::Setup<float, FastTrig> setup;
-  REQUIRE(sil::make_setup(setup));
-  MockContext<float> ctx;
-  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  SilLoop f;
+  auto& [setup, ctx, loop] = f;
   // Knee moving at 1 rad/s, well above stuck_speed = 0.1 rad/s.
   for (int k = 0; k < 50; ++k) {
     ctx.next = Vector2<float>(-1.5f + 1e-3f * static_cast<float>(k), 1.57f);
@@ -222,7 +224,7 @@ TEST_CASE("A stuck encoder latches in the first tick that repeats a reading whil
   REQUIRE(loop.status().mode == Mode::fault);
   REQUIRE(loop.status().fault == code(FirmwareFault::encoder_stuck));
   REQUIRE(loop.status().fault_tick == 50);
-  REQUIRE(ctx.last_command.isZero());
+  REQUIRE(ctx.torque.isZero());
   // A leg at rest repeats its reading legitimately: no fault.
   loop.reset();
   for (int k = 0; k < 50; ++k) {
@@ -233,10 +235,8 @@ TEST_CASE("A stuck encoder latches in the first tick that repeats a reading whil
 }
 
 TEST_CASE("The latched fault survives valid readings and reset clears it", "[firmware][loop]") {
-  sil::Setup<float, FastTrig> setup;
-  REQUIRE(sil::make_setup(setup));
-  MockContext<float> ctx;
-  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  SilLoop f;
+  auto& [setup, ctx, loop] = f;
   ctx.next = Vector2<float>(-1.5f, 1.57f);
   loop.ISR_tick();
   REQUIRE(loop.status().mode == Mode::running);
@@ -247,7 +247,7 @@ TEST_CASE("The latched fault survives valid readings and reset clears it", "[fir
   for (int k = 0; k < 100; ++k) {
     loop.ISR_tick();
     REQUIRE(loop.status().mode == Mode::fault);
-    REQUIRE(ctx.last_command.isZero());
+    REQUIRE(ctx.torque.isZero());
   }
   loop.reset();
   loop.ISR_tick();
@@ -256,15 +256,13 @@ TEST_CASE("The latched fault survives valid readings and reset clears it", "[fir
 
 TEST_CASE("Saturation: a large tracking error commands exactly the torque limit",
           "[firmware][loop]") {
-  sil::Setup<float, FastTrig> setup;
-  REQUIRE(sil::make_setup(setup));
-  MockContext<float> ctx;
-  MockLoop<float, FastTrig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
+  SilLoop f;
+  auto& [setup, ctx, loop] = f;
   // Reference starts at theta1 = -pi/2; the knee read at -2.3 rad: Kp * 0.73 = 146 N m wanted.
   ctx.next = Vector2<float>(-2.3f, 1.57f);
   loop.ISR_tick();
   REQUIRE(loop.status().mode == Mode::running);
-  REQUIRE(ctx.last_command(0) == setup.model.torque_limit(0));
+  REQUIRE(ctx.torque(0) == setup.model.torque_limit(0));
 }
 
 TEST_CASE(
@@ -279,7 +277,7 @@ TEST_CASE(
     const sil::Summary<float> f = sil::run<float, FastTrig>(
         sf, static_cast<sil::Injection>(inj),
         [&kernel](const State<float>& x, const Vector2<float>& t, float dt) {
-          return kernel.rk4_step(x, t, dt);
+          return exoleg::rk4_step(kernel, x, t, dt);
         },
         [](const sil::Sample<float>&) {},
         [](sil::SessionLoop<float, FastTrig>& l) { l.ISR_tick(); });

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 #include "exoleg/exoleg.hpp"
 
 #include "support/counting_allocator.hpp"
@@ -44,7 +45,7 @@ TEMPLATE_TEST_CASE("Dynamics, Jacobians and RK4 do not allocate", "[noalloc]", f
             total_energy(kv, q, qd) + gravity(kv, q).sum() + linearize<4>(kv, x, tau).A.sum() +
             (kb.ok() ? S(0) : S(1e30));
     const DynamicsKernel<S, FastTrig> kernel = DynamicsKernel<S, FastTrig>::make(kv);
-    sink += kernel.rk4_step(x, tau, S(0.001)).sum();
+    sink += exoleg::rk4_step(kernel, x, tau, S(0.001)).sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_allocations.load();

@@ -1,8 +1,10 @@
-// DynamicsKernel (precomputed coefficients, trigonometry policy, anchored RK4 stages) against
-// the library's forward_dynamics and rk4_step over state_derivative.
+// DynamicsKernel (dynamics/kernel.hpp: precomputed coefficients, trigonometry policy) and its
+// RK4 step with anchored stages (sim/kernel_rk4.hpp) against the library's forward_dynamics and
+// rk4_step over state_derivative.
 #include <catch2/catch.hpp>
 
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
@@ -30,7 +32,7 @@ TEST_CASE("DynamicsKernel<double, StdTrig> equals the library's dynamics to roun
     const Vector2<double> b = forward_dynamics(m, q, qd, tau);
     for (int j = 0; j < 2; ++j) REQUIRE(test::near(a(j), b(j), 1e-10));
     const State<double> x = make_state(q, qd);
-    const State<double> ya = k.rk4_step(x, tau, 1e-3);
+    const State<double> ya = exoleg::rk4_step(k, x, tau, 1e-3);
     const State<double> yb = library_rk4(m, x, tau, 1e-3);
     for (int j = 0; j < 4; ++j) REQUIRE(test::near(ya(j), yb(j), 1e-10));
   }
@@ -50,7 +52,7 @@ TEST_CASE("DynamicsKernel<float, FastTrig> RK4 step agrees with the library in d
     const State<float> xf = x.cast<float>();
     const State<double> y =
         library_rk4(md, xf.cast<double>(), tau.cast<float>().cast<double>(), 1e-3);
-    const State<float> yf = kf.rk4_step(xf, tau.cast<float>(), 1e-3f);
+    const State<float> yf = exoleg::rk4_step(kf, xf, tau.cast<float>(), 1e-3f);
     // Float rounding of the state (ulp(60) = 4e-6) and of the accelerations over one step:
     // 2e-5 relative (or absolute below 1) is ~10 ulp of the largest component.
     for (int j = 0; j < 4; ++j) REQUIRE(test::near(static_cast<double>(yf(j)), y(j), 2e-5));
@@ -69,8 +71,8 @@ TEST_CASE("Anchored RK4 stages equal fresh trigonometry (double, FastTrig vs Std
   for (int i = 0; i < 20000; ++i) {
     const State<double> x = make_state(s.angles(), s.speeds());
     const Vector2<double> tau = s.torques();
-    const State<double> a = fast.rk4_step(x, tau, 1e-3);
-    const State<double> b = ref.rk4_step(x, tau, 1e-3);
+    const State<double> a = exoleg::rk4_step(fast, x, tau, 1e-3);
+    const State<double> b = exoleg::rk4_step(ref, x, tau, 1e-3);
     for (int j = 0; j < 4; ++j) REQUIRE(test::near(a(j), b(j), 1e-6));
   }
 }
@@ -89,6 +91,7 @@ TEMPLATE_TEST_CASE("DynamicsKernel from base parameters equals the kernel of the
   for (int i = 0; i < 1000; ++i) {
     const State<S> x = make_state(s.angles(), s.speeds()).template cast<S>();
     const Vector2<S> tau = s.torques().template cast<S>();
-    REQUIRE(from_model.rk4_step(x, tau, S(1e-3)) == from_base.rk4_step(x, tau, S(1e-3)));
+    REQUIRE(exoleg::rk4_step(from_model, x, tau, S(1e-3)) ==
+            exoleg::rk4_step(from_base, x, tau, S(1e-3)));
   }
 }

@@ -3,12 +3,24 @@
 
   1. Exactly one library header includes SUNDIALS: include/exoleg/sim/cvode.hpp.
   2. Nothing the control layer or the firmware includes reaches it (transitively).
-  3. No library header outside the control layer includes a control header, the umbrella
-     header exoleg/exoleg.hpp aside.
+  3. The layer order of the library's folders (README, "Layout"): a header of folder A
+     includes only headers of A itself and of the folders below A,
+
+         core < model < dynamics < linear < sim < control < paper
+                        dynamics < ident < control
+                        dynamics < export
+
+     (LAYERS: each folder with the folders right below it; "below" is the transitive closure).
+     So dynamics/ includes nothing of sim/, no header outside control/ and paper/ includes a
+     control header, and nothing but the umbrella exoleg/exoleg.hpp includes export/. A header
+     directly in include/exoleg/ (the umbrella) may include any folder; a new folder fails the
+     check until it is placed in LAYERS.
   4. The library includes nothing from src/, firmware/ or bench/: its quoted includes are all
      exoleg/ headers, and its angle-bracket includes are the standard library, Eigen, and
      SUNDIALS (rule 1).
   5. firmware/ and src/ include nothing of each other.
+  6. The tests mirror the library (where the tree has a tests/ folder): every library folder
+     has its tests in tests/<folder>/ (a test_*.cpp), except those of TESTED_ELSEWHERE.
 
 Usage: check_layout.py ROOT      checks the tree at ROOT; exit 0 when every rule holds, 1 with
                                  one line per violation otherwise
@@ -25,7 +37,20 @@ INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 SUNDIALS_PREFIXES = ("cvode/", "cvodes/", "sundials/", "nvector/", "sunlinsol/", "sunmatrix/",
                      "sunnonlinsol/", "arkode/", "ida/", "kinsol/")
 CVODE_HEADER = "exoleg/sim/cvode.hpp"
-UMBRELLAS = {"exoleg/exoleg.hpp"}
+# The layer order (rule 3): each library folder and the folders right below it.
+LAYERS = {
+    "core": (),
+    "model": ("core",),
+    "dynamics": ("model",),
+    "linear": ("dynamics",),
+    "sim": ("linear",),
+    "ident": ("dynamics",),
+    "export": ("dynamics",),
+    "control": ("sim", "ident"),
+    "paper": ("control",),
+}
+# Rule 6's exceptions: library folders whose tests are elsewhere, and where.
+TESTED_ELSEWHERE = {"paper": "end to end by the CLI test 'cli: reproduce' (tests/cli)"}
 SOURCE_EXT = (".hpp", ".h", ".cpp", ".cc")
 
 
@@ -53,7 +78,24 @@ def is_std_header(name):
     return "/" not in name and ("." not in name or name.endswith(".h"))
 
 
-def check(root):
+def below(folder, layers=LAYERS):
+    """The folders that a header of `folder` may include: itself and everything below it."""
+    seen, pending = set(), [folder]
+    while pending:
+        f = pending.pop()
+        if f not in seen:
+            seen.add(f)
+            pending.extend(layers.get(f, ()))
+    return seen
+
+
+def folder_of(header):
+    """exoleg/sim/rk4.hpp -> "sim"; exoleg/exoleg.hpp (the umbrella) -> None."""
+    parts = header.split("/")
+    return parts[1] if len(parts) > 2 else None
+
+
+def check(root, layers=LAYERS):
     problems = []
     lib_root = os.path.join(root, "include")
     lib = {}  # "exoleg/..." -> [(kind, target)]
@@ -108,13 +150,24 @@ def check(root):
         if any(t.startswith(SUNDIALS_PREFIXES) for _, t in includes_of(path)):
             problems.append(f"rule 2: {os.path.relpath(path, root)} includes SUNDIALS")
 
-    # Rule 3: only the control layer (and the umbrella) includes control headers.
+    # Rule 3: the layer order.
     for name, incs in sorted(lib.items()):
-        if name.startswith("exoleg/control/") or name in UMBRELLAS:
+        folder = folder_of(name)
+        if folder is None:
+            continue  # the umbrella
+        if folder not in layers:
+            problems.append(f"rule 3: {name} is in a folder the layer order does not place "
+                            f"({folder}/; add it to LAYERS and to the README's Layout)")
             continue
+        allowed = below(folder, layers)
         for _, target in incs:
-            if target.startswith("exoleg/control/"):
-                problems.append(f"rule 3: {name} (outside the control layer) includes {target}")
+            if not target.startswith("exoleg/"):
+                continue
+            other = folder_of(target)
+            if other is None or other not in allowed:
+                problems.append(f"rule 3: {name} includes {target}, but {other or 'the umbrella'}"
+                                f"{'/' if other else ''} is not below {folder}/ in the layer "
+                                f"order (allowed: {', '.join(sorted(allowed))})")
 
     # Rule 5: firmware/ and src/ include nothing of each other.
     def own_headers(sub):
@@ -130,6 +183,18 @@ def check(root):
                                 os.path.join(root, this, target))):
                     problems.append(f"rule 5: {os.path.relpath(path, root)} includes {target} "
                                     f"from {other}/")
+
+    # Rule 6: tests/<folder>/ for each library folder.
+    if os.path.isdir(os.path.join(root, "tests")):
+        folders = sorted({f for f in map(folder_of, lib) if f is not None})
+        for folder in folders:
+            if folder in TESTED_ELSEWHERE:
+                continue
+            d = os.path.join(root, "tests", folder)
+            if not (os.path.isdir(d) and any(n.startswith("test_") and n.endswith(".cpp")
+                                             for n in os.listdir(d))):
+                problems.append(f"rule 6: include/exoleg/{folder}/ has no tests in tests/{folder}/ "
+                                "(a test_*.cpp), nor an entry in TESTED_ELSEWHERE")
     return problems
 
 
@@ -147,8 +212,13 @@ def self_test():
         "include/exoleg/exoleg.hpp": '#include "exoleg/core/types.hpp"\n'
                                      '#include "exoleg/control/c.hpp"\n',
         "include/exoleg/core/types.hpp": "#include <Eigen/Core>\n#include <cstdint>\n",
+        "include/exoleg/dynamics/d.hpp": '#include "exoleg/core/types.hpp"\n',
+        "include/exoleg/sim/rk4.hpp": '#include "exoleg/dynamics/d.hpp"\n',
         "include/exoleg/sim/cvode.hpp": '#include <cvode/cvode.h>\n#include "exoleg/core/types.hpp"\n',
-        "include/exoleg/control/c.hpp": '#include "exoleg/core/types.hpp"\n',
+        "include/exoleg/export/e.hpp": '#include "exoleg/dynamics/d.hpp"\n',
+        "include/exoleg/control/c.hpp": '#include "exoleg/core/types.hpp"\n'
+                                        '#include "exoleg/sim/rk4.hpp"\n',
+        "include/exoleg/paper/p.hpp": '#include "exoleg/control/c.hpp"\n',
         "firmware/core/loop.hpp": '#include "exoleg/control/c.hpp"\n',
         "src/main.cpp": '#include "cli.hpp"\n#include "exoleg/sim/cvode.hpp"\n',
         "src/cli.hpp": "// #include \"core/loop.hpp\" in a comment is not an include\n",
@@ -159,11 +229,18 @@ def self_test():
         "rule 2": {"include/exoleg/control/c.hpp": '#include "exoleg/sim/cvode.hpp"\n'},
         "rule 2 ": {"firmware/core/loop.hpp": '#include "exoleg/sim/cvode.hpp"\n'},
         "rule 3": {"include/exoleg/core/types.hpp": '#include "exoleg/control/c.hpp"\n'},
+        "rule 3 ": {"include/exoleg/dynamics/d.hpp": '#include "exoleg/sim/rk4.hpp"\n'},
+        "rule 3  ": {"include/exoleg/control/c.hpp": '#include "exoleg/export/e.hpp"\n'},
+        "rule 3   ": {"include/exoleg/sim/rk4.hpp": '#include "exoleg/exoleg.hpp"\n'},
+        "rule 3    ": {"include/exoleg/plants/p.hpp": '#include "exoleg/core/types.hpp"\n'},
         "rule 4": {"include/exoleg/core/types.hpp": '#include "cli.hpp"\n'},
         "rule 4 ": {"include/exoleg/core/types.hpp": "#include <boost/any.hpp>\n"},
         "rule 5": {"src/main.cpp": '#include "core/loop.hpp"\n'},
         "rule 5 ": {"firmware/core/loop.hpp": '#include "../../src/cli.hpp"\n#include "src/cli.hpp"\n'},
     }
+    cases["rule 6"] = {"tests/core/test_types.cpp": "", "tests/dynamics/test_d.cpp": "",
+                       "tests/export/test_e.cpp": "", "tests/sim/test_rk4.cpp": "",
+                       "tests/control/helper.hpp": ""}
     for rule, change in cases.items():
         files = dict(good)
         files.update(change)
@@ -171,6 +248,10 @@ def self_test():
         if not any(p.startswith(rule.strip() + ":") for p in found):
             print(f"self-test: a tree that breaks {rule.strip()} was not reported: {found}")
             return 1
+    mirrored = dict(good)
+    mirrored.update(cases["rule 6"])
+    mirrored["tests/control/test_c.cpp"] = ""
+    assert check(tree(mirrored)) == [], check(tree(mirrored))
     print(f"self-test: {len(cases)} broken trees reported, the layout of a good tree accepted")
     return 0
 
