@@ -10,18 +10,13 @@
 
 namespace exoleg {
 
-template <class Scalar>
-using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
-template <class Scalar>
-using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
-template <class Scalar>
-using Vector4 = Eigen::Matrix<Scalar, 4, 1>;
-template <class Scalar>
-using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
-template <class Scalar>
-using Matrix42 = Eigen::Matrix<Scalar, 4, 2>;
-template <class Scalar>
-using Matrix24 = Eigen::Matrix<Scalar, 2, 4>;
+// The fixed sizes of a 2-DOF leg: 2 joints, 4 states (rows x columns).
+template <class Scalar> using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+template <class Scalar> using Matrix2 = Eigen::Matrix<Scalar, 2, 2>;
+template <class Scalar> using Vector4 = Eigen::Matrix<Scalar, 4, 1>;
+template <class Scalar> using Matrix4 = Eigen::Matrix<Scalar, 4, 4>;
+template <class Scalar> using Matrix42 = Eigen::Matrix<Scalar, 4, 2>;
+template <class Scalar> using Matrix24 = Eigen::Matrix<Scalar, 2, 4>;
 
 /// The state x = [theta1, omega1, theta2, omega2] [rad, rad/s, rad, rad/s] (paper eq. 21).
 template <class Scalar>

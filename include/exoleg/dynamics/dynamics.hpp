@@ -40,29 +40,29 @@ struct JointTrig {
 };
 
 namespace detail {
-/// cos x and sin x [1] of an angle x [rad]: exoleg::sincos for float and double (within 2 ulp,
-/// core/sincos.hpp), std::cos/std::sin for generic scalars (AutoDiff).
-template <class Scalar>
-Scalar cos_of(const Scalar& x) noexcept {
+/// sin x (Sin) or cos x [1] of an angle x [rad]: exoleg::sincos for float and double (within
+/// 2 ulp, core/sincos.hpp), std::sin/std::cos for generic scalars (AutoDiff).
+template <bool Sin, class Scalar>
+Scalar sin_or_cos(const Scalar& x) noexcept {
   if constexpr (std::is_floating_point_v<Scalar>) {
     Scalar s, c;
     sincos(x, s, c);
-    return c;
+    return Sin ? s : c;
+  } else if constexpr (Sin) {
+    using std::sin;
+    return sin(x);
   } else {
     using std::cos;
     return cos(x);
   }
 }
 template <class Scalar>
+Scalar cos_of(const Scalar& x) noexcept {
+  return sin_or_cos<false>(x);
+}
+template <class Scalar>
 Scalar sin_of(const Scalar& x) noexcept {
-  if constexpr (std::is_floating_point_v<Scalar>) {
-    Scalar s, c;
-    sincos(x, s, c);
-    return s;
-  } else {
-    using std::sin;
-    return sin(x);
-  }
+  return sin_or_cos<true>(x);
 }
 }  // namespace detail
 
@@ -148,8 +148,9 @@ Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar
 /// u = M12 / M22, a1 = (r1 - u r2) / (M11 - u M21) (M11 - u M21 = det M / M22 > 0, the Schur
 /// complement), a2 = (r2 - M21 a1) / M22. One division per solve, as Cramer's rule, and four
 /// operations fewer with fused multiply-adds, for code that solves many systems with the same
-/// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant: 16 instructions less per
-/// firmware RK4 step). Agrees with solve_mass_matrix to rounding (tests/dynamics).
+/// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant; its count in the firmware:
+/// docs/firmware.md, "The RK4 step in 346 instructions"). Agrees with solve_mass_matrix to
+/// rounding (tests/dynamics).
 template <class Scalar>
 Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r,
                                   const Scalar& inv_m22) noexcept {

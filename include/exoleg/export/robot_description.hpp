@@ -208,27 +208,15 @@ inline std::string header(const RobotDescriptionOptions& o, const char* format) 
   return s;
 }
 
-}  // namespace detail::robot_description
+/// The links' names and colours (RGBA), thigh, shank, foot.
+inline constexpr const char* kLinkNames[3] = {"thigh", "shank", "foot"};
+inline constexpr const char* kLinkColours[3] = {"0.6 0.6 0.6 1", "0.2 0.45 0.8 1",
+                                                "0.85 0.45 0.15 1"};
 
-/// The leg as URDF: links world (no inertial) -> fixed joint -> thigh -> revolute `knee` ->
-/// shank -> revolute `ankle` -> foot. Each link frame sits at its proximal joint with x along
-/// the link; the inertial origin is the centre of mass (com along x), the inertia diagonal
-/// (ixx the axial moment, iyy = izz the model's transverse one). `<limit>`: the range of motion
-/// [rad], the model's torque limit [N m] as effort, the velocity limit [rad/s];
-/// `<dynamics damping>`: the model's viscous friction [N m s/rad]. URDF has no gravity: set
-/// the loader's to (0, 0, -model.gravity). Visuals are cylinders; no collision geometry.
-inline Result<std::string> try_export_urdf(const LegModel<double>& m,
-                                           const RobotDescriptionOptions& o = {}) {
-  namespace d = detail::robot_description;
-  using d::num;
-  using d::vec3;
-  const Result<d::Links> r = d::links(m, o);
-  if (!r.ok()) return r.error();
-  const d::Links& l = r.value();
-  const char* names[3] = {"thigh", "shank", "foot"};
-  const char* colours[3] = {"0.6 0.6 0.6 1", "0.2 0.45 0.8 1", "0.85 0.45 0.15 1"};
-  std::string s = d::header(o, "URDF");
-  s += "<robot name=\"" + d::safe_name(o.name) + "\">\n";
+/// The body of try_export_urdf, after the header: l from links(m, o).
+inline void write_urdf(const LegModel<double>& m, const RobotDescriptionOptions& o,
+                       const Links& l, std::string& s) {
+  s += "<robot name=\"" + safe_name(o.name) + "\">\n";
   s += "  <link name=\"world\"/>\n";
   s += "  <joint name=\"thigh_fixed\" type=\"fixed\">\n";
   s += "    <parent link=\"world\"/>\n    <child link=\"thigh\"/>\n";
@@ -239,7 +227,7 @@ inline Result<std::string> try_export_urdf(const LegModel<double>& m,
   for (int i = 0; i < 3; ++i) {
     // The thigh reaches back from the knee (-x); the shank and foot forward from their joint.
     const double dir = i == 0 ? -1.0 : 1.0;
-    s += std::string("  <link name=\"") + names[i] + "\">\n";
+    s += std::string("  <link name=\"") + kLinkNames[i] + "\">\n";
     if (l.mass[i] > 0) {
       s += "    <inertial>\n";
       s += "      <origin xyz=\"" + vec3(dir * l.com[i], 0, 0) + "\" rpy=\"0 0 0\"/>\n";
@@ -254,16 +242,16 @@ inline Result<std::string> try_export_urdf(const LegModel<double>& m,
          " 0\"/>\n";
     s += "      <geometry><cylinder radius=\"" + num(l.radius[i]) + "\" length=\"" +
          num(l.length[i]) + "\"/></geometry>\n";
-    s += std::string("      <material name=\"") + names[i] + "\"><color rgba=\"" + colours[i] +
-         "\"/></material>\n";
+    s += std::string("      <material name=\"") + kLinkNames[i] + "\"><color rgba=\"" +
+         kLinkColours[i] + "\"/></material>\n";
     s += "    </visual>\n";
     s += "  </link>\n";
     if (i == 2) break;
     const char* joint = i == 0 ? "knee" : "ankle";
     const int j = i;  // joint index: 0 knee, 1 ankle
     s += std::string("  <joint name=\"") + joint + "\" type=\"revolute\">\n";
-    s += std::string("    <parent link=\"") + names[i] + "\"/>\n    <child link=\"" + names[i + 1] +
-         "\"/>\n";
+    s += std::string("    <parent link=\"") + kLinkNames[i] + "\"/>\n    <child link=\"" +
+         kLinkNames[i + 1] + "\"/>\n";
     // The knee at the thigh frame's origin, turned back to the world's orientation; the ankle
     // at the shank's end.
     const std::string rpy = i == 0 ? "0 " + num(l.thigh_angle) + " 0" : "0 0 0";
@@ -277,28 +265,12 @@ inline Result<std::string> try_export_urdf(const LegModel<double>& m,
     s += "  </joint>\n";
   }
   s += "</robot>\n";
-  return s;
 }
 
-/// The leg as MJCF (MuJoCo): worldbody -> thigh (welded, no joint) -> shank (hinge `knee`) ->
-/// foot (hinge `ankle`), the same frames and inertials as the URDF (`<inertial pos mass
-/// diaginertia>` with inertiafromgeom="false", so the geoms add nothing), hinge `damping` the
-/// viscous friction, `range` the range of motion (limited: a constraint only outside it),
-/// `armature`, `frictionloss` and `stiffness` 0, no contacts, `<option gravity="0 0 -g">` with
-/// no fluid forces, and one `motor` per joint (gear 1, force and control range +- the torque
-/// limit [N m]). The integrator is RK4 (the damping explicit, as in exoleg's ODE).
-inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
-                                           const RobotDescriptionOptions& o = {}) {
-  namespace d = detail::robot_description;
-  using d::num;
-  using d::vec3;
-  const Result<d::Links> r = d::links(m, o);
-  if (!r.ok()) return r.error();
-  const d::Links& l = r.value();
-  const char* names[3] = {"thigh", "shank", "foot"};
-  const char* colours[3] = {"0.6 0.6 0.6 1", "0.2 0.45 0.8 1", "0.85 0.45 0.15 1"};
-  std::string s = d::header(o, "MJCF");
-  s += "<mujoco model=\"" + d::safe_name(o.name) + "\">\n";
+/// The body of try_export_mjcf, after the header: l from links(m, o).
+inline void write_mjcf(const LegModel<double>& m, const RobotDescriptionOptions& o,
+                       const Links& l, std::string& s) {
+  s += "<mujoco model=\"" + safe_name(o.name) + "\">\n";
   s += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"false\"/>\n";
   s += "  <option gravity=\"" + vec3(0, 0, -m.gravity) +
        "\" timestep=\"0.001\" integrator=\"RK4\" density=\"0\" viscosity=\"0\" "
@@ -317,7 +289,7 @@ inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
   std::string indent = "    ";
   for (int i = 0; i < 3; ++i) {
     const double dir = i == 0 ? -1.0 : 1.0;
-    s += indent + "<body name=\"" + names[i] + "\" pos=\"" +
+    s += indent + "<body name=\"" + kLinkNames[i] + "\" pos=\"" +
          vec3(i == 2 ? l.length[1] : 0.0, 0, 0) + "\"";
     if (i == 0) s += " quat=\"" + thigh_quat + "\"";
     if (i == 1) s += " quat=\"" + back_quat + "\"";
@@ -334,9 +306,9 @@ inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
       s += in + "<inertial pos=\"" + vec3(dir * l.com[i], 0, 0) + "\" mass=\"" + num(l.mass[i]) +
            "\" diaginertia=\"" + vec3(l.axial_inertia[i], l.inertia[i], l.inertia[i]) + "\"/>\n";
     }
-    s += in + "<geom name=\"" + names[i] + "\" type=\"capsule\" fromto=\"0 0 0 " +
+    s += in + "<geom name=\"" + kLinkNames[i] + "\" type=\"capsule\" fromto=\"0 0 0 " +
          vec3(dir * l.length[i], 0, 0) + "\" size=\"" + num(l.radius[i]) + "\" rgba=\"" +
-         colours[i] + "\"/>\n";
+         kLinkColours[i] + "\"/>\n";
     indent += "  ";
   }
   for (int i = 2; i >= 0; --i) {
@@ -354,7 +326,46 @@ inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
   }
   s += "  </actuator>\n";
   s += "</mujoco>\n";
+}
+
+/// One description: the model and options checked (links), the header, then the body that
+/// `write` (write_urdf, write_mjcf) appends; the first rejected input's Error otherwise.
+template <class Write>
+Result<std::string> document(const LegModel<double>& m, const RobotDescriptionOptions& o,
+                             const char* format, Write&& write) {
+  const Result<Links> r = links(m, o);
+  if (!r.ok()) return r.error();
+  std::string s = header(o, format);
+  write(m, o, r.value(), s);
   return s;
+}
+
+}  // namespace detail::robot_description
+
+/// The leg as URDF: links world (no inertial) -> fixed joint -> thigh -> revolute `knee` ->
+/// shank -> revolute `ankle` -> foot. Each link frame sits at its proximal joint with x along
+/// the link; the inertial origin is the centre of mass (com along x), the inertia diagonal
+/// (ixx the axial moment, iyy = izz the model's transverse one). `<limit>`: the range of motion
+/// [rad], the model's torque limit [N m] as effort, the velocity limit [rad/s];
+/// `<dynamics damping>`: the model's viscous friction [N m s/rad]. URDF has no gravity: set
+/// the loader's to (0, 0, -model.gravity). Visuals are cylinders; no collision geometry.
+inline Result<std::string> try_export_urdf(const LegModel<double>& m,
+                                           const RobotDescriptionOptions& o = {}) {
+  namespace d = detail::robot_description;
+  return d::document(m, o, "URDF", d::write_urdf);
+}
+
+/// The leg as MJCF (MuJoCo): worldbody -> thigh (welded, no joint) -> shank (hinge `knee`) ->
+/// foot (hinge `ankle`), the same frames and inertials as the URDF (`<inertial pos mass
+/// diaginertia>` with inertiafromgeom="false", so the geoms add nothing), hinge `damping` the
+/// viscous friction, `range` the range of motion (limited: a constraint only outside it),
+/// `armature`, `frictionloss` and `stiffness` 0, no contacts, `<option gravity="0 0 -g">` with
+/// no fluid forces, and one `motor` per joint (gear 1, force and control range +- the torque
+/// limit [N m]). The integrator is RK4 (the damping explicit, as in exoleg's ODE).
+inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
+                                           const RobotDescriptionOptions& o = {}) {
+  namespace d = detail::robot_description;
+  return d::document(m, o, "MJCF", d::write_mjcf);
 }
 
 #if EXOLEG_HAS_EXCEPTIONS

@@ -106,6 +106,21 @@ Scalar cone_inertia(const Scalar& m, const Scalar& rho, const Scalar& h, const S
   return m * (radial + axial);
 }
 
+namespace detail {
+/// The rest of a moving link once its length, segment mass and radii are set (Table 1): its
+/// mass, the segment's plus the hardware's [kg]; the centre of mass at mid-length [m] (as the
+/// paper takes it); the transverse inertia of the cone with the link mass (eq. 5, a = r/R),
+/// for a body density rho [kg/m^3].
+template <class Scalar>
+void add_hardware_and_inertia(LinkSegment<Scalar>& link, const Scalar& hardware_mass,
+                              const Scalar& rho) noexcept {
+  link.mass = link.segment_mass + hardware_mass;
+  link.com = link.length / Scalar(2);
+  link.inertia =
+      cone_inertia(link.mass, rho, link.length, link.radius_distal / link.radius_proximal);
+}
+}  // namespace detail
+
 /// Checks a subject against the allowed human range; a default (falsy) Error when valid.
 template <class Scalar>
 Error validate(const Subject<Scalar>& s) noexcept {
@@ -141,9 +156,7 @@ Anthropometry<Scalar> anthropometry_unchecked(const Subject<Scalar>& s,
   sh.segment_mass = Scalar(0.0465) * MT;
   sh.radius_distal = cone_distal_radius(sh.segment_mass, rho, sh.length, Scalar(1.54));
   sh.radius_proximal = Scalar(1.54) * sh.radius_distal;
-  sh.mass = sh.segment_mass + hw.shank_mass;
-  sh.com = sh.length / Scalar(2);
-  sh.inertia = cone_inertia(sh.mass, rho, sh.length, sh.radius_distal / sh.radius_proximal);
+  detail::add_hardware_and_inertia(sh, hw.shank_mass, rho);
 
   // Foot (Table 1): L2 = 0.152 H, 0.0145 MT, R2 = 0.5 * 0.039 H, r2 = 0.77 R2.
   auto& ft = a.foot;
@@ -151,9 +164,7 @@ Anthropometry<Scalar> anthropometry_unchecked(const Subject<Scalar>& s,
   ft.segment_mass = Scalar(0.0145) * MT;
   ft.radius_proximal = Scalar(0.5) * Scalar(0.039) * H;
   ft.radius_distal = Scalar(0.77) * ft.radius_proximal;
-  ft.mass = ft.segment_mass + hw.foot_mass;
-  ft.com = ft.length / Scalar(2);
-  ft.inertia = cone_inertia(ft.mass, rho, ft.length, ft.radius_distal / ft.radius_proximal);
+  detail::add_hardware_and_inertia(ft, hw.foot_mass, rho);
 
   // Thigh (Table 1): Lt = 0.245 H, 0.1 MT, Rt = 1.53 rt.
   auto& th = a.thigh;
