@@ -12,27 +12,14 @@ Usage: check_animate.py EXOLEG WORKDIR
 """
 import os
 import shutil
-import subprocess
 import sys
 
 from PIL import Image, ImageChops
 
-passed = 0
-failed = 0
+from cli_checks import Checks, run
+
 SUBJECT = ["--height", "1.90", "--mass", "90"]
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"check_animate: FAIL: {what}")
-
-
-def run(exe, *args):
-    return subprocess.run([exe, *args], capture_output=True, text=True)
+check = Checks("check_animate")
 
 
 def gif_frames(path):
@@ -91,13 +78,10 @@ def check_rejected(exe, work):
         cases.append(["--input", good, "--output", os.path.join(work, "leg.mp4")])
     for args in cases:
         r = run(exe, "animate", *SUBJECT, *args)
-        lines = r.stderr.splitlines()
-        check(r.returncode == 2 and r.stdout == "" and len(lines) == 1 and
-              lines[0].startswith("exoleg: "),
-              f"animate {' '.join(args)}: exit {r.returncode}, stderr {r.stderr!r}")
+        check.rejected(r, f"animate {' '.join(args)}")
     for f in ("bad.gif", "leg.png", "leg.mp4", "no-such-dir"):
         check(not os.path.exists(os.path.join(work, f)), f"a rejected animate left {f}")
-    check(not [f for f in os.listdir(work) if ".tmp" in f], "temporary files left behind")
+    check.no_temporary_files(work)
 
 
 def main(argv):
@@ -111,8 +95,7 @@ def main(argv):
     with open(os.path.join(work, "control.csv")) as f:
         check("ref_theta1" in f.readline(), "the control CSV has no reference (no ghost tested)")
     check_rejected(exe, work)
-    print(f"check_animate: {passed} passed, {failed} failed")
-    return 1 if failed else 0
+    return check.summary()
 
 
 if __name__ == "__main__":

@@ -18,25 +18,12 @@ Usage: check_export.py EXOLEG WORKDIR
 import json
 import math
 import os
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-passed = 0
-failed = 0
+from cli_checks import Checks, run
 
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"check_export: FAIL: {what}")
-
-
-def run(exe, *args):
-    return subprocess.run([exe, *args], capture_output=True, text=True)
+check = Checks("check_export")
 
 
 def close(a, b, tol=1e-13):
@@ -168,14 +155,11 @@ def check_rejected(exe, work):
     ]
     for args, absent in cases:
         r = run(exe, "export", *args)
-        lines = r.stderr.splitlines()
-        check(r.returncode == 2 and r.stdout == "" and len(lines) == 1 and
-              lines[0].startswith("exoleg: "),
-              f"export {' '.join(args)}: exit {r.returncode}, stderr {r.stderr!r}")
+        check.rejected(r, f"export {' '.join(args)}")
         if absent:
             check(not os.path.exists(absent), f"export {' '.join(args)} created {absent}")
     check(open(kept).read() == "old", "a rejected export changed an existing --output file")
-    check(not [f for f in os.listdir(work) if ".tmp" in f], "temporary files left behind")
+    check.no_temporary_files(work)
 
 
 def main(argv):
@@ -190,8 +174,7 @@ def main(argv):
     for name, subject in subjects:
         check_subject(exe, work, name, subject)
     check_rejected(exe, work)
-    print(f"check_export: {passed} passed, {failed} failed")
-    return 1 if failed else 0
+    return check.summary()
 
 
 if __name__ == "__main__":

@@ -81,6 +81,24 @@ std::string message_of(const std::function<void()>& f) {
   return "no error";
 }
 
+/// A defective text and the words its rejection names it by.
+struct Defect {
+  std::string text, says;
+};
+
+/// Each defect's text is rejected by parse(text) with one line that starts with `prefix` and
+/// names the defect.
+template <class Parse>
+void check_defects(const std::vector<Defect>& defects, const std::string& prefix, Parse&& parse) {
+  for (const Defect& d : defects) {
+    INFO(d.text);
+    const std::string m = message_of([&] { parse(d.text); });
+    CHECK(m.rfind(prefix, 0) == 0);
+    CHECK(m.find(d.says) != std::string::npos);
+    CHECK(m.find('\n') == std::string::npos);
+  }
+}
+
 /// A unix-domain socket bound at `path` (a non-regular file anyone can make).
 int bind_socket(const std::string& path) {
   const int s = ::socket(AF_UNIX, SOCK_STREAM, 0);
@@ -187,9 +205,7 @@ TEST_CASE("parse_recording: the mirror's CSV from text, each defect named with i
   const Recording r = parse_recording("t,theta1,theta2\n0,-1,0.1\n\n1,-1.5,0.2\r\n", "m.csv");
   REQUIRE(r.t.size() == 2);
   CHECK(r.at(0.5)(0) == Approx(-1.25));
-  const struct {
-    std::string text, says;
-  } bad[] = {
+  const std::vector<Defect> bad = {
       {"", "'m.csv' is empty"},
       {"a,b\n0,1\n", "needs a header"},
       {"t,theta1,theta2\n0,1,2\n", "fewer than 2 rows"},
@@ -197,12 +213,8 @@ TEST_CASE("parse_recording: the mirror's CSV from text, each defect named with i
       {"t,theta1,theta2\n0,1,2\n1,nan,2\n", "line 3: 'nan' is not a finite number"},
       {"t,theta1,theta2\n0,1,2\n1,2\n", "line 3: too few columns"},
   };
-  for (const auto& b : bad) {
-    INFO(b.text);
-    const std::string m = message_of([&] { (void)parse_recording(b.text, "m.csv"); });
-    CHECK(m.rfind("usage: --reference mirror: ", 0) == 0);
-    CHECK(m.find(b.says) != std::string::npos);
-  }
+  check_defects(bad, "usage: --reference mirror: ",
+                [](const std::string& text) { (void)parse_recording(text, "m.csv"); });
 }
 
 TEST_CASE("split_csv_line: every reader's fields, split at commas, trimmed of blanks",
@@ -227,9 +239,7 @@ TEST_CASE("parse_animation_run: the animated run from text, each defect named wi
   CHECK(r.columns == std::vector<std::string>{"t", "theta1", "theta2", "ref_theta1", "ref_theta2"});
   REQUIRE(r.rows() == 2);
   CHECK(r.values == std::vector<double>{0, -1, 0.5, -1.1, 0.4, 0.1, -1.2, 0.6, -1.15, 0.45});
-  const struct {
-    std::string text, says;
-  } bad[] = {
+  const std::vector<Defect> bad = {
       {"", "'r.csv' is empty"},
       {"t,theta1,omega1\n0,1,2\n", "has no column theta2"},
       {"t,theta1,theta2\n\n", "has a header but no data rows"},
@@ -239,13 +249,8 @@ TEST_CASE("parse_animation_run: the animated run from text, each defect named wi
       {"t,theta1,theta2\n0,1,2,3\n", "line 2: 4 fields, the header has 3"},
       {"t,theta1,theta2\n0,x,2\n", "line 2 (theta1): 'x' is not a number"},
   };
-  for (const auto& b : bad) {
-    INFO(b.text);
-    const std::string m = message_of([&] { (void)parse_animation_run(b.text, "r.csv"); });
-    CHECK(m.rfind("usage: --input: ", 0) == 0);
-    CHECK(m.find(b.says) != std::string::npos);
-    CHECK(m.find('\n') == std::string::npos);
-  }
+  check_defects(bad, "usage: --input: ",
+                [](const std::string& text) { (void)parse_animation_run(text, "r.csv"); });
 }
 
 TEST_CASE(

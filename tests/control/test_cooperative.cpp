@@ -77,6 +77,22 @@ CooperativeMeasures<S> run(const Controller& c, const Legs<S>& l, const PatientO
   return m;
 }
 
+/// The seated knee rise of the effort tests: the legs, the minimum-jerk motion from 90 to 60 deg
+/// of knee flexion (0.5 s to 3 s) as the reference, and a patient of the given effort.
+template <class S>
+struct KneeRise {
+  Legs<S> l = legs<S>();
+  MinimumJerk<S> mj{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
+  PatientOptions<S> po;
+  explicit KneeRise(S effort) { po.effort = effort; }
+  /// run() of controller c on the rise for 5 s (the ticks it saturated into *saturated).
+  template <class Controller>
+  CooperativeMeasures<S> measure(const Controller& c, long* saturated = nullptr) const {
+    auto ref = [this](const S& t, const State<S>&) { return mj.sample(t); };
+    return run<S>(c, l, po, ref, 5.0, 0, nullptr, saturated);
+  }
+};
+
 template <class S>
 double deg(const Vector2<S>& v, int i) {
   return static_cast<double>(rad_to_deg(v(i)));
@@ -185,16 +201,12 @@ TEMPLATE_TEST_CASE(
     "0.5 deg RMS at 1 kHz; gravity compensation alone is worse",
     "[cooperative]", float, double) {
   using S = TestType;
-  const Legs<S> l = legs<S>();
-  MinimumJerk<S> mj{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
-  auto ref = [&](const S& t, const State<S>&) { return mj.sample(t); };
-  PatientOptions<S> po;
-  po.effort = S(1);
-  const CooperativeMeasures<S> tr = run<S>(Transparent<S>(l.with_exo, l.patient), l, po, ref, 5.0);
+  const KneeRise<S> rise(S(1));
+  const Legs<S>& l = rise.l;
+  const CooperativeMeasures<S> tr = rise.measure(Transparent<S>(l.with_exo, l.patient));
   TransparentOptions<S> g;
   g.compensation = Compensation::gravity_only;
-  const CooperativeMeasures<S> gr =
-      run<S>(Transparent<S>(l.with_exo, l.patient, g), l, po, ref, 5.0);
+  const CooperativeMeasures<S> gr = rise.measure(Transparent<S>(l.with_exo, l.patient, g));
   INFO("transparent knee " << deg(tr.rms_error(), 0) << " deg, gravity-only knee "
                            << deg(gr.rms_error(), 0) << " deg");
   CHECK(deg(tr.rms_error(), 0) < 0.5);
@@ -203,8 +215,8 @@ TEMPLATE_TEST_CASE(
   // The knee only rises (gravity torques do positive work all along), so the patient's share
   // of the positive work is their share of the potential energy gained, up to the friction
   // the exoskeleton overcomes (0.3 N m s/rad at < 0.4 rad/s: about 1 % of the work).
-  const Vector2<S> a = mj.from;
-  const Vector2<S> b = mj.to;
+  const Vector2<S> a = rise.mj.from;
+  const Vector2<S> b = rise.mj.to;
   const S dv_patient =
       potential_energy(coefficients(l.patient), b) - potential_energy(coefficients(l.patient), a);
   const S dv_all = potential_energy(l.with_exo, b) - potential_energy(l.with_exo, a);
@@ -216,17 +228,12 @@ TEMPLATE_TEST_CASE(
     "limits",
     "[cooperative]", float, double) {
   using S = TestType;
-  const Legs<S> l = legs<S>();
-  MinimumJerk<S> mj{seated<S>(90, 0), seated<S>(60, 0), S(0.5), S(3)};
-  auto ref = [&](const S& t, const State<S>&) { return mj.sample(t); };
-  PatientOptions<S> po;
-  po.effort = S(0.5);
+  const KneeRise<S> rise(S(0.5));
   long sat_t = 0;
   long sat_i = 0;
-  const CooperativeMeasures<S> tr =
-      run<S>(Transparent<S>(l.with_exo, l.patient), l, po, ref, 5.0, 0, nullptr, &sat_t);
-  const CooperativeMeasures<S> im =
-      run<S>(Impedance<S>(l.with_exo, l.patient), l, po, ref, 5.0, 0, nullptr, &sat_i);
+  const Legs<S>& l = rise.l;
+  const CooperativeMeasures<S> tr = rise.measure(Transparent<S>(l.with_exo, l.patient), &sat_t);
+  const CooperativeMeasures<S> im = rise.measure(Impedance<S>(l.with_exo, l.patient), &sat_i);
   INFO("transparent knee " << deg(tr.rms_error(), 0) << " deg, impedance knee "
                            << deg(im.rms_error(), 0) << " deg");
   CHECK(deg(im.rms_error(), 0) < 0.5 * deg(tr.rms_error(), 0));

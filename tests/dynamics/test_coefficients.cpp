@@ -16,9 +16,7 @@ using exoleg::test::near;
 TEMPLATE_TEST_CASE("Coefficients of a model give the textbook M, G and B", "[dynamics][coef]",
                    float, double) {
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int i = 0; i < 500; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(500, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const DynamicsCoefficients<S> k = coefficients(m);
     const Vector2<S> q = rnd.angles();
     const Vector2<S> qd = rnd.speeds();
@@ -55,7 +53,7 @@ TEMPLATE_TEST_CASE("Coefficients of a model give the textbook M, G and B", "[dyn
     const Vector2<S> direct = forward_dynamics(k, q, qd, tau);
     CHECK(near(via_identity(0), direct(0), S(10) * t));
     CHECK(near(via_identity(1), direct(1), S(10) * t));
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("LegModel -> coefficients -> base parameters -> coefficients is exact",

@@ -29,23 +29,19 @@ TEMPLATE_TEST_CASE("The paper's printed coefficients for test 1 (after eq. 25)",
 
 TEMPLATE_TEST_CASE("M(q) is symmetric positive definite", "[dynamics]", float, double) {
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int i = 0; i < 500; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(500, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Matrix2<S> M = mass_matrix(m, rnd.angles());
     CHECK(M(0, 1) == M(1, 0));
     CHECK(M(0, 0) > S(0));
     CHECK(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) > S(0));
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Mdot - 2C is skew-symmetric (Mdot by finite differences)", "[dynamics]", float,
                    double) {
   using S = TestType;
-  test::Sampler<S> rnd;
   const S eps = test::fd_step<S>();
-  for (int i = 0; i < 300; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> q = rnd.angles();
     const Vector2<S> qd = rnd.speeds();
     const Matrix2<S> Mdot =
@@ -61,7 +57,7 @@ TEMPLATE_TEST_CASE("Mdot - 2C is skew-symmetric (Mdot by finite differences)", "
     const Vector2<S> Cqd = coriolis_matrix(m, q, qd) * qd;
     CHECK(near(c(0), Cqd(0), test::tol<S>()));
     CHECK(near(c(1), Cqd(1), test::tol<S>()));
-  }
+  });
 }
 
 TEST_CASE("c(q, qd) equals the Christoffel-symbol sum of M (Lagrange's equations)", "[dynamics]") {
@@ -125,10 +121,8 @@ TEST_CASE("The paper's V(1,1) is not the Lagrangian Coriolis term (docs/model.md
 
 TEMPLATE_TEST_CASE("G(q) is the gradient of the potential energy", "[dynamics]", float, double) {
   using S = TestType;
-  test::Sampler<S> rnd;
   const S e = test::fd_step<S>();
-  for (int i = 0; i < 300; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> q = rnd.angles();
     const Vector2<S> G = gravity(m, q);
     for (int k = 0; k < 2; ++k) {
@@ -139,15 +133,13 @@ TEMPLATE_TEST_CASE("G(q) is the gradient of the potential energy", "[dynamics]",
           (S(2) * e);
       CHECK(near(G(k), fd, test::fd_tol<S>()));
     }
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Inverse dynamics of forward dynamics returns the torque", "[dynamics]", float,
                    double) {
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int i = 0; i < 1000; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(1000, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> q = rnd.angles();
     const Vector2<S> qd = rnd.speeds();
     const Vector2<S> tau = rnd.torques();
@@ -161,7 +153,7 @@ TEMPLATE_TEST_CASE("Inverse dynamics of forward dynamics returns the torque", "[
     const Vector2<S> rhs = tau - coriolis(m, q, qd) - gravity(m, q) - friction(m, qd);
     const Vector2<S> lu = mass_matrix(m, q).partialPivLu().solve(rhs);
     CHECK((lu - qdd).norm() <= S(10) * test::tol<S>() * (qdd.norm() + S(1)));
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("The pivot-M22 solve is backward stable and agrees with Cramer's rule",
@@ -169,10 +161,8 @@ TEMPLATE_TEST_CASE("The pivot-M22 solve is backward stable and agrees with Crame
   // solve_mass_matrix(M, r, 1 / M22) (the RK4 kernel's) against Eigen's LDL^T solve in long
   // double (another algorithm, 11 more bits), on random legs, angles and right-hand sides.
   using S = TestType;
-  test::Sampler<S> rnd;
   const S eps = std::numeric_limits<S>::epsilon();
-  for (int i = 0; i < 2000; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(2000, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const DynamicsCoefficients<S> k = coefficients(m);
     const Matrix2<S> M = mass_matrix(k, rnd.angles());
     const Vector2<S> r(rnd.uniform(-50, 50), rnd.uniform(-50, 50));
@@ -192,7 +182,7 @@ TEMPLATE_TEST_CASE("The pivot-M22 solve is backward stable and agrees with Crame
     CHECK(err <= L(16) * L(eps) * cond * ref.norm());
     const Vector2<S> cramer = solve_mass_matrix(M, r);
     CHECK((cramer - a).norm() <= S(32) * eps * S(cond) * a.norm());
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Power balance dE/dt = qd.tau - qd.B.qd", "[dynamics][energy]", float, double) {

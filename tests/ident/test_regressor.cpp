@@ -17,11 +17,9 @@ using exoleg::test::near;
 TEMPLATE_TEST_CASE("Y(q, qd, qdd) theta equals the inverse dynamics", "[ident][regressor]", float,
                    double) {
   using S = TestType;
-  test::Sampler<S> rnd;
   // Machine precision: a few rounding errors of the largest term.
   const S tol = std::is_same_v<S, float> ? S(2e-6) : S(5e-15);
-  for (int n = 0; n < 1000; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(1000, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const DynamicsCoefficients<S> k = coefficients(m);
     const Vector2<S> q = rnd.angles(), qd = rnd.speeds(), qdd = rnd.speeds() * S(10);
     const Vector2<S> tau = inverse_dynamics(k, q, qd, qdd);
@@ -36,7 +34,7 @@ TEMPLATE_TEST_CASE("Y(q, qd, qdd) theta equals the inverse dynamics", "[ident][r
     CHECK(Yc.template leftCols<7>() == Y);
     CHECK(Yc(1, 7) == S(0));
     CHECK(Yc(0, 8) == S(0));
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("The regressor's columns are d tau / d theta (AutoDiff, finite differences)",

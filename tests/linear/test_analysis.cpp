@@ -64,9 +64,7 @@ TEMPLATE_TEST_CASE("Eigenvalues of the exact model solve det(M s^2 + Bf s + K) =
   // eigenvalues are the roots of the quartic det(M s^2 + Bf s + K), evaluated here directly.
   using S = TestType;
   using C = std::complex<S>;
-  test::Sampler<S> rnd;
-  for (int n = 0; n < 200; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(200, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> q = rnd.angles();
     const StateSpace<S, 2> ss =
         linearize(m, make_state(q, Vector2<S>::Zero().eval()), gravity(m, q));
@@ -86,7 +84,7 @@ TEMPLATE_TEST_CASE("Eigenvalues of the exact model solve det(M s^2 + Bf s + K) =
                       K.norm() * (Bf.norm() * std::abs(s) + K.norm()) + S(1e-12);
       CHECK(std::abs(det) <= (std::is_same_v<S, float> ? S(1e-3) : S(1e-9)) * scale);
     }
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Controllability and observability matrices are [B AB ..] and [C; CA; ..]",

@@ -13,9 +13,7 @@ using namespace exoleg;
 TEMPLATE_TEST_CASE("Every equilibrium branch solves G(q) = tau; stability as the stiffness says",
                    "[equilibria]", float, double) {
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int n = 0; n < 300; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const DynamicsCoefficients<S> k = coefficients(m);
     // A torque strictly inside the existence limits.
     const S tau2 = rnd.uniform(-0.95, 0.95) * k.g2;
@@ -53,7 +51,7 @@ TEMPLATE_TEST_CASE("Every equilibrium branch solves G(q) = tau; stability as the
       REQUIRE(s.ok());
       CHECK((s.value() - eq.branch[0].angles).norm() == S(0));
     }
-  }
+  });
 }
 
 TEST_CASE("Zero torque: the four classical equilibria of the double pendulum", "[equilibria]") {

@@ -37,9 +37,7 @@ TEMPLATE_TEST_CASE("Analytic Jacobians equal Eigen AutoDiff of the model", "[lin
                    float, double) {
   using S = TestType;
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<S, 6, 1>>;
-  test::Sampler<S> rnd;
-  for (int n = 0; n < 500; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(500, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const State<S> x = random_state(rnd);
     const Vector2<S> u = rnd.torques();
     // The whole model on the AutoDiff scalar: derivatives w.r.t. [x, u] by forward mode.
@@ -62,16 +60,14 @@ TEMPLATE_TEST_CASE("Analytic Jacobians equal Eigen AutoDiff of the model", "[lin
       // The value part is the plain model.
       CHECK(near(f(i).value(), state_derivative(m, x, u)(i), S(10) * test::tol<S>()));
     }
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Analytic Jacobians equal central finite differences", "[linearize]", float,
                    double) {
   using S = TestType;
-  test::Sampler<S> rnd;
   const S h = test::fd_step<S>();
-  for (int n = 0; n < 500; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(500, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const State<S> x = random_state(rnd);
     const Vector2<S> u = rnd.torques();
     const StateJacobians<S> J = state_jacobians(m, x, u);
@@ -95,7 +91,7 @@ TEMPLATE_TEST_CASE("Analytic Jacobians equal central finite differences", "[line
         CHECK(std::abs(J.B(i, j) - fd(i)) <= test::fd_tol<S>() * row_scale(J.B, i));
       }
     }
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Exact linearization at an equilibrium is [0 I; -M^-1 K, -M^-1 Bf]",
@@ -103,9 +99,7 @@ TEMPLATE_TEST_CASE("Exact linearization at an equilibrium is [0 I; -M^-1 K, -M^-
   // At rest (qd = 0, qdd = 0) the Coriolis terms and dM/dq qdd vanish, so A's lower rows are
   // -M^-1 dG/dq and -M^-1 diag(b): built here from mass_matrix and gravity_jacobian alone.
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int n = 0; n < 200; ++n) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(200, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> q = rnd.angles();
     const Vector2<S> tau = gravity(m, q);  // the torque that holds q: an equilibrium
     const StateSpace<S, 2> ss = linearize(m, make_state(q, Vector2<S>::Zero().eval()), tau);
@@ -124,7 +118,7 @@ TEMPLATE_TEST_CASE("Exact linearization at an equilibrium is [0 I; -M^-1 K, -M^-
     CHECK(ss.xdot0.norm() <= S(100) * test::tol<S>() * (tau.norm() + S(1)));
     CHECK(ss.C == output_matrix<S, 2>());
     CHECK(ss.D.isZero());
-  }
+  });
 }
 
 TEST_CASE("Output matrices: the paper's C (angles) and the full state", "[linearize]") {

@@ -35,17 +35,22 @@ struct Watch {
   double max_speed = 0;         // [rad/s]
 };
 
-template <class Controller>
-void one_hour(const char* name, const Controller& c, SafetyLimits<double> safety) {
-  INFO(name);
-  const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
-  // The default session of `exoleg control --reference sine` (commands/control_reference.cpp):
-  // knee flexion 75 +- 15 deg, ankle 0 +- 10 deg, 4 s cycles.
+/// The default session of `exoleg control --reference sine` (commands/control_reference.cpp):
+/// knee flexion 75 +- 15 deg, ankle 0 +- 10 deg, 4 s cycles.
+Sinusoid<double> default_sine() {
   Sinusoid<double> sine;
   sine.center = from_clinical(ClinicalAngles<double>{deg_to_rad(75.0), 0.0});
   sine.amplitude = Eigen::Vector2d(-deg_to_rad(15.0), deg_to_rad(10.0));
   sine.frequency = Eigen::Vector2d::Constant(0.25);
   sine.phase = Eigen::Vector2d::Constant(kHalfPi);
+  return sine;
+}
+
+template <class Controller>
+void one_hour(const char* name, const Controller& c, SafetyLimits<double> safety) {
+  INFO(name);
+  const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
+  const Sinusoid<double> sine = default_sine();
   const ReferenceLimits<double> limits;
   safety.torque_limit = leg.torque_limit;
   ControlSession<double, Controller> session(c, limits, safety);
@@ -93,11 +98,7 @@ void one_hour_with_patient(const char* name, const Controller& c, const LegModel
                            double effort, double growth) {
   INFO(name << ", effort " << effort);
   const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
-  Sinusoid<double> sine;
-  sine.center = from_clinical(ClinicalAngles<double>{deg_to_rad(75.0), 0.0});
-  sine.amplitude = Eigen::Vector2d(-deg_to_rad(15.0), deg_to_rad(10.0));
-  sine.frequency = Eigen::Vector2d::Constant(0.25);
-  sine.phase = Eigen::Vector2d::Constant(kHalfPi);
+  const Sinusoid<double> sine = default_sine();
   const ReferenceLimits<double> limits;
   SafetyLimits<double> safety;
   safety.torque_limit = leg.torque_limit;

@@ -60,10 +60,20 @@ TEMPLATE_TEST_CASE("Controllers, references, supervisor and session do not alloc
   CHECK(std::isfinite(static_cast<double>(sink)));
 }
 
-TEST_CASE("The allocation counter of this program sees an allocation", "[noalloc]") {
+TEST_CASE("The allocation counter sees the array, nothrow and over-aligned forms of new",
+          "[noalloc]") {
+  // The plain form: test_noalloc_dynamics.cpp. Eigen's fixed-size types with 32-byte
+  // alignment (AVX) would come through the over-aligned one.
+  struct alignas(64) Wide {
+    double d[8];
+  };
   const long before = g_allocations.load();
-  auto* p = new int(3);
+  auto* a = new int[4];
+  auto* b = new (std::nothrow) int(3);
+  auto* c = new Wide;
   const long after = g_allocations.load();
-  delete p;
-  CHECK(after == before + 1);
+  delete[] a;
+  delete b;
+  delete c;
+  CHECK(after == before + 3);
 }

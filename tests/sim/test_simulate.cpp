@@ -12,11 +12,19 @@ using namespace exoleg;
 
 namespace {
 
+/// The paper's release from the horizontal (the default problem) up to t_end [s], a sample
+/// every dt_out [s].
+template <class S>
+SimulationProblem<S> release(S t_end, S dt_out) {
+  SimulationProblem<S> p;
+  p.t_end = t_end;
+  p.dt_out = dt_out;
+  return p;
+}
+
 template <class S>
 State<S> rk4_final_state(const LegModel<S>& m, S t_end, S step) {
-  SimulationProblem<S> p;  // the paper's release from the horizontal
-  p.t_end = t_end;
-  p.dt_out = t_end;
+  const SimulationProblem<S> p = release(t_end, t_end);
   const Simulation<S> sim = simulate(m, p, Rk4Options<S>{step});
   REQUIRE(sim.ok());
   return sim.trajectory.state.back();
@@ -43,9 +51,7 @@ TEMPLATE_TEST_CASE("RK4 is 4th order: halving the step divides the error by abou
 
 TEST_CASE("Output times: dt_out grid ends at t_end, explicit times are hit exactly", "[simulate]") {
   const LegModeld m = test::paper_model<double>();
-  SimulationProblem<double> p;
-  p.t_end = 1.0;
-  p.dt_out = 0.3;
+  SimulationProblem<double> p = release(1.0, 0.3);
   const Simulation<double> a = simulate(m, p, Rk4Options<double>{1e-3});
   REQUIRE(a.ok());
   REQUIRE(a.trajectory.size() == 5);  // 0, 0.3, 0.6, 0.9, 1.0
@@ -125,9 +131,7 @@ TEST_CASE("RK4 reports a diverging motion whose energy overflows, never an infin
 
 TEST_CASE("RK4 reports a non-finite state instead of returning NaN", "[simulate][rk4]") {
   const LegModeld m = test::paper_model<double>();
-  SimulationProblem<double> p;
-  p.t_end = 1.0;
-  p.dt_out = 0.1;
+  SimulationProblem<double> p = release(1.0, 0.1);
   p.torque.law = [](double t, const State<double>&) {
     return Vector2<double>(t > 0.45 ? std::nan("") : 0.0, 0.0);
   };
@@ -145,13 +149,11 @@ TEST_CASE("RK4 reports a non-finite state instead of returning NaN", "[simulate]
 TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of V - tau.q",
                    "[equilibrium]", float, double) {
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int i = 0; i < 300; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const Vector2<S> bound(coefficients(m).g1, coefficients(m).g2);
     const Vector2<S> tau(rnd.uniform(-0.95, 0.95) * bound(0) + rnd.uniform(-0.9, 0.9) * bound(1),
                          rnd.uniform(-0.9, 0.9) * bound(1));
-    if (std::abs(tau(0) - tau(1)) > S(0.95) * bound(0)) continue;
+    if (std::abs(tau(0) - tau(1)) > S(0.95) * bound(0)) return;  // the next model
     const Result<Vector2<S>> r = try_stable_equilibrium(m, tau);
     REQUIRE(r.ok());
     const Vector2<S> q = r.value();
@@ -168,7 +170,7 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
         CHECK(potential_energy(m, Vector2<S>(q + dq)) - tau.dot(q + dq) > e0);
       }
     }
-  }
+  });
   // No torque: the hanging rest (docs/model.md, erratum 6).
   const LegModel<S> m = test::paper_model<S>();
   const Vector2<S> rest = try_stable_equilibrium(m, Vector2<S>(Vector2<S>::Zero())).value();
@@ -187,9 +189,7 @@ TEMPLATE_TEST_CASE("The static equilibrium solves G(q) = tau and is a minimum of
 TEST_CASE("RK4: the damped release settles at the hanging rest, energy never increasing",
           "[simulate][rk4][energy]") {
   const LegModeld m = test::paper_model<double>();
-  SimulationProblem<double> p;
-  p.t_end = 150;
-  p.dt_out = 0.05;
+  SimulationProblem<double> p = release(150.0, 0.05);
   const Simulation<double> s = simulate(m, p, Rk4Options<double>{2e-3});
   REQUIRE(s.ok());
   const State<double> x = s.trajectory.state.back();

@@ -46,9 +46,7 @@ TEMPLATE_TEST_CASE("The series' first coefficients are f and f' f / 2 of the mod
   // x[1] = xdot = f(x); x[2] = xddot / 2 = (df/dx f) / 2, the directional derivative by a
   // central difference of state_derivative (dynamics.hpp) along f.
   using S = TestType;
-  test::Sampler<S> rnd;
-  for (int i = 0; i < 300; ++i) {
-    const LegModel<S> m = rnd.model();
+  test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {
     const DynamicsCoefficients<S> k = coefficients(m);
     const State<S> x = make_state(rnd.angles(), rnd.speeds());
     const Vector2<S> tau = rnd.torques();
@@ -65,7 +63,7 @@ TEMPLATE_TEST_CASE("The series' first coefficients are f and f' f / 2 of the mod
     const State<S> c2 = series_coefficient(ts, 2);
     INFO("coefficient 2 " << c2.transpose() << " vs finite difference " << fd.transpose());
     CHECK((c2 - fd).norm() <= test::fd_tol<S>() * (fd.norm() + f.norm() + S(1)) * S(10));
-  }
+  });
 }
 
 TEMPLATE_TEST_CASE("Unrolled orders give the same bits as the generic loop", "[taylor]", float,

@@ -60,6 +60,15 @@ struct Sampler {
   }
 };
 
+/// The set-up the property tests over random subjects share: `check(m, rnd)` for `count` models
+/// m drawn by one Sampler (seeded as every Sampler), which the check draws the rest of its case
+/// from (angles, speeds, torques ...). A check returns to go on with the next model.
+template <class Scalar, class Check>
+void for_random_models(int count, Check&& check) {
+  Sampler<Scalar> rnd;
+  for (int i = 0; i < count; ++i) check(rnd.model(), rnd);
+}
+
 /// |a - b| <= tol * max(1, |a|, |b|): relative for large numbers, absolute near zero.
 template <class Scalar>
 bool near(Scalar a, Scalar b, Scalar tolerance) {
