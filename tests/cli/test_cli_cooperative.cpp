@@ -38,7 +38,7 @@ nlohmann::json run_json(std::vector<std::string> args) {
 
 TEST_CASE(
     "exoleg control --patient: the CSV gains tau_patient1,tau_patient2 after the existing "
-    "columns; without it the CSV is unchanged",
+    "columns, without it the CSV is unchanged",
     "[cli][control][cooperative]") {
   std::vector<std::string> args = base("transparent");
   for (const char* a : {"--t-end", "0.5", "--patient", "effort=1,delay=0.01,passive=on"}) {

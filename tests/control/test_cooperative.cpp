@@ -198,7 +198,7 @@ TEST_CASE("patient: the delay line delays the intended torque by S / dt ticks", 
 
 TEMPLATE_TEST_CASE(
     "transparent + effort=1: the leg follows the minimum-jerk knee motion within "
-    "0.5 deg RMS at 1 kHz; gravity compensation alone is worse",
+    "0.5 deg RMS at 1 kHz, gravity compensation alone is worse",
     "[cooperative]", float, double) {
   using S = TestType;
   const KneeRise<S> rise(S(1));

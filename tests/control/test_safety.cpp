@@ -112,7 +112,7 @@ TEMPLATE_TEST_CASE("Each fault latches within one tick, zeroes the torque, holds
   }
 }
 
-TEMPLATE_TEST_CASE("Inside the margin no fault; the tick the margin is crossed faults", "[safety]",
+TEMPLATE_TEST_CASE("Inside the margin no fault, the tick the margin is crossed faults", "[safety]",
                    float, double) {
   using S = TestType;
   Bench<S> b;
@@ -165,7 +165,7 @@ TEMPLATE_TEST_CASE("Tracking and saturation faults latch on the tick their time 
   }
 }
 
-TEST_CASE("The first fault is kept; later ones do not overwrite it", "[safety]") {
+TEST_CASE("The first fault is kept, later ones do not overwrite it", "[safety]") {
   Bench<double> b;
   State<double> x = b.rest;
   x(1) = 100;  // overspeed

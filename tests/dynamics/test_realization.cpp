@@ -161,7 +161,7 @@ TEMPLATE_TEST_CASE("try_realize: a heavier leg than the prior's realizes on heav
   CHECK(r.value().foot.length == prior.foot.length);
 }
 
-TEMPLATE_TEST_CASE("try_realize_on_masses: each impossible theta or prior is an Error naming it; "
+TEMPLATE_TEST_CASE("try_realize_on_masses: each impossible theta or prior is an Error naming it, "
                    "try_realize finds other masses or says that none exist",
                    "[dynamics][realize]", float, double) {
   using S = TestType;

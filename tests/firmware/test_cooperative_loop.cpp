@@ -71,7 +71,7 @@ Outcome run(const Controller& controller, const LegModel<float>& model, const Le
 
 TEST_CASE(
     "firmware loop: transparent, impedance and assist-as-needed run in float with the "
-    "loop's estimators; the effort estimate follows the patient's torque",
+    "loop's estimators, the effort estimate follows the patient's torque",
     "[firmware][loop][cooperative]") {
   sil::Setup<float, FastTrig> setup;
   REQUIRE(sil::make_setup(setup));

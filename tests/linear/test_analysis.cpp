@@ -87,7 +87,7 @@ TEMPLATE_TEST_CASE("Eigenvalues of the exact model solve det(M s^2 + Bf s + K) =
   });
 }
 
-TEMPLATE_TEST_CASE("Controllability and observability matrices are [B AB ..] and [C; CA; ..]",
+TEMPLATE_TEST_CASE("Controllability and observability matrices are [B AB ..] and [C, CA, ..]",
                    "[analysis]", float, double) {
   using S = TestType;
   test::Sampler<S> rnd;

@@ -10,7 +10,7 @@
 
 using namespace exoleg;
 
-TEMPLATE_TEST_CASE("Every equilibrium branch solves G(q) = tau; stability as the stiffness says",
+TEMPLATE_TEST_CASE("Every equilibrium branch solves G(q) = tau, stability as the stiffness says",
                    "[equilibria]", float, double) {
   using S = TestType;
   test::for_random_models<S>(300, [&](const LegModel<S>& m, test::Sampler<S>& rnd) {

@@ -94,7 +94,7 @@ TEMPLATE_TEST_CASE("Analytic Jacobians equal central finite differences", "[line
   });
 }
 
-TEMPLATE_TEST_CASE("Exact linearization at an equilibrium is [0 I; -M^-1 K, -M^-1 Bf]",
+TEMPLATE_TEST_CASE("Exact linearization at an equilibrium is [0 I, -M^-1 K, -M^-1 Bf]",
                    "[linearize]", float, double) {
   // At rest (qd = 0, qdd = 0) the Coriolis terms and dM/dq qdd vanish, so A's lower rows are
   // -M^-1 dG/dq and -M^-1 diag(b): built here from mass_matrix and gravity_jacobian alone.

@@ -132,7 +132,7 @@ TEST_CASE("With friction the energy never increases, with or without torque", "[
   }
 }
 
-TEST_CASE("The damped release settles at the hanging rest; constant torques at G(q) = tau",
+TEST_CASE("The damped release settles at the hanging rest, constant torques at G(q) = tau",
           "[cvode][equilibrium]") {
   const LegModeld m = test::paper_model<double>();
   const Simulation<double> rest = simulate(m, release(200.0, 1.0), CvodeOptions{});

@@ -277,7 +277,7 @@ TEST_CASE("A failed run's error(): the kind of failure, the method, the time and
   }
 }
 
-TEST_CASE("Errc keeps its numbers (firmware reports them); new codes come after",
+TEST_CASE("Errc keeps its numbers (firmware reports them), new codes come after",
           "[integrator][errc]") {
   static_assert(static_cast<int>(Errc::ok) == 0);
   static_assert(static_cast<int>(Errc::not_finite) == 1);

@@ -208,7 +208,7 @@ TEST_CASE("Without friction the total energy is kept", "[taylor][energy]") {
   }
 }
 
-TEST_CASE("Dense output: the grid does not change the steps; outputs lie on the series",
+TEST_CASE("Dense output: the grid does not change the steps, outputs lie on the series",
           "[taylor]") {
   const LegModeld m = test::paper_model<double>();
   const Simulation<double> coarse = simulate(m, release(10.0, 10.0), taylor(1e-8));
