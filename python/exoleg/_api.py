@@ -208,7 +208,7 @@ def _rows(leg: LegModel, args: Sequence[Tuple[str, Any, int, str]]) -> Tuple[Tup
         if bad.any():
             index = tuple(int(i) for i in np.argwhere(bad)[0])
             raise ValueError(
-                f"{name}{list(index)} = {a[index]!r} is not a finite number; "
+                f"{name}{list(index)} = {float(a[index])!r} is not a finite number; "
                 f"allowed: any finite value [{unit}]"
             )
         arrays.append(a)
@@ -775,7 +775,7 @@ def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:
             i = int(bad[0])
-            raise ValueError(f"log[{name!r}][{i}] = {a[i]!r} is not a finite number")
+            raise ValueError(f"log[{name!r}][{i}] = {float(a[i])!r} is not a finite number")
     n = arrays["t"].shape[0]
     q = np.column_stack([arrays["theta1"], arrays["theta2"]])
     tau = np.column_stack([arrays["tau1"], arrays["tau2"]])

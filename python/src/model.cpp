@@ -184,11 +184,11 @@ Array peak_torques(const Model& like, const Column& height, const Column& mass, 
 
 /// The library's minimum-jerk move (control/reference.hpp, Flash & Hogan 1985) sampled at the
 /// times t [s]: q [rad], qd [rad/s], qdd [rad/s^2], each (n, 2).
-std::vector<Array> min_jerk(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double start,
-                            double duration, const Column& t) {
+std::vector<Array> min_jerk(const std::array<double, 2>& from, const std::array<double, 2>& to,
+                            double start, double duration, const Column& t) {
   control::MinimumJerk<double> move;
-  move.from = from;
-  move.to = to;
+  move.from = Eigen::Vector2d(from[0], from[1]);
+  move.to = Eigen::Vector2d(to[0], to[1]);
   move.start = start;
   move.duration = duration;
   const std::size_t n = t.shape(0);

@@ -151,7 +151,7 @@ def test_simulate_equals_the_cli(cli, tmp_path: pathlib.Path, integrator):
     np.testing.assert_allclose(mine, ref, rtol=1e-9, atol=1e-12)  # the CSV has 10-15 digits
     sim.to_csv(tmp_path / "py.csv")
     assert (tmp_path / "py.csv").read_text() == out.read_text()
-    assert sim.stats["method"] == integrator and sim.stats["steps"] > 0
+    assert sim.stats.method == integrator and sim.stats.steps > 0
 
 
 def test_simulate_defaults_are_the_clis(cli, tmp_path):
