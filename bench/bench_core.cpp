@@ -118,12 +118,20 @@ void bm_libm_sincos(benchmark::State& st) {
     b = cos(x);
   });
 }
+// Two angles: exoleg::sincos2 (the double kernel in the two lanes of an SSE2 register) against
+// two exoleg::sincos calls (whether the two-lane variant pays).
+template <bool kTwoLanes>
 void bm_sincos2(benchmark::State& st) {
   const std::vector<SampleT<double>> s = cast_samples<double>();
   std::size_t i = 0;
   for (auto _ : st) {
     double a, b, c, d;
-    exoleg::sincos2(s[i].q(0), s[i].q(1), a, b, c, d);
+    if constexpr (kTwoLanes) {
+      exoleg::sincos2(s[i].q(0), s[i].q(1), a, b, c, d);
+    } else {
+      exoleg::sincos(s[i].q(0), a, b);
+      exoleg::sincos(s[i].q(1), c, d);
+    }
     benchmark::DoNotOptimize(a);
     benchmark::DoNotOptimize(b);
     benchmark::DoNotOptimize(c);
@@ -294,7 +302,8 @@ void register_core_benchmarks() {
   benchmark::RegisterBenchmark("exoleg/sincos/double", bm_sincos<double>);
   benchmark::RegisterBenchmark("exoleg/sincos/float", bm_sincos<float>);
   benchmark::RegisterBenchmark("exoleg/sincos_own/float", bm_sincos_own);
-  benchmark::RegisterBenchmark("exoleg/sincos2/double", bm_sincos2);
+  benchmark::RegisterBenchmark("exoleg/sincos2/double", bm_sincos2<true>);
+  benchmark::RegisterBenchmark("exoleg/sincos_twice/double", bm_sincos2<false>);
   benchmark::RegisterBenchmark("libm/sincos/double", bm_libm_sincos<double>);
   benchmark::RegisterBenchmark("libm/sincos/float", bm_libm_sincos<float>);
 

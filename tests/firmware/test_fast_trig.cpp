@@ -14,9 +14,9 @@
 
 namespace {
 
-// Error budget of the float fast path against the exact value: the Cephes polynomials are
-// within ~1 ulp of 1 (6e-8) on [-pi/4, pi/4]; rounding of r and of the quadrant swap add
-// about as much again. 2.5e-7 is ~4 ulp(1): tight enough to catch a wrong coefficient or a
+// Error budget of the float fast path against the exact value: the polynomials (core/sincos.hpp's
+// float fits) are within ~1 ulp of 1 (6e-8) on [-pi/4, pi/4] without the compensation terms;
+// the rounding of r adds about as much again. 2.5e-7 is ~4 ulp(1): tight enough to catch a wrong coefficient or a
 // reduction bug (which give errors of 1e-5 and more).
 constexpr double kFloatTol = 2.5e-7;
 
@@ -47,11 +47,10 @@ void require_within(const Worst& worst, double tol) {
 
 }  // namespace
 
-// Both reductions: three parts (the host's FastTrig) and two fused multiply-adds (the
-// Cortex-M4F's; std::fma is exact in software here).
-TEMPLATE_TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
-                   "[fast_trig]", exoleg::BasicFastTrig<false>, exoleg::BasicFastTrig<true>) {
-  using P = TestType;
+// The Cortex-M4F's arithmetic: its fused multiply-adds are std::fma here (exact in software).
+TEST_CASE("FastTrig float: a fine grid on [-2pi, 2pi] and random values up to 8192 rad",
+          "[fast_trig]") {
+  using P = exoleg::FastTrig;
   // 4e6 points on [-2pi, 2pi] (spacing 3e-6 rad: every quadrant boundary region is visited).
   Worst worst;
   const int n = 4000000;

@@ -62,7 +62,9 @@ void library_float(float x, float& s, float& c) { exoleg::sincos(x, s, c); }
 void own_float(float x, float& s, float& c) { exoleg::detail::sincos_own(x, s, c); }
 /// The firmware's float kernel (fused multiply-adds; on this host through the C library's exact
 /// software fmaf), for |x| <= kSincosReduceMaxF.
-void fma_float(float x, float& s, float& c) { exoleg::detail::sincos_fma_kernel(x, s, c); }
+void fma_float(float x, float& s, float& c) {
+  exoleg::detail::sincos_float_kernel<true>(x, s, c);
+}
 
 void check(float x, Worst& w, FloatSincos f = library_float) {
   float s, c;

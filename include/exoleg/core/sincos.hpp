@@ -1,73 +1,53 @@
 // exoleg: sin and cos of one angle together, fast and accurate, for float and double.
 //
-//   exoleg::sincos(x, s, c)      x [rad]  ->  s = sin x, c = cos x  (dimensionless)
+//   exoleg::sincos(x, s, c)                 x [rad]  ->  s = sin x, c = cos x  [1]
+//   exoleg::sincos2(x0, x1, s0, c0, s1, c1) two angles: bit for bit two sincos calls
 //
-// Accuracy, against a correctly rounded reference (tests/trig/test_sincos.cpp). For double the
-// reference is glibc's long double sinl/cosl: 64-bit significand, 11 bits finer than double,
-// and within 1.2 ulp of long double of mpmath's 60-digit values on 3000 arguments up to 1e6 rad
-// and near multiples of pi/2 (checked once), i.e. within 0.0006 ulp of double of the exact
-// value. For float it is double sin/cos (< 1 ulp of double = 2^-29 ulp of float). Asserted:
-// at most kSincosMaxUlp = 2 ulp; largest errors seen:
-//   double: 0.95 ulp over 10^7 random arguments in [-4 pi, 4 pi]; 1.06 ulp over 10^6 random
-//           arguments in [-1e6, 1e6] rad, the three doubles nearest to every k pi/2 up to 2^20
-//           rad, tiny arguments of every binade from 2^-30 and arguments beyond 2^20;
-//   float, exoleg's own kernel (detail::sincos_own): 0.86 ulp over 10^7 in [-4 pi, 4 pi];
-//           0.82 ulp over 10^6 in [-1e6, 1e6], 10^6 in [-300, 300], the floats nearest to
-//           every k pi/2 up to 1e6 rad and tiny ones;
-//   float on x86-64 with glibc, where sincos(float) is glibc's sincosf (kSincosFloatLibm): 0.56
-//           ulp over the same arguments;
-//   float with fused multiply-adds (the Cortex-M4F's kernel, tested on the host through the C
-//           library's exact fmaf): 0.90 ulp over 5 10^6 arguments up to 256 rad and the 64
-//           floats on each side of every k pi/2 there.
-// Exact cases: sin(+-0) = +-0, cos(+-0) = 1; sin and cos of +-inf and NaN are NaN; the results
-// lie in [-1, 1].
+// Contract (tests/trig/test_sincos.cpp checks it against correctly rounded references: glibc's
+// long double sinl/cosl for double, double sin/cos for float):
+// - accuracy: at most kSincosMaxUlp = 2 ulp for float and double, for every argument (largest
+//   errors measured by the tests: double 1.06 ulp, exoleg's float kernel 0.90 ulp, glibc's
+//   sincosf 0.56 ulp);
+// - range: any argument. double reduces itself for |x| <= kSincosReduceMax = 2^20 rad, float for
+//   |x| <= kSincosReduceMaxF = 256 rad; beyond, std::sin/std::cos (Payne-Hanek reduction in
+//   glibc and newlib, < 1 ulp: a cold branch that a control loop's angles never take);
+// - exact cases: sin(+-0) = +-0, cos(+-0) = 1; sin and cos of +-inf and NaN are NaN; the results
+//   lie in [-1, 1];
+// - no allocation, no exception, no double arithmetic in the float path (the Cortex-M4F has no
+//   double-precision FPU); needs strict IEEE evaluation in the scalar's precision (never
+//   -ffast-math, which would fold the two-sums and the rounding trick away; contraction into
+//   fused multiply-adds is harmless).
 //
-// Algorithm. (1) k = round(x * 2/pi) and r = x - k pi/2 by Cody-Waite reduction (W. J. Cody and W.
+// One kernel per scalar, one quadrant placement (detail::place_quadrant) for both:
+// - double: detail::sincos_kernel<T>, T = double or, in sincos2 on SSE2, a vector of two doubles
+//   (the same source, lane by lane: the same bits);
+// - float: detail::sincos_float_kernel, written with fused multiply-adds (the Cortex-M4F's VFMA;
+//   on a host without them std::fma is the C library's exact software fmaf, so the host computes
+//   the firmware's bits). On x86-64 with glibc, sincos(float) is glibc's sincosf instead
+//   (kSincosFloatLibm: faster there and within the bound; docs/benchmarks.md, "sincos");
+//   detail::sincos_own is exoleg's float kernel with its range check, tested on every host.
+//   Its uncompensated form (kCompensated = false) is FastTrig's (dynamics/fast_trig.hpp).
+//
+// Algorithm. (1) k = round(x 2/pi) and r = x - k pi/2 by Cody-Waite reduction (W. J. Cody and W.
 // Waite, "Software Manual for the Elementary Functions", 1980, ch. 8; J.-M. Muller, "Elementary
-// Functions", 3rd ed., 2016, sec. 11.2) with pi/2 in three parts for double (33, 33 and 53
-// significant bits) and four for float (16, 16, 16, 24 bits). The leading parts have so few bits
-// that k times each is exact for |k| < 2^20 (double, |x| <= kSincosReduceMax = 2^20 rad) or |k| <
-// 2^8 (float, |x| <= kSincosReduceMaxF = 256 rad); x - k P1 is exact (Sterbenz), the next
-// subtractions are exact two-sums (in double Dekker's fast two-sum, two operations shorter on the
-// dependency chain, wherever |x - k P1| >= 2^-13 > |k P2|, and Knuth's two-sum within 2^-13 of a
-// multiple of pi/2: the same bits either way, tested), so r comes out as an unevaluated sum r_hi +
-// r_lo good to about 2^-98 (double) / 2^-70 (float) absolute. The smallest |r| of any double with
-// |x| <= 2^20 is 6.2e-19 = 2^-60.5 (at x near 29 pi/2), of any float with |x| <= 256 it is 4.2e-9
-// (near 161 pi/2), so the reduction keeps at least 37 / 40 correct bits more than the result needs.
-// (2) sin r and cos r on |r| <= pi/4 (+ a rounding margin) by polynomials in z = r^2: sin r = r +
-// r^3 S(z), cos r = 1 - z/2 + z^2 C(z), S and C near-minimax Chebyshev fits of degree 5 (double)
-// and 2 (float), generated by scripts/gen_sincos_coefficients.py (mpmath chebyfit; fit error
-// 2.1e-17 and 1.3e-18 for double, 2.0e-8 and 2.0e-9 for float, which r^2 <= 0.62 and z^2 <= 0.38
-// scale down further); r_lo enters to first order, and 1 - z/2 is summed with its rounding error
-// (the cancellation near pi/4 is then exact). In double the polynomials take z = r_hi^2 where r_hi
-// is the two-sum's rounded sum, before r_hi + r_lo is renormalized (two operations shorter on the
-// dependency chain), and the whole r_lo (up to 2e-15 at |x| = 2^20: k pi/2's third part) enters by
-// sin(hi + lo) = sin hi + lo cos hi and cos(hi + lo) = cos hi - lo sin hi, with cos hi = 1 - z/2 +
-// z^2/24 and sin hi = hi (1 - z/6) there: the terms left out, lo z^3/720, lo hi z^2/120 and lo^2/2,
-// stay below 0.07 ulp. The tests measure the same largest errors as with the renormalized r (0.95
-// and 1.06 ulp, above). (3) The quadrant k mod 4 swaps and negates the two. Beyond the reduction
-// range (|x| <= 2^20 rad is 10^6 rad and more) double falls back to std::sin/std::cos (glibc's
-// Payne-Hanek reduction, < 1 ulp), float beyond 256 rad to std::sin/std::cos of float (glibc's, or
-// newlib's sinf/cosf on the firmware: a cold branch the control loop, whose angles stay within a
-// few radians, never takes; no double arithmetic on the Cortex-M4F, which has no double-precision
-// FPU).
-//
-// With hardware fused multiply-add for float (__ARM_FEATURE_FMA: the Cortex-M4F) the float
-// reduction uses it instead (detail::sincos_fma_kernel: fewer instructions, same bound).
-// sincos2 evaluates two double angles in the two lanes of an SSE2 register, bit for bit equal
-// to two sincos calls (tested).
-//
-// Needs strict IEEE evaluation in the scalar's own precision (SSE2 or any FPU without excess
-// precision; never -ffast-math, which would fold the two-sums and the rounding trick away);
-// fused multiply-add contraction is harmless (every product in the reduction is exact).
-//
-// Which kernel serves which scalar, and why (the measurements: docs/benchmarks.md, "sincos"):
-// double is exoleg's own kernel everywhere (faster than glibc's sincos on baseline x86-64, and
-// newlib's on the firmware); float is exoleg's own kernel on the Cortex-M4F and wherever the C
-// library is not glibc, and glibc's sincosf on x86-64 with glibc (kSincosFloatLibm), which is
-// faster there and within the same bound. sincos2 reads its lane constants through an opaque
-// pointer (detail::opaque), so that GCC loads them instead of rebuilding each from a scalar;
-// the bits are those of two sincos calls.
+// Functions", 3rd ed., 2016, sec. 11.2). double: pi/2 in three parts (33, 33 and 53 significant
+// bits, so k times each of the first two is exact for |k| < 2^20); x - k P1 is exact (Sterbenz),
+// the next subtraction an exact two-sum (Dekker's fast two-sum where |x - k P1| >= 2^-13 >
+// |k P2|, Knuth's within 2^-13 of a multiple of pi/2: the same bits either way, tested), so r is
+// an unevaluated sum hi + lo good to about 2^-98 absolute. float: pi/2 = F1 + F2 + F3 (each the
+// float nearest the remainder); x - k F1 is exact in one fma, k F2 = ph + pl exactly (fma),
+// a - ph = b + e exactly (two-sum), and rl = e - pl - k F3, so b + rl = x - k pi/2 to ~2^-70 for
+// |k| < 2^8. The smallest |r| of any double with |x| <= 2^20 is 6.2e-19 = 2^-60.5 (x near
+// 29 pi/2), of any float with |x| <= 256 it is 4.2e-9 (near 161 pi/2): the reduction keeps at
+// least 37 / 40 correct bits more than the result needs. (2) sin r and cos r on |r| <= pi/4 (+ a
+// rounding margin) by polynomials in z = r^2: sin r = r + r^3 S(z), cos r = 1 - z/2 + z^2 C(z),
+// S and C near-minimax Chebyshev fits of degree 5 (double) and 2 (float), generated by
+// scripts/gen_sincos_coefficients.py (mpmath chebyfit; fit error 2.1e-17 and 1.3e-18 for double,
+// 2.0e-8 and 2.0e-9 for float); 1 - z/2 is summed with its rounding error (the cancellation near
+// pi/4 is then exact). In double the polynomials take z = hi^2 and lo enters by sin(hi + lo) =
+// sin hi + lo cos hi, cos(hi + lo) = cos hi - lo sin hi with cos hi = 1 - z/2 + z^2/24 and
+// sin hi = hi (1 - z/6) (the terms left out stay below 0.07 ulp); in float rl enters to first
+// order. (3) The quadrant k mod 4 swaps and negates the two (detail::place_quadrant).
 //
 // Generic scalars (Eigen's AutoDiffScalar) use std::sin and std::cos (the template overload).
 #pragma once
@@ -76,6 +56,7 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 #if defined(__SSE2__) && defined(__GNUC__)
 #include <emmintrin.h>  // _mm_movemask_pd (sincos2's test for a near multiple of pi/2)
 #endif
@@ -122,9 +103,14 @@ inline constexpr double kP3 = 0x1.3198a2e037073p-69;
 inline constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
 inline constexpr double kTwoOverPi = 0.63661977236758138;
 
+/// Below this |x - k P1| [rad] the double reduction's two-sum takes Knuth's form: above it,
+/// |x - k P1| > |k P2| (|k P2| <= 2^20 * 2^-33.4 < 2^-13 for |x| <= kSincosReduceMax), and the
+/// fast two-sum is exact. Only x within 2^-13 rad of a multiple of pi/2 takes the other branch.
+inline constexpr double kFastTwoSumMin = 0x1p-13;
+
 /// Exact sum a + b = s + e (Knuth's two-sum; no condition on |a|, |b|).
 template <class T>
-inline void two_sum(T a, T b, T& s, T& e) noexcept {
+EXOLEG_SINCOS_INLINE void two_sum(T a, T b, T& s, T& e) noexcept {
   s = a + b;
   const T bb = s - a;
   e = (a - (s - bb)) + (b - bb);
@@ -133,34 +119,77 @@ inline void two_sum(T a, T b, T& s, T& e) noexcept {
 /// The two-sum of a and b when |a| >= |b| (Dekker's fast two-sum: two operations after s
 /// instead of four). Gives the same s and e as two_sum then (both are exact).
 template <class T>
-inline void fast_two_sum(T a, T b, T& s, T& e) noexcept {
+EXOLEG_SINCOS_INLINE void fast_two_sum(T a, T b, T& s, T& e) noexcept {
   s = a + b;
   e = b - (s - a);
 }
 
-/// Below this |x - k P1| [rad] the reduction's two-sum takes Knuth's form: above it,
-/// |x - k P1| > |k P2| (|k P2| <= 2^20 * 2^-33.4 < 2^-13 for |x| <= kSincosReduceMax), and the
-/// fast two-sum is exact. Only x within 2^-13 rad of a multiple of pi/2 takes the other branch.
-inline constexpr double kFastTwoSumMin = 0x1p-13;
-
-/// The sign bit of `v` flipped when `flip` is nonzero, and `a` or `b` chosen by `pick_b`,
-/// without branches (bit operations on the representation).
-inline double select_d(bool pick_b, double a, double b) noexcept {
-  std::uint64_t ua, ub;
-  std::memcpy(&ua, &a, sizeof ua);
-  std::memcpy(&ub, &b, sizeof ub);
-  const std::uint64_t m = std::uint64_t{0} - static_cast<std::uint64_t>(pick_b);
-  const std::uint64_t u = (ua & ~m) | (ub & m);
-  double r;
-  std::memcpy(&r, &u, sizeof r);
+/// The bits of `v` as a `To` of the same size (std::bit_cast of C++20).
+template <class To, class From>
+EXOLEG_SINCOS_INLINE To bits_as(const From& v) noexcept {
+  static_assert(sizeof(To) == sizeof(From));
+  To r;
+  std::memcpy(&r, &v, sizeof r);
   return r;
 }
-inline double negate_if_d(bool neg, double v) noexcept {
-  std::uint64_t u;
-  std::memcpy(&u, &v, sizeof u);
-  u ^= static_cast<std::uint64_t>(neg) << 63;
-  std::memcpy(&v, &u, sizeof v);
-  return v;
+
+// The lane operations of place_quadrant for each lane type: `flag` is 0 or 1 (per lane).
+// double: on the representation, without branches (an unpredictable quadrant costs a
+// mispredicted branch otherwise).
+/// `a`, or `b` when flag is 1.
+EXOLEG_SINCOS_INLINE double select_lane(std::uint64_t flag, double a, double b) noexcept {
+  const std::uint64_t m = std::uint64_t{0} - flag;
+  return bits_as<double>((bits_as<std::uint64_t>(a) & ~m) | (bits_as<std::uint64_t>(b) & m));
+}
+/// `v`, negated when flag is 1 (its sign bit flipped).
+EXOLEG_SINCOS_INLINE double negate_lane(std::uint64_t flag, double v) noexcept {
+  return bits_as<double>(bits_as<std::uint64_t>(v) ^ (flag << 63));
+}
+// float: selects, which the Cortex-M4F does by conditional moves (IT blocks).
+EXOLEG_SINCOS_INLINE float select_lane(std::uint32_t flag, float a, float b) noexcept {
+  return flag != 0u ? b : a;
+}
+EXOLEG_SINCOS_INLINE float negate_lane(std::uint32_t flag, float v) noexcept {
+  return flag != 0u ? -v : v;
+}
+
+/// Whether |a| < m in some lane (a scalar's fabs, or sincos2's vector test below).
+EXOLEG_SINCOS_INLINE bool any_abs_below(double a, double m, std::uint64_t /*abs_mask*/) noexcept {
+  return std::fabs(a) < m;
+}
+
+#if defined(__SSE2__) && defined(__GNUC__)
+typedef double V2d __attribute__((vector_size(16)));
+typedef unsigned long long V2u __attribute__((vector_size(16)));
+
+// The lane operations of place_quadrant for V2d (flags 0 or 1 in each lane of a V2u).
+EXOLEG_SINCOS_INLINE V2d select_lane(const V2u& flag, const V2d& a, const V2d& b) noexcept {
+  const V2u m = V2u{0, 0} - flag;
+  return bits_as<V2d>((bits_as<V2u>(a) & ~m) | (bits_as<V2u>(b) & m));
+}
+EXOLEG_SINCOS_INLINE V2d negate_lane(const V2u& flag, const V2d& v) noexcept {
+  return bits_as<V2d>(bits_as<V2u>(v) ^ (flag << 63));
+}
+/// Whether |a| < m in either lane: |a| by the sign mask, one compare, one movmskpd.
+EXOLEG_SINCOS_INLINE bool any_abs_below(const V2d& a, const V2d& m, const V2u& abs_mask) noexcept {
+  const V2d abs_a = bits_as<V2d>(bits_as<V2u>(a) & abs_mask);
+  return _mm_movemask_pd(_mm_cmplt_pd(bits_as<__m128d>(abs_a), bits_as<__m128d>(m))) != 0;
+}
+
+#endif
+
+/// The one quadrant placement: sin x and cos x from sr = sin r, cr = cos r of r = x - k pi/2
+/// and q = k mod 4 (the low bits of q; per lane for vectors): (sin, cos) = (sr, cr), (cr, -sr),
+/// (-sr, -cr), (-cr, sr) for q = 0, 1, 2, 3. Q is the unsigned integer type of T's lanes.
+template <class Q, class T>
+EXOLEG_SINCOS_INLINE void place_quadrant(const Q& q, const T& sr, const T& cr, T& s,
+                                         T& c) noexcept {
+  const Q quarter = q & 1u;      // a quarter turn: (sr, cr) -> (cr, -sr)
+  const Q half = (q >> 1) & 1u;  // a half turn: both negated
+  const T a = select_lane(quarter, sr, cr);
+  const T b = negate_lane(quarter, select_lane(quarter, cr, sr));
+  s = negate_lane(half, a);
+  c = negate_lane(half, b);
 }
 
 /// The cold cases of the double sincos: |x| < 2^-27 (sin x = x and cos x = 1 to within half an
@@ -186,178 +215,116 @@ constexpr L splat(T v) noexcept {
   if constexpr (std::is_arithmetic_v<L> || std::is_class_v<L>) {
     return static_cast<L>(v);
   } else {
-    return L{static_cast<double>(v), static_cast<double>(v)};
+    using E = std::remove_cv_t<std::remove_reference_t<decltype(std::declval<L>()[0])>>;
+    return L{static_cast<E>(v), static_cast<E>(v)};
   }
 }
 
-/// The constants of sincos_poly in every lane of T (double, or V2d for sincos2).
-template <class T>
-struct SincosPolyConstants {
+/// The constants of the double kernel in every lane of T (double, or V2d for sincos2); Q is
+/// the unsigned integer type of T's lanes.
+template <class T, class Q>
+struct SincosConstants {
+  T two_over_pi, magic, p1, p2, p3, fast_min;
+  Q abs_mask;                 ///< every bit but the sign bit
   T s0, s1, s2, s3, s4, s5;  ///< S(z) = s0 + s1 z + ... + s5 z^5
   T c0, c1, c2, c3, c4, c5;  ///< C(z) = c0 + c1 z + ... + c5 z^5
   T one, half, minus_half, sixth, twenty_fourth;
 };
-template <class T>
-inline constexpr SincosPolyConstants<T> kSincosPoly = {
+template <class T, class Q>
+inline constexpr SincosConstants<T, Q> kSincosConstants = {
+    splat<T>(kTwoOverPi), splat<T>(kMagic), splat<T>(kP1), splat<T>(kP2), splat<T>(kP3),
+    splat<T>(kFastTwoSumMin), splat<Q>(0x7fffffffffffffffULL),
     splat<T>(kS0), splat<T>(kS1), splat<T>(kS2), splat<T>(kS3), splat<T>(kS4), splat<T>(kS5),
     splat<T>(kC0), splat<T>(kC1), splat<T>(kC2), splat<T>(kC3), splat<T>(kC4), splat<T>(kC5),
     splat<T>(1.0), splat<T>(0.5), splat<T>(-0.5), splat<T>(1.0 / 6.0), splat<T>(1.0 / 24.0)};
 
-/// The polynomial half of sincos(double): sr = sin(hi + lo) and cr = cos(hi + lo) of the
-/// reduced argument hi + lo (|hi| <= pi/4 and a rounding margin; see the file comment), for
-/// T = double or a two-lane SSE2 vector of doubles (lane by lane), with the constants `k`
-/// (kSincosPoly<T>, or sincos2's copy of it read through an opaque pointer). One source for
-/// sincos and sincos2: the two give the same bits by construction. The polynomials take
-/// z = hi^2 (no renormalization of hi + lo before them: two operations shorter on the
-/// dependency chain), and lo enters by sin(hi + lo) = sin hi + lo cos hi, cos(hi + lo) =
-/// cos hi - lo sin hi. Estrin's scheme (three independent pairs, then z^2 and z^4): half
-/// Horner's latency.
-template <class T>
-EXOLEG_SINCOS_INLINE void sincos_poly(const T& hi, const T& lo, T& sr, T& cr,
-                                      const SincosPolyConstants<T>& k) noexcept {
+/// The one double kernel: sin x and cos x of x [rad] with 2^-27 <= |x| <= kSincosReduceMax
+/// (every lane), for T = double or a two-lane SSE2 vector of doubles (lane by lane, the same
+/// bits), with the constants `k` (kSincosConstants, or sincos2's copy of it read through an
+/// opaque pointer). k = round(x 2/pi) by adding and subtracting 1.5 * 2^52 (round to nearest
+/// for |y| < 2^51; k mod 2^51 is then in the low bits of the sum's significand); the
+/// polynomials take z = hi^2 (no renormalization of hi + lo before them: two operations
+/// shorter on the dependency chain), Estrin's scheme (three independent pairs, then z^2 and
+/// z^4: half Horner's latency).
+template <class T, class Q>
+EXOLEG_SINCOS_INLINE void sincos_kernel(const T& x, T& s, T& c,
+                                        const SincosConstants<T, Q>& k) noexcept {
+  const T t = x * k.two_over_pi + k.magic;
+  const Q q = bits_as<Q>(t);
+  const T kf = t - k.magic;
+  const T a = x - kf * k.p1;  // exact (Sterbenz)
+  const T b = -(kf * k.p2);
+  T hi, lo;
+  if (__builtin_expect(!any_abs_below(a, k.fast_min, k.abs_mask), 1)) {
+    fast_two_sum(a, b, hi, lo);
+  } else {
+    two_sum(a, b, hi, lo);
+  }
+  lo -= kf * k.p3;  // hi + lo = x - k pi/2
   const T z = hi * hi;
   const T z2 = z * z;
   const T z4 = z2 * z2;
   const T sp = (k.s0 + z * k.s1) + z2 * (k.s2 + z * k.s3) + z4 * (k.s4 + z * k.s5);
   const T lo_s = lo * (k.one + z * (k.minus_half + z * k.twenty_fourth));  // lo cos hi
   const T lo_c = lo * (hi - hi * z * k.sixth);                             // lo sin hi
-  sr = hi + (hi * z * sp + lo_s);  // hi + hi z S(z) + lo cos hi
+  const T sr = hi + (hi * z * sp + lo_s);  // hi + hi z S(z) + lo cos hi
   const T cp = (k.c0 + z * k.c1) + z2 * (k.c2 + z * k.c3) + z4 * (k.c4 + z * k.c5);
   const T hz = k.half * z;
   const T w = k.one - hz;
-  cr = w + (((k.one - w) - hz) + (z2 * cp - lo_c));  // (1 - z/2) + z^2 C(z) - lo sin hi
+  const T cr = w + (((k.one - w) - hz) + (z2 * cp - lo_c));  // (1 - z/2) + z^2 C(z) - lo sin hi
+  place_quadrant(q, sr, cr, s, c);
 }
 
-}  // namespace detail
-
-/// sin x and cos x [1] of one angle x [rad] in double, within 2 ulp (see the file comment).
-inline void sincos(double x, double& s, double& c) noexcept {
-  const double ax = std::fabs(x);
-  if (!(ax >= 0x1p-27 && ax <= kSincosReduceMax)) {  // also true for NaN
-    detail::sincos_special(x, s, c);
-    return;
-  }
-  // k = round(x 2/pi): adding and subtracting 1.5 * 2^52 rounds to the nearest integer (in the
-  // default rounding mode) for |y| < 2^51.
-  const double kf = (x * detail::kTwoOverPi + detail::kMagic) - detail::kMagic;
-  const double a = x - kf * detail::kP1;  // exact (Sterbenz)
-  double hi, lo;
-  if (__builtin_expect(std::fabs(a) >= detail::kFastTwoSumMin, 1)) {
-    detail::fast_two_sum(a, -(kf * detail::kP2), hi, lo);
-  } else {
-    detail::two_sum(a, -(kf * detail::kP2), hi, lo);
-  }
-  lo -= kf * detail::kP3;
-  double sr, cr;
-  detail::sincos_poly(hi, lo, sr, cr, detail::kSincosPoly<double>);  // hi + lo: x - k pi/2
-  // Quadrant q = k mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
-  const auto q = static_cast<std::uint64_t>(static_cast<std::int64_t>(kf));
-  const bool odd = (q & 1u) != 0u;
-  s = detail::negate_if_d((q & 2u) != 0u, detail::select_d(odd, sr, cr));
-  c = detail::negate_if_d(((q + 1u) & 2u) != 0u, detail::select_d(odd, cr, sr));
-}
-
-namespace detail {
-
-/// The float kernel for |x| <= kSincosReduceMaxF with fused multiply-adds (the Cortex-M4F's
-/// VFMA; on a host without FMA hardware std::fma is the C library's exact software fmaf, which
-/// the tests use). pi/2 = kF1 + kF2 + kF3 (each the float nearest the remainder): x - k kF1 is
-/// exact in one fma (k kF1 is exact inside it, and the difference is a multiple of ulp(kF1)
-/// or finer below 2^0); k kF2 = ph + pl exactly (fma), a - ph = b + e exactly (two-sum), and
-/// rl = e - pl - k kF3, so b + rl = x - k pi/2 to ~2^-70 for |k| < 2^8. Then the same
-/// polynomials as sincos(float), rl entering sin to first order (its z/2 term, below 0.16
-/// ulp, dropped). Measured within 1.3 ulp (tests/trig).
-EXOLEG_SINCOS_INLINE void sincos_fma_kernel(float x, float& s, float& c) noexcept {
+/// The one float kernel: sin r and cos r [1] of r = x - k pi/2 (|r| <= pi/4 and a rounding
+/// margin) for x [rad], written with fused multiply-adds (see the file comment); returns k (its
+/// low two bits are the quadrant). kCompensated = true (exoleg::sincos, |x| <= kSincosReduceMaxF): the reduction
+/// carries its rounding error rl, 1 - z/2 its own, within 2 ulp. kCompensated = false
+/// (FastTrig, |x| <= 8192 rad, k < 2^13): b = fma(-k, F2, x - k F1) rounded once (the
+/// truncation of pi/2 adds |k| 1.7e-15), no compensation: within 2.5e-7 absolute, about two
+/// dozen instructions fewer on the Cortex-M4F.
+template <bool kCompensated>
+EXOLEG_SINCOS_INLINE std::uint32_t sincos_float_reduced(float x, float& sr, float& cr) noexcept {
   constexpr float kF1 = 0x1.921fb6p+0f;
   constexpr float kF2 = -0x1.777a5cp-25f;
   constexpr float kF3 = -0x1.ee59dap-50f;
-  const float t = std::fma(x, 0.636619772f, 12582912.0f);  // 1.5 * 2^23 + round(x 2/pi)
-  const float kf = t - 12582912.0f;
-  std::uint32_t q;
-  std::memcpy(&q, &t, sizeof q);          // k mod 2^22 in the low bits of t's significand
-  const float a = std::fma(-kf, kF1, x);  // exact
-  const float ph = kf * kF2;              // k kF2 = ph + pl exactly
-  const float pl = std::fma(kf, kF2, -ph);
-  float b, e;
-  two_sum(a, -ph, b, e);                        // a - ph = b + e exactly
-  const float rl = std::fma(-kf, kF3, e - pl);  // b + rl = x - k pi/2 to ~2^-70
+  constexpr float kMagicF = 12582912.0f;                 // 1.5 * 2^23
+  const float t = std::fma(x, 0.636619772f, kMagicF);  // 1.5 * 2^23 + round(x 2/pi)
+  const float kf = t - kMagicF;
+  const std::uint32_t q = bits_as<std::uint32_t>(t);  // k mod 2^22 in the low bits
+  const float a = std::fma(-kf, kF1, x);              // exact
+  float b, rl;
+  if constexpr (kCompensated) {
+    const float ph = kf * kF2;  // k kF2 = ph + pl exactly
+    const float pl = std::fma(kf, kF2, -ph);
+    float e;
+    two_sum(a, -ph, b, e);                   // a - ph = b + e exactly
+    rl = std::fma(-kf, kF3, e - pl);  // b + rl = x - k pi/2 to ~2^-70
+  } else {
+    b = std::fma(-kf, kF2, a);
+    rl = 0.0f;
+  }
   const float z = b * b;
   const float sp = std::fma(z, std::fma(z, -0.000195873872f, 0.00833274610f), -0.166666642f);
-  const float sr = b + std::fma(b * z, sp, rl);
   const float cp = std::fma(z, std::fma(z, 2.45474366e-05f, -0.00138883002f), 0.0416666642f);
   const float w = std::fma(-0.5f, z, 1.0f);
-  const float cr = w + (std::fma(z * z, cp, -(b * rl)) + std::fma(-0.5f, z, 1.0f - w));
-  switch (q & 3u) {
-    case 0u:
-      s = sr;
-      c = cr;
-      break;
-    case 1u:
-      s = cr;
-      c = -sr;
-      break;
-    case 2u:
-      s = -sr;
-      c = -cr;
-      break;
-    default:
-      s = -cr;
-      c = sr;
-      break;
+  if constexpr (kCompensated) {
+    sr = b + std::fma(b * z, sp, rl);
+    cr = w + (std::fma(z * z, cp, -(b * rl)) + std::fma(-0.5f, z, 1.0f - w));
+  } else {
+    sr = std::fma(b * z, sp, b);
+    cr = std::fma(z * z, cp, w);
   }
+  return q;
 }
 
-}  // namespace detail
-
-namespace detail {
-
-/// The float kernel for |x| <= kSincosReduceMaxF without fused multiply-adds: pi/2 in four
-/// parts (16, 16, 16, 24 bits), two exact two-sums (see the file comment).
-EXOLEG_SINCOS_INLINE void sincos_plain_kernel(float x, float& s, float& c) noexcept {
-  constexpr float kMagicF = 12582912.0f;  // 1.5 * 2^23
-  const float kf = (x * 0.636619772f + kMagicF) - kMagicF;
-  // pi/2 = P1 + P2 + P3 + P4 (+ 3e-24): P1..P3 with 16 significant bits (k P exact for k < 2^8).
-  constexpr float kQ1 = 0x1.921ep+0f;
-  constexpr float kQ2 = 0x1.b544p-16f;
-  constexpr float kQ3 = 0x1.0b46p-34f;
-  constexpr float kQ4 = 0x1.1a6264p-54f;
-  const float a = x - kf * kQ1;  // exact (Sterbenz)
-  float h1, l1, h2, l2;
-  detail::two_sum(a, -(kf * kQ2), h1, l1);
-  detail::two_sum(h1, -(kf * kQ3), h2, l2);
-  const float lo = (l1 + l2) - kf * kQ4;
-  const float r = h2 + lo;
-  const float rl = (h2 - r) + lo;
-  const float z = r * r;
-  const float sp = -0.166666642f + z * (0.00833274610f + z * -0.000195873872f);
-  const float sr = r + (r * z * sp + rl * (1.0f - 0.5f * z));
-  const float cp = 0.0416666642f + z * (-0.00138883002f + z * 2.45474366e-05f);
-  const float hz = 0.5f * z;
-  const float w = 1.0f - hz;
-  const float cr = w + (((1.0f - w) - hz) + (z * z * cp - r * rl));
-  switch (static_cast<std::uint32_t>(static_cast<std::int32_t>(kf)) & 3u) {
-    case 0u:
-      s = sr;
-      c = cr;
-      break;
-    case 1u:
-      s = cr;
-      c = -sr;
-      break;
-    case 2u:
-      s = -sr;
-      c = -cr;
-      break;
-    default:
-      s = -cr;
-      c = sr;
-      break;
-  }
+/// sin x and cos x of the float kernel: sincos_float_reduced, then the quadrant.
+template <bool kCompensated>
+EXOLEG_SINCOS_INLINE void sincos_float_kernel(float x, float& s, float& c) noexcept {
+  float sr, cr;
+  const std::uint32_t q = sincos_float_reduced<kCompensated>(x, sr, cr);
+  place_quadrant(q, sr, cr, s, c);
 }
 
-}  // namespace detail
-
-namespace detail {
 /// The cold cases of the float sincos: |x| < 2^-13 (sin x = x, cos x = 1 within half an ulp;
 /// keeps the sign of -0); large, infinite or NaN: the C library's sinf/cosf (Payne-Hanek,
 /// < 1 ulp; NaN for inf and NaN).
@@ -370,41 +337,45 @@ EXOLEG_SINCOS_COLD inline void sincos_special(float x, float& s, float& c) noexc
     c = std::cos(x);
   }
 }
-}  // namespace detail
 
-namespace detail {
 /// exoleg's own float sin x and cos x [1] of x [rad], within 2 ulp: pure float arithmetic for
 /// |x| <= kSincosReduceMaxF (the firmware's path), the cold cases above. What sincos(float)
 /// is wherever kSincosFloatLibm is false; tested on every host (tests/trig).
 EXOLEG_SINCOS_INLINE void sincos_own(float x, float& s, float& c) noexcept {
   // 2^-13 <= |x| <= 256 as one unsigned comparison of the representation (NaN and infinity
   // fall outside): |x|'s bits minus those of 2^-13, against the span up to 256.
-  std::uint32_t u;
-  std::memcpy(&u, &x, sizeof u);
+  const std::uint32_t u = bits_as<std::uint32_t>(x);
   constexpr std::uint32_t kLowBits = 0x39000000u;   // 2^-13
   constexpr std::uint32_t kHighBits = 0x43800000u;  // 256 = kSincosReduceMaxF
   if ((u & 0x7fffffffu) - kLowBits > kHighBits - kLowBits) {
     sincos_special(x, s, c);
     return;
   }
-#if defined(__ARM_FEATURE_FMA) || defined(__FP_FAST_FMAF)
-  sincos_fma_kernel(x, s, c);  // fused multiply-adds in hardware (Cortex-M4F: VFMA)
-#else
-  sincos_plain_kernel(x, s, c);
-#endif
+  sincos_float_kernel<true>(x, s, c);
 }
+
 }  // namespace detail
+
+/// sin x and cos x [1] of one angle x [rad] in double, within 2 ulp (see the file comment).
+inline void sincos(double x, double& s, double& c) noexcept {
+  const double ax = std::fabs(x);
+  if (!(ax >= 0x1p-27 && ax <= kSincosReduceMax)) {  // also true for NaN
+    detail::sincos_special(x, s, c);
+    return;
+  }
+  detail::sincos_kernel(x, s, c, detail::kSincosConstants<double, std::uint64_t>);
+}
 
 #if defined(__x86_64__) && defined(__GLIBC__)
 #define EXOLEG_SINCOS_FLOAT_LIBM 1
 #else
 #define EXOLEG_SINCOS_FLOAT_LIBM 0
 #endif
-/// Whether sincos(float) is the C library's sincosf: on x86-64 with glibc, whose float sincosf
+/// Whether sincos(float) is the C library's sincosf: on x86-64 with glibc, whose sincosf
 /// (double arithmetic inside, its FMA variant picked at run time; < 1 ulp, the tests measure
-/// it) is faster than exoleg's own float kernel compiled for baseline x86-64 (bench/RESULTS.md,
-/// `exoleg/sincos_own/float` against `exoleg/sincos/float`). Everywhere else (the firmware,
-/// other C libraries) it is detail::sincos_own.
+/// it) is faster there than exoleg's float kernel compiled for baseline x86-64, which has no
+/// fused multiply-add (docs/benchmarks.md, "sincos"). Everywhere else (the firmware, other C
+/// libraries) it is detail::sincos_own.
 inline constexpr bool kSincosFloatLibm = EXOLEG_SINCOS_FLOAT_LIBM != 0;
 
 /// sin x and cos x [1] of one angle x [rad] in float, within 2 ulp (see the file comment):
@@ -422,26 +393,10 @@ EXOLEG_SINCOS_INLINE void sincos(float x, float& s, float& c) noexcept {
 /// Whether sincos2 evaluates its two angles in one SIMD register (x86-64 SSE2, GCC/Clang).
 inline constexpr bool kSincos2Simd = true;
 namespace detail {
-typedef double V2d __attribute__((vector_size(16)));
-typedef long long V2i __attribute__((vector_size(16)));
-/// sincos2's constants in both lanes of V2d (and V2i). sincos2 reads them through opaque():
-/// GCC 12 builds every vector constant whose lanes are equal from its 8-byte scalar (movsd,
-/// then unpcklpd on the one shuffle port) instead of loading its 16 bytes; read through a
-/// pointer whose value it cannot see, each is one load or a memory operand of the
-/// arithmetic (callgrind: 212 instructions per forward_dynamics call against 244, and no
-/// spills to the stack).
-struct Sincos2Constants {
-  V2d two_over_pi, magic, p1, p2, p3, fast_min;
-  V2i abs_mask;
-  SincosPolyConstants<V2d> poly;
-};
-inline constexpr Sincos2Constants kSincos2 = {
-    splat<V2d>(kTwoOverPi), splat<V2d>(kMagic), splat<V2d>(kP1),
-    splat<V2d>(kP2),        splat<V2d>(kP3),    splat<V2d>(kFastTwoSumMin),
-    V2i{0x7fffffffffffffffLL, 0x7fffffffffffffffLL}, kSincosPoly<V2d>};
-
 /// `p`, with its value hidden from the optimizer (an empty asm that may have changed it): the
-/// constants behind it are loaded from memory as they are, never rebuilt (see Sincos2Constants).
+/// constants behind it are loaded from memory as they are, never rebuilt. GCC 12 builds every
+/// vector constant whose lanes are equal from its 8-byte scalar (movsd, then unpcklpd on the
+/// one shuffle port) instead of loading its 16 bytes (docs/benchmarks.md, "sincos").
 template <class T>
 EXOLEG_SINCOS_INLINE const T* opaque(const T* p) noexcept {
   asm("" : "+r"(p));
@@ -453,8 +408,8 @@ inline constexpr bool kSincos2Simd = false;
 #endif
 
 /// sin and cos [1] of two angles x0, x1 [rad] in double: exactly (bit for bit) two calls of
-/// sincos(double), evaluated in the two lanes of one SSE2 register where available (the
-/// dynamics' two joint angles at the cost of one).
+/// sincos(double); on SSE2 the one double kernel runs in the two lanes of one register (the
+/// dynamics' two joint angles at once).
 inline void sincos2(double x0, double x1, double& s0, double& c0, double& s1, double& c1) noexcept {
 #if defined(__SSE2__) && defined(__GNUC__)
   const double a0 = std::fabs(x0);
@@ -465,36 +420,10 @@ inline void sincos2(double x0, double x1, double& s0, double& c0, double& s1, do
     return;
   }
   using detail::V2d;
-  using detail::V2i;
-  const detail::Sincos2Constants& k = *detail::opaque(&detail::kSincos2);
-  const V2d x = {x0, x1};
-  const V2d t = x * k.two_over_pi + k.magic;
-  const V2i q = __builtin_bit_cast(V2i, t);  // the low bits of t's significand: k mod 2^51
-  const V2d kf = t - k.magic;
-  const V2d a = x - kf * k.p1;
-  const V2d b = -(kf * k.p2);
-  const V2d hi = a + b;
-  V2d lo;
-  // Both lanes' |a| >= kFastTwoSumMin: |a| by the sign mask, one compare, one movmskpd.
-  const V2d abs_a = __builtin_bit_cast(V2d, __builtin_bit_cast(V2i, a) & k.abs_mask);
-  const int near_multiple = _mm_movemask_pd(_mm_cmplt_pd(
-      __builtin_bit_cast(__m128d, abs_a), __builtin_bit_cast(__m128d, k.fast_min)));
-  if (__builtin_expect(near_multiple == 0, 1)) {
-    lo = b - (hi - a);  // fast_two_sum, lane by lane
-  } else {
-    const V2d bb = hi - a;
-    lo = (a - (hi - bb)) + (b - bb);  // two_sum
-  }
-  lo -= kf * k.p3;
-  V2d sr, cr;
-  detail::sincos_poly(hi, lo, sr, cr, k.poly);
-  const V2i odd = -(q & 1);
-  const V2i isr = __builtin_bit_cast(V2i, sr);
-  const V2i icr = __builtin_bit_cast(V2i, cr);
-  const V2i sb = ((isr & ~odd) | (icr & odd)) ^ ((q & 2) << 62);
-  const V2i cb = ((icr & ~odd) | (isr & odd)) ^ (((q + 1) & 2) << 62);
-  const V2d sv = __builtin_bit_cast(V2d, sb);
-  const V2d cv = __builtin_bit_cast(V2d, cb);
+  using detail::V2u;
+  V2d sv, cv;
+  detail::sincos_kernel(V2d{x0, x1}, sv, cv,
+                        *detail::opaque(&detail::kSincosConstants<V2d, V2u>));
   s0 = sv[0];
   s1 = sv[1];
   c0 = cv[0];
