@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/lockstep.hpp"
 #include "exoleg/sim/taylor.hpp"
 
 using namespace exoleg;
@@ -157,11 +158,7 @@ TEST_CASE("Float batches are deterministic too", "[batch][float]") {
 }
 
 TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate() alone",
-                   "[batch][dopri][taylor]", Dopri5Options<double>, Dop853Options<double>,
-                   TaylorOptions<double>) {
-  // Taylor takes a constant torque only: its run with a torque law is rejected, alone or
-  // paired, and the other run of the pair goes on alone.
-  constexpr bool takes_laws = !std::is_same_v<TestType, TaylorOptions<double>>;
+                   "[batch][dopri]", Dopri5Options<double>, Dop853Options<double>) {
   TestType o;
   o.rtol = 1e-8;
   o.atol = 1e-8;
@@ -180,8 +177,8 @@ TEMPLATE_TEST_CASE("simulate_pair gives each of its two runs exactly as simulate
     Simulation<double> a;
     Simulation<double> b;
     simulate_pair(mi, c[i].problem, mj, c[j].problem, o, a, b);
-    CHECK(a.ok() == (takes_laws || i != 5));
-    CHECK(b.ok() == (takes_laws || j != 5));
+    CHECK(a.ok());
+    CHECK(b.ok());
     CHECK(same_run(a, simulate(mi, c[i].problem, o)));
     CHECK(same_run(b, simulate(mj, c[j].problem, o)));
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/lockstep.hpp"
 #include "support/counting_allocator.hpp"
 #include "support/test_support.hpp"
 

@@ -18,7 +18,7 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   using S = TestType;
   const DynamicsCoefficients<S> k = coefficients(test::paper_model<S>());
   const Vector2<S> tau(S(0.5), S(-0.2));
-  TaylorSeries<S> ts, other, twin;
+  TaylorSeries<S> ts;
   State<S> x = State<S>::Zero();
   S t = S(0);
 
@@ -27,7 +27,6 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   for (int i = 0; i < 200; ++i) {
     const int order = i % 2 == 0 ? 12 : 13;  // unrolled and generic
     ts.expand(k, x, tau, order);
-    TaylorSeries<S>::expand_pair(other, k, x, tau, twin, k, x, -tau, order);
     const S h = ts.step(S(1e-5), S(1e-5), S(0.9));
     x = ts.at(h);
     t += h;
@@ -36,7 +35,6 @@ TEMPLATE_TEST_CASE("Taylor series (expand, step, at) do not allocate", "[noalloc
   const long after = g_allocations.load();
 
   CHECK(after == before);
-  CHECK(std::isfinite(static_cast<double>(other.at(S(0.01)).norm() + twin.at(S(0.01)).norm())));
   CHECK(std::isfinite(static_cast<double>(x.norm())));
   CHECK(t > S(1));  // 200 real steps of the release
 }

@@ -90,38 +90,6 @@ TEMPLATE_TEST_CASE("Unrolled orders give the same bits as the generic loop", "[t
   }
 }
 
-TEMPLATE_TEST_CASE("expand_pair gives each series the bits of expand() alone", "[taylor]", float,
-                   double) {
-  // In double (SSE2) the two series share the lanes of one expansion; a lane that took
-  // anything from the other (a swapped coefficient, a shared sum) would differ.
-  using S = TestType;
-  test::Sampler<S> rnd;
-  for (int p : {8, 12, 13, 16, 20}) {  // unrolled and generic orders
-    for (int i = 0; i < 50; ++i) {
-      const DynamicsCoefficients<S> ka = coefficients(rnd.model());
-      const DynamicsCoefficients<S> kb = coefficients(rnd.model());
-      const State<S> xa = make_state(rnd.angles(), rnd.speeds());
-      const State<S> xb = make_state(rnd.angles(), rnd.speeds());
-      const Vector2<S> taua = rnd.torques();
-      const Vector2<S> taub = rnd.torques();
-      TaylorSeries<S> a, b, alone_a, alone_b;
-      TaylorSeries<S>::expand_pair(a, ka, xa, taua, b, kb, xb, taub, p);
-      alone_a.expand(ka, xa, taua, p);
-      alone_b.expand(kb, xb, taub, p);
-      INFO("order " << p);
-      REQUIRE(a.order == p);
-      REQUIRE(b.order == p);
-      const std::size_t bytes = static_cast<std::size_t>(p + 1) * sizeof(S);
-      for (const auto& [x, y] : {std::pair{&a, &alone_a}, std::pair{&b, &alone_b}}) {
-        CHECK(std::memcmp(x->t1, y->t1, bytes) == 0);
-        CHECK(std::memcmp(x->w1, y->w1, bytes) == 0);
-        CHECK(std::memcmp(x->t2, y->t2, bytes) == 0);
-        CHECK(std::memcmp(x->w2, y->w2, bytes) == 0);
-      }
-    }
-  }
-}
-
 TEST_CASE("A fixed step h: the truncation error falls as h^(p+1)", "[taylor]") {
   // One step of the series from a moving state, against DOP853 at 1e-13 over the same h.
   const LegModeld m = test::paper_model<double>();

@@ -10,12 +10,11 @@
 // summary is bit-identical whatever the number of threads; the partition is static
 // (contiguous blocks of n / threads cases) only so that the work split is predictable.
 //
-// With DOPRI5, DOP853 and the Taylor series the cases run two at a time in each thread, cases
-// 2j and 2j + 1 together (simulate_pair: for Dormand-Prince, sim/dormand_prince.hpp, their
-// steps side by side, so that the processor overlaps two evaluations of the dynamics, each a
-// ~100-cycle dependency chain; for Taylor, sim/taylor.hpp, the two expansions in the two
-// lanes of one), and the threads share out the pairs. Each summary is still the one its case
-// gives alone.
+// With DOPRI5 and DOP853 the cases run two at a time in each thread, cases 2j and 2j + 1
+// together (simulate_pair, sim/lockstep.hpp: their steps side by side, so that the processor
+// overlaps two evaluations of the dynamics), and the threads share out the pairs; every other
+// integrator (RK4, Taylor, CVODE) runs one case at a time. Each summary is still the one its
+// case gives alone. Allocation: each case's model and simulation (desktop API).
 #pragma once
 
 #include <algorithm>
@@ -28,6 +27,7 @@
 
 #include "exoleg/model/leg_model.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
+#include "exoleg/sim/lockstep.hpp"
 #include "exoleg/sim/simulate.hpp"
 #include "exoleg/sim/taylor.hpp"
 
@@ -136,25 +136,19 @@ void batch_one(const BatchCase<Scalar>& c, const Options& options, BatchSummary<
   out = summarize(simulate(model.value(), c.problem, options));
 }
 
-/// Whether simulate_batch() runs the cases of `Options` two at a time (simulate_pair).
-template <class Scalar, class Options>
-inline constexpr bool kBatchInPairs = std::is_same_v<Options, Dopri5Options<Scalar>> ||
-                                      std::is_same_v<Options, Dop853Options<Scalar>> ||
-                                      std::is_same_v<Options, TaylorOptions<Scalar>>;
-
 }  // namespace detail
 
 /// Simulates every case with the integrator `options` selects (Rk4Options, Dopri5Options,
 /// Dop853Options, CvodeOptions: any simulate() overload) on `threads` threads (0: every core)
 /// and returns one summary per case, in order. A case whose subject or problem is invalid gets
-/// status invalid_input and the error in its message; the others still run. With DOPRI5,
-/// DOP853 and Taylor, cases 2j and 2j + 1 run together (simulate_pair). Results do not depend on
+/// status invalid_input and the error in its message; the others still run. With DOPRI5 and
+/// DOP853, cases 2j and 2j + 1 run together (simulate_pair). Results do not depend on
 /// `threads`, and each is the summary of simulate() for its case alone.
 template <class Scalar, class Options>
 std::vector<BatchSummary<Scalar>> simulate_batch(const std::vector<BatchCase<Scalar>>& cases,
                                                  const Options& options, unsigned threads = 0) {
   std::vector<BatchSummary<Scalar>> out(cases.size());
-  if constexpr (detail::kBatchInPairs<Scalar, Options>) {
+  if constexpr (detail::kLockstepPairs<Options>) {
     const std::size_t n = cases.size();
     parallel_for((n + 1) / 2, threads, [&cases, &options, &out, n](std::size_t j) {
       const std::size_t a = 2 * j;

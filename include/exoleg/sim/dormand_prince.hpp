@@ -85,19 +85,66 @@ inline void for_each_index(Fn&& fn) {
   for_each_index<First>(fn, std::make_integer_sequence<int, Last - First>{});
 }
 
-/// One step of one stepper: its step_lanes() with a single lane (Dopri5Stepper::step,
-/// Dop853Stepper::step).
-template <class Stepper, class F, class Scalar, class StateT>
-Scalar step_one(Stepper& stepper, F& f, Scalar t, const StateT& x, const StateT& k1, Scalar h,
-                Scalar rtol, Scalar atol) noexcept(noexcept(f(t, x))) {
-  Stepper* st[1] = {&stepper};
-  F* fp[1] = {&f};
-  const StateT* xp[1] = {&x};
-  const StateT* kp[1] = {&k1};
-  Scalar err;
-  Stepper::template step_lanes<1>(st, fp, &t, xp, kp, &h, &rtol, &atol, &err);
-  return err;
-}
+/// The stages of an explicit Runge-Kutta step with first same as last, written once for
+/// DOPRI5 and DOP853 (Derived: Dopri5Stepper or Dop853Stepper, whose members k, x0, x1 and h it
+/// fills; A, C: the method's tableau; kLast: the index of the stage f(t + h, x1)). Derived adds
+/// its error estimate (`error`) and dense output.
+template <class Derived, class Scalar, class StateT, const auto& A, const auto& C, int kLast>
+struct ExplicitStages {
+  /// One step of size h from (t, x) with first stage k1 = f(t, x); returns the error estimate
+  /// in the norm of HNW I eq. II.4.11 (accept the step when <= 1), and leaves the new state in
+  /// x1 and its derivative (the next first stage) in k[kLast]. It is step_lanes() with one lane.
+  template <class F>
+  Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar h, Scalar rtol,
+              Scalar atol) noexcept(noexcept(f(t, x))) {
+    Derived* st[1] = {static_cast<Derived*>(this)};
+    std::remove_reference_t<F>* fp[1] = {&f};
+    const StateT* xp[1] = {&x};
+    const StateT* kp[1] = {&k1};
+    Scalar err;
+    step_lanes<1>(st, fp, &t, xp, kp, &h, &rtol, &atol, &err);
+    return err;
+  }
+
+  /// One step in each of N independent lanes (lane l: stepper st[l], right-hand side f[l],
+  /// from (t[l], x[l]) with first stage k1[l], size h[l], tolerances rtol[l], atol[l]; its
+  /// error estimate to err[l]), stage by stage: the N evaluations of a stage do not depend on
+  /// each other, so the processor overlaps them (sim/lockstep.hpp). Each lane's arithmetic is
+  /// that of a step of its own, operation for operation.
+  template <std::size_t N, class F>
+  EXOLEG_FLATTEN static void step_lanes(Derived* const* st, F* const* f, const Scalar* t,
+                                        const StateT* const* x, const StateT* const* k1,
+                                        const Scalar* hs, const Scalar* rtol, const Scalar* atol,
+                                        Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
+    for (std::size_t l = 0; l < N; ++l) {
+      st[l]->h = hs[l];
+      st[l]->x0 = *x[l];
+      st[l]->k[0] = *k1[l];
+    }
+    for_each_index<1, kLast>([&](auto stage) {
+      constexpr int s = decltype(stage)::value;
+      StateT y[N];
+      for (std::size_t l = 0; l < N; ++l) {
+        y[l] = *x[l];
+        add_row<A, s>(y[l], st[l]->k, hs[l], std::make_integer_sequence<int, s>{});
+      }
+      for (std::size_t l = 0; l < N; ++l) {
+        st[l]->k[s] = (*f[l])(t[l] + static_cast<Scalar>(C[s]) * hs[l], y[l]);
+      }
+    });
+    for (std::size_t l = 0; l < N; ++l) {
+      st[l]->x1 = *x[l];
+      add_row<A, kLast>(st[l]->x1, st[l]->k, hs[l], std::make_integer_sequence<int, kLast>{});
+    }
+    for (std::size_t l = 0; l < N; ++l) st[l]->k[kLast] = (*f[l])(t[l] + hs[l], st[l]->x1);
+    for (std::size_t l = 0; l < N; ++l) err[l] = st[l]->error(rtol[l], atol[l]);
+  }
+
+  /// f(t + h, x1) of the last step: the first stage of the next one.
+  [[nodiscard]] const StateT& last_stage() const noexcept {
+    return static_cast<const Derived*>(this)->k[kLast];
+  }
+};
 
 }  // namespace detail
 
@@ -107,7 +154,9 @@ Scalar step_one(Stepper& stepper, F& f, Scalar t, const StateT& x, const StateT&
 /// and a continuous extension of order 4 (HNW I, sec. II.6) that needs no further evaluation.
 /// Fixed size and allocation-free; `f(t, x)` returns dx/dt [state units / s].
 template <class Scalar, class StateT>
-struct Dopri5Stepper {
+struct Dopri5Stepper
+    : detail::ExplicitStages<Dopri5Stepper<Scalar, StateT>, Scalar, StateT, tableau::kDopri5A,
+                             tableau::kDopri5C, 6> {
   static constexpr int kOrder = 5;              ///< order of the propagated solution
   static constexpr int kErrorOrder = 4;         ///< order of the embedded solution
   static constexpr int kEvalsPerStep = 6;       ///< new rhs evaluations per step (FSAL)
@@ -124,61 +173,14 @@ struct Dopri5Stepper {
   Scalar h = Scalar(0);  ///< its size [s]
   StateT r[5];           ///< dense output coefficients (HNW I, sec. II.6; Hairer's rcont1..5)
 
-  /// One step of size h from (t, x) with first stage k1 = f(t, x); returns the error estimate
-  /// in the norm of HNW I eq. II.4.11 (accept the step when <= 1), and leaves the new state in
-  /// x1 and its derivative (the next first stage) in k[6]. It is step_lanes() with one lane.
-  template <class F>
-  Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
-              Scalar atol) noexcept(noexcept(f(t, x))) {
-    return detail::step_one(*this, f, t, x, k1, step_size, rtol, atol);
+  /// The error estimate of the last step (the embedded 4th-order solution's difference) in
+  /// the norm of HNW I eq. II.4.11.
+  [[nodiscard]] Scalar error(Scalar rtol, Scalar atol) const noexcept {
+    StateT e = StateT::Zero();
+    detail::add_weights<tableau::kDopri5E>(e, k, std::make_integer_sequence<int, 7>{});
+    e *= h;
+    return detail::scaled_rms(e, x0, x1, rtol, atol);
   }
-
-  /// One step in each of N independent lanes (lane l: stepper st[l], right-hand side f[l],
-  /// from (t[l], x[l]) with first stage k1[l], size h[l], tolerances rtol[l], atol[l]; its
-  /// error estimate to err[l]), stage by stage: the N evaluations of a stage do not depend on
-  /// each other, so the processor overlaps them (one evaluation of the leg's dynamics is a
-  /// dependency chain of ~100 cycles, sin/cos and the 2x2 solve). Each lane's arithmetic is
-  /// that of a step of its own, operation for operation.
-  template <std::size_t N, class F>
-  EXOLEG_FLATTEN
-  static void step_lanes(Dopri5Stepper* const* st, F* const* f, const Scalar* t,
-                         const StateT* const* x, const StateT* const* k1, const Scalar* hs,
-                         const Scalar* rtol, const Scalar* atol,
-                         Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
-    using tableau::kDopri5A;
-    using tableau::kDopri5C;
-    for (std::size_t l = 0; l < N; ++l) {
-      st[l]->h = hs[l];
-      st[l]->x0 = *x[l];
-      st[l]->k[0] = *k1[l];
-    }
-    detail::for_each_index<1, 6>([&](auto stage) {
-      constexpr int s = decltype(stage)::value;
-      StateT y[N];
-      for (std::size_t l = 0; l < N; ++l) {
-        y[l] = *x[l];
-        detail::add_row<kDopri5A, s>(y[l], st[l]->k, hs[l], std::make_integer_sequence<int, s>{});
-      }
-      for (std::size_t l = 0; l < N; ++l) {
-        st[l]->k[s] = (*f[l])(t[l] + static_cast<Scalar>(kDopri5C[s]) * hs[l], y[l]);
-      }
-    });
-    for (std::size_t l = 0; l < N; ++l) {
-      st[l]->x1 = *x[l];
-      detail::add_row<kDopri5A, 6>(st[l]->x1, st[l]->k, hs[l],
-                                   std::make_integer_sequence<int, 6>{});
-    }
-    for (std::size_t l = 0; l < N; ++l) st[l]->k[6] = (*f[l])(t[l] + hs[l], st[l]->x1);
-    for (std::size_t l = 0; l < N; ++l) {
-      StateT e = StateT::Zero();
-      detail::add_weights<tableau::kDopri5E>(e, st[l]->k, std::make_integer_sequence<int, 7>{});
-      e *= hs[l];
-      err[l] = detail::scaled_rms(e, st[l]->x0, st[l]->x1, rtol[l], atol[l]);
-    }
-  }
-
-  /// f(t + h, x1) of the last step: the first stage of the next one.
-  [[nodiscard]] const StateT& last_stage() const noexcept { return k[6]; }
 
   /// Prepares the dense output of the last step (no evaluation of f for DOPRI5).
   template <class F>
@@ -206,7 +208,9 @@ struct Dopri5Stepper {
 /// a continuous extension of order 7 that costs 3 more evaluations, made only for the steps
 /// that contain an output time. Fixed size and allocation-free.
 template <class Scalar, class StateT>
-struct Dop853Stepper {
+struct Dop853Stepper
+    : detail::ExplicitStages<Dop853Stepper<Scalar, StateT>, Scalar, StateT, tableau::kDop853A,
+                             tableau::kDop853C, 12> {
   static constexpr int kOrder = 8;
   static constexpr int kErrorOrder = 7;  ///< the exponent of the step-size control is 1/8
   static constexpr int kEvalsPerStep = 12;
@@ -223,64 +227,20 @@ struct Dop853Stepper {
   Scalar h = Scalar(0);
   StateT r[7];  ///< dense output coefficients (Hairer's rcont1..8 without x0)
 
-  /// As Dopri5Stepper::step(). The error is Hairer's combination of the 5th- and 3rd-order
-  /// estimates: err = |h| e5^2 / sqrt(n (e5^2 + 0.01 e3^2)) with e5, e3 the scaled 2-norms.
-  template <class F>
-  Scalar step(F&& f, Scalar t, const StateT& x, const StateT& k1, Scalar step_size, Scalar rtol,
-              Scalar atol) noexcept(noexcept(f(t, x))) {
-    return detail::step_one(*this, f, t, x, k1, step_size, rtol, atol);
+  /// The error estimate of the last step: Hairer's combination of the 5th- and 3rd-order
+  /// estimates, err = |h| e5^2 / sqrt(n (e5^2 + 0.01 e3^2)) with e5, e3 the scaled 2-norms.
+  [[nodiscard]] Scalar error(Scalar rtol, Scalar atol) const noexcept {
+    StateT e5 = StateT::Zero();
+    detail::add_weights<tableau::kDop853E5>(e5, k, std::make_integer_sequence<int, 12>{});
+    StateT e3 = StateT::Zero();
+    detail::add_weights<tableau::kDop853E3>(e3, k, std::make_integer_sequence<int, 12>{});
+    const StateT sk = (x0.cwiseAbs().cwiseMax(x1.cwiseAbs()) * rtol).array() + atol;
+    const Scalar n5 = e5.cwiseQuotient(sk).squaredNorm();
+    const Scalar n3 = e3.cwiseQuotient(sk).squaredNorm();
+    Scalar deno = n5 + Scalar(0.01) * n3;
+    if (!(deno > Scalar(0))) deno = Scalar(1);
+    return std::abs(h) * n5 / std::sqrt(deno * static_cast<Scalar>(x0.size()));
   }
-
-  /// As Dopri5Stepper::step_lanes(): one step in each of N independent lanes, stage by stage.
-  template <std::size_t N, class F>
-  EXOLEG_FLATTEN
-  static void step_lanes(Dop853Stepper* const* st, F* const* f, const Scalar* t,
-                         const StateT* const* x, const StateT* const* k1, const Scalar* hs,
-                         const Scalar* rtol, const Scalar* atol,
-                         Scalar* err) noexcept(noexcept((*f[0])(t[0], *x[0]))) {
-    using tableau::kDop853A;
-    using tableau::kDop853C;
-    for (std::size_t l = 0; l < N; ++l) {
-      st[l]->h = hs[l];
-      st[l]->x0 = *x[l];
-      st[l]->k[0] = *k1[l];
-    }
-    detail::for_each_index<1, 12>([&](auto stage) {
-      constexpr int s = decltype(stage)::value;
-      StateT y[N];
-      for (std::size_t l = 0; l < N; ++l) {
-        y[l] = *x[l];
-        detail::add_row<kDop853A, s>(y[l], st[l]->k, hs[l], std::make_integer_sequence<int, s>{});
-      }
-      for (std::size_t l = 0; l < N; ++l) {
-        st[l]->k[s] = (*f[l])(t[l] + static_cast<Scalar>(kDop853C[s]) * hs[l], y[l]);
-      }
-    });
-    StateT e5[N];
-    StateT e3[N];
-    for (std::size_t l = 0; l < N; ++l) {
-      const StateT* k = st[l]->k;
-      st[l]->x1 = *x[l];
-      detail::add_row<kDop853A, 12>(st[l]->x1, k, hs[l], std::make_integer_sequence<int, 12>{});
-      e5[l] = StateT::Zero();
-      detail::add_weights<tableau::kDop853E5>(e5[l], k, std::make_integer_sequence<int, 12>{});
-      e3[l] = StateT::Zero();
-      detail::add_weights<tableau::kDop853E3>(e3[l], k, std::make_integer_sequence<int, 12>{});
-    }
-    for (std::size_t l = 0; l < N; ++l) st[l]->k[12] = (*f[l])(t[l] + hs[l], st[l]->x1);
-    for (std::size_t l = 0; l < N; ++l) {
-      const StateT sk =
-          (st[l]->x0.cwiseAbs().cwiseMax(st[l]->x1.cwiseAbs()) * rtol[l]).array() + atol[l];
-      const Scalar n5 = e5[l].cwiseQuotient(sk).squaredNorm();
-      const Scalar n3 = e3[l].cwiseQuotient(sk).squaredNorm();
-      Scalar deno = n5 + Scalar(0.01) * n3;
-      if (!(deno > Scalar(0))) deno = Scalar(1);
-      err[l] = std::abs(hs[l]) * n5 / std::sqrt(deno * static_cast<Scalar>(x[l]->size()));
-    }
-  }
-
-  /// f(t + h, x1) of the last step: the first stage of the next one.
-  [[nodiscard]] const StateT& last_stage() const noexcept { return k[12]; }
 
   /// Evaluates the 3 extra stages and the coefficients of the 7th-order dense output of the
   /// last step, which started at t [s].
@@ -349,6 +309,23 @@ struct Dopri5Options : DormandPrinceOptions<Scalar> {};
 /// DOP853 options.
 template <class Scalar>
 struct Dop853Options : DormandPrinceOptions<Scalar> {};
+
+namespace detail {
+/// The stepper of a Dormand-Prince options type (Dopri5Options, Dop853Options); no `type` for
+/// any other, so that the simulate() overloads below take these two only.
+template <class Options>
+struct DormandPrinceMethod {};
+template <class Scalar>
+struct DormandPrinceMethod<Dopri5Options<Scalar>> {
+  using type = Dopri5Stepper<Scalar, State<Scalar>>;
+};
+template <class Scalar>
+struct DormandPrinceMethod<Dop853Options<Scalar>> {
+  using type = Dop853Stepper<Scalar, State<Scalar>>;
+};
+template <class Options>
+using DormandPrinceStepper = typename DormandPrinceMethod<Options>::type;
+}  // namespace detail
 
 /// How a driver run ended. The flags are those of Hairer's codes (IDID).
 enum class DormandPrinceStatus : std::int8_t {
@@ -581,52 +558,6 @@ DormandPrinceResult<Scalar> integrate_dormand_prince(
   return run.res;
 }
 
-/// Advances N started runs (DormandPrinceRun, each start()ed and returning true) to
-/// their ends. While every lane is still running, their steps are taken together
-/// (Stepper::step_lanes: the processor overlaps the lanes' evaluations); once a lane has
-/// ended, the others go on one attempt at a time. Every lane takes exactly the steps, and
-/// computes exactly the numbers, that integrate_dormand_prince() takes and computes for it
-/// alone (tests/batch). Allocation-free.
-template <std::size_t N, class Run>
-void integrate_dormand_prince_lanes(Run* const* runs) noexcept(Run::kNoexcept) {
-  using StepperT = std::remove_reference_t<decltype(runs[0]->stepper)>;
-  using FT = std::remove_reference_t<decltype(runs[0]->f)>;
-  using ScalarT = decltype(runs[0]->h);
-  using StateTT = decltype(runs[0]->x);
-  bool live[N];
-  bool all = true;
-  for (std::size_t l = 0; l < N; ++l) all = (live[l] = runs[l]->prepare()) && all;
-  while (all) {
-    StepperT* st[N];
-    FT* f[N];
-    ScalarT t[N], h[N], rtol[N], atol[N], err[N];
-    const StateTT* x[N];
-    const StateTT* k1[N];
-    for (std::size_t l = 0; l < N; ++l) {
-      Run& r = *runs[l];
-      st[l] = &r.stepper;
-      f[l] = &r.f;
-      t[l] = r.t;
-      h[l] = r.h;
-      rtol[l] = r.o.rtol;
-      atol[l] = r.o.atol;
-      x[l] = &r.x;
-      k1[l] = &r.k1;
-    }
-    StepperT::template step_lanes<N>(st, f, t, x, k1, h, rtol, atol, err);
-    for (std::size_t l = 0; l < N; ++l) {
-      all = (live[l] = runs[l]->finish(err[l]) && runs[l]->prepare()) && all;
-    }
-  }
-  for (std::size_t l = 0; l < N; ++l) {
-    if (!live[l]) continue;
-    if (runs[l]->step_and_finish()) {
-      while (runs[l]->attempt()) {
-      }
-    }
-  }
-}
-
 /// Checks the options of an adaptive run against a (valid) problem. Fields: "rtol", "atol",
 /// "max_steps", "initial_step", "max_step", "min_step", "beta", "safety".
 template <class Scalar>
@@ -655,9 +586,8 @@ struct ModelDerivative {
 /// One Dormand-Prince simulation in its phases: set up (the checks and the output grid),
 /// integrated (alone, or as a lane of integrate_dormand_prince_lanes), finished (statistics
 /// and the failure report). Holds references into itself: built in place, never moved.
-template <class Scalar, template <class, class> class Stepper, class Derivative>
+template <class Scalar, class S, class Derivative>
 struct DormandPrinceJob {
-  using S = Stepper<Scalar, State<Scalar>>;
   /// f(t, x) = derivative(x, tau(t, x)).
   struct Rhs {
     const Derivative* derivative;
@@ -748,7 +678,7 @@ struct DormandPrinceJob {
   }
 };
 
-template <class Scalar, template <class, class> class Stepper, class Derivative>
+template <class Scalar, class Stepper, class Derivative>
 Simulation<Scalar> simulate_dormand_prince(const LegModel<Scalar>& model,
                                            const Derivative& derivative,
                                            const SimulationProblem<Scalar>& problem,
@@ -758,98 +688,31 @@ Simulation<Scalar> simulate_dormand_prince(const LegModel<Scalar>& model,
   return job.finish();
 }
 
-/// Two simulations of the full model side by side (integrate_dormand_prince_lanes): each
-/// result is the one simulate() returns for it alone.
-template <class Scalar, template <class, class> class Stepper>
-void simulate_dormand_prince_pair(const LegModel<Scalar>& model_a,
-                                  const SimulationProblem<Scalar>& problem_a,
-                                  const LegModel<Scalar>& model_b,
-                                  const SimulationProblem<Scalar>& problem_b,
-                                  const DormandPrinceOptions<Scalar>& options,
-                                  Simulation<Scalar>& out_a, Simulation<Scalar>& out_b) {
-  using Job = DormandPrinceJob<Scalar, Stepper, ModelDerivative<Scalar>>;
-  Job a(model_a, ModelDerivative<Scalar>{coefficients(model_a)}, problem_a, options);
-  Job b(model_b, ModelDerivative<Scalar>{coefficients(model_b)}, problem_b, options);
-  if (a.running && b.running) {
-    typename Job::Run* runs[2] = {&a.run, &b.run};
-    integrate_dormand_prince_lanes<2>(runs);
-    a.running = b.running = false;
-  }
-  a.integrate();
-  b.integrate();
-  out_a = a.finish();
-  out_b = b.finish();
-}
-
 }  // namespace detail
 
-/// Simulates the full nonlinear model (paper eq. 27) with DOPRI5, float or double. Fails
-/// (status integrator_failure) with flag DOPRI5_TOO_MUCH_WORK (-2) when max_steps attempted
-/// steps are spent, DOPRI5_STEP_TOO_SMALL (-3) when the step falls below min_step or the
+/// Simulates the full nonlinear model (paper eq. 27) with DOPRI5 (Dopri5Options) or DOP853
+/// (Dop853Options), float or double. Fails (status integrator_failure) with flag
+/// DOPRI5_TOO_MUCH_WORK / DOP853_TOO_MUCH_WORK (-2) when max_steps attempted steps are spent,
+/// DOPRI5_STEP_TOO_SMALL / DOP853_STEP_TOO_SMALL (-3) when the step falls below min_step or the
 /// round-off limit (also what a right-hand side that keeps returning NaN ends in); the failure
 /// names the time reached. Statistics: steps (accepted), error_test_failures (rejected steps),
 /// rhs_evals, last_step, t_reached.
-template <class Scalar>
+template <class Scalar, class Options, class Stepper = detail::DormandPrinceStepper<Options>>
 Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
-                            const Dopri5Options<Scalar>& options) {
-  return detail::simulate_dormand_prince<Scalar, Dopri5Stepper>(
+                            const Options& options) {
+  return detail::simulate_dormand_prince<Scalar, Stepper>(
       model, detail::ModelDerivative<Scalar>{coefficients(model)}, problem, options);
 }
 
-/// The same with DOP853 (flags DOP853_TOO_MUCH_WORK, DOP853_STEP_TOO_SMALL).
-template <class Scalar>
-Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProblem<Scalar>& problem,
-                            const Dop853Options<Scalar>& options) {
-  return detail::simulate_dormand_prince<Scalar, Dop853Stepper>(
-      model, detail::ModelDerivative<Scalar>{coefficients(model)}, problem, options);
-}
-
-/// Two simulations of the full model at once with DOPRI5 (each: a model and its problem; the
-/// same options): their steps are taken side by side (integrate_dormand_prince_lanes), so the
-/// processor overlaps the two lanes' evaluations; out_a and out_b are, bit for bit, what
-/// simulate() returns for each alone. What simulate_batch() runs two cases at a time with.
-template <class Scalar>
-void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
-                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
-                   const Dopri5Options<Scalar>& options, Simulation<Scalar>& out_a,
-                   Simulation<Scalar>& out_b) {
-  detail::simulate_dormand_prince_pair<Scalar, Dopri5Stepper>(model_a, problem_a, model_b,
-                                                              problem_b, options, out_a, out_b);
-}
-
-/// The same with DOP853.
-template <class Scalar>
-void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
-                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
-                   const Dop853Options<Scalar>& options, Simulation<Scalar>& out_a,
-                   Simulation<Scalar>& out_b) {
-  detail::simulate_dormand_prince_pair<Scalar, Dop853Stepper>(model_a, problem_a, model_b,
-                                                              problem_b, options, out_a, out_b);
-}
-
-/// A linear model (LinearDynamics, as simulate_linear() of sim/simulate.hpp) with DOPRI5.
-template <class Scalar>
+/// A linear model (LinearDynamics, as simulate_linear() of sim/simulate.hpp) with DOPRI5 or
+/// DOP853.
+template <class Scalar, class Options, class Stepper = detail::DormandPrinceStepper<Options>>
 Simulation<Scalar> simulate_linear(const LegModel<Scalar>& model,
                                    const LinearDynamics<Scalar>& linear,
                                    const SimulationProblem<Scalar>& problem,
-                                   const Dopri5Options<Scalar>& options) {
-  if (Error e = validate(linear)) return detail::rejected<Scalar>(e, "dopri5");
-  return detail::simulate_dormand_prince<Scalar, Dopri5Stepper>(
-      model,
-      [&linear](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
-        return linear.derivative(x, tau);
-      },
-      problem, options);
-}
-
-/// A linear model with DOP853.
-template <class Scalar>
-Simulation<Scalar> simulate_linear(const LegModel<Scalar>& model,
-                                   const LinearDynamics<Scalar>& linear,
-                                   const SimulationProblem<Scalar>& problem,
-                                   const Dop853Options<Scalar>& options) {
-  if (Error e = validate(linear)) return detail::rejected<Scalar>(e, "dop853");
-  return detail::simulate_dormand_prince<Scalar, Dop853Stepper>(
+                                   const Options& options) {
+  if (Error e = validate(linear)) return detail::rejected<Scalar>(e, Stepper::kName);
+  return detail::simulate_dormand_prince<Scalar, Stepper>(
       model,
       [&linear](const State<Scalar>& x, const Vector2<Scalar>& tau) noexcept {
         return linear.derivative(x, tau);

@@ -2,9 +2,7 @@
 //
 //   TaylorSeries<S>::expand(k, x, tau, p)   the Taylor coefficients of the solution through x
 //                                           to order p (allocation-free, noexcept)
-//   TaylorSeries<S>::expand_pair(a, ..., b, ..., p)   two series at once (the batch's)
 //   simulate(model, problem, TaylorOptions<S>{...})   a whole run, float or double
-//   simulate_pair(model_a, problem_a, model_b, problem_b, options, out_a, out_b)
 //
 // Method: the Taylor series method (E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary
 // Differential Equations I", 2nd ed., sec. I.8 and II.13 (with automatic differentiation);
@@ -27,18 +25,7 @@
 // c2 = h (sin t2 * w1 * w1)[n]. One expansion costs ~5.3 p^2 multiply-adds.
 // Speed. The expansion is a chain: order n needs a[n - 1]. Every sum adds its newest terms
 // (those of a[n - 1]) last, so only ~12 operations of each order wait for the previous one
-// (next_order). Measured with callgrind on the batch of bench/RESULTS.md (2026-12-17): at
-// p = 12 one step (expansion, step size, evaluation) executes ~3 200 instructions against
-// ~4 600 for a DOP853 step of 12 evaluations, and takes ~110 steps per 10 s subject against
-// DOP853's ~180 at the same accuracy (every run within 1e-6): ~2.3x fewer instructions per
-// subject. The newest-last order took the same instructions ~15 % less time (the batch's 256
-// subjects, one thread, best of 25 sweeps, old and new code alternating: 80.6-82.7 us per
-// subject against 67.3-68.2 us, 2026-12-17).
-// Two series at once (expand_pair, double with SSE2): the recurrences run on V2d lanes, one
-// subject in each, so one chain of operations serves both and the pairs need no shuffles to
-// broadcast a rate. callgrind: 4 960 instructions for two order-12 expansions against 5 400;
-// one expansion took 405-413 ns of the pair against 461-463 ns alone (best of 15 runs of
-// 10^5, in this machine's faster state; 0.3-4 % less in its slower one; 2026-12-17).
+// (next_order). Measurements: docs/benchmarks.md, "taylor".
 //
 // Step size (Jorba and Zou, sec. 3.2, with the tolerance in the radius): with
 // tol_c = atol + rtol |x_c(t0)| per component and r_j = max_c |x_c[j]| / tol_c,
@@ -49,9 +36,9 @@
 // there (the step is never shortened to hit it), the last step included.
 // Order p: `order`, or by default, with tol = max(rtol, atol), 12 for tol >= 1e-8, 16 for
 // tol >= 1e-11 and 20 below: on the leg's release the fastest of the unrolled orders
-// (8, 12, 16, 20) at those tolerances (measured 2026-12-17; Jorba and Zou's rule for a cost
-// that grows as p^2, ceil(-ln(tol) / 2) + 1, gives 8 at 1e-6, where 8 takes about twice the
-// steps of 12).
+// (8, 12, 16, 20) at those tolerances (docs/benchmarks.md, "taylor"; Jorba and Zou's rule for
+// a cost that grows as p^2, ceil(-ln(tol) / 2) + 1, gives 8 at 1e-6, where 8 takes about twice
+// the steps of 12).
 //
 // Only a constant torque (TorqueInput::constant): a torque law of time and state would need
 // its own Taylor series; such problems are rejected with an error that names DOP853, which
@@ -165,11 +152,9 @@ struct TaylorPair<double> {
 };
 #endif
 
-/// The recurrences of the expansion (file comment) on the lane type L with the pair type P:
-/// L = Scalar, P = TaylorPair<Scalar>::type for one series (TaylorSeries), or, in double
-/// with SSE2, L = V2d and P = PlainPair<V2d> for two series of two subjects at once, one in
-/// each lane (TaylorSeries::expand_pair). Every operation is lane by lane, so a lane gets the
-/// bits of the series alone.
+/// The recurrences of the expansion (file comment) on the scalar type L with the pair type P
+/// (TaylorSeries: L = Scalar, P = TaylorPair<Scalar>::type); the pair's operations are lane
+/// by lane, the same IEEE operations as on two scalars.
 template <class L, class P>
 struct TaylorRecurrence {
   using Pair = P;
@@ -327,8 +312,8 @@ struct TaylorRecurrence {
 /// The Taylor coefficients of the leg's motion through one state (see the file comment):
 /// theta_i[n], w_i[n] for n = 0..p, i.e. x(t0 + h) = sum_n x[n] h^n, in the members t1, w1,
 /// t2, w2 [rad, rad/s per power of h in s] and order. Fixed size, no allocation. The
-/// recurrences are a private base (detail::TaylorRecurrence, which expand_pair also runs on
-/// two lanes): of it only the coefficients and the order are public.
+/// recurrences are a private base (detail::TaylorRecurrence): of it only the coefficients and
+/// the order are public.
 template <class Scalar>
 struct TaylorSeries
     : private detail::TaylorRecurrence<Scalar, typename detail::TaylorPair<Scalar>::type> {
@@ -364,54 +349,6 @@ struct TaylorSeries
     typename Base::Work w;
     begin(w, k, x, tau, p);
     for (int n = 0; n < p; ++n) this->next_order(w, k, n);
-  }
-
-  /// Expands two series at once: a through xa under taua with the coefficients ka, b through
-  /// xb, taub, kb, both to order p. In double with SSE2 the two run in the two lanes of one
-  /// expansion (TaylorRecurrence<V2d, ...>): the same chain of operations serves both, and
-  /// each series gets the bits of its expand() alone (tested). Elsewhere: two expand() calls.
-  EXOLEG_FLATTEN static void expand_pair(TaylorSeries& a, const DynamicsCoefficients<Scalar>& ka,
-                                         const State<Scalar>& xa, const Vector2<Scalar>& taua,
-                                         TaylorSeries& b, const DynamicsCoefficients<Scalar>& kb,
-                                         const State<Scalar>& xb, const Vector2<Scalar>& taub,
-                                         int p) noexcept {
-#if defined(__SSE2__) && defined(__GNUC__)
-    if constexpr (std::is_same_v<Scalar, double>) {
-      using detail::V2d;
-      p = std::clamp(p, kTaylorMinOrder, kTaylorMaxOrder);
-      auto lanes = [](double u, double v) noexcept { return V2d{u, v}; };
-      const DynamicsCoefficients<V2d> k{lanes(ka.k1, kb.k1), lanes(ka.k2, kb.k2),
-                                        lanes(ka.k3, kb.k3), lanes(ka.k4, kb.k4),
-                                        lanes(ka.k5, kb.k5), lanes(ka.h, kb.h),
-                                        lanes(ka.g1, kb.g1), lanes(ka.g2, kb.g2),
-                                        lanes(ka.b1, kb.b1), lanes(ka.b2, kb.b2)};
-      double s1a, c1a, s1b, c1b, s2a, c2a, s2b, c2b;
-      exoleg::sincos2(xa(0), xb(0), s1a, c1a, s1b, c1b);
-      exoleg::sincos2(xa(2), xb(2), s2a, c2a, s2b, c2b);
-      const V2d x[4] = {lanes(xa(0), xb(0)), lanes(xa(1), xb(1)), lanes(xa(2), xb(2)),
-                        lanes(xa(3), xb(3))};
-      const V2d tau[2] = {lanes(taua(0), taub(0)), lanes(taua(1), taub(1))};
-      detail::TaylorRecurrence<V2d, detail::PlainPair<V2d>> e;
-      typename detail::TaylorRecurrence<V2d, detail::PlainPair<V2d>>::Work w;
-      e.start(w, k, x, tau, lanes(s1a, s1b), lanes(c1a, c1b), lanes(s2a, s2b), lanes(c2a, c2b),
-              p);
-      e.run(w, k, p);
-      a.order = b.order = p;
-      for (int n = 0; n <= p; ++n) {
-        a.t1[n] = e.t1[n][0];
-        b.t1[n] = e.t1[n][1];
-        a.w1[n] = e.w1[n][0];
-        b.w1[n] = e.w1[n][1];
-        a.t2[n] = e.t2[n][0];
-        b.t2[n] = e.t2[n][1];
-        a.w2[n] = e.w2[n][0];
-        b.w2[n] = e.w2[n][1];
-      }
-      return;
-    }
-#endif
-    a.expand(ka, xa, taua, p);
-    b.expand(kb, xb, taub, p);
   }
 
   /// The state at t0 + dt [s] (Horner's scheme on the four series).
@@ -590,38 +527,6 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
     run.advance();
   }
   return run.finish();
-}
-
-/// Two Taylor-series runs at once (each: a model and its problem; the same options): while
-/// both run, each step expands the two series together (TaylorSeries::expand_pair: one chain
-/// of operations for both, lane by lane); then the one left runs alone. out_a and out_b are,
-/// bit for bit, what simulate() returns for each alone (tested). What simulate_batch() runs
-/// two cases at a time with.
-template <class Scalar>
-void simulate_pair(const LegModel<Scalar>& model_a, const SimulationProblem<Scalar>& problem_a,
-                   const LegModel<Scalar>& model_b, const SimulationProblem<Scalar>& problem_b,
-                   const TaylorOptions<Scalar>& options, Simulation<Scalar>& out_a,
-                   Simulation<Scalar>& out_b) {
-  detail::TaylorRun<Scalar> a(model_a, problem_a, options);
-  detail::TaylorRun<Scalar> b(model_b, problem_b, options);
-  for (;;) {
-    const bool go_a = a.prepare();
-    const bool go_b = b.prepare();
-    if (go_a && go_b) {
-      TaylorSeries<Scalar>::expand_pair(a.series, a.k, a.x, a.tau, b.series, b.k, b.x, b.tau,
-                                        a.order);
-    } else if (go_a) {
-      a.series.expand(a.k, a.x, a.tau, a.order);
-    } else if (go_b) {
-      b.series.expand(b.k, b.x, b.tau, b.order);
-    } else {
-      break;
-    }
-    if (go_a) a.advance();
-    if (go_b) b.advance();
-  }
-  out_a = a.finish();
-  out_b = b.finish();
 }
 
 }  // namespace exoleg
