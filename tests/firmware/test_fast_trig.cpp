@@ -14,10 +14,10 @@
 
 namespace {
 
-// Error budget of the float fast path against the exact value: the polynomials (core/sincos.hpp's
-// float fits) are within ~1 ulp of 1 (6e-8) on [-pi/4, pi/4] without the compensation terms;
-// the rounding of r adds about as much again. 2.5e-7 is ~4 ulp(1): tight enough to catch a wrong coefficient or a
-// reduction bug (which give errors of 1e-5 and more).
+// Error budget of the float fast path against the exact value: the polynomials (the float fits
+// of core/sincos.hpp) are within ~1 ulp of 1 (6e-8) on [-pi/4, pi/4] without the compensation
+// terms; the rounding of r adds about as much again. 2.5e-7 is ~4 ulp(1): tight enough to catch
+// a wrong coefficient or a reduction bug (which give errors of 1e-5 and more).
 constexpr double kFloatTol = 2.5e-7;
 
 /// The largest error seen and where (one REQUIRE per test case keeps 10^7 samples fast).

@@ -6,7 +6,7 @@
 // Contract (tests/trig/test_sincos.cpp checks it against correctly rounded references: glibc's
 // long double sinl/cosl for double, double sin/cos for float):
 // - accuracy: at most kSincosMaxUlp = 2 ulp for float and double, for every argument (largest
-//   errors measured by the tests: double 1.06 ulp, exoleg's float kernel 0.90 ulp, glibc's
+//   errors measured by the tests: double 1.06 ulp, exoleg's float kernel 0.92 ulp, glibc's
 //   sincosf 0.56 ulp);
 // - range: any argument. double reduces itself for |x| <= kSincosReduceMax = 2^20 rad, float for
 //   |x| <= kSincosReduceMaxF = 256 rad; beyond, std::sin/std::cos (Payne-Hanek reduction in
@@ -276,12 +276,12 @@ EXOLEG_SINCOS_INLINE void sincos_kernel(const T& x, T& s, T& c,
 }
 
 /// The one float kernel: sin r and cos r [1] of r = x - k pi/2 (|r| <= pi/4 and a rounding
-/// margin) for x [rad], written with fused multiply-adds (see the file comment); returns k (its
-/// low two bits are the quadrant). kCompensated = true (exoleg::sincos, |x| <= kSincosReduceMaxF): the reduction
-/// carries its rounding error rl, 1 - z/2 its own, within 2 ulp. kCompensated = false
-/// (FastTrig, |x| <= 8192 rad, k < 2^13): b = fma(-k, F2, x - k F1) rounded once (the
-/// truncation of pi/2 adds |k| 1.7e-15), no compensation: within 2.5e-7 absolute, about two
-/// dozen instructions fewer on the Cortex-M4F.
+/// margin) for x [rad], written with fused multiply-adds (see the file comment); returns k
+/// (its low two bits are the quadrant). kCompensated = true (exoleg::sincos, |x| <=
+/// kSincosReduceMaxF): the reduction carries its rounding error rl, 1 - z/2 its own, within
+/// 2 ulp. kCompensated = false (FastTrig, |x| <= 8192 rad, k < 2^13): b = fma(-k, F2, x - k F1)
+/// rounded once (the truncation of pi/2 adds |k| 1.7e-15), no compensation: within 2.5e-7
+/// absolute, about 20 instructions fewer on the Cortex-M4F (firmware/REPORT.md).
 template <bool kCompensated>
 EXOLEG_SINCOS_INLINE std::uint32_t sincos_float_reduced(float x, float& sr, float& cr) noexcept {
   constexpr float kF1 = 0x1.921fb6p+0f;
