@@ -681,9 +681,9 @@ def markdown(r, plot):
           "cases at a time in each thread (simulate_pair); dop853_release_one_at_a_time: the "
           "same runs one after the other through simulate(), for the pairing's gain; "
           "taylor_release: simulate_batch with the Taylor series (order 12) at rtol = atol = "
-          "3e-6, every run within 1e-6 of DOP853's at 1e-13, also two cases at a time "
-          "(simulate_pair: the two expansions in the lanes of one), and "
-          "taylor_release_one_at_a_time the same runs one after the other; std::thread)", "",
+          "3e-6, every run within 1e-6 of DOP853's at 1e-13, one case at a time on each "
+          "thread, and taylor_release_one_at_a_time the same runs one after the other "
+          "through simulate(); std::thread)", "",
           "| integrator | threads | subjects | wall (median) | min .. max | wall per subject | "
           "process CPU per subject | wall speed-up | per-core efficiency |",
           "|---|---|---|---|---|---|---|---|---|"]
