@@ -26,19 +26,18 @@ namespace exoleg {
 struct StdTrig {
   /// Whether DynamicsKernel::rk4_step may derive the later stages' trigonometry from the first.
   static constexpr bool kAnchoredSteps = false;
+  /// exoleg::sincos's template for every scalar (explicit template argument: never the float
+  /// or double kernel): std::sin and std::cos.
   template <class Scalar>
   static void sincos(const Scalar& x, Scalar& s, Scalar& c) noexcept {
-    using std::cos;
-    using std::sin;
-    s = sin(x);
-    c = cos(x);
+    exoleg::sincos<Scalar>(x, s, c);
   }
   /// sincos() of two angles.
   template <class Scalar>
   static void sincos2(const Scalar& x1, const Scalar& x2, Scalar& s1, Scalar& c1, Scalar& s2,
                       Scalar& c2) noexcept {
-    sincos(x1, s1, c1);
-    sincos(x2, s2, c2);
+    exoleg::sincos<Scalar>(x1, s1, c1);
+    exoleg::sincos<Scalar>(x2, s2, c2);
   }
 };
 
