@@ -105,7 +105,8 @@ CLI::Validator finite_number() {
 
 namespace {
 /// Library Error::field names -> the options a user typed: the model (model/leg_model.hpp,
-/// model/anthropometry.hpp) and the simulation (sim/simulate.hpp, sim/cvode.hpp).
+/// model/anthropometry.hpp) and the simulation (sim/simulate.hpp, sim/cvode.hpp,
+/// sim/integrator.hpp).
 const std::map<std::string, std::string> kOptionOfField = {
     {"height", "--height"},
     {"mass", "--mass"},
@@ -127,6 +128,7 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"initial_step", "--initial-step"},
     {"min_step", "--min-step"},
     {"taylor_order", "--taylor-order (0: from the tolerance)"},
+    {"integrator", "--integrator"},
 };
 }  // namespace
 

@@ -176,7 +176,11 @@ TEMPLATE_TEST_CASE("try_realize_on_masses: each impossible theta or prior is an 
     const Result<LegModel<S>> r = try_realize_on_masses(theta, p);
     INFO(field_of(r));
     REQUIRE_FALSE(r.ok());
-    CHECK(std::string(r.error().field).rfind(prefix, 0) == 0);
+    CHECK(std::string(r.error().field) == prefix);  // the quantity's name, no formula
+    // The formula of a realization's quantity (not of validate(theta)'s k5) starts with it.
+    const char* formula = realization_formula(r.error().field);
+    CHECK((formula != nullptr) == (prefix != "k5"));
+    if (formula != nullptr) CHECK(std::string(formula).rfind(prefix + " ", 0) == 0);
     const Result<LegModel<S>> c = try_realize(theta, p);
     INFO("chosen masses: " << field_of(c));
     CHECK(field_of(c).rfind(chosen, 0) == 0);
