@@ -215,7 +215,8 @@ inline std::string to_string(const Error& e) {
              (e.index_kind == IndexKind::line ? " at line " + std::to_string(e.index)
                                               : std::string());
     case Errc::unsupported:
-      return std::string(e.field) + " is not supported here (by this function, integrator or build)";
+      return std::string(e.field) +
+             " is not supported here (by this function, integrator or build)";
     case Errc::unknown_name:
       return std::string(e.field) + ": not one of the names allowed";
     case Errc::too_much_work:

@@ -314,11 +314,11 @@ struct LogIdentificationOptions {
 };
 
 /// Identifies the base parameters (P = 7) or with Coulomb friction (P = 9) from a log.
-/// Errors: those of validate(log); "cutoff" (out of range: value the cut-off, max fs / 2);
+/// Errors: those of validate(log); "cutoff" (out of range: value the cut-off, max fs / 4);
 /// out_of_range "samples" when the filter leaves too few, decimated "samples" (value: the
-/// decimated samples, min: those needed) when decimation leaves too few; "regressor" (singular: the condition number) when
-/// the system cannot be solved or, without a prior, its condition number is above
-/// kMaxConditionNumber.
+/// decimated samples, min: those needed) when decimation leaves too few; "regressor"
+/// (singular: the condition number) when the system cannot be solved or, without a prior, its
+/// condition number is above kMaxConditionNumber.
 template <int P>
 Result<LogIdentification<P>> identify_log(const SessionLog& log,
                                           const LogIdentificationOptions<P>& o = {}) {
