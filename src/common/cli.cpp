@@ -59,7 +59,8 @@ CLI::Validator finite_number() {
 
 namespace {
 /// Library Error::field names -> the options a user typed: the model (model/leg_model.hpp,
-/// model/anthropometry.hpp) and the simulation (sim/simulate.hpp, sim/cvode.hpp).
+/// model/anthropometry.hpp) and the simulation (sim/simulate.hpp, sim/cvode.hpp,
+/// sim/integrator.hpp).
 const std::map<std::string, std::string> kOptionOfField = {
     {"height", "--height"},
     {"mass", "--mass"},
@@ -101,6 +102,7 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"spastic_threshold", "--patient threshold"},
     {"effort_after", "--patient fatigue effort"},
     {"effort_switch_time", "--patient fatigue time"},
+    {"integrator", "--integrator"},
 };
 }  // namespace
 
