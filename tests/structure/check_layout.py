@@ -21,6 +21,8 @@
   5. firmware/ and src/ include nothing of each other.
   6. The tests mirror the library (where the tree has a tests/ folder): every library folder
      has its tests in tests/<folder>/ (a test_*.cpp), except those of TESTED_ELSEWHERE.
+  7. The faces call the library, never each other: io/ and the Python extension (python/src/)
+     include nothing of the CLI (src/), and python/CMakeLists.txt compiles no file of it.
 
 Usage: check_layout.py ROOT      checks the tree at ROOT; exit 0 when every rule holds, 1 with
                                  one line per violation otherwise
@@ -57,6 +59,10 @@ SOURCE_EXT = (".hpp", ".h", ".cpp", ".cc")
 def strip_comments(text):
     text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
     return re.sub(r"//[^\n]*", "", text)
+
+
+def strip_cmake_comments(text):
+    return re.sub(r"#[^\n]*", "", text)
 
 
 def includes_of(path):
@@ -184,6 +190,22 @@ def check(root, layers=LAYERS):
                     problems.append(f"rule 5: {os.path.relpath(path, root)} includes {target} "
                                     f"from {other}/")
 
+    # Rule 7: io/ and python/src/ include nothing of src/; python/ compiles nothing of it.
+    cli_headers = own_headers("src")
+    for this in ("io", "python/src"):
+        for path in files_under(root, this):
+            for kind, target in includes_of(path):
+                if kind == '"' and (target.startswith(("src/", "../")) or target in cli_headers):
+                    problems.append(f"rule 7: {os.path.relpath(path, root)} includes {target} "
+                                    "from src/ (the faces call the library and io/, not the CLI)")
+    py_cmake = os.path.join(root, "python", "CMakeLists.txt")
+    if os.path.exists(py_cmake):
+        with open(py_cmake, encoding="utf-8") as f:
+            text = strip_cmake_comments(f.read())
+        if re.search(r"PROJECT_SOURCE_DIR\}/src\b|\.\./src\b", text):
+            problems.append("rule 7: python/CMakeLists.txt names a file of src/ (the extension "
+                            "binds the library and io/, not the CLI)")
+
     # Rule 6: tests/<folder>/ for each library folder.
     if os.path.isdir(os.path.join(root, "tests")):
         folders = sorted({f for f in map(folder_of, lib) if f is not None})
@@ -238,6 +260,9 @@ def self_test():
         "rule 5": {"src/main.cpp": '#include "core/loop.hpp"\n'},
         "rule 5 ": {"firmware/core/loop.hpp": '#include "../../src/cli.hpp"\n#include "src/cli.hpp"\n'},
     }
+    cases["rule 7"] = {"io/src/csv.cpp": '#include "cli.hpp"\n'}
+    cases["rule 7 "] = {"python/src/core.cpp": '#include "src/cli.hpp"\n'}
+    cases["rule 7  "] = {"python/CMakeLists.txt": 'add_library(x "${PROJECT_SOURCE_DIR}/src/a.cpp")\n'}
     cases["rule 6"] = {"tests/core/test_types.cpp": "", "tests/dynamics/test_d.cpp": "",
                        "tests/export/test_e.cpp": "", "tests/sim/test_rk4.cpp": "",
                        "tests/control/helper.hpp": ""}
