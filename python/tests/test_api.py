@@ -440,27 +440,9 @@ def test_dormand_prince_options_and_export_equal_the_cli(cli, tmp_path):
         leg, t_end=1.0, dt_out=0.01, integrator="dop853", rtol=1e-10, atol=1e-12, min_step=1e-12
     )
     out = tmp_path / "cli.csv"
-    cli.run(
-        "simulate",
-        "--height",
-        "1.9",
-        "--mass",
-        "90",
-        "--t-end",
-        "1",
-        "--dt-out",
-        "0.01",
-        "--integrator",
-        "dop853",
-        "--rtol",
-        "1e-10",
-        "--atol",
-        "1e-12",
-        "--min-step",
-        "1e-12",
-        "--output",
-        str(out),
-    )
+    cli.run("simulate", "--height", "1.9", "--mass", "90", "--t-end", "1", "--dt-out", "0.01",
+            "--integrator", "dop853", "--rtol", "1e-10", "--atol", "1e-12", "--min-step", "1e-12",
+            "--output", str(out))
     sim.to_csv(tmp_path / "py.csv")
     assert (tmp_path / "py.csv").read_text() == out.read_text()
     with pytest.raises(ValueError, match="min_step"):

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "exoleg/control/control.hpp"
+#include "support/failing_plant.hpp"
 #include "support/test_support.hpp"
 #ifdef EXOLEG_TEST_WITH_CVODE
 #include "exoleg/sim/cvode.hpp"
@@ -17,18 +18,7 @@ using namespace exoleg::control;
 
 namespace {
 
-/// A plant that works for `good` periods (RK4) and then returns NaN.
-struct FailingPlant {
-  Rk4Plant<double> inner;
-  long good;
-  State<double> advance(const State<double>& x, const Vector2<double>& tau, double t,
-                        double dt) const noexcept {
-    if (std::lround(t / dt) >= good) {
-      return State<double>::Constant(std::numeric_limits<double>::quiet_NaN());
-    }
-    return inner.advance(x, tau, t, dt);
-  }
-};
+using test::FailingPlant;
 
 /// The default seated session: PD + gravity tracking a set point 20 deg from the start.
 template <class Plant>

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "exoleg/control/simulate_session.hpp"
+#include "support/failing_plant.hpp"
 
 using namespace exoleg;
 using namespace exoleg::control;
@@ -34,18 +35,7 @@ std::string field_of(const SessionOptions& o, const SessionReference& r = sine_r
   return e ? std::string(e.field) : std::string("ok");
 }
 
-/// A plant that works for `good` periods (RK4) and then returns NaN.
-struct FailingPlant {
-  Rk4Plant<double> inner;
-  long good;
-  State<double> advance(const State<double>& x, const Vector2<double>& tau, double t,
-                        double dt) const noexcept {
-    if (std::lround(t / dt) >= good) {
-      return State<double>::Constant(std::numeric_limits<double>::quiet_NaN());
-    }
-    return inner.advance(x, tau, t, dt);
-  }
-};
+using test::FailingPlant;
 
 /// A patient who never pushes: the patient path of the driver with a zero torque.
 struct StillPatient {

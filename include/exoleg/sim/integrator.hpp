@@ -111,34 +111,36 @@ struct IntegratorSettings {
   [[nodiscard]] Error validate(IntegratorKind k, const SimulationProblem<double>& problem) const;
 };
 
+namespace detail {
+/// `o` with the settings every adaptive integrator takes: the tolerances and the step budget.
+template <class Options>
+Options with_tolerances(Options o, const IntegratorSettings& s) noexcept {
+  o.rtol = s.rtol;
+  o.atol = s.atol;
+  o.max_steps = s.max_steps;
+  return o;
+}
+}  // namespace detail
+
 /// The options struct of each kind with these settings.
 inline Rk4Options<double> rk4_options(const IntegratorSettings& s) noexcept {
   return Rk4Options<double>{s.rk4_step};
 }
 inline DormandPrinceOptions<double> dormand_prince_options(const IntegratorSettings& s) noexcept {
-  DormandPrinceOptions<double> o;
-  o.rtol = s.rtol;
-  o.atol = s.atol;
-  o.max_steps = s.max_steps;
+  DormandPrinceOptions<double> o = detail::with_tolerances(DormandPrinceOptions<double>{}, s);
   o.initial_step = s.initial_step;
   o.min_step = s.min_step;
   return o;
 }
 inline TaylorOptions<double> taylor_options(const IntegratorSettings& s) noexcept {
-  TaylorOptions<double> o;
-  o.rtol = s.rtol;
-  o.atol = s.atol;
-  o.max_steps = s.max_steps;
+  TaylorOptions<double> o = detail::with_tolerances(TaylorOptions<double>{}, s);
   o.order = s.taylor_order;
   return o;
 }
 #if EXOLEG_WITH_CVODE
 inline CvodeOptions cvode_options(IntegratorKind k, const IntegratorSettings& s) noexcept {
-  CvodeOptions o;
+  CvodeOptions o = detail::with_tolerances(CvodeOptions{}, s);
   o.method = k == IntegratorKind::cvode_adams ? CvodeMethod::adams : CvodeMethod::bdf;
-  o.rtol = s.rtol;
-  o.atol = s.atol;
-  o.max_steps = s.max_steps;
   o.initial_step = s.initial_step;
   return o;
 }
