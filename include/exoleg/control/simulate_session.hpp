@@ -174,8 +174,8 @@ inline SessionReference mirror_reference(RecordedMotion recording, double cutoff
 }
 
 /// A recording fit for mirror_reference(): at least 2 samples, as many angles as times, every
-/// number finite, t strictly increasing. Fields: "recording" (value: samples; `index`-like
-/// value of the first bad sample in `value` for "recording_t", "recording_q").
+/// number finite, t strictly increasing. Fields: "recording" (value: the samples of t, max:
+/// those of q), "recording_t" and "recording_q" (value: the index of the first bad sample).
 inline Error validate(const RecordedMotion& m) noexcept {
   if (m.t.size() < 2 || m.q.size() != m.t.size()) {
     return Error{Errc::out_of_range, "recording", static_cast<double>(m.t.size()), 2.0,
