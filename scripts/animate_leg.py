@@ -13,7 +13,7 @@ ffmpeg when the output ends in .mp4.
 Usage: animate_leg.py --data RUN.f64 --columns t,theta1,theta2[,tau1,tau2][,ref_theta1,
                       ref_theta2] --rows N --output OUT.gif --fps 25 --lengths Lt,L1,L2
                       [--torque-limit 15,15] [--thigh-angle 0] [--title TEXT]
-The run's CSV is read and checked by the tool, once (src/commands/animate_run.hpp: the columns,
+The run's CSV is read and checked by the tool, once (io/animation_run.hpp: the columns,
 finite numbers, t strictly increasing); this script is handed only the checked numbers, as
 native doubles row after row (--data), and reads no CSV. Exit status 2 with one line on stderr
 for a bad option (fps, lengths, limits, output name) or data that is not what the tool hands
@@ -45,14 +45,14 @@ def numbers(text, what):
     return vals
 
 
-# The columns the tool hands over (commands/animate_run.hpp) and the most rows
+# The columns the tool hands over (io/animation_run.hpp) and the most rows
 # (kMaxAnimationRows): the largest data file this script reads is 7 x 8 x 1e6 bytes.
 COLUMNS = ("t", "theta1", "theta2", "tau1", "tau2", "ref_theta1", "ref_theta2")
 MAX_ROWS = 1000000
 
 
 def read_run(path, names, rows):
-    """The run exoleg animate read and checked (commands/animate_run.hpp: finite numbers, t
+    """The run exoleg animate read and checked (io/animation_run.hpp: finite numbers, t
     strictly increasing), as {name: numpy array}. `path` holds rows x len(names) native
     doubles, row after row. Only a regular file of exactly that size is read (opened without
     blocking, checked on the open file)."""
