@@ -128,7 +128,8 @@ ReferenceSource parse_reference(const std::string& spec_in, const RecordingReade
   src.description = spec;
   if (kind == "sine") {
     const Params p =
-        parse_params(rest, kind, {"knee", "knee-amp", "ankle", "ankle-amp", "period"}, nullptr, option);
+        parse_params(rest, kind, {"knee", "knee-amp", "ankle", "ankle-amp", "period"}, nullptr,
+                     option);
     const double knee = param(p, "knee", 75, -30, 180, kind, option);
     const double knee_amp = param(p, "knee-amp", 15, 0, 180, kind, option);
     const double ankle = param(p, "ankle", 0, -90, 90, kind, option);
@@ -149,7 +150,8 @@ ReferenceSource parse_reference(const std::string& spec_in, const RecordingReade
         control::minimum_jerk_reference(knee_from, knee_to, ankle_from, ankle_to, start, duration);
   } else if (kind == "mirror") {
     std::string file;
-    const Params p = parse_params(rest, kind, {"cutoff", "knee-scale", "ankle-scale"}, &file, option);
+    const Params p =
+        parse_params(rest, kind, {"cutoff", "knee-scale", "ankle-scale"}, &file, option);
     const double cutoff = param(p, "cutoff", 2, 0.01, 1000, kind, option);
     const double knee_scale = param(p, "knee-scale", 1, 0, 10, kind, option);
     const double ankle_scale = param(p, "ankle-scale", 1, 0, 10, kind, option);

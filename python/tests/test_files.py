@@ -1,7 +1,8 @@
 """What the package reads and writes (docs/python.md, docs/inputs.md): its modules open no file
 (the exports' text comes from the library, not from reading the written file back; files are
-written and read through the io target, the CLI's), and the exports follow the CLI's rules: a regular file written atomically, a character device
-or FIFO written through and never replaced, anything else refused with one clear ValueError."""
+written and read through the io target, the CLI's), and the exports follow the CLI's rules: a
+regular file written atomically, a character device or FIFO written through and never
+replaced, anything else refused with one clear ValueError."""
 
 from __future__ import annotations
 
@@ -42,7 +43,8 @@ def test_the_package_opens_no_file():
             if not isinstance(node, ast.Call):
                 continue
             f = node.func
-            name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
+            name = (f.id if isinstance(f, ast.Name)
+                    else f.attr if isinstance(f, ast.Attribute) else "")
             where = f"{source.name}:{node.lineno}: {ast.unparse(node)}"
             assert name not in ("open", "fdopen", "read_text", "read_bytes", "write_text",
                                 "write_bytes", "loadtxt", "genfromtxt", "fromfile", "mkstemp",
@@ -90,8 +92,8 @@ def test_export_over_a_directory_is_one_clear_error(tmp_path):
 
 def test_the_packages_own_writers_follow_the_same_rules(tmp_path):
     """ControlSession.to_csv and excite(output=...) write through the io target's writer (the
-    CLI's, exoleg._core.write_file): a regular file whole, a device or FIFO written through and never
-    replaced, a directory refused with one line, a link's target replaced and the link kept."""
+    CLI's, exoleg._core.write_file): a regular file whole, a device or FIFO written through and
+    never replaced, a directory refused with one line, a link's target replaced and the link kept."""
     leg = exoleg.LegModel(1.75, 70)
     s = exoleg.control(leg, "pd-gravity", t_end=0.2)
     regular = tmp_path / "s.csv"

@@ -223,8 +223,8 @@ void run_control(const ControlArgs& a, std::ostream& out) {
     o.gains.damping = parse_vector2(a.damping, "--damping", "D1,D2 in N m s/rad");
     check(o);
   }
-  o.compensation =
-      a.compensation == "gravity" ? control::Compensation::gravity_only : control::Compensation::full;
+  o.compensation = a.compensation == "gravity" ? control::Compensation::gravity_only
+                                                : control::Compensation::full;
   o.assist.forgetting = a.forgetting;
   o.assist.initial_support = a.initial_support;
   if (!a.learning_gain.empty()) {

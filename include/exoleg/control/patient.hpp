@@ -101,8 +101,9 @@ inline constexpr double kPatientMaxSwitchTime = 3600;
 /// The first rejected patient option at tick period dt [s], or no error. Fields: "effort" and
 /// "effort_after" [-] in [0, 2]; "delay" [s] in [0, (kPatientDelayCapacity - 2) dt] (the delay
 /// line); "spasticity" [N m s/rad] and "spastic_threshold" [rad/s] in [0, 100];
-/// "effort_switch_time" [s] in [0, kPatientMaxSwitchTime] or negative (never); "patient_stiffness" [N m/rad] and
-/// "patient_damping" [N m s/rad] in [0, 10000]; "hip_flexion" [rad] in [0, pi].
+/// "effort_switch_time" [s] in [0, kPatientMaxSwitchTime] or negative (never);
+/// "patient_stiffness" [N m/rad] and "patient_damping" [N m s/rad] in [0, 10000];
+/// "hip_flexion" [rad] in [0, pi].
 template <class Scalar>
 Error validate(const PatientOptions<Scalar>& p, const Scalar& dt) noexcept {
   using exoleg::detail::check_range;

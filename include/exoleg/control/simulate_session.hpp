@@ -400,9 +400,9 @@ void run_session_with(const Controller& controller, const SessionLegs& legs,
                : first.limit(src.sample(0), dt).ref;
   const State<double> x0 = o.initial ? *o.initial : r0.state();
   const bool with_patient = o.patient.has_value();
-  const long per = s.period > 0 && (with_patient || o.controller == ControllerKind::assist_as_needed)
-                       ? std::max<long>(1, std::lround(s.period / dt))
-                       : 0;
+  const bool repeats =
+      s.period > 0 && (with_patient || o.controller == ControllerKind::assist_as_needed);
+  const long per = repeats ? std::max<long>(1, std::lround(s.period / dt)) : 0;
   if (per > 0) s.repetitions.reserve(static_cast<std::size_t>(ticks / per + 2));
   long k = 0;
   auto observe = [&](double t, const State<double>& x, const TickResult<double>& r,

@@ -1,5 +1,5 @@
-// exoleg io: the run `exoleg animate` and exoleg.animate draw (a CSV of exoleg simulate or exoleg control), read and
-// checked once, here; scripts/animate_leg.py is handed only the checked numbers
+// exoleg io: the run `exoleg animate` and exoleg.animate draw (a CSV of exoleg simulate or
+// exoleg control), read and checked once, here; scripts/animate_leg.py is handed only the checked numbers
 // (reproduce/plot.hpp: run_animation; docs/inputs.md, "The animated run").
 #pragma once
 
