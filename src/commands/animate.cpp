@@ -43,11 +43,11 @@ void run(const AnimateArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_animate_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "animate",
+  const auto [sub, a] = add_command<AnimateArgs>(
+      app, action, "animate",
       "Animate a run (a CSV of exoleg simulate or exoleg control) as a GIF or MP4: the leg to "
-      "scale, the reference pose as a ghost, the joint torques as bars, the time");
-  auto a = std::make_shared<AnimateArgs>();
+      "scale, the reference pose as a ghost, the joint torques as bars, the time",
+      run);
   a->model.add_to(*sub);
   sub->add_option("--input", a->input,
                   "The run: a CSV with t, theta1, theta2 (and tau1, tau2, "
@@ -60,7 +60,6 @@ void add_animate_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--script", a->script,
                   "Path of animate_leg.py (default: the installed one, else the source tree's)");
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

@@ -113,13 +113,13 @@ void run(const BatchArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_batch_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "batch",
+  const auto [sub, a] = add_command<BatchArgs>(
+      app, action, "batch",
       "Simulate every subject of a CSV file on every core; one summary row per subject (CSV "
       "row,height,mass,t_reached,theta1_min,theta1_max,theta2_min,theta2_max,peak_speed,"
       "theta1_end,omega1_end,theta2_end,omega2_end,energy_start,energy_end,steps,"
-      "rejected_steps,rhs_evals; extremes over the output grid)");
-  auto a = std::make_shared<BatchArgs>();
+      "rejected_steps,rhs_evals; extremes over the output grid)",
+      run);
   a->integrator.name = "dop853";
   IntegratorChoice& c = a->integrator;
   sub->add_option("--subjects", a->subjects,
@@ -159,7 +159,6 @@ void add_batch_command(CLI::App& app, Action& action) {
       ->capture_default_str();
   sub->add_option("--output", a->output,
                   "Write the summary CSV to this file (atomically) instead of stdout");
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

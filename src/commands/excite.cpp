@@ -60,11 +60,11 @@ void run_excite(const ExciteArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_excite_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "excite",
+  const auto [sub, a] = add_command<ExciteArgs>(
+      app, action, "excite",
       "Design a periodic Fourier-series excitation trajectory (inside the range of motion, speed "
-      "and torque limits, minimal regressor condition number) as a mirror: reference CSV");
-  auto a = std::make_shared<ExciteArgs>();
+      "and torque limits, minimal regressor condition number) as a mirror: reference CSV",
+      run_excite);
   a->model.add_to(*sub);
   sub->add_option("--duration", a->duration, "Length of the trajectory [s]")
       ->check(finite_number())
@@ -80,7 +80,6 @@ void add_excite_command(CLI::App& app, Action& action) {
                   "The trajectory CSV t,theta1,theta2 [s, rad] (written atomically); - for "
                   "stdout (then the summary goes to stderr)")
       ->required();
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run_excite(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

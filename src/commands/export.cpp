@@ -33,18 +33,17 @@ void run(const ExportArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_export_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "export",
+  const auto [sub, a] = add_command<ExportArgs>(
+      app, action, "export",
       "The leg as a robot description: URDF (ROS, Gazebo, MoveIt, Pinocchio) or MJCF (MuJoCo), "
-      "in the x-z plane with z up, joint positions theta1, theta2 [rad] (docs/export.md)");
-  auto a = std::make_shared<ExportArgs>();
+      "in the x-z plane with z up, joint positions theta1, theta2 [rad] (docs/export.md)",
+      run);
   a->model.add_to(*sub);
   sub->add_option("--format", a->format, "urdf or mjcf")
       ->required()
       ->check(CLI::IsMember({"urdf", "mjcf"}));
   sub->add_option("--output", a->output,
                   "Write the file here (atomically: a failed run leaves no file); default stdout");
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

@@ -152,11 +152,11 @@ void run_identify(const IdentifyArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_identify_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "identify",
+  const auto [sub, a] = add_command<IdentifyArgs>(
+      app, action, "identify",
       "Identify the leg's base parameters k1,k4,k5,g1,g2,b1,b2 (and Coulomb fc1,fc2) from a "
-      "logged session (docs/identification.md)");
-  auto a = std::make_shared<IdentifyArgs>();
+      "logged session (docs/identification.md)",
+      run_identify);
   sub->add_option("--input", a->input,
                   "Log CSV with a header naming t,theta1,theta2,tau1,tau2 [s, rad, N m] "
                   "(omega1,omega2 [rad/s] used when present): e.g. exoleg simulate/control output")
@@ -175,7 +175,6 @@ void add_identify_command(CLI::App& app, Action& action) {
                 "JSON output (the input of --coefficients; with --height and --mass also their "
                 "\"subject\", the prior --coefficients realizes the leg on)");
   sub->add_option("--plot", a->plot, "Write a PNG of measured vs predicted torques");
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run_identify(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

@@ -151,14 +151,24 @@ void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
   }
 }
 
+/// The state-space model at the operating point, with the outputs --outputs asks for.
+void run(const LinearizeArgs& a, std::ostream& out) {
+  const LegModeld m = a.model.model();
+  if (a.outputs == "full") {
+    report<4>(a, m, out);
+  } else {
+    report<2>(a, m, out);
+  }
+}
+
 }  // namespace
 
 void add_linearize_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "linearize",
+  const auto [sub, a] = add_command<LinearizeArgs>(
+      app, action, "linearize",
       "State-space model A, B, C, D at an operating point (default: the hanging rest), with its "
-      "modes, controllability and observability");
-  auto a = std::make_shared<LinearizeArgs>();
+      "modes, controllability and observability",
+      run);
   a->model.add_to(*sub);
   auto* state = sub->add_option(
       "--state", a->state,
@@ -181,16 +191,6 @@ void add_linearize_command(CLI::App& app, Action& action) {
   eq->excludes(state)->excludes(torque);
   paper->excludes(state)->excludes(torque)->excludes(eq);
   m11->needs(paper);
-  sub->callback([&action, a] {
-    action = [a](std::ostream& out) {
-      const LegModeld m = a->model.model();
-      if (a->outputs == "full") {
-        report<4>(*a, m, out);
-      } else {
-        report<2>(*a, m, out);
-      }
-    };
-  });
 }
 
 }  // namespace exoleg::cli

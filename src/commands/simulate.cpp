@@ -42,11 +42,11 @@ void run(const SimulateArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_simulate_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "simulate",
+  const auto [sub, a] = add_command<SimulateArgs>(
+      app, action, "simulate",
       "Simulate the full nonlinear model; CSV t,theta1,omega1,theta2,omega2,tau1,tau2,energy "
-      "(SI units, radians) on stdout or --output");
-  auto a = std::make_shared<SimulateArgs>();
+      "(SI units, radians) on stdout or --output",
+      run);
   IntegratorChoice& c = a->integrator;
   a->model.add_to(*sub);
   sub->add_option("--state", a->state,
@@ -91,7 +91,6 @@ void add_simulate_command(CLI::App& app, Action& action) {
   sub->add_option("--output", a->output,
                   "Write the CSV to this file (atomically: a failed run leaves no file)");
   sub->add_flag("--stats", a->stats, "Print the integrator statistics as JSON on stderr");
-  sub->callback([&action, a] { action = [a](std::ostream& out) { run(*a, out); }; });
 }
 
 }  // namespace exoleg::cli

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,25 @@ struct ModelArgs {
   /// describe(e), with the subject's fields named by height_option and mass_option.
   [[nodiscard]] std::string describe(const Error& e) const;
 };
+
+/// A subcommand of `app` and the arguments its options fill.
+template <class Args>
+struct Command {
+  CLI::App* sub;
+  std::shared_ptr<Args> args;
+};
+
+/// Registers subcommand `name` whose options fill a new `Args`; once they are parsed, the
+/// tool's action becomes `run(args, out)`. The caller adds the options to the returned `sub`.
+template <class Args, class Run>
+Command<Args> add_command(CLI::App& app, Action& action, const std::string& name,
+                          const std::string& description, Run run) {
+  Command<Args> c{app.add_subcommand(name, description), std::make_shared<Args>()};
+  c.sub->callback([&action, args = c.args, run] {
+    action = [args, run](std::ostream& out) { run(*args, out); };
+  });
+  return c;
+}
 
 /// Registration functions, one per subcommand (commands/<name>.cpp, reproduce/command.cpp).
 void add_params_command(CLI::App& app, Action& action);

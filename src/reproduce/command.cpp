@@ -187,12 +187,12 @@ void reproduce(const ReproduceArgs& a, std::ostream& out) {
 }  // namespace
 
 void add_reproduce_command(CLI::App& app, Action& action) {
-  auto* sub = app.add_subcommand(
-      "reproduce",
+  const auto [sub, a] = add_command<ReproduceArgs>(
+      app, action, "reproduce",
       "Run the paper's experiments (sections 3.2-3.3: nonlinear and linear models) for tests "
       "1-3 and write their CSV data, figures 5-22 (PNG, matplotlib), test1_release.gif and "
-      "report.md into --out");
-  auto a = std::make_shared<ReproduceArgs>();
+      "report.md into --out",
+      reproduce);
   sub->add_option("--out", a->out_dir, "Output directory (created if missing)")->required();
   sub->add_option("--python", a->python, "Python with matplotlib for the figures (Debian's)")
       ->capture_default_str();
@@ -203,7 +203,6 @@ void add_reproduce_command(CLI::App& app, Action& action) {
   sub->add_flag("--no-plots", a->no_plots,
                 "Write the data and report.md only (no figures, no GIF)");
   sub->add_option("--integrator", a->integrator, kIntegratorNames)->capture_default_str();
-  sub->callback([&action, a] { action = [a](std::ostream& out) { reproduce(*a, out); }; });
 }
 
 }  // namespace exoleg::cli
