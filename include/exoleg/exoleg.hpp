@@ -1,6 +1,7 @@
 // exoleg: umbrella header of the library's model layers — core types and errors, the subject
-// model and LegModel, the dynamics, the linearization with its analysis and equilibria, and
-// the fixed-step RK4. All of it builds with -fno-exceptions (firmware).
+// model and LegModel, the N-link leg (LegChain), the dynamics, the linearization with its
+// analysis and equilibria, and the fixed-step RK4. All of it builds with -fno-exceptions
+// (firmware).
 //
 // The other layers have headers of their own (layout: README, "Layout"):
 //   exoleg/sim/simulate.hpp          simulation API (desktop: std::vector trajectories)
@@ -13,6 +14,7 @@
 #include "exoleg/core/error.hpp"             // IWYU pragma: export
 #include "exoleg/core/constants.hpp"         // IWYU pragma: export
 #include "exoleg/core/types.hpp"             // IWYU pragma: export
+#include "exoleg/dynamics/chain.hpp"         // IWYU pragma: export
 #include "exoleg/dynamics/coefficients.hpp"  // IWYU pragma: export
 #include "exoleg/dynamics/dynamics.hpp"      // IWYU pragma: export
 #include "exoleg/dynamics/realization.hpp"   // IWYU pragma: export
@@ -20,6 +22,7 @@
 #include "exoleg/linear/equilibria.hpp"      // IWYU pragma: export
 #include "exoleg/linear/linearize.hpp"       // IWYU pragma: export
 #include "exoleg/model/anthropometry.hpp"    // IWYU pragma: export
+#include "exoleg/model/chain.hpp"            // IWYU pragma: export
 #include "exoleg/model/clinical.hpp"         // IWYU pragma: export
 #include "exoleg/model/leg_model.hpp"        // IWYU pragma: export
 #include "exoleg/sim/rk4.hpp"                // IWYU pragma: export

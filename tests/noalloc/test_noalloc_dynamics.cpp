@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "exoleg/dynamics/chain.hpp"
 #include "exoleg/dynamics/kernel.hpp"
 #include "exoleg/sim/kernel_rk4.hpp"
 #include "exoleg/exoleg.hpp"
@@ -46,6 +47,35 @@ TEMPLATE_TEST_CASE("Dynamics, Jacobians and RK4 do not allocate", "[noalloc]", f
             (kb.ok() ? S(0) : S(1e30));
     const DynamicsKernel<S, FastTrig> kernel = DynamicsKernel<S, FastTrig>::make(kv);
     sink += exoleg::rk4_step(kernel, x, tau, S(0.001)).sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+
+  CHECK(after == before);
+  CHECK(std::isfinite(static_cast<double>(sink)));
+  CHECK(std::isfinite(static_cast<double>(x.sum())));
+}
+
+TEMPLATE_TEST_CASE("The N-link chain's dynamics and RK4 do not allocate", "[noalloc]", float,
+                   double) {
+  using S = TestType;
+  const LegChain<S, 3> c =
+      try_make_leg_chain3(Subject<double>{1.9, 90}).value().template cast<S>();
+  const JointVector<S, 3> q(S(-1.2), S(0.4), S(-0.1));
+  const JointVector<S, 3> qd(S(1.5), S(-2), S(0.5));
+  const JointVector<S, 3> tau(S(3), S(-1), S(0.5));
+  JointState<S, 3> x = make_state(q, qd);
+  S sink = S(0);
+
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 100; ++i) {
+    const JointVector<S, 3> qdd = forward_dynamics(c, q, qd, tau);
+    sink += qdd.sum() + inverse_dynamics(c, q, qd, qdd).sum() + mass_matrix(c, q).sum() +
+            coriolis_matrix(c, q, qd).sum() + gravity(c, q).sum() + total_energy(c, q, qd);
+    x = rk4_step([&c](S, const JointState<S, 3>& s, const JointVector<S, 3>& u) noexcept {
+      return state_derivative(c, s, u);
+    }, S(0), x, tau, S(0.001));
   }
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_allocations.load();

@@ -27,29 +27,67 @@ using Vector2f = Vector2<float>;
 using Stated = State<double>;
 using Statef = State<float>;
 
-/// Joint angles [theta1, theta2] [rad] of a state.
-template <class Scalar>
-Vector2<Scalar> angles(const State<Scalar>& x) noexcept {
-  return Vector2<Scalar>(x(0), x(2));
+// The fixed sizes of an N-link leg (N = 2: knee and ankle; N = 3: hip, knee and ankle): N
+// joints, 2N states. For N = 2 they are the aliases above.
+template <class Scalar, int N>
+using JointVector = Eigen::Matrix<Scalar, N, 1>;
+template <class Scalar, int N>
+using JointMatrix = Eigen::Matrix<Scalar, N, N>;
+/// The state of an N-link leg, [theta1, omega1, ..., thetaN, omegaN] [rad, rad/s] (the
+/// paper's eq. 21 order, joint by joint); State<Scalar> for N = 2.
+template <class Scalar, int N>
+using JointState = Eigen::Matrix<Scalar, 2 * N, 1>;
+
+/// Joint angles [theta1, ..., thetaN] [rad] of a state of 2N entries.
+template <class Scalar, int S>
+JointVector<Scalar, S / 2> angles(const Eigen::Matrix<Scalar, S, 1>& x) noexcept {
+  static_assert(S % 2 == 0, "a state has an angle and a velocity per joint");
+  JointVector<Scalar, S / 2> q;
+  for (int i = 0; i < S / 2; ++i) q(i) = x(2 * i);
+  return q;
 }
-/// Joint velocities [omega1, omega2] [rad/s] of a state.
-template <class Scalar>
-Vector2<Scalar> velocities(const State<Scalar>& x) noexcept {
-  return Vector2<Scalar>(x(1), x(3));
+/// Joint velocities [omega1, ..., omegaN] [rad/s] of a state of 2N entries.
+template <class Scalar, int S>
+JointVector<Scalar, S / 2> velocities(const Eigen::Matrix<Scalar, S, 1>& x) noexcept {
+  static_assert(S % 2 == 0, "a state has an angle and a velocity per joint");
+  JointVector<Scalar, S / 2> qd;
+  for (int i = 0; i < S / 2; ++i) qd(i) = x(2 * i + 1);
+  return qd;
 }
+namespace detail {
+/// T itself, in a context where a template argument is not deduced (std::type_identity, C++20):
+/// the size of a state is deduced from its first argument and the second converts to it (e.g.
+/// Vector2<double>::Zero(), an Eigen expression).
+template <class T>
+struct identity {
+  using type = T;
+};
+template <class T>
+using identity_t = typename identity<T>::type;
+}  // namespace detail
+
 /// The state of given angles [rad] and velocities [rad/s], in the paper's order.
-template <class Scalar>
-State<Scalar> make_state(const Vector2<Scalar>& q, const Vector2<Scalar>& qd) noexcept {
-  State<Scalar> x;
-  x << q(0), qd(0), q(1), qd(1);
+template <class Scalar, int N>
+JointState<Scalar, N> make_state(const JointVector<Scalar, N>& q,
+                                 const detail::identity_t<JointVector<Scalar, N>>& qd) noexcept {
+  JointState<Scalar, N> x;
+  for (int i = 0; i < N; ++i) {
+    x(2 * i) = q(i);
+    x(2 * i + 1) = qd(i);
+  }
   return x;
 }
-/// The state derivative [w1, qdd1, w2, qdd2] of a state x and joint accelerations qdd
+/// The state derivative [w1, qdd1, ..., wN, qddN] of a state x and joint accelerations qdd
 /// [rad/s^2] (paper eq. 21/27).
-template <class Scalar>
-State<Scalar> state_rate(const State<Scalar>& x, const Vector2<Scalar>& qdd) noexcept {
-  State<Scalar> xd;
-  xd << x(1), qdd(0), x(3), qdd(1);
+template <class Scalar, int S>
+Eigen::Matrix<Scalar, S, 1> state_rate(
+    const Eigen::Matrix<Scalar, S, 1>& x,
+    const detail::identity_t<JointVector<Scalar, S / 2>>& qdd) noexcept {
+  Eigen::Matrix<Scalar, S, 1> xd;
+  for (int i = 0; i < S / 2; ++i) {
+    xd(2 * i) = x(2 * i + 1);
+    xd(2 * i + 1) = qdd(i);
+  }
   return xd;
 }
 
