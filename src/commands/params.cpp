@@ -64,6 +64,67 @@ void print_table(std::ostream& out, const Anthropometry<double>& a, const LegMod
   out << "  G2  = " << k.g2 << " cos(t1 + t2)   [N m]\n";
 }
 
+/// The thigh of the 3-link leg as a link segment: Table 1's length, segment mass and radii
+/// (anthropometry) with the link's mass, centre of mass and inertia (the chain).
+LinkSegment<double> thigh_link(const Anthropometry<double>& a, const LegChain<double, 3>& c) {
+  const Link<double>& l = c.links[0];
+  return LinkSegment<double>{l.length,    a.thigh.mass, l.mass, l.com, l.inertia,
+                             a.thigh.radius_proximal, a.thigh.radius_distal};
+}
+
+void print_table3(std::ostream& out, const Anthropometry<double>& a, const LegChain<double, 3>& c) {
+  const LinkSegment<double> th = thigh_link(a, c);
+  out << std::fixed;
+  out << "Subject: height " << std::setprecision(3) << a.subject.height << " m, mass "
+      << a.subject.mass << " kg; three links, the hip at the origin (docs/model.md)\n";
+  out << "Body density (Drillis & Contini, eq. 4): " << std::setprecision(2) << a.density
+      << " kg/m^3\n\n";
+  out << std::left << std::setw(24) << "" << std::right << std::setw(12) << "thigh"
+      << std::setw(12) << "shank" << std::setw(12) << "foot"
+      << "\n";
+  auto row = [&](const char* name, double LinkSegment<double>::*field, int prec) {
+    out << std::left << std::setw(24) << name << std::right << std::setprecision(prec);
+    for (const LinkSegment<double>* l : {&th, &a.shank, &a.foot}) out << std::setw(12) << l->*field;
+    out << "\n";
+  };
+  row("length [m]", &LinkSegment<double>::length, 4);
+  row("segment mass [kg]", &LinkSegment<double>::segment_mass, 4);
+  row("link mass [kg]", &LinkSegment<double>::mass, 4);
+  row("centre of mass [m]", &LinkSegment<double>::com, 4);
+  row("inertia (eq. 5) [kg m^2]", &LinkSegment<double>::inertia, 5);
+  row("radius proximal [m]", &LinkSegment<double>::radius_proximal, 4);
+  row("radius distal [m]", &LinkSegment<double>::radius_distal, 4);
+  out << "\nHardware: thigh +" << std::setprecision(3) << th.mass - th.segment_mass
+      << " kg, shank +" << a.hardware.shank_mass << " kg, foot +" << a.hardware.foot_mass
+      << " kg\n";
+  out << "Friction b1, b2, b3: " << c.friction(0) << ", " << c.friction(1) << ", "
+      << c.friction(2) << " N m s/rad\n";
+  out << "Gravity: " << c.gravity << " m/s^2\n";
+  out << "Torque limit hip, knee, ankle: " << c.torque_limit(0) << ", " << c.torque_limit(1)
+      << ", " << c.torque_limit(2) << " N m\n";
+}
+
+void run3(const ModelArgs& args, bool json, std::ostream& out) {
+  const LegChain<double, 3> c = args.chain3();
+  const ThreeLinkOptions<double> o = args.options3();
+  const ExoHardware<double> hardware{o.exo_mass_shank, o.exo_mass_foot};
+  const Anthropometry<double> a = anthropometry_unchecked(args.subject(), hardware);
+  if (!json) {
+    print_table3(out, a, c);
+    return;
+  }
+  const nlohmann::json j = {{"links", 3},
+                            {"subject", {{"height", a.subject.height}, {"mass", a.subject.mass}}},
+                            {"density", a.density},
+                            {"thigh", link_json(thigh_link(a, c))},
+                            {"shank", link_json(a.shank)},
+                            {"foot", link_json(a.foot)},
+                            {"friction", vector_json(c.friction)},
+                            {"gravity", c.gravity},
+                            {"torque_limit", vector_json(c.torque_limit)}};
+  out << j.dump(2) << "\n";
+}
+
 }  // namespace
 
 void add_params_command(CLI::App& app, Action& action) {
@@ -74,9 +135,14 @@ void add_params_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<ModelArgs>();
   auto json = std::make_shared<bool>(false);
   args->add_to(*sub);
+  args->add_links_to(*sub);
   sub->add_flag("--json", *json, "One JSON object on stdout (SI units)");
   sub->callback([&action, args, json] {
     action = [args, json](std::ostream& out) {
+      if (args->three_links()) {
+        run3(*args, *json, out);
+        return;
+      }
       const Anthropometry<double> a = args->anthropometry();
       const LegModeld m = args->model();
       if (!*json) {

@@ -44,6 +44,44 @@ void ModelArgs::add_overrides_to(CLI::App& sub) {
                  "Motor peak torque knee,ankle [N m] (default 15,15)");
 }
 
+void ModelArgs::add_links_to(CLI::App& sub) {
+  sub.add_option("--links", links,
+                 "Links of the leg: 2 (shank and foot, the knee at the origin: the paper's model) "
+                 "or 3 (thigh, shank and foot, the hip at the origin; --friction and "
+                 "--torque-limit then take three values, hip,knee,ankle; docs/model.md)")
+      ->check(CLI::IsMember({2, 3}))
+      ->capture_default_str();
+  sub.add_option("--exo-mass-thigh", exo_mass_thigh,
+                 "With --links 3: exoskeleton hardware on the thigh [kg] (default 0.70: the knee "
+                 "motor with its gear and the structure)");
+}
+
+ThreeLinkOptions<double> ModelArgs::options3() const {
+  ThreeLinkOptions<double> o;
+  if (!exo_mass_thigh.empty()) o.exo_mass_thigh = parse_number(exo_mass_thigh, "--exo-mass-thigh");
+  if (!exo_mass_shank.empty()) o.exo_mass_shank = parse_number(exo_mass_shank, "--exo-mass-shank");
+  if (!exo_mass_foot.empty()) o.exo_mass_foot = parse_number(exo_mass_foot, "--exo-mass-foot");
+  if (!friction.empty()) {
+    o.friction = parse_fixed_vector<3>(friction, "--friction", "b1,b2,b3 in N m s/rad");
+  }
+  if (!gravity.empty()) o.gravity = parse_number(gravity, "--gravity");
+  if (!torque_limit.empty()) {
+    o.torque_limit = parse_fixed_vector<3>(torque_limit, "--torque-limit", "hip,knee,ankle in N m");
+  }
+  if (const Error e = validate(o)) throw UsageError(describe(e));
+  return o;
+}
+
+LegChain<double, 3> ModelArgs::chain3() const {
+  if (has_coefficients()) {
+    throw UsageError("--coefficients holds the coefficients of a 2-link leg: not with --links 3");
+  }
+  const ThreeLinkOptions<double> o = options3();
+  const Result<LegChain<double, 3>> c = try_make_leg_chain3(subject(), o);
+  if (!c.ok()) throw UsageError(describe(c.error()));
+  return c.value();
+}
+
 CLI::Validator finite_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
@@ -66,6 +104,7 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"mass", "--mass"},
     {"exo_mass_shank", "--exo-mass-shank"},
     {"exo_mass_foot", "--exo-mass-foot"},
+    {"exo_mass_thigh", "--exo-mass-thigh"},
     {"friction_knee", "--friction (b1)"},
     {"friction_ankle", "--friction (b2)"},
     {"gravity", "--gravity"},
@@ -113,7 +152,15 @@ std::string option_of_field(const std::string& field) {
 
 std::string describe(const Error& e) {
   Error named = e;
-  const std::string option = option_of_field(e.field == nullptr ? "" : e.field);
+  const std::string field = e.field == nullptr ? "" : e.field;
+  std::string option = option_of_field(field);
+  // The per-joint lists of the 3-link leg (model/chain.hpp): the entry named as the user
+  // typed it.
+  if (e.index_kind == IndexKind::element && e.index >= 0 && e.index < 3) {
+    static const char* const kJoints[3] = {"hip", "knee", "ankle"};
+    if (field == "friction") option = "--friction (b" + std::to_string(e.index + 1) + ")";
+    if (field == "torque_limit") option = std::string("--torque-limit (") + kJoints[e.index] + ")";
+  }
   named.field = option.c_str();
   return to_string(named);
 }
@@ -148,6 +195,9 @@ Subject<double> ModelArgs::subject() const {
 }
 
 ModelOptions<double> ModelArgs::options() const {
+  if (!exo_mass_thigh.empty()) {
+    throw UsageError("--exo-mass-thigh is an option of the 3-link leg: it needs --links 3");
+  }
   ModelOptions<double> o;
   if (!exo_mass_shank.empty()) {
     o.hardware.shank_mass = parse_number(exo_mass_shank, "--exo-mass-shank");

@@ -60,6 +60,11 @@ struct ModelArgs {
   std::string gravity;
   std::string torque_limit;
 
+  /// `--links N`: 2 (knee and ankle, the paper's model) or 3 (hip, knee and ankle) on the
+  /// subcommands that have the 3-link leg (add_links_to); `--exo-mass-thigh` for 3 links.
+  int links = 2;
+  std::string exo_mass_thigh;
+
   /// `--coefficients FILE`: the JSON of `exoleg identify --json` (io/coefficients_file.hpp),
   /// instead of the anthropometric model (docs/identification.md, "Using the result").
   std::string coefficients_file;
@@ -73,6 +78,17 @@ struct ModelArgs {
   [[nodiscard]] bool has_coefficients() const { return !coefficients_file.empty(); }
   /// The dynamics coefficients: of --coefficients FILE, or of model(); throws UsageError.
   [[nodiscard]] DynamicsCoefficients<double> coefficients() const;
+  /// Adds `--links 2|3` and `--exo-mass-thigh`, after add_to (the subcommands that have the
+  /// 3-link leg: params, eval).
+  void add_links_to(CLI::App& sub);
+  /// True for `--links 3`.
+  [[nodiscard]] bool three_links() const { return links == 3; }
+  /// The validated 3-link leg (model/chain.hpp) of --height, --mass and the overrides, with
+  /// three values for --friction (b1,b2,b3) and --torque-limit (hip,knee,ankle); throws
+  /// UsageError (also for --coefficients, which holds a 2-link leg).
+  [[nodiscard]] LegChain<double, 3> chain3() const;
+  /// The validated options of the 3-link leg (chain3's); throws UsageError.
+  [[nodiscard]] ThreeLinkOptions<double> options3() const;
   /// Adds only the overrides (--exo-mass-shank ... --torque-limit), for `batch`.
   void add_overrides_to(CLI::App& sub);
   /// The validated subject: of --height and --mass, or with --coefficients and neither of them,

@@ -20,6 +20,14 @@ double parse_number(const std::string& text, const std::string& option);
 std::vector<double> parse_vector(const std::string& text, std::size_t count,
                                  const std::string& option, const std::string& meaning);
 
+/// parse_vector's N numbers as a fixed-size vector (a state or torque of an N-link leg).
+template <int N>
+Eigen::Matrix<double, N, 1> parse_fixed_vector(const std::string& text, const std::string& option,
+                                               const std::string& meaning) {
+  const std::vector<double> v = parse_vector(text, static_cast<std::size_t>(N), option, meaning);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
+}
+
 Eigen::Vector2d parse_vector2(const std::string& text, const std::string& option,
                               const std::string& meaning);
 Eigen::Vector4d parse_vector4(const std::string& text, const std::string& option,

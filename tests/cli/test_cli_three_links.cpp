@@ -1,0 +1,136 @@
+// The `exoleg` tool with --links 3 (the hip, knee and ankle leg, docs/model.md, "Three links"):
+// params and eval, against the 2-link tool (the 3-link leg with the hip hanging and still is
+// the 2-link leg below the knee) and Table 1, and every rejected input.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "exoleg/exoleg.hpp"
+#include "support/cli_runner.hpp"
+
+#ifdef EXOLEG_CLI_PATH
+
+using exoleg::test::run_cli;
+using nlohmann::json;
+
+namespace {
+/// A number as the text that reads back as the same double.
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+TEST_CASE("exoleg params --links 3: Table 1's thigh as a link beside the 2-link shank and foot",
+          "[cli]") {
+  const auto r3 = run_cli({"params", "--links", "3", "--height", "1.80", "--mass", "80", "--json"});
+  REQUIRE(r3.status == 0);
+  CHECK(r3.err.empty());
+  const json j3 = json::parse(r3.out);
+  std::set<std::string> keys;
+  for (auto it = j3.begin(); it != j3.end(); ++it) keys.insert(it.key());
+  CHECK(keys == std::set<std::string>{"links", "subject", "density", "thigh", "shank", "foot",
+                                      "friction", "gravity", "torque_limit"});
+  CHECK(j3["links"] == 3);
+  CHECK(j3["thigh"]["length"].get<double>() == Approx(0.245 * 1.80).epsilon(1e-14));
+  CHECK(j3["thigh"]["segment_mass"].get<double>() == Approx(0.1 * 80).epsilon(1e-14));
+  CHECK(j3["thigh"]["mass"].get<double>() == Approx(0.1 * 80 + 0.70).epsilon(1e-14));
+  CHECK(j3["thigh"]["com"].get<double>() == Approx(0.245 * 1.80 / 2).epsilon(1e-14));
+  CHECK(j3["friction"].size() == 3);
+  CHECK(j3["torque_limit"].size() == 3);
+  const auto r2 = run_cli({"params", "--height", "1.80", "--mass", "80", "--json"});
+  REQUIRE(r2.status == 0);
+  const json j2 = json::parse(r2.out);
+  CHECK(j3["shank"] == j2["shank"]);
+  CHECK(j3["foot"] == j2["foot"]);
+  CHECK(j3["thigh"]["radius_proximal"] == j2["thigh"]["radius_proximal"]);
+
+  const auto o = run_cli({"params", "--links", "3", "--height", "1.80", "--mass", "80",
+                          "--exo-mass-thigh", "0", "--friction", "0.1,0.2,0.3", "--torque-limit",
+                          "60,40,20", "--json"});
+  REQUIRE(o.status == 0);
+  const json jo = json::parse(o.out);
+  CHECK(jo["thigh"]["mass"].get<double>() == Approx(0.1 * 80).epsilon(1e-14));
+  CHECK(jo["friction"][2].get<double>() == 0.3);
+  CHECK(jo["torque_limit"][0].get<double>() == 60.0);
+  const auto table = run_cli({"params", "--links", "3", "--height", "1.80", "--mass", "80"});
+  REQUIRE(table.status == 0);
+  CHECK_THAT(table.out, Catch::Contains("thigh") && Catch::Contains("hip, knee, ankle"));
+}
+
+TEST_CASE("exoleg eval --links 3: the hanging hip, still, leaves the 2-link leg below the knee",
+          "[cli]") {
+  // Thigh hanging (theta1 = -pi/2, omega1 = 0): the knee is still, and the shank's absolute
+  // angle theta1 + theta2 is the 2-link leg's theta1. The knee and ankle rows of the 3-link M,
+  // c, G equal the 2-link ones; the hip row carries what the thigh's joint must hold.
+  const double hip = -1.5707963267948966;
+  const double knee = 0.6;
+  const auto r3 = run_cli({"eval", "--links", "3", "--height", "1.75", "--mass", "70", "--state",
+                           exact(hip) + ",0,0.6,-1.5,0.3,2", "--torque", "0,1,-0.5",
+                           "--json"});
+  REQUIRE(r3.status == 0);
+  const json j3 = json::parse(r3.out);
+  const auto r2 = run_cli({"eval", "--height", "1.75", "--mass", "70", "--state",
+                           exact(hip + knee) + ",-1.5,0.3,2", "--torque", "1,-0.5",
+                           "--json"});
+  REQUIRE(r2.status == 0);
+  const json j2 = json::parse(r2.out);
+  REQUIRE(j3["M"].size() == 3);
+  for (std::size_t a = 0; a < 2; ++a) {
+    for (std::size_t b = 0; b < 2; ++b) {
+      CHECK(j3["M"][a + 1][b + 1].get<double>() ==
+            Approx(j2["M"][a][b].get<double>()).epsilon(1e-9));
+    }
+    CHECK(j3["coriolis"][a + 1].get<double>() ==
+          Approx(j2["coriolis"][a].get<double>()).epsilon(1e-9));
+    CHECK(j3["gravity"][a + 1].get<double>() ==
+          Approx(j2["gravity"][a].get<double>()).epsilon(1e-9).margin(1e-9));
+    CHECK(j3["friction"][a + 1].get<double>() == Approx(j2["friction"][a].get<double>()));
+  }
+  CHECK(j3["energy"]["kinetic"].get<double>() ==
+        Approx(j2["energy"]["kinetic"].get<double>()).epsilon(1e-9));
+  // The hip is not free: with no hip torque the thigh accelerates.
+  CHECK(std::abs(j3["acceleration"][0].get<double>()) > 1e-3);
+  // Default torque 0,0,0 at the hanging rest: no acceleration.
+  const auto rest = run_cli({"eval", "--links", "3", "--height", "1.75", "--mass", "70",
+                             "--state", exact(hip) + ",0,0,0,0,0", "--json"});
+  REQUIRE(rest.status == 0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(std::abs(json::parse(rest.out)["acceleration"][i].get<double>()) < 1e-12);
+  }
+}
+
+TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the option",
+          "[cli][validation]") {
+  const std::vector<std::string> base = {"--height", "1.8", "--mass", "80"};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> bad = {
+      {{"params", "--links", "4"}, "--links"},
+      {{"params", "--links", "3", "--friction", "0.3,0.3"}, "--friction"},
+      {{"params", "--links", "3", "--friction", "0.3,0.3,-1"}, "--friction (b3)"},
+      {{"params", "--links", "3", "--torque-limit", "15,0,15"}, "--torque-limit (knee)"},
+      {{"params", "--links", "3", "--exo-mass-thigh", "25"}, "--exo-mass-thigh"},
+      {{"params", "--exo-mass-thigh", "1"}, "--links 3"},
+      {{"eval", "--links", "3", "--state", "0,0,0,0"}, "--state"},
+      {{"eval", "--links", "3", "--state", "0,0,0,0,0,nan"}, "--state"},
+      {{"eval", "--links", "3", "--state", "0,0,0,0,0,0", "--torque", "1,2"}, "--torque"},
+  };
+  for (const auto& [args, option] : bad) {
+    std::vector<std::string> full = args;
+    full.insert(full.begin() + 1, base.begin(), base.end());
+    std::string cmd;
+    for (const auto& a : full) cmd += a + " ";
+    INFO("exoleg " << cmd);
+    const auto r = run_cli(full);
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    REQUIRE_FALSE(r.err.empty());
+    CHECK(r.err.find('\n') == r.err.size() - 1);
+    CHECK_THAT(r.err, Catch::Contains(option));
+  }
+}
+
+#endif
