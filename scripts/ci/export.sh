@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # CI: `exoleg export` against the real loaders (docs/export.md). Builds the tool (preset test;
 # a no-op after scripts/test), sets up Pinocchio and MuJoCo from PyPI in the venv of
-# scripts/bench-peers, and runs scripts/ci/export/check_peers.py: for five subjects (the
-# paper's three, a bare child leg, every override) urdfdom's check_urdf, Pinocchio and MuJoCo
+# scripts/bench-peers, and runs scripts/ci/export/check_peers.py: for seven subjects (the
+# paper's three, a bare child leg, every override, two 3-link legs) urdfdom's check_urdf, Pinocchio and MuJoCo
 # load the files without a message, and crba/rnea and mj_fullM/qfrc_bias/qfrc_passive equal
 # exoleg's M(q), c + G and -B qd at random states to 1e-10 relative (and MuJoCo's forward
 # dynamics exoleg's, inside the range of motion).

@@ -136,6 +136,56 @@ def check_subject(exe, work, name, subject):
               f"{name} {fmt}: --output differs from stdout")
 
 
+def check_three_links(exe, work):
+    """`exoleg export --links 3`: joints hip, knee, ankle in that order, at the thigh's and the
+    shank's end, each link with the mass, centre of mass and inertia of `params --links 3`,
+    the AAOS range of motion (hip -30..120 deg of flexion, i.e. theta1 in [-120, 30] deg;
+    theta2 in [-135, 0] deg; theta3 in [40, 110] deg), the torque limits and friction."""
+    subject = ["--links", "3", "--height", "1.80", "--mass", "80", "--friction", "0.4,0.3,0.2",
+               "--torque-limit", "90,60,30"]
+    p = json.loads(run(exe, "params", *subject, "--json").stdout)
+    lower = [math.radians(-120), math.radians(-135), math.radians(40)]
+    upper = [math.radians(30), 0.0, math.radians(110)]
+    names = ["hip", "knee", "ankle"]
+    for fmt in ("urdf", "mjcf"):
+        r = run(exe, "export", *subject, "--format", fmt)
+        check(r.returncode == 0 and r.stderr == "", f"3 links {fmt}: exit {r.returncode} {r.stderr}")
+        root = ET.fromstring(r.stdout)
+        if fmt == "urdf":
+            links, joints = urdf_links(root)
+            check([j.get("name") for j in root.findall("joint")] == names,
+                  f"3 links urdf: joints {list(joints)}")
+            offsets = [floats(joints[n].find("origin").get("xyz"))[0] for n in names]
+            ranges = [(float(joints[n].find("limit").get("lower")),
+                       float(joints[n].find("limit").get("upper"))) for n in names]
+            efforts = [float(joints[n].find("limit").get("effort")) for n in names]
+            damping = [float(joints[n].find("dynamics").get("damping")) for n in names]
+        else:
+            links, joints = mjcf_links(root)
+            check([j.get("name") for j in root.find("worldbody").iter("joint")] == names,
+                  f"3 links mjcf: joints {list(joints)}")
+            offsets = [links[b][5] for b in ("thigh", "shank", "foot")]
+            ranges = [tuple(floats(joints[n].get("range"))) for n in names]
+            motors = {m.get("joint"): m for m in root.find("actuator").findall("motor")}
+            efforts = [floats(motors[n].get("forcerange"))[1] for n in names]
+            damping = [float(joints[n].get("damping")) for n in names]
+        check(offsets == [0.0, p["thigh"]["length"], p["shank"]["length"]],
+              f"3 links {fmt}: joint offsets {offsets}")
+        for k in range(3):
+            check(close(ranges[k][0], lower[k]) and abs(ranges[k][1] - upper[k]) <= 1e-13,
+                  f"3 links {fmt} {names[k]}: range {ranges[k]}")
+        check(efforts == p["torque_limit"], f"3 links {fmt}: efforts {efforts}")
+        check(damping == p["friction"], f"3 links {fmt}: damping {damping}")
+        for link in ("thigh", "shank", "foot"):
+            m, com, iyy, ixx, izz = links[link][:5]
+            check(m == p[link]["mass"] and com == p[link]["com"] and iyy == p[link]["inertia"],
+                  f"3 links {fmt} {link}: mass {m}, com {com}, inertia {iyy} against params")
+            check(0 < ixx <= iyy + izz and iyy == izz, f"3 links {fmt} {link}: inertia {ixx}")
+    r = run(exe, "export", "--links", "3", "--height", "1.8", "--mass", "80", "--format", "urdf",
+            "--friction", "0.3,0.3")
+    check.rejected(r, "export --links 3 --friction 0.3,0.3")
+
+
 def check_rejected(exe, work):
     kept = os.path.join(work, "kept.urdf")
     with open(kept, "w") as f:
@@ -173,6 +223,7 @@ def main(argv):
     ]
     for name, subject in subjects:
         check_subject(exe, work, name, subject)
+    check_three_links(exe, work)
     check_rejected(exe, work)
     return check.summary()
 

@@ -4,6 +4,7 @@
 // (the model's numbers) and scripts/ci/export.sh (Pinocchio and MuJoCo).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "exoleg/control/safety.hpp"
 #include "exoleg/export/robot_description.hpp"
@@ -82,4 +83,40 @@ TEST_CASE("the export rejects a broken model or option, naming it", "[export]") 
   CHECK(s.find("<robot name=\"a__b\">") != std::string::npos);
   CHECK(s.find("x - - y - -") != std::string::npos);
   CHECK_THROWS_AS(exoleg::export_urdf(bad), exoleg::InvalidInput);
+}
+
+TEST_CASE("the 3-link export: three hinges, the chain's links, rejected inputs named",
+          "[export]") {
+  using namespace exoleg;
+  const Subject<double> s{1.8, 80.0};
+  const LegChain<double, 3> c = try_make_leg_chain3(s).value();
+  const RobotDescriptionOptions o = robot_description_options(anthropometry(s), c);
+  // The thigh's axial moment is the cone's with the link mass (segment plus 0.70 kg), which
+  // the thigh of the 2-link options (segment mass only) is not.
+  CHECK(o.thigh.axial_inertia > robot_description_options(anthropometry(s)).thigh.axial_inertia);
+  CHECK(o.thigh.axial_inertia < 2 * c.links[0].inertia);
+  for (const Result<std::string>& r : {try_export_urdf(c, o), try_export_mjcf(c, o)}) {
+    REQUIRE(r.ok());
+    const std::string& t = r.value();
+    const auto hip = t.find("\"hip\"");
+    const auto knee = t.find("\"knee\"");
+    const auto ankle = t.find("\"ankle\"");
+    CHECK(hip != std::string::npos);
+    CHECK(hip < knee);
+    CHECK(knee < ankle);
+    CHECK(t.find("thigh_fixed") == std::string::npos);
+    CHECK(t.find("3-DOF hip/knee/ankle") != std::string::npos);
+  }
+  LegChain<double, 3> bad = c;
+  bad.links[2].inertia = -1.0;
+  const Result<std::string> r = try_export_urdf(bad, o);
+  REQUIRE(!r.ok());
+  CHECK(std::string(r.error().field) == "inertia");
+  CHECK(r.error().index == 2);
+  RobotDescriptionOptions bad_hip = o;
+  bad_hip.hip_range_of_motion.extension_max = -deg_to_rad(130.0);  // below -flexion max
+  CHECK(std::string(try_export_mjcf(c, bad_hip).error().field) == "hip_extension_max");
+  bad_hip = o;
+  bad_hip.hip_velocity_limit = 0.0;
+  CHECK(std::string(try_export_mjcf(c, bad_hip).error().field) == "velocity_limit_hip");
 }

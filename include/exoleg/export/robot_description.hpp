@@ -6,7 +6,9 @@
 // (theta1 = 0: the shank along +x; theta2 = 0: the foot in line with the shank; positive
 // angles turn +x toward +z, so both joint axes point along -y); the knee is joint 1, the ankle
 // joint 2. exoleg's y becomes the world's z, so the potential energy m g z of each link is the
-// model's V (docs/model.md, section 3).
+// model's V (docs/model.md, section 3). The 3-link leg (LegChain<double, 3>) follows the same
+// convention with the hip at the origin: joints hip, knee, ankle, positions theta1 (the
+// thigh's angle from +x), theta2, theta3 (docs/model.md, "Three links").
 //
 // Each moving link carries exactly the model's mass, centre of mass and inertia about the
 // centre of mass (LegModel, segment plus exoskeleton hardware), so a rigid-body algorithm
@@ -28,6 +30,7 @@
 #include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
 #include "exoleg/model/anthropometry.hpp"
+#include "exoleg/model/chain.hpp"
 #include "exoleg/model/clinical.hpp"
 #include "exoleg/model/leg_model.hpp"
 
@@ -55,6 +58,12 @@ struct RobotDescriptionOptions {
   /// Joint speed limits [knee, ankle] [rad/s] (URDF requires one); default: the safety
   /// supervisor's 360 and 600 deg/s (control/safety.hpp).
   Eigen::Vector2d velocity_limit{deg_to_rad(360.0), deg_to_rad(600.0)};
+  /// The 3-link leg's hip: its range of motion (AAOS, clinical.hpp) and speed limit [rad/s]
+  /// (default 360 deg/s, the knee's).
+  HipRangeOfMotion<double> hip_range_of_motion{};
+  double hip_velocity_limit = deg_to_rad(360.0);
+  /// The 2-link leg's thigh; for the 3-link leg (a moving link of the chain) only its
+  /// axial_inertia is read (<= 0: isotropic).
   ThighLink thigh{};
   /// The moment of inertia of the shank and the foot about their long axes [kg m^2]; it never
   /// enters the planar dynamics (both joint axes are parallel and normal to the link), but
@@ -94,6 +103,18 @@ inline RobotDescriptionOptions robot_description_options(const Anthropometry<dou
   o.visual_radius << (t.radius_proximal + t.radius_distal) / 2,
       (a.shank.radius_proximal + a.shank.radius_distal) / 2,
       (a.foot.radius_proximal + a.foot.radius_distal) / 2;
+  return o;
+}
+
+/// The options of a subject's 3-link export: the axial moments of the three cones with their
+/// link masses (segment plus hardware, as eq. 5 uses them), drawn with their mean radii.
+inline RobotDescriptionOptions robot_description_options(const Anthropometry<double>& a,
+                                                         const LegChain<double, 3>& c) {
+  RobotDescriptionOptions o = robot_description_options(a);
+  const ThighSegment<double>& t = a.thigh;
+  o.thigh = ThighLink{};
+  o.thigh.axial_inertia = cone_axial_inertia(c.links[0].mass, a.density, t.length,
+                                             t.radius_distal / t.radius_proximal);
   return o;
 }
 
@@ -141,19 +162,62 @@ inline std::string safe_name(const std::string& n) {
   return s;
 }
 
-/// Everything both writers need, checked once.
-struct Links {
-  double length[3];         ///< thigh, shank, foot [m]
-  double mass[3];           ///< [kg] (thigh 0: no inertial)
-  double com[3];            ///< from the proximal joint along the link [m] (thigh: from the knee)
-  double inertia[3];        ///< transverse, about the centre of mass [kg m^2]
-  double axial_inertia[3];  ///< about the long axis [kg m^2]
-  double radius[3];         ///< drawn [m]
-  double thigh_angle;       ///< hip-to-knee direction from +x [rad]
-  JointLimits<double> limits;
+/// One body of a description, proximal to distal, checked (bodies()).
+struct Body {
+  const char* name = "";
+  const char* colour = "";
+  double length = 0;         ///< along the body [m]
+  double mass = 0;           ///< [kg] (0: no inertial, a frame and a drawing only)
+  double com = 0;            ///< from the body's frame along dir [m]
+  double inertia = 0;        ///< transverse, about the centre of mass [kg m^2]
+  double axial_inertia = 0;  ///< about the long axis [kg m^2]
+  double radius = 0;         ///< drawn [m]
+  double dir = 1;            ///< +1: the body reaches along its frame's +x; -1: along -x
+  double offset = 0;         ///< its frame's origin along the parent's x [m]
+  double pitch = 0;          ///< its frame turned about +y relative to the parent's [rad]
+  bool turned = false;       ///< the MJCF writes the turn (quat), even when it is 0
+  const char* joint = nullptr;  ///< its hinge; nullptr: welded to the parent
+  int index = 0;                ///< the joint's index (position of its angle in q)
+  double lower = 0, upper = 0;  ///< the joint's range [rad]
+  double effort = 0;            ///< its torque limit [N m]
+  double velocity = 0;          ///< its speed limit [rad/s]
+  double damping = 0;           ///< its viscous friction [N m s/rad]
 };
 
-inline Result<Links> links(const LegModel<double>& m, const RobotDescriptionOptions& o) noexcept {
+/// Everything both writers need: the bodies, the gravity [m/s^2] and the header's words.
+struct Bodies {
+  Body body[3];
+  int count = 0;
+  double gravity = 0;
+  const char* what = "";       ///< "the 2-DOF knee/ankle leg"
+  const char* positions = "";  ///< "theta1, theta2"
+};
+
+/// The checks of the options every leg shares: the velocity limits, the thigh's direction, the
+/// drawn radii; then a body's inertias (transverse in [1e-12, 1000] kg m^2, axial in
+/// [1e-12, 2 transverse]: a rigid body's principal moments obey the triangle inequality, and
+/// MuJoCo rejects others).
+inline Error check_inertias(const Body& b, const char* inertia_name, const char* axial_name) {
+  if (Error e = check_range(inertia_name, b.inertia, 1e-12, 1000.0, "kg m^2")) return e;
+  return check_range(axial_name, b.axial_inertia, 1e-12, 2 * b.inertia, "kg m^2");
+}
+
+/// The drawn radius of body i: the option's, or a tenth of the length.
+inline Error set_radius(Body& b, double option) {
+  if (Error e = check_range("visual_radius", option, -1e3, 10.0, "m")) return e;
+  b.radius = option > 0 ? option : b.length / 10;
+  return {};
+}
+
+/// The names and colours (RGBA) of the thigh, shank and foot.
+inline constexpr const char* kLinkNames[3] = {"thigh", "shank", "foot"};
+inline constexpr const char* kLinkColours[3] = {"0.6 0.6 0.6 1", "0.2 0.45 0.8 1",
+                                                "0.85 0.45 0.15 1"};
+
+/// The 2-link leg: the thigh welded to the world at the knee (its frame turned by the
+/// posture's thigh angle, the thigh reaching back along -x), then the shank on `knee` and the
+/// foot on `ankle`.
+inline Result<Bodies> bodies(const LegModel<double>& m, const RobotDescriptionOptions& o) noexcept {
   if (Error e = validate(m)) return e;
   if (Error e = validate(o.range_of_motion)) return e;
   if (Error e = check_range("thigh_angle", o.posture.thigh_angle, -kPi, kPi, "rad")) return e;
@@ -163,117 +227,168 @@ inline Result<Links> links(const LegModel<double>& m, const RobotDescriptionOpti
     return e;
   if (Error e = check_range("thigh.length", o.thigh.length, 0.0, 10.0, "m")) return e;
   if (Error e = check_range("thigh.mass", o.thigh.mass, 0.0, 1000.0, "kg")) return e;
-  Links l{};
-  const Link<double>* moving[2] = {&m.shank, &m.foot};
-  l.length[0] = o.thigh.length > 0 ? o.thigh.length : m.shank.length;
-  l.mass[0] = o.thigh.mass;
-  l.com[0] = l.length[0] / 2;
-  l.inertia[0] = o.thigh.inertia;
-  l.axial_inertia[0] = o.thigh.axial_inertia;
+  Bodies d{};
+  d.count = 3;
+  d.gravity = m.gravity;
+  d.what = "the 2-DOF knee/ankle leg";
+  d.positions = "theta1, theta2";
+  Body& th = d.body[0];
+  th.length = o.thigh.length > 0 ? o.thigh.length : m.shank.length;
+  th.mass = o.thigh.mass;
+  th.com = th.length / 2;
+  th.inertia = o.thigh.inertia;
+  th.axial_inertia = o.thigh.axial_inertia;
+  th.dir = -1;
+  th.pitch = -o.posture.thigh_angle;
+  th.turned = true;
   if (o.thigh.mass > 0) {
-    if (Error e = check_range("thigh.inertia", o.thigh.inertia, 1e-12, 1000.0, "kg m^2")) return e;
-    if (Error e = check_range("thigh.axial_inertia", o.thigh.axial_inertia, 1e-12,
-                              2 * o.thigh.inertia, "kg m^2"))
-      return e;
+    if (Error e = check_inertias(th, "thigh.inertia", "thigh.axial_inertia")) return e;
   }
+  const JointLimits<double> limits = joint_limits(o.range_of_motion, o.posture);
+  const Link<double>* moving[2] = {&m.shank, &m.foot};
+  const char* joints[2] = {"knee", "ankle"};
   const char* inertia_names[2] = {"shank.inertia", "foot.inertia"};
   const char* axial_names[2] = {"shank.axial_inertia", "foot.axial_inertia"};
-  for (int i = 0; i < 2; ++i) {
-    const Link<double>& k = *moving[i];
-    l.length[i + 1] = k.length;
-    l.mass[i + 1] = k.mass;
-    l.com[i + 1] = k.com;
-    l.inertia[i + 1] = k.inertia;
-    if (Error e = check_range(inertia_names[i], k.inertia, 1e-12, 1000.0, "kg m^2")) return e;
-    // A rigid body's principal moments obey the triangle inequality: axial <= 2 transverse
-    // (MuJoCo rejects others); > 0 so that the inertia matrix is positive definite.
-    const double ax = o.axial_inertia(i) < 0 ? k.inertia : o.axial_inertia(i);
-    if (Error e = check_range(axial_names[i], ax, 1e-12, 2 * k.inertia, "kg m^2")) return e;
-    l.axial_inertia[i + 1] = ax;
+  for (int j = 0; j < 2; ++j) {
+    const Link<double>& k = *moving[j];
+    Body& b = d.body[j + 1];
+    b.length = k.length;
+    b.mass = k.mass;
+    b.com = k.com;
+    b.inertia = k.inertia;
+    b.axial_inertia = o.axial_inertia(j) < 0 ? k.inertia : o.axial_inertia(j);
+    if (Error e = check_inertias(b, inertia_names[j], axial_names[j])) return e;
+    b.offset = j == 0 ? 0.0 : m.shank.length;
+    b.pitch = j == 0 ? o.posture.thigh_angle : 0.0;  // the knee turned back to the world's
+    b.turned = j == 0;
+    b.joint = joints[j];
+    b.index = j;
+    b.lower = limits.lower(j);
+    b.upper = limits.upper(j);
+    b.effort = m.torque_limit(j);
+    b.velocity = o.velocity_limit(j);
+    b.damping = m.friction(j);
   }
   for (int i = 0; i < 3; ++i) {
-    const double r = o.visual_radius(i);
-    if (Error e = check_range("visual_radius", r, -1e3, 10.0, "m")) return e;
-    l.radius[i] = r > 0 ? r : l.length[i] / 10;
+    d.body[i].name = kLinkNames[i];
+    d.body[i].colour = kLinkColours[i];
+    if (Error e = set_radius(d.body[i], o.visual_radius(i))) return e;
   }
-  l.thigh_angle = o.posture.thigh_angle;
-  l.limits = joint_limits(o.range_of_motion, o.posture);
-  return l;
+  return d;
 }
 
-inline std::string header(const RobotDescriptionOptions& o, const char* format) {
-  std::string s = "<?xml version=\"1.0\"?>\n<!-- exoleg: the 2-DOF knee/ankle leg as ";
+/// The 3-link leg: the thigh on `hip` at the world's origin (theta1 absolute from +x, so no
+/// turn), the shank on `knee` at the thigh's end, the foot on `ankle` at the shank's end.
+inline Result<Bodies> bodies(const LegChain<double, 3>& c,
+                             const RobotDescriptionOptions& o) noexcept {
+  if (Error e = validate(c)) return e;
+  if (Error e = validate(o.range_of_motion)) return e;
+  if (Error e = validate(o.hip_range_of_motion)) return e;
+  if (Error e = check_range("velocity_limit_hip", o.hip_velocity_limit, 1e-9, 1e3, "rad/s"))
+    return e;
+  if (Error e = check_range("velocity_limit_knee", o.velocity_limit(0), 1e-9, 1e3, "rad/s"))
+    return e;
+  if (Error e = check_range("velocity_limit_ankle", o.velocity_limit(1), 1e-9, 1e3, "rad/s"))
+    return e;
+  Bodies d{};
+  d.count = 3;
+  d.gravity = c.gravity;
+  d.what = "the 3-DOF hip/knee/ankle leg";
+  d.positions = "theta1, theta2, theta3";
+  const JointLimits<double, 3> limits = joint_limits(o.hip_range_of_motion, o.range_of_motion);
+  const char* joints[3] = {"hip", "knee", "ankle"};
+  const char* inertia_names[3] = {"thigh.inertia", "shank.inertia", "foot.inertia"};
+  const char* axial_names[3] = {"thigh.axial_inertia", "shank.axial_inertia",
+                                "foot.axial_inertia"};
+  const double axial[3] = {o.thigh.axial_inertia, o.axial_inertia(0), o.axial_inertia(1)};
+  const double velocity[3] = {o.hip_velocity_limit, o.velocity_limit(0), o.velocity_limit(1)};
+  for (int j = 0; j < 3; ++j) {
+    const Link<double>& k = c.links[static_cast<std::size_t>(j)];
+    Body& b = d.body[j];
+    b.name = kLinkNames[j];
+    b.colour = kLinkColours[j];
+    b.length = k.length;
+    b.mass = k.mass;
+    b.com = k.com;
+    b.inertia = k.inertia;
+    b.axial_inertia = axial[j] <= 0 ? k.inertia : axial[j];
+    if (Error e = check_inertias(b, inertia_names[j], axial_names[j])) return e;
+    b.offset = j == 0 ? 0.0 : c.links[static_cast<std::size_t>(j - 1)].length;
+    b.joint = joints[j];
+    b.index = j;
+    b.lower = limits.lower(j);
+    b.upper = limits.upper(j);
+    b.effort = c.torque_limit(j);
+    b.velocity = velocity[j];
+    b.damping = c.friction(j);
+    if (Error e = set_radius(b, o.visual_radius(j))) return e;
+  }
+  return d;
+}
+
+inline std::string header(const RobotDescriptionOptions& o, const Bodies& d, const char* format) {
+  std::string s = "<?xml version=\"1.0\"?>\n<!-- exoleg: ";
+  s += d.what;
+  s += " as ";
   s += format;
-  s += " (docs/export.md). x-z plane, z up, joint axes -y, positions theta1, theta2 [rad]. -->\n";
+  s += " (docs/export.md). x-z plane, z up, joint axes -y, positions ";
+  s += d.positions;
+  s += " [rad]. -->\n";
   if (!o.comment.empty()) s += "<!-- " + comment_text(o.comment) + " -->\n";
   return s;
 }
 
-/// The links' names and colours (RGBA), thigh, shank, foot.
-inline constexpr const char* kLinkNames[3] = {"thigh", "shank", "foot"};
-inline constexpr const char* kLinkColours[3] = {"0.6 0.6 0.6 1", "0.2 0.45 0.8 1",
-                                                "0.85 0.45 0.15 1"};
-
-/// The body of try_export_urdf, after the header: l from links(m, o).
-inline void write_urdf(const LegModel<double>& m, const RobotDescriptionOptions& o,
-                       const Links& l, std::string& s) {
+/// The body of try_export_urdf, after the header.
+inline void write_urdf(const RobotDescriptionOptions& o, const Bodies& d, std::string& s) {
   s += "<robot name=\"" + safe_name(o.name) + "\">\n";
   s += "  <link name=\"world\"/>\n";
-  s += "  <joint name=\"thigh_fixed\" type=\"fixed\">\n";
-  s += "    <parent link=\"world\"/>\n    <child link=\"thigh\"/>\n";
-  // The thigh frame sits at the knee with x along the hip-to-knee direction (a turn about -y
-  // by thigh_angle is a pitch of -thigh_angle); the thigh lies along -x.
-  s += "    <origin xyz=\"0 0 0\" rpy=\"0 " + num(-l.thigh_angle) + " 0\"/>\n";
-  s += "  </joint>\n";
-  for (int i = 0; i < 3; ++i) {
-    // The thigh reaches back from the knee (-x); the shank and foot forward from their joint.
-    const double dir = i == 0 ? -1.0 : 1.0;
-    s += std::string("  <link name=\"") + kLinkNames[i] + "\">\n";
-    if (l.mass[i] > 0) {
+  for (int i = 0; i < d.count; ++i) {
+    const Body& b = d.body[i];
+    const char* parent = i == 0 ? "world" : d.body[i - 1].name;
+    if (b.joint == nullptr) {
+      s += std::string("  <joint name=\"") + b.name + "_fixed\" type=\"fixed\">\n";
+    } else {
+      s += std::string("  <joint name=\"") + b.joint + "\" type=\"revolute\">\n";
+    }
+    s += std::string("    <parent link=\"") + parent + "\"/>\n    <child link=\"" + b.name +
+         "\"/>\n";
+    // A turn about -y by a is a pitch of -a: Body::pitch is the pitch.
+    s += "    <origin xyz=\"" + vec3(b.offset, 0, 0) + "\" rpy=\"0 " + num(b.pitch) + " 0\"/>\n";
+    if (b.joint != nullptr) {
+      s += "    <axis xyz=\"0 -1 0\"/>\n";
+      s += "    <limit lower=\"" + num(b.lower) + "\" upper=\"" + num(b.upper) + "\" effort=\"" +
+           num(b.effort) + "\" velocity=\"" + num(b.velocity) + "\"/>\n";
+      s += "    <dynamics damping=\"" + num(b.damping) + "\" friction=\"0\"/>\n";
+    }
+    s += "  </joint>\n";
+    s += std::string("  <link name=\"") + b.name + "\">\n";
+    if (b.mass > 0) {
       s += "    <inertial>\n";
-      s += "      <origin xyz=\"" + vec3(dir * l.com[i], 0, 0) + "\" rpy=\"0 0 0\"/>\n";
-      s += "      <mass value=\"" + num(l.mass[i]) + "\"/>\n";
-      s += "      <inertia ixx=\"" + num(l.axial_inertia[i]) + "\" ixy=\"0\" ixz=\"0\" iyy=\"" +
-           num(l.inertia[i]) + "\" iyz=\"0\" izz=\"" + num(l.inertia[i]) + "\"/>\n";
+      s += "      <origin xyz=\"" + vec3(b.dir * b.com, 0, 0) + "\" rpy=\"0 0 0\"/>\n";
+      s += "      <mass value=\"" + num(b.mass) + "\"/>\n";
+      s += "      <inertia ixx=\"" + num(b.axial_inertia) + "\" ixy=\"0\" ixz=\"0\" iyy=\"" +
+           num(b.inertia) + "\" iyz=\"0\" izz=\"" + num(b.inertia) + "\"/>\n";
       s += "    </inertial>\n";
     }
     s += "    <visual>\n";
     // A URDF cylinder lies along its z axis: a pitch of pi/2 lays it along x.
-    s += "      <origin xyz=\"" + vec3(dir * l.length[i] / 2, 0, 0) + "\" rpy=\"0 " + num(kPi / 2) +
-         " 0\"/>\n";
-    s += "      <geometry><cylinder radius=\"" + num(l.radius[i]) + "\" length=\"" +
-         num(l.length[i]) + "\"/></geometry>\n";
-    s += std::string("      <material name=\"") + kLinkNames[i] + "\"><color rgba=\"" +
-         kLinkColours[i] + "\"/></material>\n";
+    s += "      <origin xyz=\"" + vec3(b.dir * b.length / 2, 0, 0) + "\" rpy=\"0 " +
+         num(kPi / 2) + " 0\"/>\n";
+    s += "      <geometry><cylinder radius=\"" + num(b.radius) + "\" length=\"" + num(b.length) +
+         "\"/></geometry>\n";
+    s += std::string("      <material name=\"") + b.name + "\"><color rgba=\"" + b.colour +
+         "\"/></material>\n";
     s += "    </visual>\n";
     s += "  </link>\n";
-    if (i == 2) break;
-    const char* joint = i == 0 ? "knee" : "ankle";
-    const int j = i;  // joint index: 0 knee, 1 ankle
-    s += std::string("  <joint name=\"") + joint + "\" type=\"revolute\">\n";
-    s += std::string("    <parent link=\"") + kLinkNames[i] + "\"/>\n    <child link=\"" +
-         kLinkNames[i + 1] + "\"/>\n";
-    // The knee at the thigh frame's origin, turned back to the world's orientation; the ankle
-    // at the shank's end.
-    const std::string rpy = i == 0 ? "0 " + num(l.thigh_angle) + " 0" : "0 0 0";
-    s += "    <origin xyz=\"" + vec3(i == 0 ? 0.0 : l.length[1], 0, 0) + "\" rpy=\"" + rpy +
-         "\"/>\n";
-    s += "    <axis xyz=\"0 -1 0\"/>\n";
-    s += "    <limit lower=\"" + num(l.limits.lower(j)) + "\" upper=\"" + num(l.limits.upper(j)) +
-         "\" effort=\"" + num(m.torque_limit(j)) + "\" velocity=\"" + num(o.velocity_limit(j)) +
-         "\"/>\n";
-    s += "    <dynamics damping=\"" + num(m.friction(j)) + "\" friction=\"0\"/>\n";
-    s += "  </joint>\n";
   }
   s += "</robot>\n";
 }
 
-/// The body of try_export_mjcf, after the header: l from links(m, o).
-inline void write_mjcf(const LegModel<double>& m, const RobotDescriptionOptions& o,
-                       const Links& l, std::string& s) {
+/// The body of try_export_mjcf, after the header.
+inline void write_mjcf(const RobotDescriptionOptions& o, const Bodies& d, std::string& s) {
   s += "<mujoco model=\"" + safe_name(o.name) + "\">\n";
   s += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"false\"/>\n";
-  s += "  <option gravity=\"" + vec3(0, 0, -m.gravity) +
+  s += "  <option gravity=\"" + vec3(0, 0, -d.gravity) +
        "\" timestep=\"0.001\" integrator=\"RK4\" density=\"0\" viscosity=\"0\" "
        "wind=\"0 0 0\"/>\n";
   s += "  <default>\n";
@@ -282,46 +397,39 @@ inline void write_mjcf(const LegModel<double>& m, const RobotDescriptionOptions&
   s += "  </default>\n";
   s += "  <worldbody>\n";
   s += "    <light pos=\"0 -3 2\" dir=\"0 1 -0.6\"/>\n";
-  // Thigh frame at the knee, x along hip-to-knee: a turn about -y by thigh_angle, i.e. the
-  // quaternion (cos(a/2), 0, -sin(a/2), 0).
-  const double a = l.thigh_angle;
-  const std::string thigh_quat = vec3(std::cos(a / 2), 0, -std::sin(a / 2)) + " 0";
-  const std::string back_quat = vec3(std::cos(a / 2), 0, std::sin(a / 2)) + " 0";
   std::string indent = "    ";
-  for (int i = 0; i < 3; ++i) {
-    const double dir = i == 0 ? -1.0 : 1.0;
-    s += indent + "<body name=\"" + kLinkNames[i] + "\" pos=\"" +
-         vec3(i == 2 ? l.length[1] : 0.0, 0, 0) + "\"";
-    if (i == 0) s += " quat=\"" + thigh_quat + "\"";
-    if (i == 1) s += " quat=\"" + back_quat + "\"";
+  for (int i = 0; i < d.count; ++i) {
+    const Body& b = d.body[i];
+    s += indent + "<body name=\"" + b.name + "\" pos=\"" + vec3(b.offset, 0, 0) + "\"";
+    // A pitch p is the quaternion (cos(p/2), 0, sin(p/2), 0).
+    if (b.turned) s += " quat=\"" + vec3(std::cos(b.pitch / 2), 0, std::sin(b.pitch / 2)) + " 0\"";
     s += ">\n";
     const std::string in = indent + "  ";
-    if (i > 0) {
-      const int j = i - 1;
-      s += in + "<joint name=\"" + (j == 0 ? "knee" : "ankle") +
+    if (b.joint != nullptr) {
+      s += in + "<joint name=\"" + b.joint +
            "\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 -1 0\" limited=\"true\" range=\"" +
-           num(l.limits.lower(j)) + " " + num(l.limits.upper(j)) + "\" damping=\"" +
-           num(m.friction(j)) + "\"/>\n";
+           num(b.lower) + " " + num(b.upper) + "\" damping=\"" + num(b.damping) + "\"/>\n";
     }
-    if (l.mass[i] > 0) {
-      s += in + "<inertial pos=\"" + vec3(dir * l.com[i], 0, 0) + "\" mass=\"" + num(l.mass[i]) +
-           "\" diaginertia=\"" + vec3(l.axial_inertia[i], l.inertia[i], l.inertia[i]) + "\"/>\n";
+    if (b.mass > 0) {
+      s += in + "<inertial pos=\"" + vec3(b.dir * b.com, 0, 0) + "\" mass=\"" + num(b.mass) +
+           "\" diaginertia=\"" + vec3(b.axial_inertia, b.inertia, b.inertia) + "\"/>\n";
     }
-    s += in + "<geom name=\"" + kLinkNames[i] + "\" type=\"capsule\" fromto=\"0 0 0 " +
-         vec3(dir * l.length[i], 0, 0) + "\" size=\"" + num(l.radius[i]) + "\" rgba=\"" +
-         kLinkColours[i] + "\"/>\n";
+    s += in + "<geom name=\"" + b.name + "\" type=\"capsule\" fromto=\"0 0 0 " +
+         vec3(b.dir * b.length, 0, 0) + "\" size=\"" + num(b.radius) + "\" rgba=\"" + b.colour +
+         "\"/>\n";
     indent += "  ";
   }
-  for (int i = 2; i >= 0; --i) {
+  for (int i = d.count - 1; i >= 0; --i) {
     indent.resize(indent.size() - 2);
     s += indent + "</body>\n";
   }
   s += "  </worldbody>\n";
   s += "  <actuator>\n";
-  for (int j = 0; j < 2; ++j) {
-    const std::string lim = num(m.torque_limit(j));
-    const char* joint = j == 0 ? "knee" : "ankle";
-    s += std::string("    <motor name=\"") + joint + "_motor\" joint=\"" + joint +
+  for (int i = 0; i < d.count; ++i) {
+    const Body& b = d.body[i];
+    if (b.joint == nullptr) continue;
+    const std::string lim = num(b.effort);
+    s += std::string("    <motor name=\"") + b.joint + "_motor\" joint=\"" + b.joint +
          "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"-" + lim + " " + lim +
          "\" forcelimited=\"true\" forcerange=\"-" + lim + " " + lim + "\"/>\n";
   }
@@ -329,15 +437,15 @@ inline void write_mjcf(const LegModel<double>& m, const RobotDescriptionOptions&
   s += "</mujoco>\n";
 }
 
-/// One description: the model and options checked (links), the header, then the body that
+/// One description: the leg and options checked (bodies), the header, then the body that
 /// `write` (write_urdf, write_mjcf) appends; the first rejected input's Error otherwise.
-template <class Write>
-Result<std::string> document(const LegModel<double>& m, const RobotDescriptionOptions& o,
-                             const char* format, Write&& write) {
-  const Result<Links> r = links(m, o);
+template <class Leg, class Write>
+Result<std::string> document(const Leg& leg, const RobotDescriptionOptions& o, const char* format,
+                             Write&& write) {
+  const Result<Bodies> r = bodies(leg, o);
   if (!r.ok()) return r.error();
-  std::string s = header(o, format);
-  write(m, o, r.value(), s);
+  std::string s = header(o, r.value(), format);
+  write(o, r.value(), s);
   return s;
 }
 
@@ -356,6 +464,17 @@ inline Result<std::string> try_export_urdf(const LegModel<double>& m,
   return d::document(m, o, "URDF", d::write_urdf);
 }
 
+/// The 3-link leg as URDF: links world (no inertial) -> revolute `hip` -> thigh -> revolute
+/// `knee` -> shank -> revolute `ankle` -> foot, frames and inertials as for the 2-link leg; the
+/// hip at the world's origin, its position theta1 the thigh's angle from +x. The limits: the
+/// hip's, knee's and ankle's range of motion (joint_limits(hip, rom)), the chain's torque
+/// limits and friction.
+inline Result<std::string> try_export_urdf(const LegChain<double, 3>& c,
+                                           const RobotDescriptionOptions& o = {}) {
+  namespace d = detail::robot_description;
+  return d::document(c, o, "URDF", d::write_urdf);
+}
+
 /// The leg as MJCF (MuJoCo): worldbody -> thigh (welded, no joint) -> shank (hinge `knee`) ->
 /// foot (hinge `ankle`), the same frames and inertials as the URDF (`<inertial pos mass
 /// diaginertia>` with inertiafromgeom="false", so the geoms add nothing), hinge `damping` the
@@ -367,6 +486,14 @@ inline Result<std::string> try_export_mjcf(const LegModel<double>& m,
                                            const RobotDescriptionOptions& o = {}) {
   namespace d = detail::robot_description;
   return d::document(m, o, "MJCF", d::write_mjcf);
+}
+
+/// The 3-link leg as MJCF: worldbody -> thigh (hinge `hip` at the origin) -> shank (hinge
+/// `knee`) -> foot (hinge `ankle`), one motor per joint, otherwise as the 2-link leg's.
+inline Result<std::string> try_export_mjcf(const LegChain<double, 3>& c,
+                                           const RobotDescriptionOptions& o = {}) {
+  namespace d = detail::robot_description;
+  return d::document(c, o, "MJCF", d::write_mjcf);
 }
 
 /// The provenance comment of an exported description: the subject, the hardware, friction,
@@ -389,6 +516,23 @@ inline std::string provenance_comment(const Anthropometry<double>& a, const LegM
        " N m s/rad; gravity " + n(m.gravity) + " m/s^2; torque limit " + n(m.torque_limit(0)) +
        ", " + n(m.torque_limit(1)) + " N m";
   return s;
+}
+
+/// The provenance comment of an exported 3-link leg: the subject, the hardware of the three
+/// links, friction, gravity and torque limits [SI units], 10 significant digits.
+inline std::string provenance_comment(const Anthropometry<double>& a, const LegChain<double, 3>& c,
+                                      double exo_mass_thigh) {
+  auto n = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return std::string(buf);
+  };
+  auto list = [&n](const Eigen::Vector3d& v) { return n(v(0)) + ", " + n(v(1)) + ", " + n(v(2)); };
+  return "exoleg export: three links (hip, knee, ankle); subject height " + n(a.subject.height) +
+         " m, mass " + n(a.subject.mass) + " kg; exoskeleton hardware thigh " +
+         n(exo_mass_thigh) + " kg, shank " + n(a.hardware.shank_mass) + " kg, foot " +
+         n(a.hardware.foot_mass) + " kg; friction " + list(c.friction) + " N m s/rad; gravity " +
+         n(c.gravity) + " m/s^2; torque limit " + list(c.torque_limit) + " N m";
 }
 
 #if EXOLEG_HAS_EXCEPTIONS

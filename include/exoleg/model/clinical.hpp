@@ -114,23 +114,44 @@ Error validate(const RangeOfMotion<Scalar>& r) noexcept {
                              -static_cast<double>(r.ankle_dorsiflexion_max) + d, 90 * d, "rad");
 }
 
-/// Box limits on the model's angles [theta1, theta2] [rad].
+/// The hip's range of motion in clinical terms [rad], for the 3-link leg. Defaults: AAOS
+/// normal adult values (as RangeOfMotion's), 120 degrees of flexion and 30 of extension.
+/// Invariant: -extension_max < flexion_max.
 template <class Scalar>
+struct HipRangeOfMotion {
+  Scalar flexion_max = deg_to_rad(Scalar(120));  ///< [rad] (120 deg)
+  Scalar extension_max = deg_to_rad(Scalar(30));  ///< [rad] (30 deg)
+};
+
+/// Checks a hip range: finite, flexion max in [-89, 180] deg, extension max in
+/// (-flexion max, 90] deg.
+template <class Scalar>
+Error validate(const HipRangeOfMotion<Scalar>& r) noexcept {
+  const double d = kPi / 180.0;
+  if (Error e = detail::check_range("hip_flexion_max", r.flexion_max, -89 * d, 180 * d, "rad"))
+    return e;
+  return detail::check_range("hip_extension_max", r.extension_max,
+                             -static_cast<double>(r.flexion_max) + d, 90 * d, "rad");
+}
+
+/// Box limits on the model's angles [theta1, ..., thetaN] [rad] (N = 2: knee and ankle; 3:
+/// hip, knee and ankle).
+template <class Scalar, int N = 2>
 struct JointLimits {
-  Eigen::Matrix<Scalar, 2, 1> lower;  ///< [theta1_min, theta2_min] [rad]
-  Eigen::Matrix<Scalar, 2, 1> upper;  ///< [theta1_max, theta2_max] [rad]
+  Eigen::Matrix<Scalar, N, 1> lower;  ///< [theta1_min, ...] [rad]
+  Eigen::Matrix<Scalar, N, 1> upper;  ///< [theta1_max, ...] [rad]
 
   /// True if q lies inside [lower - margin, upper + margin] (componentwise; false for NaN).
-  [[nodiscard]] bool contains(const Eigen::Matrix<Scalar, 2, 1>& q,
+  [[nodiscard]] bool contains(const Eigen::Matrix<Scalar, N, 1>& q,
                               const Scalar& margin = Scalar(0)) const noexcept {
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < N; ++i) {
       if (!(q(i) >= lower(i) - margin && q(i) <= upper(i) + margin)) return false;
     }
     return true;
   }
   /// q clamped into the box.
-  [[nodiscard]] Eigen::Matrix<Scalar, 2, 1> clamp(
-      const Eigen::Matrix<Scalar, 2, 1>& q) const noexcept {
+  [[nodiscard]] Eigen::Matrix<Scalar, N, 1> clamp(
+      const Eigen::Matrix<Scalar, N, 1>& q) const noexcept {
     return q.cwiseMax(lower).cwiseMin(upper);
   }
 };
@@ -144,6 +165,50 @@ JointLimits<Scalar> joint_limits(const RangeOfMotion<Scalar>& r,
   JointLimits<Scalar> l{};
   l.lower << posture.thigh_angle - r.knee_flexion_max, half_pi - r.ankle_plantarflexion_max;
   l.upper << posture.thigh_angle - r.knee_flexion_min, half_pi + r.ankle_dorsiflexion_max;
+  return l;
+}
+
+/// The clinical angles of the 3-link leg (hip at the origin, theta1 the thigh's absolute angle,
+/// theta2 and theta3 relative; docs/model.md, "Three links") [rad]:
+///   hip flexion        = theta1 + pi/2   (0 = thigh hanging, positive = thigh forward)
+///   knee flexion       = -theta2         (0 = straight knee; as in the 2-link leg, whose
+///                                         thigh_angle - theta1 is the shank's angle behind
+///                                         the thigh)
+///   ankle dorsiflexion = theta3 - pi/2
+template <class Scalar>
+struct ClinicalAngles3 {
+  Scalar hip_flexion;         ///< [rad], 0 = neutral (standing), positive = flexed
+  Scalar knee_flexion;        ///< [rad], 0 = extended, positive = flexed
+  Scalar ankle_dorsiflexion;  ///< [rad], 0 = neutral, positive = dorsiflexion
+};
+
+/// Model angles [theta1, theta2, theta3] [rad] of the 3-link leg -> clinical angles [rad].
+template <class Scalar>
+ClinicalAngles3<Scalar> to_clinical(const Eigen::Matrix<Scalar, 3, 1>& q) noexcept {
+  const Scalar half_pi = Scalar(kPi / 2.0);
+  return ClinicalAngles3<Scalar>{q(0) + half_pi, -q(1), q(2) - half_pi};
+}
+
+/// Clinical angles [rad] -> the 3-link leg's model angles [rad] (inverse of to_clinical).
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> from_clinical(const ClinicalAngles3<Scalar>& c) noexcept {
+  const Scalar half_pi = Scalar(kPi / 2.0);
+  return Eigen::Matrix<Scalar, 3, 1>(c.hip_flexion - half_pi, -c.knee_flexion,
+                                     c.ankle_dorsiflexion + half_pi);
+}
+
+/// The 3-link leg's model-angle box of a clinical range of motion: theta1 in
+/// [-pi/2 - hip extension max, -pi/2 + hip flexion max], theta2 in [-knee flexion max,
+/// -knee flexion min], theta3 as the 2-link leg's theta2. Defaults (AAOS): theta1 in
+/// [-120, 30] deg, theta2 in [-135, 0] deg, theta3 in [40, 110] deg.
+template <class Scalar>
+JointLimits<Scalar, 3> joint_limits(const HipRangeOfMotion<Scalar>& hip,
+                                    const RangeOfMotion<Scalar>& r) noexcept {
+  const Scalar half_pi = Scalar(kPi / 2.0);
+  JointLimits<Scalar, 3> l{};
+  l.lower << -half_pi - hip.extension_max, -r.knee_flexion_max,
+      half_pi - r.ankle_plantarflexion_max;
+  l.upper << -half_pi + hip.flexion_max, -r.knee_flexion_min, half_pi + r.ankle_dorsiflexion_max;
   return l;
 }
 

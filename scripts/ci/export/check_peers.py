@@ -1,7 +1,7 @@
 """`exoleg export` against the real loaders (scripts/ci/export.sh; docs/export.md).
 
-For each subject (the paper's three and two with overrides) the URDF and the MJCF that
-`exoleg export` writes are
+For each subject (the paper's three, two with overrides, and two 3-link legs, `--links 3`)
+the URDF and the MJCF that `exoleg export` writes are
   - parsed by urdfdom's check_urdf (Debian liburdfdom-tools, when installed), Pinocchio and
     MuJoCo, with everything they print on stdout or stderr captured: a message is a failure,
     and so is a MuJoCo warning (mju_user_warning, mjData.warning);
@@ -42,7 +42,21 @@ SUBJECTS = [
     ("overrides", ["--height", "2.05", "--mass", "130", "--exo-mass-shank", "1.5",
                    "--exo-mass-foot", "2.5", "--friction", "0.05,1.7", "--gravity", "3.71",
                    "--torque-limit", "40,25"]),
+    # The 3-link leg (hip, knee, ankle; docs/model.md, "Three links").
+    ("three-links", ["--links", "3", "--height", "1.75", "--mass", "70"]),
+    ("three-links-overrides", ["--links", "3", "--height", "1.55", "--mass", "95",
+                               "--exo-mass-thigh", "2.1", "--exo-mass-shank", "0",
+                               "--exo-mass-foot", "1.2", "--friction", "0.6,0.05,0.3",
+                               "--gravity", "9.81", "--torque-limit", "120,80,40"]),
 ]
+# The joints and the range of motion (AAOS, in the model's angles) of each leg, by its links.
+JOINTS = {2: ["knee", "ankle"], 3: ["hip", "knee", "ankle"]}
+RANGE = {2: (np.radians([-135.0, 40.0]), np.radians([0.0, 110.0])),
+         3: (np.radians([-120.0, -135.0, 40.0]), np.radians([30.0, 0.0, 110.0]))}
+
+
+def links_of(subject):
+    return 3 if "--links" in subject and subject[subject.index("--links") + 1] == "3" else 2
 
 
 @contextlib.contextmanager
@@ -81,7 +95,7 @@ def params(exe, subject):
 
 
 def eval_at(exe, subject, q, qd, tau):
-    state = ",".join(repr(float(v)) for v in (q[0], qd[0], q[1], qd[1]))
+    state = ",".join(repr(float(v)) for pair in zip(q, qd) for v in pair)
     torque = ",".join(repr(float(v)) for v in tau)
     j = json.loads(exoleg(exe, "eval", *subject, "--state=" + state, "--torque=" + torque,
                           "--json"))
@@ -138,23 +152,24 @@ def compare(exe, subject, urdf_path, mjcf_path, g, rng, states=STATES):
     mm = load_mujoco(mjcf_path)
     md = mujoco.MjData(mm)
     worst = np.zeros(6)
+    n = mm.nq
     for k in range(states):
         # Every other state inside the range of motion, where MuJoCo's joint limits do not act
         # and its forward dynamics (motors at tau) must be exoleg's.
         inside = k % 2 == 0
         q = (rng.uniform(mm.jnt_range[:, 0], mm.jnt_range[:, 1]) if inside
-             else rng.uniform(-math.pi, math.pi, 2))
-        qd = rng.uniform(-6.0, 6.0, 2)
-        tau = rng.uniform(-1.0, 1.0, 2) * mm.actuator_forcerange[:, 1]
+             else rng.uniform(-math.pi, math.pi, n))
+        qd = rng.uniform(-6.0, 6.0, n)
+        tau = rng.uniform(-1.0, 1.0, n) * mm.actuator_forcerange[:, 1]
         M, bias, fric, qdd = eval_at(exe, subject, q, qd, tau)
         Mp = pin.crba(pm, pd, q)
         Mp = np.triu(Mp) + np.triu(Mp, 1).T  # crba fills the upper triangle
-        bp = pin.rnea(pm, pd, q, qd, np.zeros(2))
+        bp = pin.rnea(pm, pd, q, qd, np.zeros(n))
         md.qpos[:] = q
         md.qvel[:] = qd
         md.ctrl[:] = tau
         mujoco.mj_forward(mm, md)
-        Mm = np.zeros((2, 2))
+        Mm = np.zeros((n, n))
         mujoco.mj_fullM(mm, md, Mm)
         errs = [rel_err(Mp, M), rel_err(bp, bias), rel_err(Mm, M), rel_err(md.qfrc_bias, bias),
                 rel_err(md.qfrc_passive, -fric), rel_err(md.qacc, qdd) if inside else 0.0]
@@ -164,12 +179,14 @@ def compare(exe, subject, urdf_path, mjcf_path, g, rng, states=STATES):
     return worst, pm, mm
 
 
-def check_limits(p, pm, mm):
+def check_limits(p, pm, mm, links=2):
     """The limits and passive terms the files carry, against `exoleg params --json` and the
-    clinical range of motion (theta1 in [-135, 0] deg, theta2 in [40, 110] deg)."""
+    clinical range of motion (2 links: theta1 in [-135, 0] deg, theta2 in [40, 110] deg; 3
+    links: theta1 in [-120, 30], theta2 in [-135, 0], theta3 in [40, 110] deg)."""
     problems = []
-    lower = np.radians([-135.0, 40.0])
-    upper = np.radians([0.0, 110.0])
+    lower, upper = RANGE[links]
+    ones = [1] * links
+    zeros = [0] * links
     b = np.array(p["friction"])
     tl = np.array(p["torque_limit"])
     def same(name, got, want):
@@ -179,20 +196,21 @@ def check_limits(p, pm, mm):
     same("pin upper limits", pm.upperPositionLimit, upper)
     same("pin effort limits", pm.effortLimit, tl)
     same("pin damping", pm.damping, b)
-    same("pin armature", pm.armature, [0, 0])
+    same("pin armature", pm.armature, zeros)
     same("mujoco range", mm.jnt_range, np.stack([lower, upper], axis=1))
-    same("mujoco limited", mm.jnt_limited, [1, 1])
+    same("mujoco limited", mm.jnt_limited, ones)
     same("mujoco damping", mm.dof_damping, b)
-    same("mujoco armature", np.abs(mm.dof_armature) + 1, [1, 1])
-    same("mujoco frictionloss", np.abs(mm.dof_frictionloss) + 1, [1, 1])
+    same("mujoco armature", np.abs(mm.dof_armature) + 1, ones)
+    same("mujoco frictionloss", np.abs(mm.dof_frictionloss) + 1, ones)
     same("mujoco gravity", mm.opt.gravity, [0, 0, -p["gravity"]])
     same("mujoco motor force range", mm.actuator_forcerange, np.stack([-tl, tl], axis=1))
     same("mujoco motor ctrl range", mm.actuator_ctrlrange, np.stack([-tl, tl], axis=1))
-    same("mujoco gear", mm.actuator_gear[:, 0], [1, 1])
-    if [mujoco.mj_id2name(mm, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(2)] != ["knee", "ankle"]:
-        problems.append("mujoco joints are not knee, ankle")
-    if list(pm.names)[1:] != ["knee", "ankle"]:
-        problems.append(f"pinocchio joints are {list(pm.names)}, not knee, ankle")
+    same("mujoco gear", mm.actuator_gear[:, 0], ones)
+    names = JOINTS[links]
+    if [mujoco.mj_id2name(mm, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(mm.njnt)] != names:
+        problems.append(f"mujoco joints are not {', '.join(names)}")
+    if list(pm.names)[1:] != names:
+        problems.append(f"pinocchio joints are {list(pm.names)}, not {', '.join(names)}")
     return problems
 
 
@@ -245,6 +263,7 @@ def main(argv):
              "mujoco qacc (inside the range)"]
     total = np.zeros(6)
     for name, subject in SUBJECTS:
+        worst = np.zeros(6)
         urdf = os.path.join(work, name + ".urdf")
         mjcf = os.path.join(work, name + ".xml")
         exoleg(exe, "export", *subject, "--format", "urdf", "--output", urdf)
@@ -256,7 +275,7 @@ def main(argv):
             problems.append(parsed)
         try:
             worst, pm, mm = compare(exe, subject, urdf, mjcf, p["gravity"], rng)
-            problems += check_limits(p, pm, mm)
+            problems += check_limits(p, pm, mm, links_of(subject))
             problems += [f"{n}: relative error {w:.2e} > {TOL:g}"
                          for n, w in zip(names, worst) if not w <= TOL]
             total = np.maximum(total, worst)
@@ -265,7 +284,8 @@ def main(argv):
         for pr in problems:
             print(f"check_peers: {name}: {pr}")
         failures += bool(problems)
-        print(f"check_peers: {name}: {'FAIL' if problems else 'ok'} ({STATES} states; "
+        print(f"check_peers: {name}: {'FAIL' if problems else 'ok'} ({STATES} states, largest "
+              f"relative error {float(np.max(worst)) if not problems else float('nan'):.1e}; "
               f"check_urdf {'skipped' if parsed == 'skipped' else 'clean'})")
     print("check_peers: largest relative errors: " +
           ", ".join(f"{n} {w:.1e}" for n, w in zip(names, total)))
