@@ -6,8 +6,8 @@
 #   The dev build (tools and tests on): exoleg_fuzz_replay, every harness in one program, and
 #     one ctest per harness that replays its seed corpus (corpus/NAME) and every input a
 #     fuzzing run once broke (regressions/NAME): "fuzz: NAME ...".
-set(EXOLEG_FUZZ_HARNESSES numbers reference mirror_csv leg_model coefficients simulation ident_log
-                           subjects animation coefficients_file)
+set(EXOLEG_FUZZ_HARNESSES numbers reference mirror_csv leg_model leg_chain coefficients simulation
+                           ident_log subjects animation coefficients_file)
 
 find_package(CLI11 CONFIG REQUIRED)
 

@@ -1,5 +1,6 @@
 // Harness: the CLI's number and vector parsing (src/common/cli.hpp: parse_number, parse_vector,
-// the finite_number validator of typed options). Input: one byte choosing the count (1-5),
+// the finite_number validator of typed options). Input: one byte choosing the count (1-6: the
+// 3-link leg's torque and friction lists have 3 entries, its state 6),
 // then the text. Contract: accepted -> exactly `count` finite numbers, each what strtod reads
 // from its field; rejected -> UsageError whose message starts with the option's name; the
 // validator accepts exactly what parse_number accepts.
@@ -13,7 +14,7 @@ using exoleg::cli::UsageError;
 
 EXOLEG_FUZZ_TARGET(numbers) {
   exoleg::fuzz::Input in(data, size);
-  const std::size_t count = 1 + in.byte() % 5;
+  const std::size_t count = 1 + in.byte() % 6;
   const std::string text = in.rest();
 
   bool number_ok = false;
@@ -48,6 +49,15 @@ EXOLEG_FUZZ_TARGET(numbers) {
     if (count == 4) {
       const Eigen::Vector4d v4 = exoleg::cli::parse_vector4(text, "--vec", "a,b,c,d");
       EXOLEG_FUZZ_CHECK(v4(0) == v[0] && v4(3) == v[3], text);
+    }
+    if (count == 3) {
+      const Eigen::Vector3d v3 = exoleg::cli::parse_fixed_vector<3>(text, "--vec", "a,b,c");
+      EXOLEG_FUZZ_CHECK(v3(0) == v[0] && v3(2) == v[2], text);
+    }
+    if (count == 6) {
+      const Eigen::Matrix<double, 6, 1> v6 =
+          exoleg::cli::parse_fixed_vector<6>(text, "--vec", "a,b,c,d,e,f");
+      EXOLEG_FUZZ_CHECK(v6(0) == v[0] && v6(5) == v[5], text);
     }
   } catch (const UsageError& e) {
     EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--vec: ", 0) == 0, e.what());
