@@ -5,11 +5,15 @@
 // and g = 9.8 m/s^2 (docs/model.md).
 #pragma once
 
+#include <benchmark/benchmark.h>
+
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "exoleg/exoleg.hpp"
+#include "exoleg/sim/simulate.hpp"
 
 namespace exoleg::bench {
 
@@ -70,5 +74,39 @@ using ProfileFn = void (*)(long n);
 int register_profile(const char* name, ProfileFn fn);
 /// Runs the named profile loop; false when no such name.
 bool run_profile(const std::string& name, long n);
+
+/// Times `run(model)`, a release run of `duration` [s] on the paper's model that returns a
+/// Simulation<double>, then sets the counters of one more run: its steps, its right-hand-side
+/// evaluations and, for the whole release (duration == kReleaseEnd), its error against the
+/// reference (release_error). A failed run skips the benchmark with `failed` and the failure's
+/// flag. Returns that run, for more counters, or nothing when it failed.
+template <class Run>
+std::optional<Simulation<double>> time_release(benchmark::State& st, double duration,
+                                               const std::string& failed, Run run) {
+  const LegModel<double> m = paper_model();
+  for (auto _ : st) {
+    Simulation<double> s = run(m);
+    benchmark::DoNotOptimize(s.trajectory.state.back());
+  }
+  Simulation<double> s = run(m);
+  if (!s.ok()) {
+    st.SkipWithError((failed + s.failure.flag_name).c_str());
+    return std::nullopt;
+  }
+  st.counters["steps"] = static_cast<double>(s.stats.steps);
+  st.counters["rhs_evals"] = static_cast<double>(s.stats.rhs_evals);
+  if (duration == kReleaseEnd) st.counters["error"] = release_error(s.trajectory.state.back());
+  return s;
+}
+
+/// `n` runs of `run(model)` on the paper's model, for the callgrind profiles.
+template <class Run>
+void profile_releases(long n, Run run) {
+  const LegModel<double> m = paper_model();
+  for (long k = 0; k < n; ++k) {
+    Simulation<double> s = run(m);
+    benchmark::DoNotOptimize(s.trajectory.state.back());
+  }
+}
 
 }  // namespace exoleg::bench

@@ -47,29 +47,18 @@ void check_cvode() {
 }
 
 void bm_cvode_release(benchmark::State& st, CvodeMethod method, double tol, double duration) {
-  const LegModel<double> m = paper_model();
-  for (auto _ : st) {
-    Simulation<double> s = cvode_release(m, method, tol, duration);
-    benchmark::DoNotOptimize(s.trajectory.state.back());
-  }
-  const Simulation<double> s = cvode_release(m, method, tol, duration);
-  if (!s.ok()) {
-    st.SkipWithError(("CVODE failed: " + s.failure.flag_name).c_str());
-    return;
-  }
-  st.counters["steps"] = static_cast<double>(s.stats.steps);
-  st.counters["rhs_evals"] = static_cast<double>(s.stats.rhs_evals);
-  st.counters["jac_evals"] = static_cast<double>(s.stats.jacobian_evals);
-  if (duration == kReleaseEnd) st.counters["error"] = release_error(s.trajectory.state.back());
+  const std::optional<Simulation<double>> s =
+      time_release(st, duration, "CVODE failed: ", [&](const LegModel<double>& m) {
+        return cvode_release(m, method, tol, duration);
+      });
+  if (s) st.counters["jac_evals"] = static_cast<double>(s->stats.jacobian_evals);
 }
 
 template <CvodeMethod Method>
 void profile_cvode(long n) {
-  const LegModel<double> m = paper_model();
-  for (long k = 0; k < n; ++k) {
-    Simulation<double> s = cvode_release(m, Method, 1e-8, kReleaseEnd);
-    benchmark::DoNotOptimize(s.trajectory.state.back());
-  }
+  profile_releases(n, [](const LegModel<double>& m) {
+    return cvode_release(m, Method, 1e-8, kReleaseEnd);
+  });
 }
 
 }  // namespace

@@ -35,28 +35,16 @@ Simulation<double> dp_release(const LegModel<double>& m, double tol, double dura
 
 template <class Options>
 void bm_dp_release(benchmark::State& st, double tol, double duration) {
-  const LegModel<double> m = paper_model();
-  for (auto _ : st) {
-    Simulation<double> s = dp_release<Options>(m, tol, duration);
-    benchmark::DoNotOptimize(s.trajectory.state.back());
-  }
-  const Simulation<double> s = dp_release<Options>(m, tol, duration);
-  if (!s.ok()) {
-    st.SkipWithError(("the adaptive run failed: " + s.failure.flag_name).c_str());
-    return;
-  }
-  st.counters["steps"] = static_cast<double>(s.stats.steps);
-  st.counters["rhs_evals"] = static_cast<double>(s.stats.rhs_evals);
-  if (duration == kReleaseEnd) st.counters["error"] = release_error(s.trajectory.state.back());
+  time_release(st, duration, "the adaptive run failed: ", [&](const LegModel<double>& m) {
+    return dp_release<Options>(m, tol, duration);
+  });
 }
 
 template <class Options>
 void profile_dp(long n) {
-  const LegModel<double> m = paper_model();
-  for (long k = 0; k < n; ++k) {
-    Simulation<double> s = dp_release<Options>(m, 1e-10, kReleaseEnd);
-    benchmark::DoNotOptimize(s.trajectory.state.back());
-  }
+  profile_releases(n, [](const LegModel<double>& m) {
+    return dp_release<Options>(m, 1e-10, kReleaseEnd);
+  });
 }
 
 // The batch: heights 1.50..2.00 m x masses 50..110 kg, each the 10 s release (outputs at 0

@@ -9,6 +9,56 @@
 namespace exoleg::cli {
 namespace {
 
+/// The terms of the dynamics at one state, for N links (the 2-link model's or the chain's).
+template <int N>
+struct Terms {
+  Eigen::Matrix<double, N, N> M;
+  Eigen::Matrix<double, N, 1> coriolis, gravity, friction, acceleration;
+  double kinetic = 0, potential = 0;
+};
+
+/// The terms of `leg` (coefficients or a chain: the same function names) at state x.
+template <int N, class Leg>
+Terms<N> terms(const Leg& leg, const Eigen::Matrix<double, 2 * N, 1>& x,
+               const Eigen::Matrix<double, N, 1>& tau) {
+  const Eigen::Matrix<double, N, 1> q = angles(x);
+  const Eigen::Matrix<double, N, 1> qd = velocities(x);
+  return Terms<N>{mass_matrix(leg, q),
+                  coriolis(leg, q, qd),
+                  gravity(leg, q),
+                  friction(leg, qd),
+                  forward_dynamics(leg, q, qd, tau),
+                  kinetic_energy(leg, q, qd),
+                  potential_energy(leg, q)};
+}
+
+/// The one output of eval: JSON, or the text with the state's and torque's labels.
+template <int N>
+void report(const Terms<N>& t, const Eigen::Matrix<double, 2 * N, 1>& x,
+            const Eigen::Matrix<double, N, 1>& tau, bool json, const char* state_label,
+            const char* torque_label, std::ostream& out) {
+  if (json) {
+    const nlohmann::json j = {{"M", matrix_json(t.M)},
+                              {"coriolis", vector_json(t.coriolis)},
+                              {"gravity", vector_json(t.gravity)},
+                              {"friction", vector_json(t.friction)},
+                              {"acceleration", vector_json(t.acceleration)},
+                              {"energy", {{"kinetic", t.kinetic}, {"potential", t.potential}}}};
+    out << j.dump(2) << "\n";
+    return;
+  }
+  const Eigen::IOFormat fmt(6, 0, ", ", "\n", "    [", "]");
+  out << std::setprecision(6);
+  out << state_label << x.transpose() << "   [rad, rad/s]\n";
+  out << torque_label << tau.transpose() << "   [N m]\n";
+  out << "M(q) [kg m^2] =\n" << t.M.format(fmt) << "\n";
+  out << "coriolis c(q, qd) [N m]  = " << t.coriolis.transpose() << "\n";
+  out << "gravity G(q) [N m]       = " << t.gravity.transpose() << "\n";
+  out << "friction B qd [N m]      = " << t.friction.transpose() << "\n";
+  out << "acceleration qdd [rad/s^2] = " << t.acceleration.transpose() << "\n";
+  out << "energy: kinetic " << t.kinetic << " J, potential " << t.potential << " J\n";
+}
+
 /// eval --links 3: the 3-link leg's terms (dynamics/chain.hpp) at one state.
 void run3(const ModelArgs& args, const std::string& state, const std::string& torque, bool json,
           std::ostream& out) {
@@ -19,35 +69,8 @@ void run3(const ModelArgs& args, const std::string& state, const std::string& to
       torque.empty()
           ? Eigen::Vector3d::Zero().eval()
           : parse_fixed_vector<3>(torque, "--torque", "tau1,tau2,tau3 in N m with --links 3");
-  const Eigen::Vector3d q = angles(x);
-  const Eigen::Vector3d qd = velocities(x);
-  const Eigen::Matrix3d M = mass_matrix(c, q);
-  const Eigen::Vector3d cor = coriolis(c, q, qd);
-  const Eigen::Vector3d G = gravity(c, q);
-  const Eigen::Vector3d F = friction(c, qd);
-  const Eigen::Vector3d qdd = forward_dynamics(c, q, qd, tau);
-  const double T = kinetic_energy(c, q, qd);
-  const double V = potential_energy(c, q);
-  if (json) {
-    const nlohmann::json j = {{"M", matrix_json(M)},
-                              {"coriolis", vector_json(cor)},
-                              {"gravity", vector_json(G)},
-                              {"friction", vector_json(F)},
-                              {"acceleration", vector_json(qdd)},
-                              {"energy", {{"kinetic", T}, {"potential", V}}}};
-    out << j.dump(2) << "\n";
-    return;
-  }
-  const Eigen::IOFormat fmt(6, 0, ", ", "\n", "    [", "]");
-  out << std::setprecision(6);
-  out << "state  [t1 w1 t2 w2 t3 w3] = " << x.transpose() << "   [rad, rad/s]\n";
-  out << "torque [tau1 tau2 tau3]    = " << tau.transpose() << "   [N m] (hip, knee, ankle)\n";
-  out << "M(q) [kg m^2] =\n" << M.format(fmt) << "\n";
-  out << "coriolis c(q, qd) [N m]  = " << cor.transpose() << "\n";
-  out << "gravity G(q) [N m]       = " << G.transpose() << "\n";
-  out << "friction B qd [N m]      = " << F.transpose() << "\n";
-  out << "acceleration qdd [rad/s^2] = " << qdd.transpose() << "\n";
-  out << "energy: kinetic " << T << " J, potential " << V << " J\n";
+  report<3>(terms<3>(c, x, tau), x, tau, json, "state  [t1 w1 t2 w2 t3 w3] = ",
+            "torque [tau1 tau2 tau3]    = ", out);
 }
 
 }  // namespace
@@ -85,35 +108,8 @@ void add_eval_command(CLI::App& app, Action& action) {
       const Eigen::Vector2d tau = torque->empty()
                                       ? Eigen::Vector2d::Zero().eval()
                                       : parse_vector2(*torque, "--torque", "tau1,tau2 in N m");
-      const Eigen::Vector2d q = angles<double>(x);
-      const Eigen::Vector2d qd = velocities<double>(x);
-      const Eigen::Matrix2d M = mass_matrix(m, q);
-      const Eigen::Vector2d c = coriolis(m, q, qd);
-      const Eigen::Vector2d G = gravity(m, q);
-      const Eigen::Vector2d F = friction(m, qd);
-      const Eigen::Vector2d qdd = forward_dynamics(m, q, qd, tau);
-      const double T = kinetic_energy(m, q, qd);
-      const double V = potential_energy(m, q);
-      if (*json) {
-        const nlohmann::json j = {{"M", matrix_json(M)},
-                                  {"coriolis", vector_json(c)},
-                                  {"gravity", vector_json(G)},
-                                  {"friction", vector_json(F)},
-                                  {"acceleration", vector_json(qdd)},
-                                  {"energy", {{"kinetic", T}, {"potential", V}}}};
-        out << j.dump(2) << "\n";
-        return;
-      }
-      const Eigen::IOFormat fmt(6, 0, ", ", "\n", "    [", "]");
-      out << std::setprecision(6);
-      out << "state  [t1 w1 t2 w2] = " << x.transpose() << "   [rad, rad/s]\n";
-      out << "torque [tau1 tau2]   = " << tau.transpose() << "   [N m]\n";
-      out << "M(q) [kg m^2] =\n" << M.format(fmt) << "\n";
-      out << "coriolis c(q, qd) [N m]  = " << c.transpose() << "\n";
-      out << "gravity G(q) [N m]       = " << G.transpose() << "\n";
-      out << "friction B qd [N m]      = " << F.transpose() << "\n";
-      out << "acceleration qdd [rad/s^2] = " << qdd.transpose() << "\n";
-      out << "energy: kinetic " << T << " J, potential " << V << " J\n";
+      report<2>(terms<2>(m, x, tau), x, tau, *json, "state  [t1 w1 t2 w2] = ",
+                "torque [tau1 tau2]   = ", out);
     };
   });
 }

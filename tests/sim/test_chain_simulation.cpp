@@ -20,15 +20,16 @@ LegChain<double, 3> frictionless_leg() {
   return try_make_leg_chain3(Subject<double>{1.75, 70.0}, o).value();
 }
 
-/// The released leg's state at the times `ts` [s] by DOP853 at rtol = atol = `tol`.
-std::vector<State3> dop853_run(const LegChain<double, 3>& c, const State3& x0,
-                               const std::vector<double>& ts, double tol) {
-  const Eigen::Vector3d tau = Eigen::Vector3d::Zero();
+/// The state at the times `ts` [s] of the leg under constant torques `tau` [N m] from x0, by
+/// the Dormand-Prince stepper `Stepper` at rtol = atol = `tol`.
+template <template <class, class> class Stepper>
+std::vector<State3> run(const LegChain<double, 3>& c, const State3& x0, const Eigen::Vector3d& tau,
+                        const std::vector<double>& ts, double tol) {
   auto f = [&](double, const State3& x) noexcept { return state_derivative(c, x, tau); };
   std::vector<State3> out;
   out.reserve(ts.size());
   auto sink = [&](double, const State3& x) noexcept { out.push_back(x); };
-  Dop853Stepper<double, State3> stepper;
+  Stepper<double, State3> stepper;
   DormandPrinceOptions<double> o;
   o.rtol = tol;
   o.atol = tol;
@@ -46,7 +47,7 @@ TEST_CASE("A frictionless 3-link release conserves its energy with DOP853", "[si
   x0 << 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;  // the whole leg horizontal, at rest: a chaotic swing
   std::vector<double> ts;
   for (int i = 1; i <= 100; ++i) ts.push_back(0.1 * i);  // 10 s
-  const std::vector<State3> xs = dop853_run(c, x0, ts, 1e-12);
+  const std::vector<State3> xs = run<Dop853Stepper>(c, x0, Eigen::Vector3d::Zero(), ts, 1e-12);
   const double e0 = total_energy(c, angles(x0), velocities(x0));
   double drift = 0.0;
   double peak_kinetic = 0.0;
@@ -68,18 +69,7 @@ TEST_CASE("RK4 and DOPRI5 converge to DOP853 on the 3-link leg", "[sim][chain]")
   x0 << -1.2, 0.5, 0.8, -1.0, 0.4, 2.0;
   const Eigen::Vector3d tau(4.0, -2.0, 0.5);
   const std::vector<double> ts{1.0};
-  const State3 ref = [&] {
-    auto f = [&](double, const State3& x) noexcept { return state_derivative(c, x, tau); };
-    std::vector<State3> out;
-    auto sink = [&](double, const State3& x) noexcept { out.push_back(x); };
-    Dop853Stepper<double, State3> stepper;
-    DormandPrinceOptions<double> opt;
-    opt.rtol = 1e-13;
-    opt.atol = 1e-13;
-    integrate_dormand_prince(stepper, f, 0.0, x0, 1.0, ts.data(), 1, opt, sink);
-    REQUIRE(out.size() == 1);
-    return out[0];
-  }();
+  const State3 ref = run<Dop853Stepper>(c, x0, tau, ts, 1e-13)[0];
   auto rhs = [&](double, const State3& x, const Eigen::Vector3d& u) noexcept {
     return state_derivative(c, x, u);
   };
@@ -90,14 +80,6 @@ TEST_CASE("RK4 and DOPRI5 converge to DOP853 on the 3-link leg", "[sim][chain]")
   CHECK(e1 < 1e-6);
   CHECK(e1 / e2 > 12.0);
   CHECK(e1 / e2 < 20.0);
-  auto f = [&](double, const State3& x) noexcept { return state_derivative(c, x, tau); };
-  std::vector<State3> out;
-  auto sink = [&](double, const State3& x) noexcept { out.push_back(x); };
-  Dopri5Stepper<double, State3> stepper;
-  DormandPrinceOptions<double> opt;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-10;
-  integrate_dormand_prince(stepper, f, 0.0, x0, 1.0, ts.data(), 1, opt, sink);
-  REQUIRE(out.size() == 1);
-  CHECK((out[0] - ref).norm() < 1e-7);
+  const State3 dopri5 = run<Dopri5Stepper>(c, x0, tau, ts, 1e-10)[0];
+  CHECK((dopri5 - ref).norm() < 1e-7);
 }

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 
 namespace exoleg {
 
@@ -33,6 +35,9 @@ template <class Scalar, int N>
 using JointVector = Eigen::Matrix<Scalar, N, 1>;
 template <class Scalar, int N>
 using JointMatrix = Eigen::Matrix<Scalar, N, N>;
+/// One T per joint or link of an N-link leg (std::array of N).
+template <class T, int N>
+using JointArray = std::array<T, static_cast<std::size_t>(N)>;
 /// The state of an N-link leg, [theta1, omega1, ..., thetaN, omegaN] [rad, rad/s] (the
 /// paper's eq. 21 order, joint by joint); State<Scalar> for N = 2.
 template <class Scalar, int N>
@@ -56,8 +61,8 @@ JointVector<Scalar, S / 2> velocities(const Eigen::Matrix<Scalar, S, 1>& x) noex
 }
 namespace detail {
 /// T itself, in a context where a template argument is not deduced (std::type_identity, C++20):
-/// the size of a state is deduced from its first argument and the second converts to it (e.g.
-/// Vector2<double>::Zero(), an Eigen expression).
+/// e.g. the size of a state is deduced from make_state's first argument and the second
+/// converts to it (Vector2<double>::Zero(), an Eigen expression).
 template <class T>
 struct identity {
   using type = T;

@@ -41,10 +41,10 @@ namespace exoleg {
 /// forward, y up, the fixed joint at the origin); `tip` is the distal end of link N [m].
 template <class Scalar, int N>
 struct ChainKinematics {
-  std::array<Scalar, N> cos_phi;
-  std::array<Scalar, N> sin_phi;
-  std::array<Vector2<Scalar>, N> joint;
-  std::array<Vector2<Scalar>, N> com;
+  JointArray<Scalar, N> cos_phi;
+  JointArray<Scalar, N> sin_phi;
+  JointArray<Vector2<Scalar>, N> joint;
+  JointArray<Vector2<Scalar>, N> com;
   Vector2<Scalar> tip;
 };
 
@@ -90,8 +90,8 @@ JointVector<Scalar, N> newton_euler(const LegChain<Scalar, N>& c,
                                     const JointVector<Scalar, N>& qd,
                                     const JointVector<Scalar, N>& qdd, const Scalar& g) noexcept {
   constexpr auto n = static_cast<std::size_t>(N);
-  std::array<Vector2<Scalar>, N> a_com{};  // centre-of-mass accelerations [m/s^2]
-  std::array<Scalar, N> alpha{};           // absolute angular accelerations [rad/s^2]
+  JointArray<Vector2<Scalar>, N> a_com{};  // centre-of-mass accelerations [m/s^2]
+  JointArray<Scalar, N> alpha{};           // absolute angular accelerations [rad/s^2]
   Vector2<Scalar> a_joint(Scalar(0), g);   // gravity as the base accelerating upwards
   Scalar omega = Scalar(0);
   Scalar acc = Scalar(0);
@@ -156,10 +156,26 @@ JointVector<Scalar, N> solve_spd(const JointMatrix<Scalar, N>& M,
 }
 }  // namespace detail
 
-/// Joint-space inertia matrix M(q) [kg m^2] of a chain at angles q [rad] (header comment).
+namespace detail {
+/// The kinematics a function of the chain works from: given (a caller that has it already, as
+/// forward_dynamics), or of joint angles q [rad].
 template <class Scalar, int N>
-JointMatrix<Scalar, N> mass_matrix(const LegChain<Scalar, N>& c,
-                                   const ChainKinematics<Scalar, N>& k) noexcept {
+const ChainKinematics<Scalar, N>& kinematics(const LegChain<Scalar, N>& /*c*/,
+                                             const ChainKinematics<Scalar, N>& k) noexcept {
+  return k;
+}
+template <class Scalar, int N>
+ChainKinematics<Scalar, N> kinematics(const LegChain<Scalar, N>& c,
+                                      const identity_t<JointVector<Scalar, N>>& q) noexcept {
+  return chain_kinematics(c, q);
+}
+}  // namespace detail
+
+/// Joint-space inertia matrix M(q) [kg m^2] of a chain (header comment), at joint angles q
+/// [rad] or at their kinematics (chain_kinematics).
+template <class Scalar, int N, class At>
+JointMatrix<Scalar, N> mass_matrix(const LegChain<Scalar, N>& c, const At& at) noexcept {
+  const auto& k = detail::kinematics(c, at);
   JointMatrix<Scalar, N> M = JointMatrix<Scalar, N>::Zero();
   for (int i = 0; i < N; ++i) {
     const Link<Scalar>& l = c.links[static_cast<std::size_t>(i)];
@@ -177,17 +193,12 @@ JointMatrix<Scalar, N> mass_matrix(const LegChain<Scalar, N>& c,
   }
   return M;
 }
-/// M(q) [kg m^2]; q [rad].
-template <class Scalar, int N>
-JointMatrix<Scalar, N> mass_matrix(const LegChain<Scalar, N>& c,
-                                   const JointVector<Scalar, N>& q) noexcept {
-  return mass_matrix(c, chain_kinematics(c, q));
-}
 
-/// Gravity torque G(q) = dV/dq [N m] (header comment); q [rad].
-template <class Scalar, int N>
-JointVector<Scalar, N> gravity(const LegChain<Scalar, N>& c,
-                               const ChainKinematics<Scalar, N>& k) noexcept {
+/// Gravity torque G(q) = dV/dq [N m] (header comment), at joint angles q [rad] or at their
+/// kinematics.
+template <class Scalar, int N, class At>
+JointVector<Scalar, N> gravity(const LegChain<Scalar, N>& c, const At& at) noexcept {
+  const auto& k = detail::kinematics(c, at);
   JointVector<Scalar, N> G = JointVector<Scalar, N>::Zero();
   for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
     const Scalar mg = c.links[i].mass * c.gravity;
@@ -196,12 +207,6 @@ JointVector<Scalar, N> gravity(const LegChain<Scalar, N>& c,
     }
   }
   return G;
-}
-/// G(q) [N m]; q [rad].
-template <class Scalar, int N>
-JointVector<Scalar, N> gravity(const LegChain<Scalar, N>& c,
-                               const JointVector<Scalar, N>& q) noexcept {
-  return gravity(c, chain_kinematics(c, q));
 }
 
 /// Viscous friction torque B qd [N m]; qd [rad/s].
@@ -230,7 +235,7 @@ JointMatrix<Scalar, N> coriolis_matrix(const LegChain<Scalar, N>& c,
   // dM[m](a, b) = dM_ab / dq_m: sum over links i >= max(a, b, m) (a link proximal of joint m
   // does not move with it) of m_i (d(p_i - o_a) . (p_i - o_b) + (p_i - o_a) . d(p_i - o_b)),
   // with d(p_i - o_a)/dq_m = z x (p_i - o_max(a, m)).
-  std::array<JointMatrix<Scalar, N>, N> dM{};
+  JointArray<JointMatrix<Scalar, N>, N> dM{};
   for (int m = 0; m < N; ++m) {
     JointMatrix<Scalar, N>& D = dM[static_cast<std::size_t>(m)];
     D.setZero();

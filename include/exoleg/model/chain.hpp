@@ -26,7 +26,7 @@ template <class Scalar, int N>
 struct LegChain {
   static_assert(N >= 1, "a leg has at least one link");
   static constexpr int kLinks = N;
-  std::array<Link<Scalar>, N> links;       ///< link 1 (proximal) .. link N (distal)
+  JointArray<Link<Scalar>, N> links;       ///< link 1 (proximal) .. link N (distal)
   JointVector<Scalar, N> friction;         ///< viscous friction b_i [N m s/rad]
   Scalar gravity;                          ///< g [m/s^2], along -y
   JointVector<Scalar, N> torque_limit;     ///< peak motor torque per joint [N m]

@@ -28,14 +28,8 @@ namespace exoleg {
 inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
 
 namespace detail {
-/// T itself, in a context that does not deduce it (the kernel's Scalar is deduced from the
-/// kernel alone, so that x, u and h convert as they did for a member function).
-template <class T>
-struct KernelArg {
-  using type = T;
-};
-template <class T>
-using KernelArgT = typename KernelArg<T>::type;
+// The kernel's Scalar is deduced from the kernel alone (x, u and h are identity_t of
+// core/types.hpp), so that they convert as they did for a member function.
 
 /// The coefficients of rotate_series in every lane of T: sin d = d (1 + z (s3 + s5 z +
 /// s7 z^2)), cos d = one + z (c2 + c4 z + c6 z^2 + c8 z^3), z = d^2 (Taylor series).
@@ -122,8 +116,8 @@ template <class Scalar, class Trig>
 EXOLEG_FLATTEN State<Scalar> rk4_step(
     const DynamicsKernel<Scalar, Trig>& kernel,
     const typename DynamicsKernel<Scalar, Trig>::AngleTrig& base,
-    const detail::KernelArgT<State<Scalar>>& x, const detail::KernelArgT<Vector2<Scalar>>& u,
-    const detail::KernelArgT<Scalar>& h) noexcept {
+    const detail::identity_t<State<Scalar>>& x, const detail::identity_t<Vector2<Scalar>>& u,
+    const detail::identity_t<Scalar>& h) noexcept {
   using AngleTrig = typename DynamicsKernel<Scalar, Trig>::AngleTrig;
   if constexpr (Trig::kAnchoredSteps) {
     auto later_stage = [&kernel, &base](const Scalar& /*t*/, const State<Scalar>& xs,
@@ -157,9 +151,9 @@ EXOLEG_FLATTEN State<Scalar> rk4_step(
 /// \return the state at t + h
 template <class Scalar, class Trig>
 EXOLEG_FLATTEN State<Scalar> rk4_step(const DynamicsKernel<Scalar, Trig>& kernel,
-                                      const detail::KernelArgT<State<Scalar>>& x,
-                                      const detail::KernelArgT<Vector2<Scalar>>& u,
-                                      const detail::KernelArgT<Scalar>& h) noexcept {
+                                      const detail::identity_t<State<Scalar>>& x,
+                                      const detail::identity_t<Vector2<Scalar>>& u,
+                                      const detail::identity_t<Scalar>& h) noexcept {
   return rk4_step(kernel, kernel.trig_of(x(0), x(2)), x, u, h);
 }
 
