@@ -91,26 +91,41 @@ def _or(value: Any, default: Any) -> Any:
     return default if value is None else value
 
 
-def _check_leg(leg: Any) -> None:
+def _check_leg(leg: Any, two_links_only: Optional[str] = None) -> None:
+    """TypeError unless leg is a LegModel; with ``two_links_only`` (the function's name), a
+    ValueError for a 3-link leg: that function has the 2-link leg only so far."""
     if not isinstance(leg, LegModel):
         raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
+    if two_links_only is not None and leg.links != 2:
+        raise ValueError(
+            f"leg: {two_links_only}() takes the 2-link leg (links=2) so far; the 3-link leg "
+            "(links=3) has params(), the dynamics functions and export_urdf/export_mjcf"
+        )
 
 
 class LegModel:
-    """The model of one subject's leg with the exoskeleton (C++ ``exoleg::LegModeld``).
+    """The model of one subject's leg with the exoskeleton (C++ ``exoleg::LegModeld``, or with
+    ``links=3`` ``exoleg::LegChain<double, 3>``).
 
     Args:
         height: body height H [m], 0.5 to 2.5.
         mass: body mass MT [kg], 5 to 300.
+        links: 2 (shank and foot, the knee at the origin: the paper's model) or 3 (thigh,
+            shank and foot, the hip at the origin; docs/model.md, "Three links").
+        exo_mass_thigh: with links=3, exoskeleton hardware on the thigh [kg] (default 0.70).
         exo_mass_shank: exoskeleton hardware on the shank [kg] (default 0.13).
         exo_mass_foot: exoskeleton hardware on the foot [kg] (default 0.70).
-        friction: viscous friction (b1, b2) [N m s/rad] (default (0.3, 0.3)).
+        friction: viscous friction (b1, b2) [N m s/rad] (default (0.3, 0.3)); with links=3
+            (b1, b2, b3).
         gravity: gravitational acceleration g [m/s^2] (default 9.8).
-        torque_limit: motor peak torque (knee, ankle) [N m] (default (15, 15)).
+        torque_limit: motor peak torque (knee, ankle) [N m] (default (15, 15)); with links=3
+            (hip, knee, ankle).
 
-    The same options, defaults and checks as the CLI's ``--height``, ``--mass``,
-    ``--exo-mass-shank``, ``--exo-mass-foot``, ``--friction``, ``--gravity``,
-    ``--torque-limit``. Raises ValueError naming the argument, its value and the allowed range.
+    The same options, defaults and checks as the CLI's ``--height``, ``--mass``, ``--links``,
+    ``--exo-mass-thigh``, ``--exo-mass-shank``, ``--exo-mass-foot``, ``--friction``,
+    ``--gravity``, ``--torque-limit``. Raises ValueError naming the argument, its value and
+    the allowed range. The arrays of the dynamics functions have ``links`` joints: q of shape
+    (..., links), x of shape (..., 2 * links).
     """
 
     def __init__(
@@ -118,21 +133,43 @@ class LegModel:
         height: float,
         mass: float,
         *,
+        links: int = 2,
+        exo_mass_thigh: Optional[float] = None,
         exo_mass_shank: Optional[float] = None,
         exo_mass_foot: Optional[float] = None,
         friction: Optional[Sequence[float]] = None,
         gravity: Optional[float] = None,
         torque_limit: Optional[Sequence[float]] = None,
     ) -> None:
+        if isinstance(links, bool) or links not in (2, 3):
+            raise ValueError(f"links = {links!r}: allowed 2 (knee, ankle) or 3 (hip, knee, ankle)")
+        if links == 2 and exo_mass_thigh is not None:
+            raise ValueError("exo_mass_thigh: an option of the 3-link leg; it needs links=3")
+        self.links = int(links)
         self._kwargs = dict(
             height=height,
             mass=mass,
+            links=links if links != 2 else None,
+            exo_mass_thigh=exo_mass_thigh,
             exo_mass_shank=exo_mass_shank,
             exo_mass_foot=exo_mass_foot,
             friction=friction,
             gravity=gravity,
             torque_limit=torque_limit,
         )
+        if links == 3:
+            d = _core.model3_defaults()
+            self._model = _core.make_model3(
+                _number("height", height),
+                _number("mass", mass),
+                _number("exo_mass_thigh", _or(exo_mass_thigh, d[0])),
+                _number("exo_mass_shank", _or(exo_mass_shank, d[1])),
+                _number("exo_mass_foot", _or(exo_mass_foot, d[2])),
+                _vector("friction", _or(friction, d[3:6]), 3, "N m s/rad"),
+                _number("gravity", _or(gravity, d[6])),
+                _vector("torque_limit", _or(torque_limit, d[7:10]), 3, "N m"),
+            )
+            return
         d = _core.model_defaults()
         self._model = _core.make_model(
             _number("height", height),
@@ -150,6 +187,8 @@ class LegModel:
         names = {
             "height": "--height",
             "mass": "--mass",
+            "links": "--links",
+            "exo_mass_thigh": "--exo-mass-thigh",
             "exo_mass_shank": "--exo-mass-shank",
             "exo_mass_foot": "--exo-mass-foot",
             "friction": "--friction",
@@ -160,6 +199,9 @@ class LegModel:
         for key, option in names.items():
             value = self._kwargs[key]
             if value is not None:
+                if key == "links":
+                    args += [option, str(int(value))]
+                    continue
                 text = ",".join(repr(float(v)) for v in np.ravel(value))
                 args += [option, text]
         return tuple(args)
@@ -171,19 +213,25 @@ class LegModel:
         (length, segment_mass, mass, com, inertia, radius_proximal, radius_distal [m, kg,
         kg m^2]), ``thigh`` (length, mass, radius_proximal, radius_distal), ``friction``
         [N m s/rad], ``gravity`` [m/s^2], ``torque_limit`` [N m], ``coefficients`` (k1 ... k5,
-        h [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad]): the values of ``exoleg params``."""
+        h [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad]): the values of ``exoleg params``.
+        With links=3: ``links``, ``subject``, ``exo_mass`` (thigh, shank, foot [kg]),
+        ``density``, ``thigh``, ``shank`` and ``foot`` as links (the thigh with its link mass,
+        centre of mass and inertia), ``friction`` (b1, b2, b3), ``gravity``, ``torque_limit``
+        (hip, knee, ankle): the values of ``exoleg params --links 3``."""
         return self._model
 
     @property
     def torque_limit(self) -> np.ndarray:
-        """Motor peak torque (knee, ankle) [N m]."""
+        """Motor peak torque per joint [N m]: (knee, ankle), or (hip, knee, ankle)."""
         return np.array(self._model.torque_limit, dtype=np.float64)
 
     def __getstate__(self) -> Dict[str, Any]:  # picklable (process pools, Dask)
         return self._kwargs
 
     def __setstate__(self, state: Dict[str, Any]) -> None:
-        self.__init__(**state)
+        state = dict(state)
+        links = state.pop("links", None)
+        self.__init__(**state, links=links if links is not None else 2)
 
     def __repr__(self) -> str:
         given = ", ".join(f"{k}={v!r}" for k, v in self._kwargs.items() if v is not None)
@@ -224,75 +272,89 @@ def _rows(leg: LegModel, args: Sequence[Tuple[str, Any, int, str]]) -> Tuple[Tup
     return batch, flat
 
 
-def _q(q: ArrayLike) -> Tuple[str, Any, int, str]:
-    return ("q", q, 2, "rad")
+def _q(leg: LegModel, q: ArrayLike) -> Tuple[str, Any, int, str]:
+    return ("q", q, _width(leg), "rad")
 
 
-def _qd(qd: ArrayLike) -> Tuple[str, Any, int, str]:
-    return ("qd", qd, 2, "rad/s")
+def _qd(leg: LegModel, qd: ArrayLike) -> Tuple[str, Any, int, str]:
+    return ("qd", qd, _width(leg), "rad/s")
+
+
+def _width(leg: LegModel) -> int:
+    """The number of joints of a leg, before _rows checks its type (2 for anything else)."""
+    return int(getattr(leg, "links", 2))
+
+
+def _n(leg: LegModel) -> int:
+    """The number of joints (after _rows checked the type)."""
+    return int(leg.links)
 
 
 def forward_dynamics(leg: LegModel, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> np.ndarray:
     """Joint accelerations qdd = M(q)^-1 (tau - c(q, qd) - G(q) - B qd) [rad/s^2] (paper
     eq. 26-27). q [rad], qd [rad/s], tau [N m]: (..., 2) arrays, broadcast -> (..., 2)."""
-    batch, (a, b, c) = _rows(leg, [_q(q), _qd(qd), ("tau", tau, 2, "N m")])
-    return _core.forward_dynamics(leg._model, a, b, c).reshape(batch + (2,))
+    batch, (a, b, c) = _rows(leg, [_q(leg, q), _qd(leg, qd), ("tau", tau, _width(leg), "N m")])
+    return _core.forward_dynamics(leg._model, a, b, c).reshape(batch + (_n(leg),))
 
 
 def inverse_dynamics(leg: LegModel, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> np.ndarray:
     """Joint torques tau = M(q) qdd + c(q, qd) + G(q) + B qd [N m] (paper eq. 18-19 with
     friction). q [rad], qd [rad/s], qdd [rad/s^2]: (..., 2), broadcast -> (..., 2)."""
-    batch, (a, b, c) = _rows(leg, [_q(q), _qd(qd), ("qdd", qdd, 2, "rad/s^2")])
-    return _core.inverse_dynamics(leg._model, a, b, c).reshape(batch + (2,))
+    batch, (a, b, c) = _rows(
+        leg, [_q(leg, q), _qd(leg, qd), ("qdd", qdd, _width(leg), "rad/s^2")]
+    )
+    return _core.inverse_dynamics(leg._model, a, b, c).reshape(batch + (_n(leg),))
 
 
 def mass_matrix(leg: LegModel, q: ArrayLike) -> np.ndarray:
     """Mass matrix M(q) [kg m^2] (paper eq. 20): q (..., 2) [rad] -> (..., 2, 2)."""
-    batch, (a,) = _rows(leg, [_q(q)])
-    return _core.mass_matrix(leg._model, a).reshape(batch + (2, 2))
+    batch, (a,) = _rows(leg, [_q(leg, q)])
+    return _core.mass_matrix(leg._model, a).reshape(batch + (_n(leg), _n(leg)))
 
 
 def coriolis(leg: LegModel, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
     """Coriolis/centrifugal torque c(q, qd) = C(q, qd) qd [N m]: (..., 2)."""
-    batch, (a, b) = _rows(leg, [_q(q), _qd(qd)])
-    return _core.coriolis(leg._model, a, b).reshape(batch + (2,))
+    batch, (a, b) = _rows(leg, [_q(leg, q), _qd(leg, qd)])
+    return _core.coriolis(leg._model, a, b).reshape(batch + (_n(leg),))
 
 
 def gravity(leg: LegModel, q: ArrayLike) -> np.ndarray:
     """Gravity torque G(q) [N m] (paper eq. 20): q (..., 2) [rad] -> (..., 2)."""
-    batch, (a,) = _rows(leg, [_q(q)])
-    return _core.gravity(leg._model, a).reshape(batch + (2,))
+    batch, (a,) = _rows(leg, [_q(leg, q)])
+    return _core.gravity(leg._model, a).reshape(batch + (_n(leg),))
 
 
 def friction(leg: LegModel, qd: ArrayLike) -> np.ndarray:
     """Viscous friction torque B qd [N m]: qd (..., 2) [rad/s] -> (..., 2)."""
-    batch, (a,) = _rows(leg, [_qd(qd)])
-    return _core.friction(leg._model, a).reshape(batch + (2,))
+    batch, (a,) = _rows(leg, [_qd(leg, qd)])
+    return _core.friction(leg._model, a).reshape(batch + (_n(leg),))
 
 
 def kinetic_energy(leg: LegModel, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
     """Kinetic energy T = 1/2 qd' M(q) qd [J] (paper eq. 12-13): (...)."""
-    batch, (a, b) = _rows(leg, [_q(q), _qd(qd)])
+    batch, (a, b) = _rows(leg, [_q(leg, q), _qd(leg, qd)])
     return _core.kinetic_energy(leg._model, a, b).reshape(batch)
 
 
 def potential_energy(leg: LegModel, q: ArrayLike) -> np.ndarray:
     """Potential energy V = g1 sin t1 + g2 sin(t1 + t2) [J] (paper eq. 14-15): (...)."""
-    batch, (a,) = _rows(leg, [_q(q)])
+    batch, (a,) = _rows(leg, [_q(leg, q)])
     return _core.potential_energy(leg._model, a, a).reshape(batch)
 
 
 def total_energy(leg: LegModel, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
     """Total mechanical energy T + V [J]: q [rad], qd [rad/s] (..., 2) -> (...)."""
-    batch, (a, b) = _rows(leg, [_q(q), _qd(qd)])
+    batch, (a, b) = _rows(leg, [_q(leg, q), _qd(leg, qd)])
     return _core.total_energy(leg._model, a, b).reshape(batch)
 
 
 def state_derivative(leg: LegModel, x: ArrayLike, tau: ArrayLike) -> np.ndarray:
     """State derivative xdot = f(x, tau) = [w1, qdd1, w2, qdd2] (paper eq. 21/27): x (..., 4)
     [rad, rad/s, rad, rad/s], tau (..., 2) [N m], broadcast -> (..., 4)."""
-    batch, (a, b) = _rows(leg, [("x", x, 4, "rad, rad/s"), ("tau", tau, 2, "N m")])
-    return _core.state_derivative(leg._model, a, b).reshape(batch + (4,))
+    batch, (a, b) = _rows(
+        leg, [("x", x, 2 * _width(leg), "rad, rad/s"), ("tau", tau, _width(leg), "N m")]
+    )
+    return _core.state_derivative(leg._model, a, b).reshape(batch + (2 * _n(leg),))
 
 
 class Simulation:
@@ -357,7 +419,7 @@ def simulate(
     The integration runs in C++ without the GIL. ValueError for bad input (named as the
     argument), RuntimeError when the integrator stops early.
     """
-    _check_leg(leg)
+    _check_leg(leg, "simulate")
     name = _core.default_integrator if integrator is None else integrator
     if not isinstance(name, str) or name not in INTEGRATORS:
         raise ValueError(
@@ -413,7 +475,7 @@ def linearize(
         paper_style: the paper's approximation (eq. 24/31), for reproducing the paper only;
             paper_m11: its M11(0) [kg m^2].
     """
-    _check_leg(leg)
+    _check_leg(leg, "linearize")
     if outputs not in ("angles", "full"):
         raise ValueError(f"outputs: expected 'angles' or 'full', got {outputs!r}")
     kind = 2 if paper_style else (1 if equilibrium_for is not None else 0)
@@ -432,7 +494,7 @@ def equilibria(leg: LegModel, torque: ArrayLike) -> Any:
     with ``angles`` [rad], ``stable``, ``eigenvalues`` [1/s]), ``min_ankle_torque`` and
     ``max_ankle_torque`` [N m] (the ankle torques with an equilibrium at this knee torque).
     ValueError beyond the torques that have an equilibrium."""
-    _check_leg(leg)
+    _check_leg(leg, "equilibria")
     return _core.equilibria(leg._model, _vector("torque", torque, 2, "N m"))
 
 
@@ -540,7 +602,7 @@ def animate(
 
     Returns the number of frames. ValueError for bad input, RuntimeError when drawing fails.
     """
-    _check_leg(leg)
+    _check_leg(leg, "animate")
     from . import animate_leg  # the drawing's one source (scripts/animate_leg.py)
 
     fps = _number("fps", fps)
@@ -604,7 +666,7 @@ def control(
     of the real leg; plant "cvode" or "rk4"; substeps; initial state [rad, rad/s]; rom [deg]
     (knee flexion min, max, dorsiflexion max, plantarflexion max); safe_damping [N m s/rad].
     The session runs in C++ without the GIL."""
-    _check_leg(leg)
+    _check_leg(leg, "control")
     if not isinstance(controller, str):
         raise ValueError(f"controller: expected a name, got {controller!r}")
     if reference is not None and not isinstance(reference, str):
@@ -681,7 +743,7 @@ def excite(
     checks the limits at 100 points per period; between them a value may exceed its bound
     slightly (docs/python.md). With `output`, the CSV is also written there (atomically).
     ValueError for bad input, RuntimeError when no trajectory inside the limits is found."""
-    _check_leg(leg)
+    _check_leg(leg, "excite")
     design = _core.excite(
         leg._model,
         _number("duration", _or(duration, 20.0)),

@@ -30,6 +30,15 @@ struct Model {
   DynamicsCoefficients<double> k{};
 };
 
+/// The 3-link model of one subject (Python's LegModel with links=3): the subject, its options,
+/// its anthropometry and the chain (model/chain.hpp), made once by make_model3 (model.cpp).
+struct Model3 {
+  Subject<double> subject{};
+  ThreeLinkOptions<double> options{};
+  Anthropometry<double> anthropometry{};
+  LegChain<double, 3> leg{};
+};
+
 /// The Python argument that a library Error's field names: "friction_ankle" ->
 /// "friction (b2)", "t_end" -> "t_end"; `prefix` is prepended ("plant_" for the real leg of a
 /// control session). Fields without an entry are returned as they are.

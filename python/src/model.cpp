@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "binding.hpp"
@@ -38,9 +39,39 @@ Model make_model(double height, double mass, double exo_mass_shank, double exo_m
   return m;
 }
 
-Eigen::Vector2d row2(const Rows& a, std::size_t i) {
-  const double* p = a.data() + 2 * i;
-  return {p[0], p[1]};
+/// The 3-link model of a subject (model/chain.hpp: validate(Subject), validate(ThreeLinkOptions)),
+/// every rejected value a ValueError naming the argument (a per-joint one by its entry).
+Model3 make_model3(double height, double mass, double exo_mass_thigh, double exo_mass_shank,
+                   double exo_mass_foot, const std::array<double, 3>& friction, double gravity,
+                   const std::array<double, 3>& torque_limit) {
+  Model3 m;
+  m.subject = Subject<double>{height, mass};
+  m.options.exo_mass_thigh = exo_mass_thigh;
+  m.options.exo_mass_shank = exo_mass_shank;
+  m.options.exo_mass_foot = exo_mass_foot;
+  m.options.friction = Eigen::Vector3d(friction[0], friction[1], friction[2]);
+  m.options.gravity = gravity;
+  m.options.torque_limit = Eigen::Vector3d(torque_limit[0], torque_limit[1], torque_limit[2]);
+  const Result<LegChain<double, 3>> leg = try_make_leg_chain3(m.subject, m.options);
+  if (!leg.ok()) raise_value_error(leg.error());
+  m.leg = leg.value();
+  m.anthropometry = anthropometry_unchecked(
+      m.subject, ExoHardware<double>{m.options.exo_mass_shank, m.options.exo_mass_foot});
+  return m;
+}
+
+/// What the dynamics of a model are evaluated on, and its number of joints: the 2-link
+/// model's coefficients (dynamics/dynamics.hpp) or the 3-link chain (dynamics/chain.hpp),
+/// which have the same function names.
+const DynamicsCoefficients<double>& dynamics_of(const Model& m) { return m.k; }
+const LegChain<double, 3>& dynamics_of(const Model3& m) { return m.leg; }
+template <class M>
+constexpr int kJoints = std::is_same_v<M, Model3> ? 3 : 2;
+
+/// Row i of (n, W) rows as a fixed-size vector.
+template <int W>
+Eigen::Matrix<double, W, 1> row(const Rows& a, std::size_t i) {
+  return Eigen::Map<const Eigen::Matrix<double, W, 1>>(a.data() + static_cast<std::size_t>(W) * i);
 }
 
 /// out[i] = f(i) for the n rows of the inputs (checked equal by the Python layer), GIL released.
@@ -61,82 +92,89 @@ void check_rows(std::initializer_list<const Rows*> in, std::size_t n) {
   }
 }
 
-template <class F>
+/// (n, N) rows of f(a_i, b_i, c_i), each argument a row of N joints.
+template <int N, class F>
 Array vector_rows(const Rows& a, const Rows& b, const Rows& c, F f) {
   const std::size_t n = a.shape(0);
   check_rows({&b, &c}, n);
-  return map_rows<2>({n, 2}, n, [&](std::size_t i, double* o) {
-    const Eigen::Vector2d r = f(row2(a, i), row2(b, i), row2(c, i));
-    o[0] = r(0);
-    o[1] = r(1);
+  return map_rows<N>({n, static_cast<std::size_t>(N)}, n, [&](std::size_t i, double* o) {
+    Eigen::Map<Eigen::Matrix<double, N, 1>> out(o);
+    out = f(row<N>(a, i), row<N>(b, i), row<N>(c, i));
   });
 }
 
-Array forward_dynamics_rows(const Model& m, const Rows& q, const Rows& qd, const Rows& tau) {
-  return vector_rows(q, qd, tau, [&](const auto& a, const auto& b, const auto& c) {
-    return forward_dynamics(m.k, a, b, c);
+template <class M>
+Array forward_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& tau) {
+  return vector_rows<kJoints<M>>(q, qd, tau, [&](const auto& a, const auto& b, const auto& c) {
+    return forward_dynamics(dynamics_of(m), a, b, c);
   });
 }
 
-Array inverse_dynamics_rows(const Model& m, const Rows& q, const Rows& qd, const Rows& qdd) {
-  return vector_rows(q, qd, qdd, [&](const auto& a, const auto& b, const auto& c) {
-    return inverse_dynamics(m.k, a, b, c);
+template <class M>
+Array inverse_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& qdd) {
+  return vector_rows<kJoints<M>>(q, qd, qdd, [&](const auto& a, const auto& b, const auto& c) {
+    return inverse_dynamics(dynamics_of(m), a, b, c);
   });
 }
 
-Array coriolis_rows(const Model& m, const Rows& q, const Rows& qd) {
-  return vector_rows(q, qd, qd, [&](const auto& a, const auto& b, const auto&) {
-    return coriolis(m.k, a, b);
+template <class M>
+Array coriolis_rows(const M& m, const Rows& q, const Rows& qd) {
+  return vector_rows<kJoints<M>>(q, qd, qd, [&](const auto& a, const auto& b, const auto&) {
+    return coriolis(dynamics_of(m), a, b);
   });
 }
 
-Array gravity_rows(const Model& m, const Rows& q) {
-  return vector_rows(q, q, q, [&](const auto& a, const auto&, const auto&) {
-    return gravity(m.k, a);
+template <class M>
+Array gravity_rows(const M& m, const Rows& q) {
+  return vector_rows<kJoints<M>>(q, q, q, [&](const auto& a, const auto&, const auto&) {
+    return gravity(dynamics_of(m), a);
   });
 }
 
-Array friction_rows(const Model& m, const Rows& qd) {
-  return vector_rows(qd, qd, qd, [&](const auto& a, const auto&, const auto&) {
-    return friction(m.k, a);
+template <class M>
+Array friction_rows(const M& m, const Rows& qd) {
+  return vector_rows<kJoints<M>>(qd, qd, qd, [&](const auto& a, const auto&, const auto&) {
+    return friction(dynamics_of(m), a);
   });
 }
 
-Array mass_matrix_rows(const Model& m, const Rows& q) {
+template <class M>
+Array mass_matrix_rows(const M& m, const Rows& q) {
+  constexpr int N = kJoints<M>;
   const std::size_t n = q.shape(0);
-  return map_rows<4>({n, 2, 2}, n, [&](std::size_t i, double* o) {
-    const Eigen::Matrix2d M = mass_matrix(m.k, row2(q, i));
-    o[0] = M(0, 0);
-    o[1] = M(0, 1);
-    o[2] = M(1, 0);
-    o[3] = M(1, 1);
+  const auto w = static_cast<std::size_t>(N);
+  return map_rows<N * N>({n, w, w}, n, [&](std::size_t i, double* o) {
+    // Row-major (n, N, N): the transpose of Eigen's column-major map (M is symmetric anyway).
+    Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>> out(o);
+    out = mass_matrix(dynamics_of(m), row<N>(q, i));
   });
 }
 
 /// Which energy (paper eq. 12-15): kinetic T, potential V or total T + V [J].
 enum class Energy { kinetic, potential, total };
 
-template <Energy Which>
-Array energy_rows(const Model& m, const Rows& q, const Rows& qd) {
+template <Energy Which, class M>
+Array energy_rows(const M& m, const Rows& q, const Rows& qd) {
+  constexpr int N = kJoints<M>;
   const std::size_t n = q.shape(0);
   check_rows({&qd}, n);
   return map_rows<1>({n}, n, [&](std::size_t i, double* o) {
-    const Eigen::Vector2d qi = row2(q, i);
-    const Eigen::Vector2d wi = row2(qd, i);
-    if constexpr (Which == Energy::kinetic) *o = kinetic_energy(m.k, qi, wi);
-    if constexpr (Which == Energy::potential) *o = potential_energy(m.k, qi);
-    if constexpr (Which == Energy::total) *o = total_energy(m.k, qi, wi);
+    const Eigen::Matrix<double, N, 1> qi = row<N>(q, i);
+    const Eigen::Matrix<double, N, 1> wi = row<N>(qd, i);
+    if constexpr (Which == Energy::kinetic) *o = kinetic_energy(dynamics_of(m), qi, wi);
+    if constexpr (Which == Energy::potential) *o = potential_energy(dynamics_of(m), qi);
+    if constexpr (Which == Energy::total) *o = total_energy(dynamics_of(m), qi, wi);
   });
 }
 
-Array state_derivative_rows(const Model& m, const Rows& x, const Rows& tau) {
+template <class M>
+Array state_derivative_rows(const M& m, const Rows& x, const Rows& tau) {
+  constexpr int N = kJoints<M>;
   const std::size_t n = x.shape(0);
   check_rows({&tau}, n);
-  return map_rows<4>({n, 4}, n, [&](std::size_t i, double* o) {
-    const double* p = x.data() + 4 * i;
-    const State<double> r = state_derivative(m.k, State<double>(p[0], p[1], p[2], p[3]),
-                                             row2(tau, i));
-    for (int j = 0; j < 4; ++j) o[j] = r(j);
+  return map_rows<2 * N>({n, static_cast<std::size_t>(2 * N)}, n, [&](std::size_t i, double* o) {
+    Eigen::Map<Eigen::Matrix<double, 2 * N, 1>> out(o);
+    out = state_derivative(dynamics_of(m), row<2 * N>(x, i), row<N>(tau, i));
   });
 }
 
@@ -156,7 +194,7 @@ Array peak_torques(const Model& like, const Column& height, const Column& mass, 
   {
     nb::gil_scoped_release release;
     std::vector<JointTrig<double>> trig(t);
-    for (std::size_t j = 0; j < t; ++j) trig[j] = joint_trig(row2(q, j));
+    for (std::size_t j = 0; j < t; ++j) trig[j] = joint_trig(row<2>(q, j));
     for (std::size_t i = 0; i < n; ++i) {
       const Result<LegModeld> leg =
           try_make_leg_model(Subject<double>{height.data()[i], mass.data()[i]}, like.options);
@@ -170,7 +208,7 @@ Array peak_torques(const Model& like, const Column& height, const Column& mass, 
       double p2 = 0;
       for (std::size_t j = 0; j < t; ++j) {
         const Eigen::Vector2d tau =
-            mass_matrix_cos(k, trig[j].c2) * row2(qdd, j) + bias_torque(k, trig[j], row2(qd, j));
+            mass_matrix_cos(k, trig[j].c2) * row<2>(qdd, j) + bias_torque(k, trig[j], row<2>(qd, j));
         p1 = std::fmax(p1, std::fabs(tau(0)));
         p2 = std::fmax(p2, std::fabs(tau(1)));
       }
@@ -205,6 +243,39 @@ std::vector<Array> min_jerk(const std::array<double, 2>& from, const std::array<
     }
   }
   return out;
+}
+
+/// The batched dynamics of model type M (n rows of N = kJoints<M> joints).
+template <class M>
+void bind_rows(nb::module_& mod) {
+  mod.def("forward_dynamics", &forward_dynamics_rows<M>, nb::arg("model"), nb::arg("q"),
+          nb::arg("qd"), nb::arg("tau"),
+          "qdd [rad/s^2] (n, N) from q [rad], qd [rad/s], tau [N m] (eq. 26-27)");
+  mod.def("inverse_dynamics", &inverse_dynamics_rows<M>, nb::arg("model"), nb::arg("q"),
+          nb::arg("qd"), nb::arg("qdd"), "tau [N m] (n, N) from q, qd, qdd (eq. 18-19)");
+  mod.def("mass_matrix", &mass_matrix_rows<M>, nb::arg("model"), nb::arg("q"),
+          "M(q) [kg m^2] (n, N, N) (eq. 20)");
+  mod.def("coriolis", &coriolis_rows<M>, nb::arg("model"), nb::arg("q"), nb::arg("qd"),
+          "c(q, qd) = C(q, qd) qd [N m] (n, N)");
+  mod.def("gravity", &gravity_rows<M>, nb::arg("model"), nb::arg("q"), "G(q) [N m] (n, N)");
+  mod.def("friction", &friction_rows<M>, nb::arg("model"), nb::arg("qd"), "B qd [N m] (n, N)");
+  mod.def("kinetic_energy", &energy_rows<Energy::kinetic, M>, nb::arg("model"), nb::arg("q"),
+          nb::arg("qd"), "T [J] (n,) (eq. 12-13)");
+  mod.def("potential_energy", &energy_rows<Energy::potential, M>, nb::arg("model"), nb::arg("q"),
+          nb::arg("qd"), "V [J] (n,) (eq. 14-15; qd unused)");
+  mod.def("total_energy", &energy_rows<Energy::total, M>, nb::arg("model"), nb::arg("q"),
+          nb::arg("qd"), "T + V [J] (n,)");
+  mod.def("state_derivative", &state_derivative_rows<M>, nb::arg("model"), nb::arg("x"),
+          nb::arg("tau"), "xdot (n, 2N) from x (n, 2N) and tau (n, N) (eq. 21/27)");
+}
+
+/// The thigh of the 3-link model as a link: Table 1's length, segment mass and radii with the
+/// chain's link mass, centre of mass and inertia.
+LinkSegment<double> thigh_link(const Model3& m) {
+  const Link<double>& l = m.leg.links[0];
+  const ThighSegment<double>& t = m.anthropometry.thigh;
+  return LinkSegment<double>{l.length, t.mass, l.mass, l.com, l.inertia, t.radius_proximal,
+                             t.radius_distal};
 }
 
 }  // namespace
@@ -265,6 +336,38 @@ void bind_model(nb::module_& mod) {
           nb::arg("torque_limit"),
           "The model of a subject (exoleg::try_make_leg_model); ValueError names the argument, "
           "its value and the allowed range.");
+  nb::class_<Model3>(mod, "Model3",
+                     "A validated 3-link model (exoleg::LegChain<double, 3>: hip, knee, ankle)")
+      .def_prop_ro("links", [](const Model3&) { return 3; })
+      .def_prop_ro("subject", [](const Model3& m) { return m.subject; })
+      .def_prop_ro("exo_mass", [](const Model3& m) {
+        return Eigen::Vector3d(m.options.exo_mass_thigh, m.options.exo_mass_shank,
+                               m.options.exo_mass_foot);
+      }, "exoskeleton hardware on the thigh, shank, foot [kg]")
+      .def_prop_ro("density", [](const Model3& m) { return m.anthropometry.density; },
+                   "body density rho (eq. 4) [kg/m^3]")
+      .def_prop_ro("thigh", &thigh_link, "link 1 (Table 1's thigh with its hardware)")
+      .def_prop_ro("shank", [](const Model3& m) { return m.anthropometry.shank; })
+      .def_prop_ro("foot", [](const Model3& m) { return m.anthropometry.foot; })
+      .def_prop_ro("friction", [](const Model3& m) { return Eigen::Vector3d(m.leg.friction); },
+                   "viscous friction b1, b2, b3 [N m s/rad]")
+      .def_prop_ro("gravity", [](const Model3& m) { return m.leg.gravity; }, "g [m/s^2]")
+      .def_prop_ro("torque_limit",
+                   [](const Model3& m) { return Eigen::Vector3d(m.leg.torque_limit); },
+                   "motor peak torque hip, knee, ankle [N m]");
+  mod.def("make_model3", &make_model3, nb::arg("height"), nb::arg("mass"),
+          nb::arg("exo_mass_thigh"), nb::arg("exo_mass_shank"), nb::arg("exo_mass_foot"),
+          nb::arg("friction"), nb::arg("gravity"), nb::arg("torque_limit"),
+          "The 3-link model of a subject (exoleg::try_make_leg_chain3); ValueError names the "
+          "argument, its value and the allowed range.");
+  mod.def("model3_defaults", [] {
+    const ThreeLinkOptions<double> o;
+    return std::vector<double>{o.exo_mass_thigh, o.exo_mass_shank, o.exo_mass_foot,
+                               o.friction(0),    o.friction(1),    o.friction(2),
+                               o.gravity,        o.torque_limit(0), o.torque_limit(1),
+                               o.torque_limit(2)};
+  }, "The library's ThreeLinkOptions defaults: exo_mass_thigh, exo_mass_shank, exo_mass_foot "
+     "[kg], b1, b2, b3 [N m s/rad], g [m/s^2], torque limit hip, knee, ankle [N m]");
   mod.def("model_defaults", [] {
     const ModelOptions<double> o;
     return std::vector<double>{o.hardware.shank_mass, o.hardware.foot_mass, o.friction_knee,
@@ -273,24 +376,9 @@ void bind_model(nb::module_& mod) {
   }, "The library's ModelOptions defaults: exo_mass_shank, exo_mass_foot [kg], b1, b2 "
      "[N m s/rad], g [m/s^2], torque limit knee, ankle [N m]");
 
-  mod.def("forward_dynamics", &forward_dynamics_rows, nb::arg("model"), nb::arg("q"), nb::arg("qd"),
-          nb::arg("tau"), "qdd [rad/s^2] (n, 2) from q [rad], qd [rad/s], tau [N m] (eq. 26-27)");
-  mod.def("inverse_dynamics", &inverse_dynamics_rows, nb::arg("model"), nb::arg("q"), nb::arg("qd"),
-          nb::arg("qdd"), "tau [N m] (n, 2) from q, qd, qdd (eq. 18-19)");
-  mod.def("mass_matrix", &mass_matrix_rows, nb::arg("model"), nb::arg("q"),
-          "M(q) [kg m^2] (n, 2, 2) (eq. 20)");
-  mod.def("coriolis", &coriolis_rows, nb::arg("model"), nb::arg("q"), nb::arg("qd"),
-          "c(q, qd) = C(q, qd) qd [N m] (n, 2)");
-  mod.def("gravity", &gravity_rows, nb::arg("model"), nb::arg("q"), "G(q) [N m] (n, 2)");
-  mod.def("friction", &friction_rows, nb::arg("model"), nb::arg("qd"), "B qd [N m] (n, 2)");
-  mod.def("kinetic_energy", &energy_rows<Energy::kinetic>, nb::arg("model"), nb::arg("q"),
-          nb::arg("qd"), "T [J] (n,) (eq. 12-13)");
-  mod.def("potential_energy", &energy_rows<Energy::potential>, nb::arg("model"), nb::arg("q"),
-          nb::arg("qd"), "V [J] (n,) (eq. 14-15; qd unused)");
-  mod.def("total_energy", &energy_rows<Energy::total>, nb::arg("model"), nb::arg("q"),
-          nb::arg("qd"), "T + V [J] (n,)");
-  mod.def("state_derivative", &state_derivative_rows, nb::arg("model"), nb::arg("x"),
-          nb::arg("tau"), "xdot (n, 4) from x (n, 4) and tau (n, 2) (eq. 21/27)");
+  // The batched dynamics, for the 2-link model and the 3-link one (overloads on the model).
+  bind_rows<Model>(mod);
+  bind_rows<Model3>(mod);
   mod.def("peak_torques", &peak_torques, nb::arg("like"), nb::arg("height"), nb::arg("mass"),
           nb::arg("q"), nb::arg("qd"), nb::arg("qdd"),
           "Peak |tau1|, |tau2| [N m] (n, 2) of each subject over one motion (rows: samples)");

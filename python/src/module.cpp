@@ -31,7 +31,14 @@ std::string python_argument(const std::string& field) {
 
 std::string error_message(const Error& e, const std::string& context) {
   Error named = e;
-  const std::string argument = python_argument(e.field == nullptr ? "" : e.field);
+  const std::string field = e.field == nullptr ? "" : e.field;
+  std::string argument = python_argument(field);
+  // The per-joint lists of the 3-link leg (model/chain.hpp): the entry named as the CLI does.
+  if (e.index_kind == IndexKind::element && e.index >= 0 && e.index < 3) {
+    static const char* const kJoints[3] = {"hip", "knee", "ankle"};
+    if (field == "friction") argument = "friction (b" + std::to_string(e.index + 1) + ")";
+    if (field == "torque_limit") argument = std::string("torque_limit (") + kJoints[e.index] + ")";
+  }
   named.field = argument.c_str();
   return context.empty() ? to_string(named) : context + ": " + to_string(named);
 }

@@ -196,6 +196,11 @@ class KneeExtension:
         self.samples_per_second = samples_per_second
         self.model_options = dict(model_options)
         like = self._like()  # validates the options once, here
+        if like.links != 2:
+            raise ValueError(
+                "model_options: links=3: the knee-extension study sizes the 2-link leg's knee "
+                "and ankle; a 3-link population study is not there yet"
+            )
         self.torque_limit = tuple(float(v) for v in like.torque_limit)
 
     def _like(self) -> LegModel:

@@ -1,0 +1,176 @@
+"""The 3-link leg in Python (LegModel(links=3): hip, knee and ankle) against the C++ CLI
+(`exoleg eval|params|export --links 3`), Pinocchio, and the 2-link leg with the hip held."""
+
+from __future__ import annotations
+
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import exoleg
+
+TIGHT = dict(rtol=1e-13, atol=1e-13)
+
+
+def leg3(**kwargs) -> exoleg.LegModel:
+    return exoleg.LegModel(height=1.75, mass=70.0, links=3, **kwargs)
+
+
+def test_dynamics_equal_the_cli_eval(cli):
+    leg = leg3(friction=(0.2, 0.4, 0.1), exo_mass_thigh=1.5)
+    rng = np.random.default_rng(29)
+    for _ in range(5):
+        x = rng.uniform(-3, 3, 6)
+        tau = rng.uniform(-10, 10, 3)
+        j = cli.json(
+            "eval", *leg.cli_args,
+            "--state", ",".join(map(repr, x.tolist())),
+            "--torque", ",".join(map(repr, tau.tolist())),
+        )
+        q, qd = x[[0, 2, 4]], x[[1, 3, 5]]
+        np.testing.assert_allclose(exoleg.mass_matrix(leg, q), j["M"], **TIGHT)
+        np.testing.assert_allclose(exoleg.coriolis(leg, q, qd), j["coriolis"], **TIGHT)
+        np.testing.assert_allclose(exoleg.gravity(leg, q), j["gravity"], **TIGHT)
+        np.testing.assert_allclose(exoleg.friction(leg, qd), j["friction"], **TIGHT)
+        np.testing.assert_allclose(
+            exoleg.forward_dynamics(leg, q, qd, tau), j["acceleration"], **TIGHT
+        )
+        np.testing.assert_allclose(
+            exoleg.kinetic_energy(leg, q, qd), j["energy"]["kinetic"], **TIGHT
+        )
+        np.testing.assert_allclose(
+            exoleg.potential_energy(leg, q), j["energy"]["potential"], **TIGHT
+        )
+        xdot = exoleg.state_derivative(leg, x, tau)
+        np.testing.assert_allclose(xdot[[0, 2, 4]], qd, **TIGHT)
+        np.testing.assert_allclose(xdot[[1, 3, 5]], j["acceleration"], **TIGHT)
+
+
+def test_params_and_export_equal_the_cli(cli, tmp_path):
+    leg = leg3(torque_limit=(60, 40, 20))
+    assert leg.links == 3
+    assert leg.cli_args[:6] == ("--height", "1.75", "--mass", "70.0", "--links", "3")
+    j = cli.json("params", *leg.cli_args)
+    p = leg.params()
+    for name in ("thigh", "shank", "foot"):
+        for key in ("length", "mass", "com", "inertia", "segment_mass", "radius_proximal",
+                    "radius_distal"):
+            assert getattr(getattr(p, name), key) == j[name][key], (name, key)
+    np.testing.assert_array_equal(p.friction, j["friction"])
+    np.testing.assert_array_equal(leg.torque_limit, j["torque_limit"])
+    assert p.density == j["density"]
+    for fmt, f in (("urdf", exoleg.export_urdf), ("mjcf", exoleg.export_mjcf)):
+        expected = cli.run("export", *leg.cli_args, "--format", fmt).stdout
+        assert 'name="hip"' in expected
+        assert f(leg) == expected
+        assert f(leg, tmp_path / f"leg3.{fmt}") == expected
+
+
+def test_broadcasting_over_three_joints():
+    leg = leg3()
+    q = np.zeros((4, 1, 3))
+    q[..., 0] = -math.pi / 2
+    qd = np.linspace(-1, 1, 15).reshape(5, 3)
+    tau = np.zeros(3)
+    qdd = exoleg.forward_dynamics(leg, q, qd, tau)
+    assert qdd.shape == (4, 5, 3)
+    assert exoleg.mass_matrix(leg, q).shape == (4, 1, 3, 3)
+    assert exoleg.kinetic_energy(leg, q, qd).shape == (4, 5)
+    assert exoleg.state_derivative(leg, np.zeros((2, 6)), tau).shape == (2, 6)
+    # Row by row, the same numbers.
+    for i in range(4):
+        for k in range(5):
+            np.testing.assert_array_equal(
+                qdd[i, k], exoleg.forward_dynamics(leg, q[i, 0], qd[k], tau)
+            )
+    with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
+        exoleg.forward_dynamics(leg, np.zeros(2), np.zeros(3), tau)
+    with pytest.raises(ValueError, match=r"x: expected an array of shape \(\.\.\., 6\)"):
+        exoleg.state_derivative(leg, np.zeros(4), tau)
+
+
+def test_hanging_hip_held_still_is_the_two_link_leg():
+    """With the thigh hanging and still, the knee and ankle rows of M, c, G equal the 2-link
+    leg's at the shank's absolute angle (theta1 + theta2)."""
+    two = exoleg.LegModel(height=1.75, mass=70.0)
+    three = leg3()
+    rng = np.random.default_rng(7)
+    q3 = rng.uniform(-3, 3, (50, 3))
+    q3[:, 0] = -math.pi / 2
+    qd3 = rng.uniform(-5, 5, (50, 3))
+    qd3[:, 0] = 0.0
+    q2 = np.stack([q3[:, 0] + q3[:, 1], q3[:, 2]], axis=-1)
+    qd2 = qd3[:, 1:]
+    np.testing.assert_allclose(exoleg.mass_matrix(three, q3)[:, 1:, 1:],
+                               exoleg.mass_matrix(two, q2), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(exoleg.coriolis(three, q3, qd3)[:, 1:],
+                               exoleg.coriolis(two, q2, qd2), rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(exoleg.gravity(three, q3)[:, 1:], exoleg.gravity(two, q2),
+                               rtol=1e-12, atol=1e-12)
+
+
+def test_against_pinocchio():
+    pin = pytest.importorskip("pinocchio")
+    leg = leg3(exo_mass_thigh=2.0)
+    p = leg.params()
+    model = pin.Model()
+    model.gravity.linear = np.array([0.0, -p.gravity, 0.0])
+    placement = pin.SE3.Identity()
+    parent = 0
+    for name in ("thigh", "shank", "foot"):
+        link = getattr(p, name)
+        joint = model.addJoint(parent, pin.JointModelRZ(), placement, name)
+        inertia = pin.Inertia(
+            link.mass, np.array([link.com, 0.0, 0.0]), np.diag([0.0, 0.0, link.inertia])
+        )
+        model.appendBodyToJoint(joint, inertia, pin.SE3.Identity())
+        placement = pin.SE3(np.eye(3), np.array([link.length, 0.0, 0.0]))
+        parent = joint
+    data = model.createData()
+    rng = np.random.default_rng(30)
+    q = rng.uniform(-math.pi, math.pi, (100, 3))
+    qd = rng.uniform(-5, 5, (100, 3))
+    qdd = rng.uniform(-20, 20, (100, 3))
+    tau = exoleg.inverse_dynamics(leg, q, qd, qdd) - exoleg.friction(leg, qd)
+    M = exoleg.mass_matrix(leg, q)
+    for i in range(100):
+        np.testing.assert_allclose(
+            tau[i], pin.rnea(model, data, q[i], qd[i], qdd[i]), rtol=1e-10, atol=1e-10
+        )
+        Mp = np.array(pin.crba(model, data, q[i]))
+        np.testing.assert_allclose(M[i], np.triu(Mp) + np.triu(Mp, 1).T, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "kwargs, words",
+    [
+        (dict(links=4), "links = 4"),
+        (dict(links=3, friction=(0.3, 0.3)), "friction"),
+        (dict(links=3, friction=(0.3, 0.3, -1.0)), r"friction \(b3\)"),
+        (dict(links=3, torque_limit=(15, 0, 15)), r"torque_limit \(knee\)"),
+        (dict(links=3, exo_mass_thigh=25.0), "exo_mass_thigh"),
+        (dict(exo_mass_thigh=1.0), "needs links=3"),
+    ],
+)
+def test_value_errors(kwargs, words):
+    with pytest.raises(ValueError, match=words):
+        exoleg.LegModel(height=1.75, mass=70.0, **kwargs)
+
+
+def test_functions_of_the_two_link_leg_say_so():
+    leg = leg3()
+    for call in (lambda: exoleg.simulate(leg), lambda: exoleg.linearize(leg),
+                 lambda: exoleg.equilibria(leg, (0.0, 0.0))):
+        with pytest.raises(ValueError, match=r"2-link leg \(links=2\) so far"):
+            call()
+
+
+def test_pickles_as_itself():
+    leg = leg3(exo_mass_thigh=1.2, friction=(0.1, 0.2, 0.3))
+    back = pickle.loads(pickle.dumps(leg))
+    assert back.links == 3
+    assert back.cli_args == leg.cli_args
+    q = np.array([-1.0, 0.5, 1.2])
+    np.testing.assert_array_equal(exoleg.mass_matrix(back, q), exoleg.mass_matrix(leg, q))
