@@ -30,6 +30,31 @@ const std::vector<Sample>& samples() {
   return s;
 }
 
+LegChain<double, 3> paper_leg3() {
+  return try_make_leg_chain3(Subject<double>{1.90, 90.0}).value();
+}
+
+const std::vector<Sample3>& samples3() {
+  static const std::vector<Sample3> s = [] {
+    std::vector<Sample3> out;
+    std::mt19937 rng(20171231u);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
+    std::uniform_real_distribution<double> speed(-10.0, 10.0);
+    std::uniform_real_distribution<double> torque(-15.0, 15.0);
+    for (int i = 0; i < 64; ++i) {
+      Sample3 x;
+      for (Eigen::Index j = 0; j < 3; ++j) {
+        x.q(j) = angle(rng);
+        x.qd(j) = speed(rng);
+        x.tau(j) = torque(rng);
+      }
+      out.push_back(x);
+    }
+    return out;
+  }();
+  return s;
+}
+
 State<double> rk4_release(const LegModel<double>& m, double duration, double h) {
   const auto f = [&m](double /*t*/, const State<double>& x, const Vector2<double>& u) noexcept {
     return state_derivative(m, x, u);

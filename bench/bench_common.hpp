@@ -32,6 +32,15 @@ struct Sample {
 };
 const std::vector<Sample>& samples();
 
+/// The 3-link leg of the same subject (1.90 m, 90 kg) with the 3-link defaults
+/// (model/chain.hpp: the knee motor on the thigh), and 64 random states and torques of it
+/// (angles in one turn, speeds up to 10 rad/s, torques up to 15 N m, as samples()).
+LegChain<double, 3> paper_leg3();
+struct Sample3 {
+  JointVector<double, 3> q, qd, tau;
+};
+const std::vector<Sample3>& samples3();
+
 /// The index after i in a cycle of n samples (n > 0). Every timed loop steps through the
 /// samples with it: `(i + 1) % n` on the loop-carried index is a 64-bit division (its latency
 /// was ~20 ns per iteration on the Xeon that ran the 2026-12-17 benchmarks, more than a third

@@ -86,6 +86,30 @@ void bm_forward_dynamics_leg_model(benchmark::State& st) {
   });
 }
 
+// The 3-link leg's forward dynamics by its closed form (dynamics/chain.hpp), the constants
+// built once (coefficients(chain)), as the 2-link row's are and Pinocchio's model is
+// (peer_pinocchio.cpp: pinocchio/aba3_*); the generic N-link path beside it
+// (exoleg/forward_dynamics3_generic: kinematics, Newton-Euler, Cholesky).
+template <bool Closed>
+void bm_forward_dynamics3(benchmark::State& st) {
+  const LegChain<double, 3> c = paper_leg3();
+  ThreeLinkCoefficients<double> k = coefficients(c);
+  const std::vector<Sample3>& s = samples3();
+  benchmark::DoNotOptimize(&k);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    JointVector<double, 3> r;
+    if constexpr (Closed) {
+      r = forward_dynamics(k, s[i].q, s[i].qd, s[i].tau);
+    } else {
+      r = forward_dynamics(c, s[i].q, s[i].qd, s[i].tau);
+    }
+    benchmark::DoNotOptimize(r);
+    benchmark::ClobberMemory();
+    i = next_sample(i, s.size());
+  }
+}
+
 // sin and cos of the samples' angles: exoleg::sincos (core/sincos.hpp) against the C library
 // (glibc's sincos/sincosf, which picks an FMA/AVX2 variant at run time).
 template <class Scalar, class F>
@@ -291,6 +315,9 @@ void register_core_benchmarks() {
   benchmark::RegisterBenchmark("exoleg/mass_matrix/float", bm_mass_matrix<float>);
   benchmark::RegisterBenchmark("exoleg/forward_dynamics/double", bm_forward_dynamics<double>);
   benchmark::RegisterBenchmark("exoleg/forward_dynamics/float", bm_forward_dynamics<float>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics3/double", bm_forward_dynamics3<true>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics3_generic/double",
+                               bm_forward_dynamics3<false>);
   benchmark::RegisterBenchmark("exoleg/inverse_dynamics/double", bm_inverse_dynamics<double>);
   benchmark::RegisterBenchmark("exoleg/inverse_dynamics/float", bm_inverse_dynamics<float>);
   benchmark::RegisterBenchmark("exoleg/state_jacobians/double", bm_state_jacobians<double>);

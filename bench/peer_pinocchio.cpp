@@ -1,5 +1,6 @@
 // Peer: Pinocchio 4.1 (C++, from the `pin` wheel) on the identical 2-link model, built in code
-// with the same masses, centres of mass and inertias as exoleg's LegModel. The motion is in
+// with the same masses, centres of mass and inertias as exoleg's LegModel (and the 3-link leg,
+// LegChain<double, 3>, the same way: pinocchio/aba3_*). The motion is in
 // the x-y plane, both joints revolute about z (JointModelRZ), gravity (0, -g, 0): the same
 // angles as exoleg (theta1 absolute from +x, theta2 relative). Pinocchio's algorithms have no
 // viscous friction, so the benchmark passes tau - B qd, which is part of the timed work.
@@ -39,6 +40,82 @@ pin::Model pinocchio_model(const LegModel<double>& m) {
       pin::SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(m.shank.length, 0, 0)), "ankle");
   model.appendBodyToJoint(ankle, inertia(m.foot), pin::SE3::Identity());
   return model;
+}
+
+/// The 3-link leg (hip, knee, ankle) in the same convention: three RZ joints, each at the end
+/// of the previous link.
+pin::Model pinocchio_model3(const LegChain<double, 3>& c) {
+  pin::Model model;
+  model.gravity.linear(Eigen::Vector3d(0.0, -c.gravity, 0.0));
+  pin::JointIndex parent = 0;
+  double offset = 0.0;
+  const char* names[3] = {"hip", "knee", "ankle"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Link<double>& l = c.links[i];
+    const pin::JointIndex j = model.addJoint(
+        parent, pin::JointModelRZ(),
+        pin::SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(offset, 0, 0)), names[i]);
+    const Eigen::Matrix3d I = Eigen::Vector3d(l.inertia, l.inertia, l.inertia).asDiagonal();
+    model.appendBodyToJoint(j, pin::Inertia(l.mass, Eigen::Vector3d(l.com, 0.0, 0.0), I),
+                            pin::SE3::Identity());
+    parent = j;
+    offset = l.length;
+  }
+  return model;
+}
+
+struct Peer3 {
+  LegChain<double, 3> leg = paper_leg3();
+  pin::Model model = pinocchio_model3(leg);
+  pin::Data data{model};
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(3), v = Eigen::VectorXd::Zero(3),
+                  tau = Eigen::VectorXd::Zero(3);
+
+  void load(const Sample3& s) {
+    q = s.q;
+    v = s.qd;
+    tau = s.tau - leg.friction.cwiseProduct(s.qd);
+  }
+  Eigen::Vector3d aba(pin::Convention c) { return pin::aba(model, data, q, v, tau, c); }
+};
+
+void check_pinocchio3() {
+  Peer3 p;
+  for (const Sample3& s : samples3()) {
+    p.load(s);
+    const JointVector<double, 3> ours = forward_dynamics(p.leg, s.q, s.qd, s.tau);
+    const Eigen::Vector3d local = p.aba(pin::Convention::LOCAL);
+    const Eigen::Vector3d world = p.aba(pin::Convention::WORLD);
+    check_close("Pinocchio aba (LOCAL) vs exoleg's 3-link forward_dynamics", ours.data(),
+                local.data(), 3, 1e-10);
+    check_close("Pinocchio aba (WORLD) vs exoleg's 3-link forward_dynamics", ours.data(),
+                world.data(), 3, 1e-10);
+    const JointVector<double, 3> closed =
+        forward_dynamics(coefficients(p.leg), s.q, s.qd, s.tau);
+    check_close("Pinocchio aba (WORLD) vs exoleg's 3-link closed form (the timed call)",
+                closed.data(), world.data(), 3, 1e-10);
+  }
+}
+
+template <class Op>
+void run_pinocchio3(benchmark::State& st, Op op) {
+  Peer3 p;
+  const std::vector<Sample3>& s = samples3();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    p.load(s[i]);
+    Eigen::Vector3d a = op(p);
+    benchmark::DoNotOptimize(a);
+    benchmark::ClobberMemory();
+    i = next_sample(i, s.size());
+  }
+}
+
+void bm_aba3_local(benchmark::State& st) {
+  run_pinocchio3(st, [](Peer3& p) { return p.aba(pin::Convention::LOCAL); });
+}
+void bm_aba3_world(benchmark::State& st) {
+  run_pinocchio3(st, [](Peer3& p) { return p.aba(pin::Convention::WORLD); });
 }
 
 struct Peer {
@@ -141,6 +218,9 @@ void register_pinocchio_benchmarks() {
   register_profile("pinocchio_aba_local", profile_aba_local);
   register_profile("pinocchio_aba_world", profile_aba_world);
   register_check("Pinocchio 4.1 aba, crba, nonLinearEffects", check_pinocchio);
+  register_check("Pinocchio 4.1 aba on the 3-link leg", check_pinocchio3);
+  benchmark::RegisterBenchmark("pinocchio/aba3_local/double", bm_aba3_local);
+  benchmark::RegisterBenchmark("pinocchio/aba3_world/double", bm_aba3_world);
   benchmark::RegisterBenchmark("pinocchio/aba_local/double", bm_aba_local);
   benchmark::RegisterBenchmark("pinocchio/aba_world/double", bm_aba_world);
   benchmark::RegisterBenchmark("pinocchio/crba_nle_solve/double", bm_crba_nle_solve);

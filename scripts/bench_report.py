@@ -23,6 +23,7 @@ import tempfile
 
 TARGETS = {
     "forward_dynamics_vs_pinocchio_aba": 40.0,
+    "forward_dynamics3_vs_pinocchio_aba": 20.0,
     "rk4_step_vs_mujoco_step": 50.0,
     "cvode_vs_scipy_at_1e-8": 100.0,
     "best_vs_odeint_dopri5_worst": 1.0 / 1.5,
@@ -33,6 +34,8 @@ TARGETS = {
 }
 TARGET_TEXT = {
     "forward_dynamics_vs_pinocchio_aba": "forward dynamics >= 40x faster than Pinocchio aba",
+    "forward_dynamics3_vs_pinocchio_aba":
+        "the 3-link leg's forward dynamics >= 20x faster than Pinocchio aba on the same leg",
     "rk4_step_vs_mujoco_step": "one RK4 step (double) >= 50x faster than MuJoCo mj_step (RK4)",
     "cvode_vs_scipy_at_1e-8":
         "CVODE release at 1e-8 >= 100x faster than scipy solve_ivp at the same accuracy",
@@ -226,6 +229,10 @@ def main(argv):
     aba = [t for t in (median(bench, "pinocchio/aba_local/double"),
                        median(bench, "pinocchio/aba_world/double")) if t]
     ratios["forward_dynamics_vs_pinocchio_aba"] = min(aba) / fd if aba and fd else None
+    fd3 = median(bench, "exoleg/forward_dynamics3/double")
+    aba3 = [t for t in (median(bench, "pinocchio/aba3_local/double"),
+                        median(bench, "pinocchio/aba3_world/double")) if t]
+    ratios["forward_dynamics3_vs_pinocchio_aba"] = min(aba3) / fd3 if aba3 and fd3 else None
     crba = median(bench, "pinocchio/crba_nle_solve/double")
     details["forward_dynamics_vs_pinocchio_crba_nle_solve"] = crba / fd if crba and fd else None
     rk = median(bench, "exoleg/rk4_step/double")

@@ -22,12 +22,14 @@ echo '{"date": "smoke", "commit": "smoke"}' >"$run/meta.json"
 /usr/bin/python3 - "$run/out/results.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-keys = {"forward_dynamics_vs_pinocchio_aba", "rk4_step_vs_mujoco_step", "cvode_vs_scipy_at_1e-8",
-        "best_vs_odeint_dopri5_worst", "best_vs_scipy_at_1e-8", "dopri5_vs_odeint_dopri5_worst",
+keys = {"forward_dynamics_vs_pinocchio_aba", "forward_dynamics3_vs_pinocchio_aba",
+        "rk4_step_vs_mujoco_step", "cvode_vs_scipy_at_1e-8", "best_vs_odeint_dopri5_worst",
+        "best_vs_scipy_at_1e-8", "dopri5_vs_odeint_dopri5_worst",
         "dop853_vs_scipy_dop853_at_1e-10", "batch_subject_seconds_per_core_second"}
 missing = keys - set(r["ratios"])
 assert not missing, f"results.json lacks ratios {missing}"
-for name in ("exoleg/forward_dynamics/double", "exoleg/rk4_step/float", "wp/exoleg_rk4/h=0.001",
+for name in ("exoleg/forward_dynamics/double", "exoleg/forward_dynamics3/double",
+             "pinocchio/aba3_world/double", "exoleg/rk4_step/float", "wp/exoleg_rk4/h=0.001",
              "wp/exoleg_dopri5/rtol=1e-06", "wp/exoleg_dop853/rtol=1e-06",
              "batch/dop853_release/threads=1"):
     assert r["benchmarks"][name]["median_s"] > 0, name

@@ -233,3 +233,38 @@ TEST_CASE("The 2-link leg is the 3-link leg with the hip held", "[dynamics][chai
   // And the leg moved: the check compares a motion, not two legs at rest.
   CHECK(std::abs(x2(0) - (hip + 0.4)) > 0.1);
 }
+
+TEMPLATE_TEST_CASE("The 3-link closed form equals the generic chain and the sympy oracle",
+                   "[dynamics][chain]", float, double) {
+  using S = TestType;
+  const double tol = oracle_tol<S>();
+  test::Sampler<S> rnd;
+  for (int n = 0; n < 300; ++n) {
+    const LegChain<S, 3> c = random_chain3(rnd);
+    const ThreeLinkCoefficients<S> k = coefficients(c);
+    const JointVector<S, 3> q = random3(rnd, -kPi, kPi);
+    const JointVector<S, 3> qd = random3(rnd, -10, 10);
+    const JointVector<S, 3> tau = random3(rnd, -15, 15);
+    const JointMatrix<S, 3> M = mass_matrix(c, q);
+    CHECK(near_scaled(mass_matrix(k, q), M, tol));
+    const JointVector<S, 3> qdd = forward_dynamics(k, q, qd, tau);
+    // Both accelerations give back tau through the generic inverse dynamics (Newton-Euler).
+    const double scale = static_cast<double>(M.norm() * qdd.norm()) + 1.0;
+    CHECK((inverse_dynamics(c, q, qd, qdd) - tau).template cast<double>().norm() <=
+          scale * (std::is_same_v<S, float> ? 1e-5 : 1e-13));
+    CHECK(near_scaled(inverse_dynamics(k, q, qd, qdd), inverse_dynamics(c, q, qd, qdd),
+                      tol * (1.0 + static_cast<double>(qdd.cwiseAbs().maxCoeff()))));
+  }
+  const ThreeLinkCoefficients<S> k = coefficients(oracle_chain<S>());
+  for (const auto& row : kOracleStates) {
+    const JointVector<S, 3> q = Eigen::Vector3d(row[0], row[1], row[2]).cast<S>();
+    const JointVector<S, 3> qd = Eigen::Vector3d(row[3], row[4], row[5]).cast<S>();
+    const JointVector<S, 3> tau = Eigen::Vector3d(row[6], row[7], row[8]).cast<S>();
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> M_ref(&row[9]);
+    const Eigen::Vector3d qdd_ref(row[24], row[25], row[26]);
+    CHECK(near_scaled(mass_matrix(k, q), M_ref, tol));
+    if constexpr (std::is_same_v<S, double>) {
+      CHECK(near_scaled(forward_dynamics(k, q, qd, tau), qdd_ref, tol));
+    }
+  }
+}

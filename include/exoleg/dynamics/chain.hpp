@@ -295,6 +295,178 @@ JointVector<Scalar, N> forward_dynamics(const LegChain<Scalar, N>& c,
   return detail::solve_spd(mass_matrix(c, k), JointVector<Scalar, N>(tau - bias));
 }
 
+// ---- The 3-link leg's closed form (the N = 3 specialisation behind the same interface) ----
+//
+// With J_i = I_i + m_i d_i^2 (each link's inertia about its proximal joint), the mass matrix
+// of the 3-link chain depends on the relative angles theta2, theta3 only (derivation:
+// docs/model.md, "Three links"; the same expansion of M_kl as above):
+//   M11 = K1 + 2 h2 c2 + 2 h3 c3 + 2 h23 c23    M12 = K2 + h2 c2 + 2 h3 c3 + h23 c23
+//   M13 = K3 + h3 c3 + h23 c23                  M22 = K2 + 2 h3 c3
+//   M23 = K3 + h3 c3                            M33 = K3
+//   K3 = J3, K2 = J2 + m3 L2^2 + K3, K1 = J1 + (m2 + m3) L1^2 + K2,
+//   h2 = (m2 d2 + m3 L2) L1, h3 = m3 L2 d3, h23 = m3 L1 d3,
+// (c2 = cos theta2, c3 = cos theta3, c23 = cos(theta2 + theta3)), the gravity torque
+//   G = [g1 cos phi1 + g2 cos phi2 + g3 cos phi3, g2 cos phi2 + g3 cos phi3, g3 cos phi3],
+//   g1 = (m1 d1 + (m2 + m3) L1) g, g2 = (m2 d2 + m3 L2) g, g3 = m3 d3 g,
+// and c = Mdot qd - 1/2 [qd' dM/dq_k qd]_k (Lagrange's equations: Spong et al. eq. 6.59),
+// with dM/dq2 and dM/dq3 from the sines. The generic functions above are its second
+// derivation (tests/dynamics/test_chain.cpp compares them at rounding).
+
+/// The constants of the 3-link closed form [kg m^2, N m, N m s/rad], computed once per leg.
+template <class Scalar>
+struct ThreeLinkCoefficients {
+  Scalar K1, K2, K3;  ///< constant parts of M11 (and M12 = M22's), M22, M33 [kg m^2]
+  Scalar h2, h3, h23;  ///< of cos theta2, cos theta3, cos(theta2 + theta3) [kg m^2]
+  Scalar g1, g2, g3;   ///< of cos phi1, cos phi2, cos phi3 in G [N m]
+  JointVector<Scalar, 3> b;  ///< viscous friction [N m s/rad]
+};
+
+/// The closed form's constants of a 3-link chain (the formulas above).
+template <class Scalar>
+ThreeLinkCoefficients<Scalar> coefficients(const LegChain<Scalar, 3>& c) noexcept {
+  const Link<Scalar>& l1 = c.links[0];
+  const Link<Scalar>& l2 = c.links[1];
+  const Link<Scalar>& l3 = c.links[2];
+  auto J = [](const Link<Scalar>& l) { return l.inertia + l.mass * l.com * l.com; };
+  ThreeLinkCoefficients<Scalar> k{};
+  k.K3 = J(l3);
+  k.K2 = J(l2) + l3.mass * l2.length * l2.length + k.K3;
+  k.K1 = J(l1) + (l2.mass + l3.mass) * l1.length * l1.length + k.K2;
+  k.h2 = (l2.mass * l2.com + l3.mass * l2.length) * l1.length;
+  k.h3 = l3.mass * l2.length * l3.com;
+  k.h23 = l3.mass * l1.length * l3.com;
+  k.g1 = (l1.mass * l1.com + (l2.mass + l3.mass) * l1.length) * c.gravity;
+  k.g2 = (l2.mass * l2.com + l3.mass * l2.length) * c.gravity;
+  k.g3 = l3.mass * l3.com * c.gravity;
+  k.b = c.friction;
+  return k;
+}
+
+namespace detail {
+/// The trigonometry of the closed form: of theta2, theta3, theta2 + theta3 and of the absolute
+/// angles phi1..phi3 (one sincos per joint angle, the sums by the angle-sum identities).
+template <class Scalar>
+struct ThreeLinkTrig {
+  Scalar c2, s2, c3, s3, c23, s23;
+  Scalar cphi1, cphi2, cphi3;
+};
+
+template <class Scalar>
+ThreeLinkTrig<Scalar> three_link_trig(const JointVector<Scalar, 3>& q) noexcept {
+  const Scalar s1 = sin_of(q(0));
+  const Scalar c1 = cos_of(q(0));
+  ThreeLinkTrig<Scalar> t{};
+  t.s2 = sin_of(q(1));
+  t.c2 = cos_of(q(1));
+  t.s3 = sin_of(q(2));
+  t.c3 = cos_of(q(2));
+  t.c23 = t.c2 * t.c3 - t.s2 * t.s3;
+  t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
+  t.cphi1 = c1;
+  t.cphi2 = c1 * t.c2 - s1 * t.s2;
+  const Scalar sphi2 = s1 * t.c2 + c1 * t.s2;
+  t.cphi3 = t.cphi2 * t.c3 - sphi2 * t.s3;
+  return t;
+}
+
+template <class Scalar>
+JointMatrix<Scalar, 3> three_link_mass_matrix(const ThreeLinkCoefficients<Scalar>& k,
+                                              const ThreeLinkTrig<Scalar>& t) noexcept {
+  const Scalar a = k.h2 * t.c2, b = k.h3 * t.c3, d = k.h23 * t.c23;
+  JointMatrix<Scalar, 3> M;
+  M(0, 0) = k.K1 + Scalar(2) * (a + b + d);
+  M(0, 1) = k.K2 + a + Scalar(2) * b + d;
+  M(0, 2) = k.K3 + b + d;
+  M(1, 1) = k.K2 + Scalar(2) * b;
+  M(1, 2) = k.K3 + b;
+  M(2, 2) = k.K3;
+  M(1, 0) = M(0, 1);
+  M(2, 0) = M(0, 2);
+  M(2, 1) = M(1, 2);
+  return M;
+}
+
+/// c + G + B qd [N m] of the closed form.
+template <class Scalar>
+JointVector<Scalar, 3> three_link_bias(const ThreeLinkCoefficients<Scalar>& k,
+                                       const ThreeLinkTrig<Scalar>& t,
+                                       const JointVector<Scalar, 3>& qd) noexcept {
+  // dM/dq2 = -[[2A, A, C], [A, 0, 0], [C, 0, 0]], dM/dq3 = -[[2(B + C), 2B + C, B + C],
+  // [2B + C, 2B, B], [B + C, B, 0]] with A = h2 s2 + h23 s23, B = h3 s3, C = h23 s23.
+  const Scalar C = k.h23 * t.s23;
+  const Scalar A = k.h2 * t.s2 + C;
+  const Scalar B = k.h3 * t.s3;
+  const Scalar w1 = qd(0), w2 = qd(1), w3 = qd(2);
+  // Mdot = dM/dq2 w2 + dM/dq3 w3 (negated entries: D = -Mdot).
+  const Scalar d11 = Scalar(2) * (A * w2 + (B + C) * w3);
+  const Scalar d12 = A * w2 + (Scalar(2) * B + C) * w3;
+  const Scalar d13 = C * w2 + (B + C) * w3;
+  const Scalar d22 = Scalar(2) * B * w3;
+  const Scalar d23 = B * w3;
+  // qd' dM/dq_k qd for k = 2, 3 (negated).
+  const Scalar e2 = Scalar(2) * A * w1 * w1 + Scalar(2) * A * w1 * w2 + Scalar(2) * C * w1 * w3;
+  const Scalar e3 = Scalar(2) * (B + C) * w1 * w1 + Scalar(2) * (Scalar(2) * B + C) * w1 * w2 +
+                    Scalar(2) * (B + C) * w1 * w3 + Scalar(2) * B * w2 * w2 +
+                    Scalar(2) * B * w2 * w3;
+  // c = Mdot qd - 1/2 [0, qd' dM/dq2 qd, qd' dM/dq3 qd].
+  const Scalar cor1 = -(d11 * w1 + d12 * w2 + d13 * w3);
+  const Scalar cor2 = -(d12 * w1 + d22 * w2 + d23 * w3) + Scalar(0.5) * e2;
+  const Scalar cor3 = -(d13 * w1 + d23 * w2) + Scalar(0.5) * e3;
+  const Scalar G3 = k.g3 * t.cphi3;
+  const Scalar G2 = k.g2 * t.cphi2 + G3;
+  const Scalar G1 = k.g1 * t.cphi1 + G2;
+  return JointVector<Scalar, 3>(cor1 + G1 + k.b(0) * w1, cor2 + G2 + k.b(1) * w2,
+                                cor3 + G3 + k.b(2) * w3);
+}
+
+/// M a = r for the 3-link leg's symmetric positive definite M by LDL' (Golub and Van Loan alg.
+/// 4.1.2, no square roots), fixed size.
+template <class Scalar>
+JointVector<Scalar, 3> solve_ldlt3(const JointMatrix<Scalar, 3>& M,
+                                   const JointVector<Scalar, 3>& r) noexcept {
+  const Scalar d1 = M(0, 0);
+  const Scalar l21 = M(1, 0) / d1, l31 = M(2, 0) / d1;
+  const Scalar d2 = M(1, 1) - l21 * M(1, 0);
+  const Scalar l32 = (M(2, 1) - l31 * M(1, 0)) / d2;
+  const Scalar d3 = M(2, 2) - l31 * M(2, 0) - l32 * l32 * d2;
+  const Scalar y1 = r(0), y2 = r(1) - l21 * y1, y3 = r(2) - l31 * y1 - l32 * y2;
+  const Scalar x3 = y3 / d3;
+  const Scalar x2 = y2 / d2 - l32 * x3;
+  const Scalar x1 = y1 / d1 - l21 * x2 - l31 * x3;
+  return JointVector<Scalar, 3>(x1, x2, x3);
+}
+}  // namespace detail
+
+/// M(q) [kg m^2] of the 3-link leg by its closed form; q [rad].
+template <class Scalar>
+JointMatrix<Scalar, 3> mass_matrix(const ThreeLinkCoefficients<Scalar>& k,
+                                   const detail::identity_t<JointVector<Scalar, 3>>& q) noexcept {
+  return detail::three_link_mass_matrix(k, detail::three_link_trig(q));
+}
+
+/// Forward dynamics qdd [rad/s^2] of the 3-link leg by its closed form (the constants computed
+/// once: coefficients(chain)); q [rad], qd [rad/s], tau [N m].
+template <class Scalar>
+JointVector<Scalar, 3> forward_dynamics(
+    const ThreeLinkCoefficients<Scalar>& k, const detail::identity_t<JointVector<Scalar, 3>>& q,
+    const detail::identity_t<JointVector<Scalar, 3>>& qd,
+    const detail::identity_t<JointVector<Scalar, 3>>& tau) noexcept {
+  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
+  return detail::solve_ldlt3(detail::three_link_mass_matrix(k, t),
+                             JointVector<Scalar, 3>(tau - detail::three_link_bias(k, t, qd)));
+}
+
+/// Inverse dynamics tau = M qdd + c + G + B qd [N m] of the 3-link leg by its closed form.
+template <class Scalar>
+JointVector<Scalar, 3> inverse_dynamics(
+    const ThreeLinkCoefficients<Scalar>& k, const detail::identity_t<JointVector<Scalar, 3>>& q,
+    const detail::identity_t<JointVector<Scalar, 3>>& qd,
+    const detail::identity_t<JointVector<Scalar, 3>>& qdd) noexcept {
+  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
+  return JointVector<Scalar, 3>(detail::three_link_mass_matrix(k, t) * qdd +
+                                detail::three_link_bias(k, t, qd));
+}
+
 /// Kinetic energy T = 1/2 qd' M(q) qd [J]; q [rad], qd [rad/s].
 template <class Scalar, int N>
 Scalar kinetic_energy(const LegChain<Scalar, N>& c, const JointVector<Scalar, N>& q,
