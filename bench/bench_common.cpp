@@ -11,22 +11,31 @@ namespace exoleg::bench {
 
 LegModel<double> paper_model() { return make_leg_model<double>(Subject<double>{1.90, 90.0}); }
 
+namespace {
+/// 64 random (q, qd, tau) of N joints (angles in one turn, speeds up to 10 rad/s, torques up to
+/// 15 N m) from a fixed seed, as Sample (N = 2) or Sample3 (N = 3).
+template <class SampleT, int N>
+std::vector<SampleT> random_samples(unsigned seed) {
+  std::vector<SampleT> out;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
+  std::uniform_real_distribution<double> speed(-10.0, 10.0);
+  std::uniform_real_distribution<double> torque(-15.0, 15.0);
+  for (int i = 0; i < 64; ++i) {
+    SampleT x;
+    // Drawn in this order (every angle, every speed, every torque), as the 2-link samples
+    // always were: the same 64 states as before.
+    for (Eigen::Index j = 0; j < N; ++j) x.q(j) = angle(rng);
+    for (Eigen::Index j = 0; j < N; ++j) x.qd(j) = speed(rng);
+    for (Eigen::Index j = 0; j < N; ++j) x.tau(j) = torque(rng);
+    out.push_back(x);
+  }
+  return out;
+}
+}  // namespace
+
 const std::vector<Sample>& samples() {
-  static const std::vector<Sample> s = [] {
-    std::vector<Sample> out;
-    std::mt19937 rng(20170620u);
-    std::uniform_real_distribution<double> angle(-kPi, kPi);
-    std::uniform_real_distribution<double> speed(-10.0, 10.0);
-    std::uniform_real_distribution<double> torque(-15.0, 15.0);
-    for (int i = 0; i < 64; ++i) {
-      Sample x;
-      x.q = {angle(rng), angle(rng)};
-      x.qd = {speed(rng), speed(rng)};
-      x.tau = {torque(rng), torque(rng)};
-      out.push_back(x);
-    }
-    return out;
-  }();
+  static const std::vector<Sample> s = random_samples<Sample, 2>(20170620u);
   return s;
 }
 
@@ -35,23 +44,7 @@ LegChain<double, 3> paper_leg3() {
 }
 
 const std::vector<Sample3>& samples3() {
-  static const std::vector<Sample3> s = [] {
-    std::vector<Sample3> out;
-    std::mt19937 rng(20171231u);
-    std::uniform_real_distribution<double> angle(-kPi, kPi);
-    std::uniform_real_distribution<double> speed(-10.0, 10.0);
-    std::uniform_real_distribution<double> torque(-15.0, 15.0);
-    for (int i = 0; i < 64; ++i) {
-      Sample3 x;
-      for (Eigen::Index j = 0; j < 3; ++j) {
-        x.q(j) = angle(rng);
-        x.qd(j) = speed(rng);
-        x.tau(j) = torque(rng);
-      }
-      out.push_back(x);
-    }
-    return out;
-  }();
+  static const std::vector<Sample3> s = random_samples<Sample3, 3>(20171231u);
   return s;
 }
 

@@ -23,6 +23,14 @@ LegModel<double> paper_model();
 /// The release experiment of paper section 3: from the horizontal at rest, zero torque, 10 s.
 inline constexpr double kReleaseEnd = 10.0;  ///< [s]
 inline State<double> release_state() { return State<double>::Zero(); }
+/// The release as a simulation problem of `duration` [s], output at its end only.
+inline SimulationProblem<double> release_problem(double duration) {
+  SimulationProblem<double> p;
+  p.initial_state = release_state();
+  p.t_end = duration;
+  p.output_times = {duration};
+  return p;
+}
 
 /// A fixed set of (q, qd, tau) samples covering the working range, for timing and for the
 /// cross-checks against the peers (angles in one turn, speeds up to 10 rad/s, torques up to

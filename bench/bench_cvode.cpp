@@ -17,16 +17,12 @@ namespace {
 
 Simulation<double> cvode_release(const LegModel<double>& m, CvodeMethod method, double tol,
                                  double duration) {
-  SimulationProblem<double> p;
-  p.initial_state = release_state();
-  p.t_end = duration;
-  p.output_times = {duration};
   CvodeOptions o;
   o.method = method;
   o.rtol = tol;
   o.atol = tol;
   o.max_steps = 10000000;
-  return simulate(m, p, o);
+  return simulate(m, release_problem(duration), o);
 }
 
 const char* method_name(CvodeMethod method) { return method == CvodeMethod::bdf ? "bdf" : "adams"; }

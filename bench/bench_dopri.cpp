@@ -22,15 +22,11 @@ namespace {
 
 template <class Options>
 Simulation<double> dp_release(const LegModel<double>& m, double tol, double duration) {
-  SimulationProblem<double> p;
-  p.initial_state = release_state();
-  p.t_end = duration;
-  p.output_times = {duration};
   Options o;
   o.rtol = tol;
   o.atol = tol;
   o.max_steps = 100000000;
-  return simulate(m, p, o);
+  return simulate(m, release_problem(duration), o);
 }
 
 template <class Options>

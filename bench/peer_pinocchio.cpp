@@ -65,6 +65,7 @@ pin::Model pinocchio_model3(const LegChain<double, 3>& c) {
 }
 
 struct Peer3 {
+  static const std::vector<Sample3>& cases() { return samples3(); }
   LegChain<double, 3> leg = paper_leg3();
   pin::Model model = pinocchio_model3(leg);
   pin::Data data{model};
@@ -97,28 +98,9 @@ void check_pinocchio3() {
   }
 }
 
-template <class Op>
-void run_pinocchio3(benchmark::State& st, Op op) {
-  Peer3 p;
-  const std::vector<Sample3>& s = samples3();
-  std::size_t i = 0;
-  for (auto _ : st) {
-    p.load(s[i]);
-    Eigen::Vector3d a = op(p);
-    benchmark::DoNotOptimize(a);
-    benchmark::ClobberMemory();
-    i = next_sample(i, s.size());
-  }
-}
-
-void bm_aba3_local(benchmark::State& st) {
-  run_pinocchio3(st, [](Peer3& p) { return p.aba(pin::Convention::LOCAL); });
-}
-void bm_aba3_world(benchmark::State& st) {
-  run_pinocchio3(st, [](Peer3& p) { return p.aba(pin::Convention::WORLD); });
-}
 
 struct Peer {
+  static const std::vector<Sample>& cases() { return samples(); }
   LegModel<double> leg = paper_model();
   pin::Model model = pinocchio_model(leg);
   pin::Data data{model};
@@ -164,31 +146,39 @@ void check_pinocchio() {
   }
 }
 
-template <class Op>
+/// Times op(peer) over the peer's samples (Peer: the 2-link leg's, Peer3: the 3-link leg's).
+template <class P, class Op>
 void run_pinocchio(benchmark::State& st, Op op) {
-  Peer p;
-  const std::vector<Sample>& s = samples();
+  P p;
+  const auto& s = P::cases();
   std::size_t i = 0;
   for (auto _ : st) {
     p.load(s[i]);
-    Eigen::Vector2d a = op(p);
+    auto a = op(p);
     benchmark::DoNotOptimize(a);
     benchmark::ClobberMemory();
     i = next_sample(i, s.size());
   }
 }
 
+void bm_aba3_local(benchmark::State& st) {
+  run_pinocchio<Peer3>(st, [](Peer3& p) { return p.aba(pin::Convention::LOCAL); });
+}
+void bm_aba3_world(benchmark::State& st) {
+  run_pinocchio<Peer3>(st, [](Peer3& p) { return p.aba(pin::Convention::WORLD); });
+}
+
 void bm_aba_local(benchmark::State& st) {
-  run_pinocchio(st, [](Peer& p) { return p.aba(pin::Convention::LOCAL); });
+  run_pinocchio<Peer>(st, [](Peer& p) { return p.aba(pin::Convention::LOCAL); });
 }
 void bm_aba_world(benchmark::State& st) {
-  run_pinocchio(st, [](Peer& p) { return p.aba(pin::Convention::WORLD); });
+  run_pinocchio<Peer>(st, [](Peer& p) { return p.aba(pin::Convention::WORLD); });
 }
 void bm_crba_nle_solve(benchmark::State& st) {
-  run_pinocchio(st, [](Peer& p) { return p.crba_nle_solve(); });
+  run_pinocchio<Peer>(st, [](Peer& p) { return p.crba_nle_solve(); });
 }
 void bm_crba(benchmark::State& st) {
-  run_pinocchio(st, [](Peer& p) {
+  run_pinocchio<Peer>(st, [](Peer& p) {
     pin::crba(p.model, p.data, p.q);
     return Eigen::Vector2d(p.data.M(0, 0), p.data.M(0, 1));
   });

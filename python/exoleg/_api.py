@@ -157,29 +157,26 @@ class LegModel:
             gravity=gravity,
             torque_limit=torque_limit,
         )
-        if links == 3:
-            d = _core.model3_defaults()
-            self._model = _core.make_model3(
-                _number("height", height),
-                _number("mass", mass),
-                _number("exo_mass_thigh", _or(exo_mass_thigh, d[0])),
-                _number("exo_mass_shank", _or(exo_mass_shank, d[1])),
-                _number("exo_mass_foot", _or(exo_mass_foot, d[2])),
-                _vector("friction", _or(friction, d[3:6]), 3, "N m s/rad"),
-                _number("gravity", _or(gravity, d[6])),
-                _vector("torque_limit", _or(torque_limit, d[7:10]), 3, "N m"),
-            )
-            return
-        d = _core.model_defaults()
-        self._model = _core.make_model(
+        # The library's defaults fill what is not given; the model is built by its checks.
+        three = links == 3
+        d = list(_core.model3_defaults() if three else _core.model_defaults())
+        if not three:
+            d = [None] + d  # no thigh: the 2-link defaults start with the shank's hardware
+        n = 3 if three else 2
+        values = [
             _number("height", height),
             _number("mass", mass),
-            _number("exo_mass_shank", _or(exo_mass_shank, d[0])),
-            _number("exo_mass_foot", _or(exo_mass_foot, d[1])),
-            _vector("friction", _or(friction, d[2:4]), 2, "N m s/rad"),
-            _number("gravity", _or(gravity, d[4])),
-            _vector("torque_limit", _or(torque_limit, d[5:7]), 2, "N m"),
-        )
+            _number("exo_mass_shank", _or(exo_mass_shank, d[1])),
+            _number("exo_mass_foot", _or(exo_mass_foot, d[2])),
+            _vector("friction", _or(friction, d[3:3 + n]), n, "N m s/rad"),
+            _number("gravity", _or(gravity, d[3 + n])),
+            _vector("torque_limit", _or(torque_limit, d[4 + n:4 + 2 * n]), n, "N m"),
+        ]
+        if three:
+            values.insert(2, _number("exo_mass_thigh", _or(exo_mass_thigh, d[0])))
+            self._model = _core.make_model3(*values)
+        else:
+            self._model = _core.make_model(*values)
 
     @property
     def cli_args(self) -> Tuple[str, ...]:

@@ -76,26 +76,23 @@ def test_params_are_the_cli_json(cli, kwargs, options):
                              "gravity", "torque_limit", "coefficients"}
 
 
-def test_dynamics_equal_the_cli_eval(cli):
-    leg = exoleg.LegModel(height=1.75, mass=70.0, friction=(0.2, 0.4))
+@pytest.mark.parametrize("links", [2, 3])
+def test_dynamics_equal_the_cli_eval(cli, links):
+    friction = (0.2, 0.4, 0.1)[:links]
+    leg = exoleg.LegModel(height=1.75, mass=70.0, links=links, friction=friction)
     rng = np.random.default_rng(1)
     for _ in range(5):
-        x = rng.uniform([-3, -4, -3, -4], [3, 4, 3, 4])
-        tau = rng.uniform(-10, 10, 2)
+        x = rng.uniform(np.tile([-3, -4], links), np.tile([3, 4], links))
+        tau = rng.uniform(-10, 10, links)
         j = cli.json(
             "eval",
-            "--height",
-            "1.75",
-            "--mass",
-            "70",
-            "--friction",
-            "0.2,0.4",
+            *leg.cli_args,
             "--state",
             ",".join(map(repr, x.tolist())),
             "--torque",
             ",".join(map(repr, tau.tolist())),
         )
-        q, qd = x[[0, 2]], x[[1, 3]]
+        q, qd = x[0::2], x[1::2]
         np.testing.assert_allclose(exoleg.mass_matrix(leg, q), j["M"], **TIGHT)
         np.testing.assert_allclose(exoleg.coriolis(leg, q, qd), j["coriolis"], **TIGHT)
         np.testing.assert_allclose(exoleg.gravity(leg, q), j["gravity"], **TIGHT)
@@ -110,8 +107,8 @@ def test_dynamics_equal_the_cli_eval(cli):
             exoleg.potential_energy(leg, q), j["energy"]["potential"], **TIGHT
         )
         xdot = exoleg.state_derivative(leg, x, tau)
-        np.testing.assert_allclose(xdot[[0, 2]], qd, **TIGHT)
-        np.testing.assert_allclose(xdot[[1, 3]], j["acceleration"], **TIGHT)
+        np.testing.assert_allclose(xdot[0::2], qd, **TIGHT)
+        np.testing.assert_allclose(xdot[1::2], j["acceleration"], **TIGHT)
 
 
 @pytest.mark.parametrize("integrator", ["cvode-bdf", "rk4", "dopri5", "dop853", "taylor"])
@@ -386,7 +383,9 @@ def pinocchio_model(leg: exoleg.LegModel):
     model.gravity.linear = np.array([0.0, -p.gravity, 0.0])
     placement = pin.SE3.Identity()
     parent = 0
-    for name, link in (("shank", p.shank), ("foot", p.foot)):
+    names = ("thigh", "shank", "foot")[3 - leg.links:]  # links=3: the hip's thigh first
+    for name in names:
+        link = getattr(p, name)
         joint = model.addJoint(parent, pin.JointModelRZ(), placement, name)
         inertia = pin.Inertia(
             link.mass, np.array([link.com, 0.0, 0.0]), np.diag([0.0, 0.0, link.inertia])
@@ -397,14 +396,15 @@ def pinocchio_model(leg: exoleg.LegModel):
     return pin, model
 
 
-def test_against_pinocchio_at_random_states():
-    leg = exoleg.LegModel(height=1.90, mass=90.0)
+@pytest.mark.parametrize("links", [2, 3])
+def test_against_pinocchio_at_random_states(links):
+    leg = exoleg.LegModel(height=1.90, mass=90.0, links=links)
     pin, model = pinocchio_model(leg)
     data = model.createData()
     rng = np.random.default_rng(3)
-    q = rng.uniform(-math.pi, math.pi, (200, 2))
-    qd = rng.uniform(-5, 5, (200, 2))
-    qdd = rng.uniform(-20, 20, (200, 2))
+    q = rng.uniform(-math.pi, math.pi, (200, links))
+    qd = rng.uniform(-5, 5, (200, links))
+    qdd = rng.uniform(-20, 20, (200, links))
     tau = exoleg.inverse_dynamics(leg, q, qd, qdd) - exoleg.friction(leg, qd)
     M = exoleg.mass_matrix(leg, q)
     G = exoleg.gravity(leg, q)

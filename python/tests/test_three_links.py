@@ -1,5 +1,6 @@
 """The 3-link leg in Python (LegModel(links=3): hip, knee and ankle) against the C++ CLI
-(`exoleg eval|params|export --links 3`), Pinocchio, and the 2-link leg with the hip held."""
+(`exoleg params|export --links 3`; eval and Pinocchio: test_api.py's tests with links=3) and
+the 2-link leg with the hip held."""
 
 from __future__ import annotations
 
@@ -16,36 +17,6 @@ TIGHT = dict(rtol=1e-13, atol=1e-13)
 
 def leg3(**kwargs) -> exoleg.LegModel:
     return exoleg.LegModel(height=1.75, mass=70.0, links=3, **kwargs)
-
-
-def test_dynamics_equal_the_cli_eval(cli):
-    leg = leg3(friction=(0.2, 0.4, 0.1), exo_mass_thigh=1.5)
-    rng = np.random.default_rng(29)
-    for _ in range(5):
-        x = rng.uniform(-3, 3, 6)
-        tau = rng.uniform(-10, 10, 3)
-        j = cli.json(
-            "eval", *leg.cli_args,
-            "--state", ",".join(map(repr, x.tolist())),
-            "--torque", ",".join(map(repr, tau.tolist())),
-        )
-        q, qd = x[[0, 2, 4]], x[[1, 3, 5]]
-        np.testing.assert_allclose(exoleg.mass_matrix(leg, q), j["M"], **TIGHT)
-        np.testing.assert_allclose(exoleg.coriolis(leg, q, qd), j["coriolis"], **TIGHT)
-        np.testing.assert_allclose(exoleg.gravity(leg, q), j["gravity"], **TIGHT)
-        np.testing.assert_allclose(exoleg.friction(leg, qd), j["friction"], **TIGHT)
-        np.testing.assert_allclose(
-            exoleg.forward_dynamics(leg, q, qd, tau), j["acceleration"], **TIGHT
-        )
-        np.testing.assert_allclose(
-            exoleg.kinetic_energy(leg, q, qd), j["energy"]["kinetic"], **TIGHT
-        )
-        np.testing.assert_allclose(
-            exoleg.potential_energy(leg, q), j["energy"]["potential"], **TIGHT
-        )
-        xdot = exoleg.state_derivative(leg, x, tau)
-        np.testing.assert_allclose(xdot[[0, 2, 4]], qd, **TIGHT)
-        np.testing.assert_allclose(xdot[[1, 3, 5]], j["acceleration"], **TIGHT)
 
 
 def test_params_and_export_equal_the_cli(cli, tmp_path):
@@ -109,38 +80,6 @@ def test_hanging_hip_held_still_is_the_two_link_leg():
                                exoleg.coriolis(two, q2, qd2), rtol=1e-11, atol=1e-11)
     np.testing.assert_allclose(exoleg.gravity(three, q3)[:, 1:], exoleg.gravity(two, q2),
                                rtol=1e-12, atol=1e-12)
-
-
-def test_against_pinocchio():
-    pin = pytest.importorskip("pinocchio")
-    leg = leg3(exo_mass_thigh=2.0)
-    p = leg.params()
-    model = pin.Model()
-    model.gravity.linear = np.array([0.0, -p.gravity, 0.0])
-    placement = pin.SE3.Identity()
-    parent = 0
-    for name in ("thigh", "shank", "foot"):
-        link = getattr(p, name)
-        joint = model.addJoint(parent, pin.JointModelRZ(), placement, name)
-        inertia = pin.Inertia(
-            link.mass, np.array([link.com, 0.0, 0.0]), np.diag([0.0, 0.0, link.inertia])
-        )
-        model.appendBodyToJoint(joint, inertia, pin.SE3.Identity())
-        placement = pin.SE3(np.eye(3), np.array([link.length, 0.0, 0.0]))
-        parent = joint
-    data = model.createData()
-    rng = np.random.default_rng(30)
-    q = rng.uniform(-math.pi, math.pi, (100, 3))
-    qd = rng.uniform(-5, 5, (100, 3))
-    qdd = rng.uniform(-20, 20, (100, 3))
-    tau = exoleg.inverse_dynamics(leg, q, qd, qdd) - exoleg.friction(leg, qd)
-    M = exoleg.mass_matrix(leg, q)
-    for i in range(100):
-        np.testing.assert_allclose(
-            tau[i], pin.rnea(model, data, q[i], qd[i], qdd[i]), rtol=1e-10, atol=1e-10
-        )
-        Mp = np.array(pin.crba(model, data, q[i]))
-        np.testing.assert_allclose(M[i], np.triu(Mp) + np.triu(Mp, 1).T, rtol=1e-10, atol=1e-12)
 
 
 @pytest.mark.parametrize(
