@@ -34,11 +34,9 @@ std::string error_message(const Error& e, const std::string& context) {
   const std::string field = e.field == nullptr ? "" : e.field;
   std::string argument = python_argument(field);
   // The per-joint lists of the 3-link leg (model/chain.hpp): the entry named as the CLI does.
-  if (e.index_kind == IndexKind::element && e.index >= 0 && e.index < 3) {
-    static const char* const kJoints[3] = {"hip", "knee", "ankle"};
-    if (field == "friction") argument = "friction (b" + std::to_string(e.index + 1) + ")";
-    if (field == "torque_limit") argument = std::string("torque_limit (") + kJoints[e.index] + ")";
-  }
+  const char* entry = e.index_kind == IndexKind::element ? joint_entry_name(e.field, e.index)
+                                                          : nullptr;
+  if (entry != nullptr) argument += std::string(" (") + entry + ")";
   named.field = argument.c_str();
   return context.empty() ? to_string(named) : context + ": " + to_string(named);
 }

@@ -105,6 +105,8 @@ const std::map<std::string, std::string> kOptionOfField = {
     {"exo_mass_shank", "--exo-mass-shank"},
     {"exo_mass_foot", "--exo-mass-foot"},
     {"exo_mass_thigh", "--exo-mass-thigh"},
+    {"friction", "--friction"},          // the 3-link leg's list (entry: joint_entry_name)
+    {"torque_limit", "--torque-limit"},  // the 3-link leg's list
     {"friction_knee", "--friction (b1)"},
     {"friction_ankle", "--friction (b2)"},
     {"gravity", "--gravity"},
@@ -156,11 +158,9 @@ std::string describe(const Error& e) {
   std::string option = option_of_field(field);
   // The per-joint lists of the 3-link leg (model/chain.hpp): the entry named as the user
   // typed it.
-  if (e.index_kind == IndexKind::element && e.index >= 0 && e.index < 3) {
-    static const char* const kJoints[3] = {"hip", "knee", "ankle"};
-    if (field == "friction") option = "--friction (b" + std::to_string(e.index + 1) + ")";
-    if (field == "torque_limit") option = std::string("--torque-limit (") + kJoints[e.index] + ")";
-  }
+  const char* entry = e.index_kind == IndexKind::element ? joint_entry_name(e.field, e.index)
+                                                          : nullptr;
+  if (entry != nullptr) option += std::string(" (") + entry + ")";
   named.field = option.c_str();
   return to_string(named);
 }

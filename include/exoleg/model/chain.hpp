@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <string_view>
 
 #include "exoleg/core/error.hpp"
 #include "exoleg/core/types.hpp"
@@ -83,6 +84,19 @@ Error validate(const LegChain<Scalar, N>& c) noexcept {
     if (e) return at(e, i, IndexKind::element);
   }
   return detail::check_range("gravity", c.gravity, 0.0, kMaxGravity, "m/s^2");
+}
+
+/// The name of entry `index` of a per-joint list of the 3-link leg, as its faces write it:
+/// "b1".."b3" for "friction", "hip", "knee", "ankle" for "torque_limit"; nullptr for any other
+/// field or index (the error then names the field alone).
+inline const char* joint_entry_name(const char* field, long index) noexcept {
+  static const char* const kFriction[3] = {"b1", "b2", "b3"};
+  static const char* const kJoints[3] = {"hip", "knee", "ankle"};
+  if (field == nullptr || index < 0 || index > 2) return nullptr;
+  const std::string_view f(field);
+  if (f == "friction") return kFriction[index];
+  if (f == "torque_limit") return kJoints[index];
+  return nullptr;
 }
 
 /// Options of the 3-link (hip, knee, ankle) leg, with defaults from the paper's 2-link values.
