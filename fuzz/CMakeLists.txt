@@ -7,7 +7,7 @@
 #     one ctest per harness that replays its seed corpus (corpus/NAME) and every input a
 #     fuzzing run once broke (regressions/NAME): "fuzz: NAME ...".
 set(EXOLEG_FUZZ_HARNESSES numbers reference mirror_csv leg_model leg_chain coefficients simulation
-                           ident_log subjects animation coefficients_file)
+                           simulation3 ident_log subjects animation coefficients_file)
 
 find_package(CLI11 CONFIG REQUIRED)
 

@@ -1,74 +1,16 @@
 // Harness: simulation problem validation (exoleg/sim/simulate.hpp: validate(problem),
-// validate(Rk4Options, problem), simulate()) with arbitrary doubles. Contract: rejected -> an
+// validate(Rk4Options, problem), simulate()) with arbitrary doubles, for the 2-link leg
+// (the 3-link leg's: fuzz_simulation3.cpp, the same check, simulation_check.hpp). Contract: rejected -> an
 // Error whose field the CLI maps to an option (--state, --torque, --t-end, --dt-out,
 // --rk4-step), status invalid_input and no output; accepted (and cheap enough to run here:
 // at most 1000 RK4 steps) -> either complete, with every state and energy finite at exactly
 // the output times (the given ones, or 0, dt_out, ..., t_end), or stopped by the integrator with a
 // named flag and only finite outputs before it.
-#include <cmath>
-#include <string>
-
-#include "common/cli.hpp"
-#include "exoleg/exoleg.hpp"
-#include "exoleg/sim/simulate.hpp"
-#include "harness.hpp"
+#include "simulation_check.hpp"
 
 EXOLEG_FUZZ_TARGET(simulation) {
   using namespace exoleg;
   fuzz::Input in(data, size);
-  SimulationProblem<double> p;
-  // Each number near a plausible range or any double (Input::value).
-  for (int i = 0; i < 4; ++i) p.initial_state(i) = in.value(-10, 10);         // [rad, rad/s]
-  p.torque.constant = Eigen::Vector2d(in.value(-50, 50), in.value(-50, 50));  // [N m]
-  p.t_end = in.value(0, 20);                                                  // [s]
-  p.dt_out = in.value(0, 1);                                                  // [s]
-  Rk4Options<double> o;
-  o.step = in.value(0, 0.1);  // [s]
-  const std::uint8_t times = in.byte();
-  for (std::uint8_t k = 0; k < times % 8; ++k) p.output_times.push_back(in.value(0, 20));
-
-  Error e = validate(p);
-  if (!e) e = validate(o, p);
-  if (e) {
-    EXOLEG_FUZZ_CHECK(e.field != nullptr, "no field");
-    const std::string field = e.field;
-    EXOLEG_FUZZ_CHECK(field == "output_times" || cli::option_of_field(field).rfind("--", 0) == 0,
-                      field);
-    EXOLEG_FUZZ_CHECK(
-        cli::describe(e).find(field == "output_times" ? field : cli::option_of_field(field)) == 0,
-        field);
-  }
-  // The cost of a run: RK4 steps and outputs. Run only the cheap ones (and every rejected one:
-  // a rejected problem costs nothing).
-  const double steps = e ? 0 : p.t_end / o.step;
-  const double outputs = e ? 0 : (p.output_times.empty() ? p.t_end / p.dt_out : 0);
-  if (steps > 1000 || outputs > 1000) return 0;
-
   static const LegModeld leg = make_leg_model(Subject<double>{1.75, 70.0});
-  const Simulation<double> sim = simulate(leg, p, o);
-  if (e) {
-    EXOLEG_FUZZ_CHECK(sim.status == SimulationStatus::invalid_input, to_string(e));
-    EXOLEG_FUZZ_CHECK(sim.trajectory.size() == 0, to_string(e));
-    return 0;
-  }
-  EXOLEG_FUZZ_CHECK(sim.status != SimulationStatus::invalid_input, to_string(sim.input_error));
-  const Trajectory<double>& tr = sim.trajectory;
-  for (std::size_t i = 0; i < tr.size(); ++i) {
-    EXOLEG_FUZZ_CHECK(std::isfinite(tr.time[i]) && tr.state[i].allFinite() &&
-                          tr.torque[i].allFinite() && std::isfinite(tr.energy[i]),
-                      "output " + std::to_string(i));
-    EXOLEG_FUZZ_CHECK(i == 0 || tr.time[i] > tr.time[i - 1], "time " + std::to_string(i));
-  }
-  if (sim.ok()) {
-    // Every output time: the given ones, or 0, dt, ..., t_end.
-    if (p.output_times.empty()) {
-      EXOLEG_FUZZ_CHECK(tr.size() >= 2 && tr.time.front() == 0 && tr.time.back() == p.t_end,
-                        "grid of " + std::to_string(tr.size()));
-    } else {
-      EXOLEG_FUZZ_CHECK(tr.time == p.output_times, "output times");
-    }
-  } else {
-    EXOLEG_FUZZ_CHECK(!sim.failure.flag_name.empty(), "unnamed failure");
-  }
-  return 0;
+  return fuzz::check_simulation<2>(in, leg);
 }

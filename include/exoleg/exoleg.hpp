@@ -19,6 +19,7 @@
 #include "exoleg/dynamics/dynamics.hpp"      // IWYU pragma: export
 #include "exoleg/dynamics/realization.hpp"   // IWYU pragma: export
 #include "exoleg/linear/analysis.hpp"        // IWYU pragma: export
+#include "exoleg/linear/chain_jacobians.hpp" // IWYU pragma: export
 #include "exoleg/linear/equilibria.hpp"      // IWYU pragma: export
 #include "exoleg/linear/linearize.hpp"       // IWYU pragma: export
 #include "exoleg/model/anthropometry.hpp"    // IWYU pragma: export

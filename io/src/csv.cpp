@@ -2,26 +2,53 @@
 
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace exoleg::io {
 
-void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr) {
-  char buf[512];
+std::string trajectory_header(int joints) {
+  std::string h = "t";
+  for (int i = 1; i <= joints; ++i) {
+    h += ",theta" + std::to_string(i) + ",omega" + std::to_string(i);
+  }
+  for (int i = 1; i <= joints; ++i) h += ",tau" + std::to_string(i);
+  return h + ",energy";
+}
+
+namespace {
+template <int N>
+void write_rows(std::ostream& out, const Trajectory<double, N>& tr) {
+  char buf[64];
   for (std::size_t i = 0; i < tr.size(); ++i) {
-    const State<double>& x = tr.state[i];
-    const int n = std::snprintf(
-        buf, sizeof buf, "%.10g,%.15g,%.15g,%.15g,%.15g,%.10g,%.10g,%.15g\n", tr.time[i], x(0),
-        x(1), x(2), x(3), tr.torque[i](0), tr.torque[i](1), tr.energy[i]);
-    out.write(buf, n);
+    std::string row;
+    row.reserve(32 * (3 * N + 2));
+    auto add = [&](const char* format, double v) {
+      const int n = std::snprintf(buf, sizeof buf, format, v);
+      row.append(buf, static_cast<std::size_t>(n));
+    };
+    add("%.10g", tr.time[i]);
+    for (int k = 0; k < 2 * N; ++k) add(",%.15g", tr.state[i](k));
+    for (int k = 0; k < N; ++k) add(",%.10g", tr.torque[i](k));
+    add(",%.15g\n", tr.energy[i]);
+    out << row;
   }
 }
 
-std::string trajectory_csv(const Trajectory<double>& tr) {
+template <int N>
+std::string csv_of(const Trajectory<double, N>& tr) {
   std::ostringstream csv;
-  csv << kTrajectoryHeader << "\n";
-  write_trajectory_csv(csv, tr);
+  csv << trajectory_header(N) << "\n";
+  write_rows(csv, tr);
   return csv.str();
 }
+}  // namespace
+
+void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr) { write_rows(out, tr); }
+void write_trajectory_csv(std::ostream& out, const Trajectory<double, 3>& tr) {
+  write_rows(out, tr);
+}
+std::string trajectory_csv(const Trajectory<double>& tr) { return csv_of(tr); }
+std::string trajectory_csv(const Trajectory<double, 3>& tr) { return csv_of(tr); }
 
 std::string excitation_csv(const ident::ExcitationSamples& s) {
   std::string csv = "t,theta1,theta2\n";

@@ -99,7 +99,8 @@ def _check_leg(leg: Any, two_links_only: Optional[str] = None) -> None:
     if two_links_only is not None and leg.links != 2:
         raise ValueError(
             f"leg: {two_links_only}() takes the 2-link leg (links=2) so far; the 3-link leg "
-            "(links=3) has params(), the dynamics functions and export_urdf/export_mjcf"
+            "(links=3) has params(), the dynamics functions, simulate() and "
+            "export_urdf/export_mjcf"
         )
 
 
@@ -355,10 +356,10 @@ def state_derivative(leg: LegModel, x: ArrayLike, tau: ArrayLike) -> np.ndarray:
 
 
 class Simulation:
-    """One run of simulate(): ``t`` (n,) [s], ``x`` (n, 4) [rad, rad/s], ``tau`` (n, 2)
-    [N m], ``energy`` (n,) [J], ``stats`` (the integrator's statistics, C++
+    """One run of simulate(): ``t`` (n,) [s], ``x`` (n, 2 links) [rad, rad/s], ``tau``
+    (n, links) [N m], ``energy`` (n,) [J], ``stats`` (the integrator's statistics, C++
     ``IntegratorStats``: method, steps, rhs_evals, ..., t_reached); ``to_csv(path)`` writes
-    the CSV of ``exoleg simulate``."""
+    the CSV of ``exoleg simulate`` (``--links 3``'s for the 3-link leg)."""
 
     def __init__(self, result: Any) -> None:
         self._result = result
@@ -369,7 +370,8 @@ class Simulation:
         self.stats: Any = result.stats
 
     def to_csv(self, path: Union[str, os.PathLike]) -> None:
-        """Writes t,theta1,omega1,theta2,omega2,tau1,tau2,energy as ``exoleg simulate
+        """Writes t,theta1,omega1,theta2,omega2,tau1,tau2,energy (3 links:
+        t,theta1,omega1,theta2,omega2,theta3,omega3,tau1,tau2,tau3,energy) as ``exoleg simulate
         --output`` does (the io target's writer: atomically, a failed write leaves no file)."""
         self._result.to_csv(os.fspath(path))
 
@@ -382,8 +384,8 @@ class Simulation:
 
 def simulate(
     leg: LegModel,
-    state: ArrayLike = (0.0, 0.0, 0.0, 0.0),
-    torque: ArrayLike = (0.0, 0.0),
+    state: Optional[ArrayLike] = None,
+    torque: Optional[ArrayLike] = None,
     t_end: float = 10.0,
     dt_out: float = 0.001,
     integrator: Optional[str] = None,
@@ -399,15 +401,17 @@ def simulate(
     sim/integrator.hpp).
 
     Args:
-        leg: the model.
-        state: initial [theta1, omega1, theta2, omega2] [rad, rad/s] (default: the paper's
+        leg: the model (2 or 3 links).
+        state: initial [theta1, omega1, theta2, omega2] [rad, rad/s]; with links=3
+            [theta1, omega1, theta2, omega2, theta3, omega3] (default: zeros, the paper's
             release from the horizontal at rest).
-        torque: constant [tau1, tau2] [N m] (default 0).
+        torque: constant [tau1, tau2] [N m]; with links=3 [tau1, tau2, tau3] (hip, knee,
+            ankle) (default 0).
         t_end: end time [s] (default 10).
         dt_out: output step [s] (default 0.001).
         integrator: one of INTEGRATORS: "cvode-bdf" (the default when built with SUNDIALS),
             "cvode-adams", "rk4", "dopri5", "dop853" (adaptive Dormand-Prince), "taylor"
-            (Taylor series; a constant torque only; docs/simulation.md).
+            (Taylor series; a constant torque and the 2-link leg only; docs/simulation.md).
         rk4_step: largest RK4 step [s]; rtol, atol: tolerances (CVODE, dopri5, dop853, taylor);
             max_steps: budget of internal steps (CVODE, taylor; dopri5/dop853: attempted steps);
             initial_step: first step [s] (0: estimated); min_step: dopri5/dop853's smallest
@@ -416,7 +420,8 @@ def simulate(
     The integration runs in C++ without the GIL. ValueError for bad input (named as the
     argument), RuntimeError when the integrator stops early.
     """
-    _check_leg(leg, "simulate")
+    _check_leg(leg)
+    n = leg.links
     name = _core.default_integrator if integrator is None else integrator
     if not isinstance(name, str) or name not in INTEGRATORS:
         raise ValueError(
@@ -425,8 +430,8 @@ def simulate(
     opt = lambda n, v: None if v is None else _number(n, v)  # noqa: E731
     r = _core.simulate(
         leg._model,
-        _vector("state", state, 4, "rad, rad/s"),
-        _vector("torque", torque, 2, "N m"),
+        _vector("state", np.zeros(2 * n) if state is None else state, 2 * n, "rad, rad/s"),
+        _vector("torque", np.zeros(n) if torque is None else torque, n, "N m"),
         _number("t_end", t_end),
         _number("dt_out", dt_out),
         name,

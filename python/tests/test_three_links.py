@@ -100,10 +100,52 @@ def test_value_errors(kwargs, words):
 
 def test_functions_of_the_two_link_leg_say_so():
     leg = leg3()
-    for call in (lambda: exoleg.simulate(leg), lambda: exoleg.linearize(leg),
-                 lambda: exoleg.equilibria(leg, (0.0, 0.0))):
+    for call in (lambda: exoleg.linearize(leg), lambda: exoleg.equilibria(leg, (0.0, 0.0))):
         with pytest.raises(ValueError, match=r"2-link leg \(links=2\) so far"):
             call()
+
+
+@pytest.mark.parametrize("integrator", [i for i in exoleg.INTEGRATORS if i != "taylor"])
+def test_simulate_writes_the_cli_csv(cli, tmp_path, integrator):
+    leg = leg3(friction=(0.1, 0.2, 0.3))
+    state = (-1.2, 0.4, 0.6, -1.0, 0.3, 2.0)
+    torque = (2.0, -1.0, 0.5)
+    r = exoleg.simulate(leg, state, torque, t_end=0.5, dt_out=0.1, integrator=integrator)
+    assert r.x.shape == (6, 6)
+    assert r.tau.shape == (6, 3)
+    np.testing.assert_array_equal(r.x[0], state)
+    np.testing.assert_array_equal(r.tau[-1], torque)
+    path = tmp_path / "sim3.csv"
+    r.to_csv(path)
+    expected = cli.run("simulate", *leg.cli_args, "--state", ",".join(map(repr, state)),
+                       "--torque", ",".join(map(repr, torque)), "--t-end", "0.5", "--dt-out",
+                       "0.1", "--integrator", integrator).stdout
+    assert path.read_text() == expected
+    assert expected.startswith("t,theta1,omega1,theta2,omega2,theta3,omega3,tau1,tau2,tau3,energy\n")
+
+
+def test_simulate_energy_balance():
+    """With friction, dE/dt = tau . qd - b . qd^2: the energy at the end equals the start plus
+    the integral of that power along the trajectory (trapezoid on a fine output grid)."""
+    leg = leg3(friction=(0.2, 0.3, 0.4))
+    torque = np.array([1.5, -0.5, 0.2])
+    r = exoleg.simulate(leg, (-0.8, 0.0, 0.5, 0.0, 0.2, 0.0), torque, t_end=1.0, dt_out=1e-4,
+                        integrator="dop853", **TIGHT)
+    qd = r.x[:, 1::2]
+    power = qd @ torque - (qd**2) @ np.array([0.2, 0.3, 0.4])
+    work = float(np.sum((power[1:] + power[:-1]) * np.diff(r.t)) / 2)
+    assert abs(r.energy[-1] - r.energy[0] - work) < 1e-6 * max(1.0, abs(work))
+    assert abs(work) > 0.1
+
+
+def test_simulate_refuses_taylor_and_wrong_lengths():
+    leg = leg3()
+    with pytest.raises(ValueError, match="taylor.*2-link leg only"):
+        exoleg.simulate(leg, integrator="taylor", t_end=0.1)
+    with pytest.raises(ValueError, match="state: expected 6 numbers"):
+        exoleg.simulate(leg, (0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="torque: expected 3 numbers"):
+        exoleg.simulate(leg, torque=(1.0, 2.0))
 
 
 def test_pickles_as_itself():

@@ -15,16 +15,20 @@ IntegratorKind integrator_kind(const std::string& name) {
   throw UsageError("--integrator: '" + name + "' is not one of " + kIntegratorNames);
 }
 
-Simulation<double> run_simulation(const LegModeld& model, const SimulationProblem<double>& problem,
-                                  const IntegratorChoice& choice,
-                                  const LinearDynamics<double>* linear) {
-  const IntegratorKind kind = integrator_kind(choice.name);
-  Simulation<double> sim = exoleg::simulate(model, problem, kind, choice, linear);
+namespace {
+/// A run's result, or the CLI's error: UsageError for rejected input (naming the option,
+/// option_of_field), RunFailure (exit 3) for an integrator that stopped early.
+template <int N>
+Simulation<double, N> checked(Simulation<double, N> sim) {
   if (sim.status == SimulationStatus::invalid_input) {
     const Error& e = sim.input_error;
     if (e.code == Errc::unsupported && std::string_view(e.field) == "linear") {
       throw UsageError("--integrator taylor expands the nonlinear model only; the linear model "
                        "takes rk4, dopri5, dop853 or CVODE");
+    }
+    if (e.code == Errc::unsupported && std::string_view(e.field) == "integrator") {
+      throw UsageError("--integrator taylor takes the 2-link leg only (its series are of the "
+                       "2-link closed form); with --links 3 use rk4, dopri5, dop853 or CVODE");
     }
     throw UsageError(describe(e));
   }
@@ -32,6 +36,19 @@ Simulation<double> run_simulation(const LegModeld& model, const SimulationProble
     throw RunFailure(std::string(sim.stats.method) + " failed: " + to_string(sim.failure));
   }
   return sim;
+}
+}  // namespace
+
+Simulation<double> run_simulation(const LegModeld& model, const SimulationProblem<double>& problem,
+                                  const IntegratorChoice& choice,
+                                  const LinearDynamics<double>* linear) {
+  return checked(exoleg::simulate(model, problem, integrator_kind(choice.name), choice, linear));
+}
+
+Simulation<double, 3> run_simulation(const LegChain<double, 3>& chain,
+                                     const SimulationProblem<double, 3>& problem,
+                                     const IntegratorChoice& choice) {
+  return checked(exoleg::simulate(chain, problem, integrator_kind(choice.name), choice));
 }
 
 }  // namespace exoleg::cli

@@ -36,4 +36,10 @@ Simulation<double> run_simulation(const LegModeld& model, const SimulationProble
                                   const IntegratorChoice& choice,
                                   const LinearDynamics<double>* linear = nullptr);
 
+/// The same for the 3-link leg (--links 3); taylor is refused (UsageError: its series are of
+/// the 2-link leg only).
+Simulation<double, 3> run_simulation(const LegChain<double, 3>& chain,
+                                     const SimulationProblem<double, 3>& problem,
+                                     const IntegratorChoice& choice);
+
 }  // namespace exoleg::cli

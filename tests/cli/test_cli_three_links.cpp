@@ -1,5 +1,5 @@
-// The `exoleg` tool with --links 3 (the hip, knee and ankle leg, docs/model.md, "Three links"):
-// params and eval, against the 2-link tool (the 3-link leg with the hip hanging and still is
+// The `exoleg` tool with --links 3 (the hip, knee and ankle leg, docs/model.md, "Three
+// links"): params, eval and simulate, against the 2-link tool (the 3-link leg with the hip hanging and still is
 // the 2-link leg below the knee) and Table 1, and every rejected input.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -104,6 +104,54 @@ TEST_CASE("exoleg eval --links 3: the hanging hip, still, leaves the 2-link leg 
   }
 }
 
+TEST_CASE("exoleg simulate --links 3: the CSV's columns, its energy, and the leg without the hip",
+          "[cli]") {
+  // A frictionless release from the horizontal: the energy column stays at its start.
+  const auto r = run_cli({"simulate", "--links", "3", "--height", "1.75", "--mass", "70",
+                          "--friction", "0,0,0", "--integrator", "dop853", "--rtol", "1e-11",
+                          "--atol", "1e-11", "--t-end", "2", "--dt-out", "0.5"});
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  std::vector<std::vector<double>> rows;
+  std::size_t start = r.out.find('\n') + 1;
+  CHECK(r.out.substr(0, start) ==
+        "t,theta1,omega1,theta2,omega2,theta3,omega3,tau1,tau2,tau3,energy\n");
+  while (start < r.out.size()) {
+    const std::size_t end = r.out.find('\n', start);
+    std::vector<double> row;
+    std::size_t p = start;
+    while (p < end) {
+      std::size_t q = r.out.find(',', p);
+      if (q > end) q = end;
+      row.push_back(std::stod(r.out.substr(p, q - p)));
+      p = q + 1;
+    }
+    rows.push_back(row);
+    start = end + 1;
+  }
+  REQUIRE(rows.size() == 5);
+  double peak_speed = 0.0;
+  for (const auto& row : rows) {
+    REQUIRE(row.size() == 11);
+    CHECK(std::abs(row[10] - rows[0][10]) < 1e-7);
+    peak_speed = std::max(peak_speed, std::abs(row[2]));
+  }
+  CHECK(rows[0][10] == 0.0);  // every centre of mass at the hip's height
+  CHECK(peak_speed > 1.0);    // it swings
+
+  // The hip hanging and held still by its torque (a constant hip torque cannot hold a moving
+  // leg, so the knee and ankle start at rest too, hanging): nothing moves, at any integrator.
+  for (const char* integrator : {"rk4", "dopri5", "dop853", "cvode-bdf", "cvode-adams"}) {
+    const auto hang = run_cli({"simulate", "--links", "3", "--height", "1.75", "--mass", "70",
+                               "--state", exact(-exoleg::kPi / 2) + ",0,0,0,0,0", "--integrator",
+                               integrator, "--t-end", "1", "--dt-out", "1"});
+    INFO(integrator);
+    REQUIRE(hang.status == 0);
+    const std::string last = hang.out.substr(hang.out.rfind('\n', hang.out.size() - 2) + 1);
+    CHECK(std::abs(std::stod(last.substr(last.find(',') + 1)) + exoleg::kPi / 2) < 1e-9);
+  }
+}
+
 TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the option",
           "[cli][validation]") {
   const std::vector<std::string> base = {"--height", "1.8", "--mass", "80"};
@@ -117,6 +165,10 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
       {{"eval", "--links", "3", "--state", "0,0,0,0"}, "--state"},
       {{"eval", "--links", "3", "--state", "0,0,0,0,0,nan"}, "--state"},
       {{"eval", "--links", "3", "--state", "0,0,0,0,0,0", "--torque", "1,2"}, "--torque"},
+      {{"simulate", "--links", "3", "--state", "0,0,0,0"}, "--state"},
+      {{"simulate", "--links", "3", "--torque", "1,2"}, "--torque"},
+      {{"simulate", "--links", "3", "--integrator", "taylor"}, "--integrator taylor"},
+      {{"simulate", "--links", "3", "--state", "0,0,0,0,0,2e6"}, "--state"},
   };
   for (const auto& [args, option] : bad) {
     std::vector<std::string> full = args;

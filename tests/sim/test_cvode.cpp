@@ -163,16 +163,50 @@ TEST_CASE("The damped release settles at the hanging rest, constant torques at G
   }
 }
 
-TEST_CASE("The Jacobian CVODE receives matches finite differences of its right-hand side",
-          "[cvode][jacobian]") {
-  test::Sampler<double> rnd;
+namespace {
+/// The Jacobian CVODE receives for the leg `m` (N joints) under `torque`, against central
+/// differences of the right-hand side CVODE receives, at the state x and time t.
+template <class Model, int N>
+void check_cvode_jacobian(const Model& m, const TorqueInput<double, N>& torque,
+                          const JointState<double, N>& x, double t) {
   SUNContext ctx_raw = nullptr;
   REQUIRE(SUNContext_Create(nullptr, &ctx_raw) == 0);
   const detail::CvodeContext ctx(ctx_raw);
-  const detail::CvodeVector y(N_VNew_Serial(4, ctx.get()));
-  const detail::CvodeVector f(N_VNew_Serial(4, ctx.get()));
-  const detail::CvodeMatrix J(SUNDenseMatrix(4, 4, ctx.get()));
+  const detail::CvodeVector y(N_VNew_Serial(2 * N, ctx.get()));
+  const detail::CvodeVector f(N_VNew_Serial(2 * N, ctx.get()));
+  const detail::CvodeMatrix J(SUNDenseMatrix(2 * N, 2 * N, ctx.get()));
+  detail::CvodeUserData<Model, N> ud;
+  ud.model = &m;
+  ud.torque = &torque;
+  auto rhs = [&](const JointState<double, N>& z) {
+    Eigen::Map<JointState<double, N>>(N_VGetArrayPointer(y.get())) = z;
+    REQUIRE(detail::cvode_rhs<Model, N>(t, y.get(), f.get(), &ud) == 0);
+    return detail::state_of<N>(f.get());
+  };
+  rhs(x);
+  REQUIRE(detail::cvode_jacobian<Model, N>(t, y.get(), f.get(), J.get(), &ud, nullptr, nullptr,
+                                           nullptr) == 0);
+  for (int j = 0; j < 2 * N; ++j) {
+    const double h = test::fd_step<double>() * std::max(1.0, std::abs(x(j)));
+    JointState<double, N> xp = x;
+    JointState<double, N> xm = x;
+    xp(j) += h;
+    xm(j) -= h;
+    const JointState<double, N> col = (rhs(xp) - rhs(xm)) / (2 * h);
+    for (int i = 0; i < 2 * N; ++i) {
+      const double analytic = SUNDenseMatrix_Column(J.get(), j)[i];
+      INFO("d f" << i << " / d x" << j);
+      CHECK(std::abs(analytic - col(i)) <= 1e-5 * std::max(1.0, std::abs(col(i))));
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("The Jacobian CVODE receives matches finite differences of its right-hand side",
+          "[cvode][jacobian]") {
+  test::Sampler<double> rnd;
   for (int trial = 0; trial < 200; ++trial) {
+    INFO("trial " << trial);
     const LegModeld m = rnd.model();
     TorqueInput<double> torque;
     torque.constant = rnd.torques();
@@ -184,33 +218,23 @@ TEST_CASE("The Jacobian CVODE receives matches finite differences of its right-h
                                -kp * x(2) * x(2) - kd * x(3));
       };
     }
-    detail::CvodeUserData ud;
-    ud.model = &m;
-    ud.torque = &torque;
     const State<double> x = make_state<double>(rnd.angles(), rnd.speeds());
     const double t = rnd.uniform(0, 10);
-    auto rhs = [&](const State<double>& z) {
-      double* p = N_VGetArrayPointer(y.get());
-      for (int i = 0; i < 4; ++i) p[i] = z(i);
-      REQUIRE(detail::cvode_rhs(t, y.get(), f.get(), &ud) == 0);
-      return detail::state_of(f.get());
-    };
-    rhs(x);
-    REQUIRE(detail::cvode_jacobian(t, y.get(), f.get(), J.get(), &ud, nullptr, nullptr, nullptr) ==
-            0);
-    for (int j = 0; j < 4; ++j) {
-      const double h = test::fd_step<double>() * std::max(1.0, std::abs(x(j)));
-      State<double> xp = x;
-      State<double> xm = x;
-      xp(j) += h;
-      xm(j) -= h;
-      const State<double> col = (rhs(xp) - rhs(xm)) / (2 * h);
-      for (int i = 0; i < 4; ++i) {
-        const double analytic = SUNDenseMatrix_Column(J.get(), j)[i];
-        INFO("trial " << trial << " d f" << i << " / d x" << j);
-        CHECK(std::abs(analytic - col(i)) <= 1e-5 * std::max(1.0, std::abs(col(i))));
-      }
+    check_cvode_jacobian(m, torque, x, t);
+    // The same state and law on the 3-link leg of the same subject (the hip at 0.3 rad/s).
+    const LegChain<double, 3> c3 =
+        try_make_leg_chain3(Subject<double>{1.75, 70.0}, ThreeLinkOptions<double>{}).value();
+    TorqueInput<double, 3> torque3;
+    torque3.constant << 1.0, torque.constant;
+    if (torque.law) {
+      torque3.law = [&torque](double tt, const JointState<double, 3>& z) {
+        const Vector2<double> knee_ankle = torque.law(tt, z.tail<4>());
+        return Eigen::Vector3d(-2.0 * z(0), knee_ankle(0), knee_ankle(1));
+      };
     }
+    JointState<double, 3> x3;
+    x3 << -1.2, 0.3, x;
+    check_cvode_jacobian(c3, torque3, x3, t);
   }
 }
 

@@ -28,6 +28,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "exoleg/linear/chain_jacobians.hpp"
 #include "exoleg/linear/linearize.hpp"
 #include "exoleg/sim/simulate.hpp"
 
@@ -56,7 +57,8 @@ struct CvodeOptions {
 
 /// Checks CVODE options against a (valid) problem. Fields: "rtol", "atol", "max_steps",
 /// "initial_step", "max_step".
-inline Error validate(const CvodeOptions& o, const SimulationProblem<double>& p) noexcept {
+template <int N>
+Error validate(const CvodeOptions& o, const SimulationProblem<double, N>& p) noexcept {
   if (Error e = detail::check_range("rtol", o.rtol, 0.0, 0.1, "")) return e;
   if (Error e = detail::check_range("atol", o.atol, std::numeric_limits<double>::min(), 1.0, ""))
     return e;
@@ -123,24 +125,64 @@ inline std::string cvode_flag_name(int flag) {
 }
 
 /// What the C callbacks need; they never let an exception cross into C.
-struct CvodeUserData {
-  const LegModeld* model = nullptr;
-  /// When set, the plant is this linear model (simulate_linear) instead of `model`.
-  const LinearDynamics<double>* linear = nullptr;
-  const TorqueInput<double>* torque = nullptr;
+struct CvodeMessages {
   std::string callback_error;  ///< why a callback failed unrecoverably
   std::string last_message;    ///< CVODE's last error message (from the error handler)
 };
 
-inline State<double> state_of(N_Vector y) noexcept {
-  const double* p = N_VGetArrayPointer(y);
-  return State<double>(p[0], p[1], p[2], p[3]);
+/// The callbacks' data for a leg `Model` of N joints (LegModeld, or LegChain<double, N>).
+template <class Model, int N>
+struct CvodeUserData : CvodeMessages {
+  const Model* model = nullptr;
+  /// When set, the plant is this linear model (simulate_linear, 2-link only) instead of
+  /// `model`.
+  const LinearDynamics<double>* linear = nullptr;
+  const TorqueInput<double, N>* torque = nullptr;
+};
+
+template <int N>
+JointState<double, N> state_of(N_Vector y) noexcept {
+  return Eigen::Map<const JointState<double, N>>(N_VGetArrayPointer(y));
+}
+
+/// xdot of the plant: the linear model when set, else the leg.
+template <class Model, int N>
+JointState<double, N> plant_derivative(const CvodeUserData<Model, N>& ud,
+                                       const JointState<double, N>& x,
+                                       const JointVector<double, N>& tau) noexcept {
+  if constexpr (N == 2) {
+    if (ud.linear != nullptr) return ud.linear->derivative(x, tau);
+  }
+  return state_derivative(*ud.model, x, tau);
+}
+
+/// A = df/dx and B = df/du of the plant at (x, tau): analytic for the 2-link leg
+/// (state_jacobians, linearize.hpp), by automatic differentiation for a chain
+/// (chain_state_jacobians, linear/chain_jacobians.hpp), A and B themselves for a linear model.
+template <class Model, int N>
+void plant_jacobians(const CvodeUserData<Model, N>& ud, const JointState<double, N>& x,
+                     const JointVector<double, N>& tau, Eigen::Matrix<double, 2 * N, 2 * N>& A,
+                     Eigen::Matrix<double, 2 * N, N>& B) noexcept {
+  if constexpr (N == 2 && std::is_same_v<Model, LegModeld>) {
+    if (ud.linear != nullptr) {
+      A = ud.linear->A;
+      B = ud.linear->B;
+      return;
+    }
+    const StateJacobians<double> J = state_jacobians(*ud.model, x, tau);
+    A = J.A;
+    B = J.B;
+  } else {
+    const ChainStateJacobians<double, N> J = chain_state_jacobians(*ud.model, x, tau);
+    A = J.A;
+    B = J.B;
+  }
 }
 
 /// Runs `body` (which calls the user's torque law) so that no exception crosses into C: an
 /// exception is kept in ud->callback_error and makes this return false.
 template <class Body>
-bool guarded_torque_call(CvodeUserData* ud, const Body& body) noexcept {
+bool guarded_torque_call(CvodeMessages* ud, const Body& body) noexcept {
   try {
     body();
     return true;
@@ -154,32 +196,32 @@ bool guarded_torque_call(CvodeUserData* ud, const Body& body) noexcept {
 
 /// xdot = f(t, x). Returns 0, 1 (recoverable: a non-finite derivative, CVODE retries with a
 /// smaller step) or -1 (unrecoverable: the torque law threw or returned a non-finite torque).
-inline int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
-  auto* ud = static_cast<CvodeUserData*>(user_data);
-  const State<double> x = state_of(y);
-  Vector2<double> tau;
+template <class Model, int N>
+int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+  auto* ud = static_cast<CvodeUserData<Model, N>*>(user_data);
+  const JointState<double, N> x = state_of<N>(y);
+  JointVector<double, N> tau;
   if (!guarded_torque_call(ud, [&] { tau = ud->torque->at(t, x); })) return -1;
   if (!all_finite(tau)) {
     ud->callback_error = "the torque law returned a non-finite torque at t = " + seconds_text(t);
     return -1;
   }
-  const State<double> xd =
-      ud->linear != nullptr ? ud->linear->derivative(x, tau) : state_derivative(*ud->model, x, tau);
+  const JointState<double, N> xd = plant_derivative(*ud, x, tau);
   if (!all_finite(xd)) return 1;
-  double* out = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < 4; ++i) out[i] = xd(i);
+  Eigen::Map<JointState<double, N>>(N_VGetArrayPointer(ydot)) = xd;
   return 0;
 }
 
 /// d tau / dx of a torque law by central differences (only when no analytic one is given).
-inline Matrix24<double> torque_law_jacobian_fd(const TorqueInput<double>& torque, double t,
-                                               const State<double>& x) {
-  Matrix24<double> J;
+template <int N>
+Eigen::Matrix<double, N, 2 * N> torque_law_jacobian_fd(const TorqueInput<double, N>& torque,
+                                                       double t, const JointState<double, N>& x) {
+  Eigen::Matrix<double, N, 2 * N> J;
   const double base = std::cbrt(std::numeric_limits<double>::epsilon());
-  for (int j = 0; j < 4; ++j) {
+  for (int j = 0; j < 2 * N; ++j) {
     const double h = base * (std::abs(x(j)) > 1.0 ? std::abs(x(j)) : 1.0);
-    State<double> xp = x;
-    State<double> xm = x;
+    JointState<double, N> xp = x;
+    JointState<double, N> xm = x;
     xp(j) += h;
     xm(j) -= h;
     J.col(j) = (torque.at(t, xp) - torque.at(t, xm)) / (2.0 * h);
@@ -188,35 +230,31 @@ inline Matrix24<double> torque_law_jacobian_fd(const TorqueInput<double>& torque
 }
 
 /// Dense Jacobian df/dx = A(x, tau) + B(x) d tau/dx (chain rule; the second term only for a
-/// torque law), from the analytic state_jacobians().
-inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
-                          N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
-  auto* ud = static_cast<CvodeUserData*>(user_data);
-  const State<double> x = state_of(y);
-  Matrix4<double> A;
+/// torque law), from plant_jacobians() (never differences of the right-hand side).
+template <class Model, int N>
+int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
+                   N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
+  auto* ud = static_cast<CvodeUserData<Model, N>*>(user_data);
+  const JointState<double, N> x = state_of<N>(y);
+  Eigen::Matrix<double, 2 * N, 2 * N> A;
   const bool ok = guarded_torque_call(ud, [&] {
-    const TorqueInput<double>& torque = *ud->torque;
-    const Vector2<double> tau = torque.at(t, x);
-    Matrix42<double> B;
-    if (ud->linear != nullptr) {  // the linear model's Jacobian is its A
-      A = ud->linear->A;
-      B = ud->linear->B;
-    } else {
-      const StateJacobians<double> J = state_jacobians(*ud->model, x, tau);
-      A = J.A;
-      B = J.B;
-    }
+    const TorqueInput<double, N>& torque = *ud->torque;
+    const JointVector<double, N> tau = torque.at(t, x);
+    Eigen::Matrix<double, 2 * N, N> B;
+    plant_jacobians(*ud, x, tau, A, B);
     if (torque.law) {
-      const Matrix24<double> dtau =
+      const Eigen::Matrix<double, N, 2 * N> dtau =
           torque.jacobian ? torque.jacobian(t, x) : torque_law_jacobian_fd(torque, t, x);
       A += B * dtau;
     }
   });
   if (!ok) return -1;
   if (!all_finite(A)) return 1;
-  for (sunindextype j = 0; j < 4; ++j) {
+  for (sunindextype j = 0; j < 2 * N; ++j) {
     realtype* column = SUNDenseMatrix_Column(jac, j);
-    for (sunindextype i = 0; i < 4; ++i) column[i] = A(static_cast<int>(i), static_cast<int>(j));
+    for (sunindextype i = 0; i < 2 * N; ++i) {
+      column[i] = A(static_cast<int>(i), static_cast<int>(j));
+    }
   }
   return 0;
 }
@@ -225,7 +263,7 @@ inline int cvode_jacobian(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac
 inline void cvode_error_handler(int error_code, const char* /*module*/, const char* function,
                                 char* msg, void* user_data) noexcept {
   if (error_code == CV_WARNING || user_data == nullptr) return;
-  auto* ud = static_cast<CvodeUserData*>(user_data);
+  auto* ud = static_cast<CvodeMessages*>(user_data);
   try {
     ud->last_message =
         std::string(function != nullptr ? function : "CVODE") + ": " + (msg != nullptr ? msg : "");
@@ -248,19 +286,20 @@ inline void read_cvode_stats(void* mem, IntegratorStats& s) noexcept {
   if (CVodeGetCurrentTime(mem, &r) == CV_SUCCESS) s.t_reached = r;
 }
 
-/// The CVODE run both simulate() and simulate_linear() make; `linear` null: the nonlinear leg.
-inline Simulation<double> simulate_cvode(const LegModeld& model,
-                                         const LinearDynamics<double>* linear,
-                                         const SimulationProblem<double>& problem,
-                                         const CvodeOptions& options) {
-  Simulation<double> sim;
+/// The CVODE run both simulate() and simulate_linear() make; `linear` null: the nonlinear leg
+/// (a LegModeld, or a LegChain<double, N>).
+template <class Model, int N>
+Simulation<double, N> simulate_cvode(const Model& model, const LinearDynamics<double>* linear,
+                                     const SimulationProblem<double, N>& problem,
+                                     const CvodeOptions& options) {
+  Simulation<double, N> sim;
   const std::vector<double> times =
       detail::start_simulation(sim, model, problem, options,
                                options.method == CvodeMethod::bdf ? "cvode-bdf" : "cvode-adams");
   if (sim.status == SimulationStatus::invalid_input) return sim;
-  Trajectory<double>& out = sim.trajectory;
+  Trajectory<double, N>& out = sim.trajectory;
 
-  detail::CvodeUserData ud;
+  detail::CvodeUserData<Model, N> ud;
   ud.model = &model;
   ud.linear = linear;
   ud.torque = &problem.torque;
@@ -281,8 +320,8 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
     return sim;
   }
   const detail::CvodeContext ctx(raw_ctx);
-  const detail::CvodeVector y(N_VNew_Serial(4, ctx.get()));
-  const detail::CvodeMatrix jac(SUNDenseMatrix(4, 4, ctx.get()));
+  const detail::CvodeVector y(N_VNew_Serial(2 * N, ctx.get()));
+  const detail::CvodeMatrix jac(SUNDenseMatrix(2 * N, 2 * N, ctx.get()));
   const detail::CvodeMemory mem(
       CVodeCreate(options.method == CvodeMethod::bdf ? CV_BDF : CV_ADAMS, ctx.get()));
   if (!y || !jac || !mem) {
@@ -294,8 +333,7 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
     fail(CV_MEM_FAIL, "SUNLinSol_Dense failed", 0.0);
     return sim;
   }
-  double* y0 = N_VGetArrayPointer(y.get());
-  for (int i = 0; i < 4; ++i) y0[i] = problem.initial_state(i);
+  Eigen::Map<JointState<double, N>>(N_VGetArrayPointer(y.get())) = problem.initial_state;
 
   void* cv = mem.get();
   // Each setup call is checked; the first failing one names itself in the message.
@@ -304,11 +342,11 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
     int flag;
   } setup[] = {
       {"CVodeSetErrHandlerFn", CVodeSetErrHandlerFn(cv, detail::cvode_error_handler, &ud)},
-      {"CVodeInit", CVodeInit(cv, detail::cvode_rhs, 0.0, y.get())},
+      {"CVodeInit", CVodeInit(cv, detail::cvode_rhs<Model, N>, 0.0, y.get())},
       {"CVodeSStolerances", CVodeSStolerances(cv, options.rtol, options.atol)},
       {"CVodeSetUserData", CVodeSetUserData(cv, &ud)},
       {"CVodeSetLinearSolver", CVodeSetLinearSolver(cv, solver.get(), jac.get())},
-      {"CVodeSetJacFn", CVodeSetJacFn(cv, detail::cvode_jacobian)},
+      {"CVodeSetJacFn", CVodeSetJacFn(cv, detail::cvode_jacobian<Model, N>)},
       {"CVodeSetStopTime", CVodeSetStopTime(cv, problem.t_end)},
       {"CVodeSetInitStep", CVodeSetInitStep(cv, options.initial_step)},
       {"CVodeSetMaxStep", CVodeSetMaxStep(cv, options.max_step)},
@@ -320,7 +358,7 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
     }
   }
 
-  State<double> x = problem.initial_state;
+  JointState<double, N> x = problem.initial_state;
   double t = 0.0;
   for (const double t_out : times) {
     if (t_out > t) {
@@ -343,7 +381,7 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
         fail(flag, "CVode stopped before t_out = " + detail::seconds_text(t_out), t_cur);
         break;
       }
-      x = detail::state_of(y.get());
+      x = detail::state_of<N>(y.get());
       t = t_out;  // CV_NORMAL interpolates to t_out exactly (CVODE returns t_ret == t_out)
     }
     detail::record(out, model, t, x, problem.torque.at(t, x));
@@ -363,6 +401,16 @@ inline Simulation<double> simulate_cvode(const LegModeld& model,
 inline Simulation<double> simulate(const LegModeld& model, const SimulationProblem<double>& problem,
                                    const CvodeOptions& options) {
   return detail::simulate_cvode(model, nullptr, problem, options);
+}
+
+/// A leg of N joints (LegChain: the 3-link hip-knee-ankle leg) with CVODE; the Newton matrix
+/// from the chain's automatic-differentiation Jacobian (linear/chain_jacobians.hpp); failures
+/// as for the 2-link leg.
+template <int N>
+Simulation<double, N> simulate(const LegChain<double, N>& chain,
+                               const SimulationProblem<double, N>& problem,
+                               const CvodeOptions& options) {
+  return detail::simulate_cvode(chain, nullptr, problem, options);
 }
 
 /// The linear model `linear` (LinearDynamics: xdot = xdot0 + A (x - x0) + B (tau - u0)) with

@@ -311,20 +311,21 @@ template <class Scalar>
 struct Dop853Options : DormandPrinceOptions<Scalar> {};
 
 namespace detail {
-/// The stepper of a Dormand-Prince options type (Dopri5Options, Dop853Options); no `type` for
-/// any other, so that the simulate() overloads below take these two only.
-template <class Options>
+/// The stepper of a Dormand-Prince options type (Dopri5Options, Dop853Options) for the state
+/// of N joints; no `type` for any other, so that the simulate() overloads below take these two
+/// only.
+template <class Options, int N = 2>
 struct DormandPrinceMethod {};
-template <class Scalar>
-struct DormandPrinceMethod<Dopri5Options<Scalar>> {
-  using type = Dopri5Stepper<Scalar, State<Scalar>>;
+template <class Scalar, int N>
+struct DormandPrinceMethod<Dopri5Options<Scalar>, N> {
+  using type = Dopri5Stepper<Scalar, JointState<Scalar, N>>;
 };
-template <class Scalar>
-struct DormandPrinceMethod<Dop853Options<Scalar>> {
-  using type = Dop853Stepper<Scalar, State<Scalar>>;
+template <class Scalar, int N>
+struct DormandPrinceMethod<Dop853Options<Scalar>, N> {
+  using type = Dop853Stepper<Scalar, JointState<Scalar, N>>;
 };
-template <class Options>
-using DormandPrinceStepper = typename DormandPrinceMethod<Options>::type;
+template <class Options, int N = 2>
+using DormandPrinceStepper = typename DormandPrinceMethod<Options, N>::type;
 }  // namespace detail
 
 /// How a driver run ended. The flags are those of Hairer's codes (IDID).
@@ -570,8 +571,9 @@ DormandPrinceResult<Scalar> integrate_dormand_prince(
 
 /// Checks the options of an adaptive run against a (valid) problem. Fields: "rtol", "atol",
 /// "max_steps", "initial_step", "max_step", "min_step", "beta", "safety".
-template <class Scalar>
-Error validate(const DormandPrinceOptions<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
+template <class Scalar, int N>
+Error validate(const DormandPrinceOptions<Scalar>& o,
+               const SimulationProblem<Scalar, N>& p) noexcept {
   if (Error e = detail::check_tolerances(o.rtol, o.atol, o.max_steps)) return e;
   const double t_end = static_cast<double>(p.t_end);
   if (Error e = detail::check_range("initial_step", o.initial_step, 0.0, t_end, "s")) return e;
@@ -596,32 +598,35 @@ struct ModelDerivative {
 /// One Dormand-Prince simulation in its phases: set up (the checks and the output grid),
 /// integrated (alone, or as a lane of integrate_dormand_prince_lanes), finished (statistics
 /// and the failure report). Holds references into itself: built in place, never moved.
-template <class Scalar, class S, class Derivative>
+/// `Model` (a LegModel, or a LegChain of N joints) validates the problem and gives the energy
+/// column.
+template <class Scalar, class S, class Derivative, class Model = LegModel<Scalar>, int N = 2>
 struct DormandPrinceJob {
+  using StateN = JointState<Scalar, N>;
   /// f(t, x) = derivative(x, tau(t, x)).
   struct Rhs {
     const Derivative* derivative;
-    const TorqueInput<Scalar>* torque;
-    EXOLEG_HOT_CALL State<Scalar> operator()(Scalar t, const State<Scalar>& x) const {
+    const TorqueInput<Scalar, N>* torque;
+    EXOLEG_HOT_CALL StateN operator()(Scalar t, const StateN& x) const {
       return (*derivative)(x, torque->at(t, x));
     }
   };
   /// Records one output time in the trajectory.
   struct Sink {
-    Trajectory<Scalar>* out;
-    const LegModel<Scalar>* model;
-    const TorqueInput<Scalar>* torque;
-    void operator()(Scalar t, const State<Scalar>& x) const {
+    Trajectory<Scalar, N>* out;
+    const Model* model;
+    const TorqueInput<Scalar, N>* torque;
+    void operator()(Scalar t, const StateN& x) const {
       detail::record(*out, *model, t, x, torque->at(t, x));
     }
   };
-  using Run = exoleg::DormandPrinceRun<S, Scalar, State<Scalar>, Rhs, Sink>;
+  using Run = exoleg::DormandPrinceRun<S, Scalar, StateN, Rhs, Sink>;
 
-  const LegModel<Scalar>& model;
-  const SimulationProblem<Scalar>& problem;
+  const Model& model;
+  const SimulationProblem<Scalar, N>& problem;
   const DormandPrinceOptions<Scalar>& options;
   Derivative derivative;
-  Simulation<Scalar> sim;
+  Simulation<Scalar, N> sim;
   std::vector<Scalar> times;
   S stepper;
   Rhs rhs;
@@ -629,7 +634,7 @@ struct DormandPrinceJob {
   Run run;
   bool running = false;  ///< started and not yet ended
 
-  DormandPrinceJob(const LegModel<Scalar>& m, Derivative d, const SimulationProblem<Scalar>& p,
+  DormandPrinceJob(const Model& m, Derivative d, const SimulationProblem<Scalar, N>& p,
                    const DormandPrinceOptions<Scalar>& o)
       : model(m),
         problem(p),
@@ -656,7 +661,7 @@ struct DormandPrinceJob {
   }
 
   /// The simulation with its statistics and, when the integrator failed, the report.
-  Simulation<Scalar> finish() {
+  Simulation<Scalar, N> finish() {
     if (sim.status == SimulationStatus::invalid_input) return std::move(sim);
     const DormandPrinceResult<Scalar>& r = run.res;
     sim.stats.steps = r.steps;
@@ -689,12 +694,12 @@ struct DormandPrinceJob {
   }
 };
 
-template <class Scalar, class Stepper, class Derivative>
-Simulation<Scalar> simulate_dormand_prince(const LegModel<Scalar>& model,
-                                           const Derivative& derivative,
-                                           const SimulationProblem<Scalar>& problem,
-                                           const DormandPrinceOptions<Scalar>& options) {
-  DormandPrinceJob<Scalar, Stepper, Derivative> job(model, derivative, problem, options);
+template <class Scalar, class Stepper, class Derivative, class Model, int N>
+Simulation<Scalar, N> simulate_dormand_prince(const Model& model, const Derivative& derivative,
+                                              const SimulationProblem<Scalar, N>& problem,
+                                              const DormandPrinceOptions<Scalar>& options) {
+  DormandPrinceJob<Scalar, Stepper, Derivative, Model, N> job(model, derivative, problem,
+                                                              options);
   job.integrate();
   return job.finish();
 }
@@ -729,6 +734,18 @@ Simulation<Scalar> simulate_linear(const LegModel<Scalar>& model,
         return linear.derivative(x, tau);
       },
       problem, options);
+}
+
+/// Simulates a leg of N joints (LegChain: the 3-link hip-knee-ankle leg, model/chain.hpp) with
+/// DOPRI5 or DOP853, float or double; failures and statistics as for the 2-link leg above.
+/// The right-hand side is the chain's closed form for N = 3 (ChainDerivative).
+template <class Scalar, int N, class Options,
+          class Stepper = detail::DormandPrinceStepper<Options, N>>
+Simulation<Scalar, N> simulate(const LegChain<Scalar, N>& chain,
+                               const SimulationProblem<Scalar, N>& problem,
+                               const Options& options) {
+  return detail::simulate_dormand_prince<Scalar, Stepper>(
+      chain, detail::ChainDerivative<Scalar, N>(chain), problem, options);
 }
 
 }  // namespace exoleg

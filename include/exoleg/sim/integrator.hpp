@@ -108,7 +108,8 @@ struct IntegratorSettings {
   /// validate(options, problem) does (the same Error, fields "rk4_step", "rtol", "atol",
   /// "max_steps", "initial_step", "min_step", "taylor_order"); a default Error when valid.
   /// Errors of integrator_from_name for a kind not built.
-  [[nodiscard]] Error validate(IntegratorKind k, const SimulationProblem<double>& problem) const;
+  template <int N>
+  [[nodiscard]] Error validate(IntegratorKind k, const SimulationProblem<double, N>& problem) const;
 };
 
 namespace detail {
@@ -169,12 +170,30 @@ auto visit_integrator(IntegratorKind k, const IntegratorSettings& s, F&& f)
   return decltype(f(Rk4Options<double>{})){};
 }
 
-inline Error IntegratorSettings::validate(IntegratorKind k,
-                                          const SimulationProblem<double>& problem) const {
+namespace detail {
+/// Errc::unsupported, field "integrator", for a kind that does not take a leg of N joints
+/// (taylor: its series are of the 2-link leg's closed form only); a default Error otherwise.
+template <int N>
+constexpr Error check_integrator_joints(IntegratorKind k) noexcept {
+  if (N != 2 && k == IntegratorKind::taylor) {
+    return Error{Errc::unsupported, "integrator", 0.0, 0.0, 0.0, ""};
+  }
+  return Error{};
+}
+}  // namespace detail
+
+template <int N>
+Error IntegratorSettings::validate(IntegratorKind k,
+                                   const SimulationProblem<double, N>& problem) const {
   if (!integrator_available(k)) return integrator_from_name(integrator_name(k)).error();
+  if (Error e = detail::check_integrator_joints<N>(k)) return e;
   return visit_integrator(k, *this, [&problem](const auto& o) -> Error {
     using exoleg::validate;
-    return validate(o, problem);
+    if constexpr (N != 2 && std::is_same_v<std::decay_t<decltype(o)>, TaylorOptions<double>>) {
+      return Error{Errc::unsupported, "integrator", 0.0, 0.0, 0.0, ""};
+    } else {
+      return validate(o, problem);
+    }
   });
 }
 
@@ -203,6 +222,30 @@ inline Simulation<double> simulate(const LegModeld& model, const SimulationProbl
     } else {
       return linear != nullptr ? simulate_linear(model, *linear, problem, o)
                                : simulate(model, problem, o);
+    }
+  });
+}
+
+/// Simulates a leg of N joints (LegChain: the 3-link hip-knee-ankle leg, model/chain.hpp) with
+/// integrator `k` and settings `s`, as the 2-link simulate() above; every kind but taylor
+/// (Errc::unsupported, field "integrator": its series are of the 2-link closed form only).
+template <int N>
+Simulation<double, N> simulate(const LegChain<double, N>& chain,
+                               const SimulationProblem<double, N>& problem, IntegratorKind k,
+                               const IntegratorSettings& s) {
+  if (!integrator_available(k)) {
+    return detail::rejected<double, N>(integrator_from_name(integrator_name(k)).error(),
+                                       integrator_name(k));
+  }
+  if (Error e = detail::check_integrator_joints<N>(k)) {
+    return detail::rejected<double, N>(e, integrator_name(k));
+  }
+  return visit_integrator(k, s, [&](const auto& o) -> Simulation<double, N> {
+    if constexpr (std::is_same_v<std::decay_t<decltype(o)>, TaylorOptions<double>>) {
+      return detail::rejected<double, N>(detail::check_integrator_joints<N>(k),
+                                         integrator_name(k));
+    } else {
+      return simulate(chain, problem, o);
     }
   });
 }

@@ -22,43 +22,51 @@
 
 #include "exoleg/core/config.hpp"
 #include "exoleg/core/error.hpp"
+#include "exoleg/dynamics/chain.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
 #include "exoleg/linear/linearize.hpp"
 #include "exoleg/sim/rk4.hpp"
 
 namespace exoleg {
 
-/// A torque law tau(t, x) [N m] of time [s] and state [rad, rad/s, rad, rad/s].
-template <class Scalar>
-using TorqueLaw = std::function<Vector2<Scalar>(Scalar, const State<Scalar>&)>;
+// Every type below is templated on the number of joints N (2: knee and ankle, the paper's
+// leg; 3: hip, knee and ankle, model/chain.hpp), N = 2 by default: a state has 2N entries
+// [theta1, omega1, ..., thetaN, omegaN] [rad, rad/s], a torque N [N m].
 
-/// Its Jacobian d tau / dx [N m/rad, N m s/rad] (2x4, state order), for CVODE's Newton matrix.
-template <class Scalar>
-using TorqueLawJacobian = std::function<Matrix24<Scalar>(Scalar, const State<Scalar>&)>;
+/// A torque law tau(t, x) [N m] of time [s] and state [rad, rad/s, ...].
+template <class Scalar, int N = 2>
+using TorqueLaw = std::function<JointVector<Scalar, N>(Scalar, const JointState<Scalar, N>&)>;
+
+/// Its Jacobian d tau / dx [N m/rad, N m s/rad] (N x 2N, state order), for CVODE's Newton
+/// matrix.
+template <class Scalar, int N = 2>
+using TorqueLawJacobian =
+    std::function<Eigen::Matrix<Scalar, N, 2 * N>(Scalar, const JointState<Scalar, N>&)>;
 
 /// The joint torques [knee, ankle] [N m] applied during a simulation: a constant, or a law of
 /// time and state (a controller). The law is evaluated wherever the integrator evaluates the
 /// right-hand side (continuous time, not sampled); a sampled controller is simulated with
 /// rk4_step() and a zero-order hold instead.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct TorqueInput {
-  Vector2<Scalar> constant = Vector2<Scalar>::Zero();  ///< used when `law` is empty [N m]
-  TorqueLaw<Scalar> law;                               ///< replaces `constant` when set
+  JointVector<Scalar, N> constant = JointVector<Scalar, N>::Zero();  ///< used when `law` is
+                                                                     ///< empty [N m]
+  TorqueLaw<Scalar, N> law;  ///< replaces `constant` when set
   /// d law / dx. Only CVODE uses it (in its Newton iteration, so it affects the cost, not the
   /// accuracy); when `law` is set and this is empty, CVODE differentiates `law` numerically.
-  TorqueLawJacobian<Scalar> jacobian;
+  TorqueLawJacobian<Scalar, N> jacobian;
 
   /// The torque at time t [s] and state x.
-  [[nodiscard]] Vector2<Scalar> at(Scalar t, const State<Scalar>& x) const {
+  [[nodiscard]] JointVector<Scalar, N> at(Scalar t, const JointState<Scalar, N>& x) const {
     return law ? law(t, x) : constant;
   }
 };
 
 /// What to simulate. Time starts at 0.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct SimulationProblem {
-  State<Scalar> initial_state = State<Scalar>::Zero();  ///< x(0) [rad, rad/s, rad, rad/s]
-  TorqueInput<Scalar> torque{};
+  JointState<Scalar, N> initial_state = JointState<Scalar, N>::Zero();  ///< x(0) [rad, rad/s]
+  TorqueInput<Scalar, N> torque{};
   Scalar t_end = Scalar(10);     ///< end time [s], allowed (0, 1e6]
   Scalar dt_out = Scalar(0.01);  ///< output step [s]: outputs at 0, dt, 2 dt, ..., t_end
   /// When not empty, replaces dt_out: the output times [s], strictly increasing, in [0, t_end].
@@ -90,11 +98,11 @@ struct IntegratorStats {
 };
 
 /// The samples of a trajectory, one per output time, all vectors of the same length.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct Trajectory {
-  std::vector<Scalar> time;             ///< [s]
-  std::vector<State<Scalar>> state;     ///< [rad, rad/s, rad, rad/s]
-  std::vector<Vector2<Scalar>> torque;  ///< applied [knee, ankle] torque [N m]
+  std::vector<Scalar> time;                       ///< [s]
+  std::vector<JointState<Scalar, N>> state;       ///< [rad, rad/s, ...]
+  std::vector<JointVector<Scalar, N>> torque;     ///< applied joint torques [N m]
   std::vector<Scalar> energy;           ///< total mechanical energy T + V [J]
 
   [[nodiscard]] std::size_t size() const noexcept { return time.size(); }
@@ -120,12 +128,12 @@ struct IntegratorFailure {
 
 /// The result of simulate(). Invariant: when `status != complete` the trajectory holds only
 /// the outputs reached before the failure (possibly none) and must not be used as a result.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct Simulation {
   SimulationStatus status = SimulationStatus::complete;
   Error input_error{};          ///< set when status == invalid_input
   IntegratorFailure failure{};  ///< set when status == integrator_failure
-  Trajectory<Scalar> trajectory;
+  Trajectory<Scalar, N> trajectory;
   IntegratorStats stats;
 
   [[nodiscard]] bool ok() const noexcept { return status == SimulationStatus::complete; }
@@ -152,8 +160,8 @@ inline constexpr double kMaxTorqueMagnitude = 1e4;  ///< |constant torque| [N m]
 namespace detail {
 
 /// The output times of a problem (validated first).
-template <class Scalar>
-std::vector<Scalar> output_grid(const SimulationProblem<Scalar>& p) {
+template <class Scalar, int N>
+std::vector<Scalar> output_grid(const SimulationProblem<Scalar, N>& p) {
   if (!p.output_times.empty()) return p.output_times;
   // n intervals: the last one may be shorter so that t_end itself is an output. The relative
   // slack keeps t_end = n dt (up to rounding) from adding a zero-length last interval.
@@ -183,9 +191,10 @@ Error check_tolerances(const Scalar& rtol, const Scalar& atol, long max_steps) n
   return Error{};
 }
 
-template <class Scalar>
-void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const State<Scalar>& x,
-            const Vector2<Scalar>& tau) {
+/// Appends one output; `m` (a LegModel or a LegChain) gives the energy column.
+template <class Model, class Scalar, int N>
+void record(Trajectory<Scalar, N>& out, const Model& m, Scalar t, const JointState<Scalar, N>& x,
+            const JointVector<Scalar, N>& tau) {
   out.time.push_back(t);
   out.state.push_back(x);
   out.torque.push_back(tau);
@@ -197,14 +206,14 @@ void record(Trajectory<Scalar>& out, const LegModel<Scalar>& m, Scalar t, const 
 /// Checks a problem; a default (falsy) Error when it is valid. Fields: "initial_state",
 /// "torque", "t_end", "dt_out", "output_times" (the first three of a vector with the entry's
 /// index, IndexKind::element).
-template <class Scalar>
-Error validate(const SimulationProblem<Scalar>& p) noexcept {
-  for (int i = 0; i < 4; ++i) {
+template <class Scalar, int N>
+Error validate(const SimulationProblem<Scalar, N>& p) noexcept {
+  for (int i = 0; i < 2 * N; ++i) {
     if (Error e = detail::check_range("initial_state", p.initial_state(i), -kMaxStateMagnitude,
                                       kMaxStateMagnitude, "rad, rad/s"))
       return at(e, i, IndexKind::element);
   }
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (Error e = detail::check_range("torque", p.torque.constant(i), -kMaxTorqueMagnitude,
                                       kMaxTorqueMagnitude, "N m"))
       return at(e, i, IndexKind::element);
@@ -245,8 +254,8 @@ Error validate(const SimulationProblem<Scalar>& p) noexcept {
 
 /// Checks RK4 options against a (valid) problem. Field: "rk4_step", allowed
 /// [max(1e-9, t_end / 1e8), 1] s.
-template <class Scalar>
-Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) noexcept {
+template <class Scalar, int N>
+Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar, N>& p) noexcept {
   const double min_step = static_cast<double>(p.t_end) / kMaxRk4Steps;
   return detail::check_range("rk4_step", o.step, min_step > 1e-9 ? min_step : 1e-9, 1.0, "s");
 }
@@ -254,9 +263,9 @@ Error validate(const Rk4Options<Scalar>& o, const SimulationProblem<Scalar>& p) 
 namespace detail {
 
 /// A run that did not start: status invalid_input with the error.
-template <class Scalar>
-Simulation<Scalar> rejected(const Error& e, const char* method) {
-  Simulation<Scalar> sim;
+template <class Scalar, int N = 2>
+Simulation<Scalar, N> rejected(const Error& e, const char* method) {
+  Simulation<Scalar, N> sim;
   sim.stats.method = method;
   sim.status = SimulationStatus::invalid_input;
   sim.input_error = e;
@@ -267,9 +276,9 @@ Simulation<Scalar> rejected(const Error& e, const char* method) {
 /// (`validate(options, problem)`, found by argument-dependent lookup), names the method, and
 /// reserves one trajectory entry per output time. Returns the output times, or an empty list
 /// with `sim.status = invalid_input` and the error when an input is rejected.
-template <class Scalar, class Options>
-std::vector<Scalar> start_simulation(Simulation<Scalar>& sim, const LegModel<Scalar>& model,
-                                     const SimulationProblem<Scalar>& problem,
+template <class Model, class Scalar, int N, class Options>
+std::vector<Scalar> start_simulation(Simulation<Scalar, N>& sim, const Model& model,
+                                     const SimulationProblem<Scalar, N>& problem,
                                      const Options& options, const char* method) {
   sim.stats.method = method;
   Error e = validate(model);
@@ -281,7 +290,7 @@ std::vector<Scalar> start_simulation(Simulation<Scalar>& sim, const LegModel<Sca
     return {};
   }
   std::vector<Scalar> times = output_grid(problem);
-  Trajectory<Scalar>& out = sim.trajectory;
+  Trajectory<Scalar, N>& out = sim.trajectory;
   out.time.reserve(times.size());
   out.state.reserve(times.size());
   out.torque.reserve(times.size());
@@ -313,23 +322,25 @@ namespace detail {
 
 /// The RK4 loop both simulate() and simulate_linear() run: `derivative(x, tau)` is the plant's
 /// xdot; `model` validates the problem and gives the energy column.
-template <class Scalar, class Derivative>
-Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative& derivative,
-                                const SimulationProblem<Scalar>& problem,
-                                const Rk4Options<Scalar>& options) {
-  Simulation<Scalar> sim;
+template <class Model, class Scalar, int N, class Derivative>
+Simulation<Scalar, N> simulate_rk4(const Model& model, const Derivative& derivative,
+                                   const SimulationProblem<Scalar, N>& problem,
+                                   const Rk4Options<Scalar>& options) {
+  using StateN = JointState<Scalar, N>;
+  using TorqueN = JointVector<Scalar, N>;
+  Simulation<Scalar, N> sim;
   const std::vector<Scalar> times = detail::start_simulation(sim, model, problem, options, "rk4");
   if (sim.status == SimulationStatus::invalid_input) return sim;
-  Trajectory<Scalar>& out = sim.trajectory;
+  Trajectory<Scalar, N>& out = sim.trajectory;
 
-  const TorqueInput<Scalar>& torque = problem.torque;
+  const TorqueInput<Scalar, N>& torque = problem.torque;
   // The input argument of rk4_step is unused: the torque is part of the right-hand side.
-  auto rhs = [&derivative, &torque](Scalar t, const State<Scalar>& x, const Vector2<Scalar>&) {
-    return derivative(x, torque.at(t, x));
+  auto rhs = [&derivative, &torque](Scalar t, const StateN& x, const TorqueN&) {
+    return StateN(derivative(x, torque.at(t, x)));
   };
-  const Vector2<Scalar> unused = Vector2<Scalar>::Zero();
+  const TorqueN unused = TorqueN::Zero();
   Scalar t = Scalar(0);
-  State<Scalar> x = problem.initial_state;
+  StateN x = problem.initial_state;
   for (const Scalar t_out : times) {
     const Scalar interval = t_out - t;
     if (interval > Scalar(0)) {
@@ -338,7 +349,7 @@ Simulation<Scalar> simulate_rk4(const LegModel<Scalar>& model, const Derivative&
       long n = static_cast<long>(std::ceil(ratio - slack));
       if (n < 1) n = 1;
       const Scalar h = interval / static_cast<Scalar>(n);
-      State<Scalar> next = x;
+      StateN next = x;
       for (long i = 0; i < n; ++i) {
         next = rk4_step(rhs, t + static_cast<Scalar>(i) * h, next, unused, h);
       }
@@ -389,6 +400,40 @@ Simulation<Scalar> simulate(const LegModel<Scalar>& model, const SimulationProbl
       problem, options);
 }
 
+namespace detail {
+/// The right-hand side xdot(x, tau) of a leg of N joints (LegChain), built once: the generic
+/// chain functions (dynamics/chain.hpp) ...
+template <class Scalar, int N>
+struct ChainDerivative {
+  explicit ChainDerivative(const LegChain<Scalar, N>& c) : chain(c) {}
+  LegChain<Scalar, N> chain;
+  JointState<Scalar, N> operator()(const JointState<Scalar, N>& x,
+                                   const JointVector<Scalar, N>& tau) const noexcept {
+    return state_derivative(chain, x, tau);
+  }
+};
+/// ... and for N = 3 the closed form (ThreeLinkCoefficients, its constants computed once).
+template <class Scalar>
+struct ChainDerivative<Scalar, 3> {
+  explicit ChainDerivative(const LegChain<Scalar, 3>& c) : k(coefficients(c)) {}
+  ThreeLinkCoefficients<Scalar> k;
+  JointState<Scalar, 3> operator()(const JointState<Scalar, 3>& x,
+                                   const JointVector<Scalar, 3>& tau) const noexcept {
+    return state_rate(x, forward_dynamics(k, angles(x), velocities(x), tau));
+  }
+};
+}  // namespace detail
+
+/// Simulates a leg of N joints (LegChain: the 3-link hip-knee-ankle leg, model/chain.hpp) with
+/// fixed-step RK4, float or double; the problem's states have 2N entries, its torques N;
+/// failures as for the 2-link leg.
+template <class Scalar, int N>
+Simulation<Scalar, N> simulate(const LegChain<Scalar, N>& chain,
+                               const SimulationProblem<Scalar, N>& problem,
+                               const Rk4Options<Scalar>& options) {
+  return detail::simulate_rk4(chain, detail::ChainDerivative<Scalar, N>(chain), problem, options);
+}
+
 /// Simulates a linear model, xdot = xdot0 + A (x - x0) + B (tau(t, x) - u0) (LinearDynamics of
 /// linearize.hpp: the exact linearization or the paper-style one), with fixed-step RK4. States,
 /// torques and output times are absolute, as for simulate(); `model` is the leg the linear
@@ -430,8 +475,8 @@ class IntegrationError : public std::runtime_error {
 
 /// Throws InvalidInput (rejected problem) or IntegrationError (early stop) unless the run is
 /// complete; returns the simulation otherwise.
-template <class Scalar>
-Simulation<Scalar> require_complete(Simulation<Scalar> sim) {
+template <class Scalar, int N>
+Simulation<Scalar, N> require_complete(Simulation<Scalar, N> sim) {
   if (sim.status == SimulationStatus::invalid_input) throw InvalidInput(sim.input_error);
   if (sim.status == SimulationStatus::integrator_failure) throw IntegrationError(sim.failure);
   return sim;

@@ -14,11 +14,18 @@ namespace exoleg::io {
 /// The CSV header of a trajectory.
 inline constexpr const char* kTrajectoryHeader = "t,theta1,omega1,theta2,omega2,tau1,tau2,energy";
 
-/// One CSV row per output time (no header).
-void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr);
+/// The CSV header of a trajectory of `joints` joints (2 or 3), without the newline:
+/// t,theta1,omega1,...,thetaN,omegaN,tau1,...,tauN,energy (kTrajectoryHeader for 2).
+std::string trajectory_header(int joints);
 
-/// The header line and the rows of one or more trajectories, one after the other.
+/// One CSV row per output time (no header): t [s] to 10 significant digits, the state to 15,
+/// the torques to 10, the energy to 15; for the 2-link leg and the 3-link one.
+void write_trajectory_csv(std::ostream& out, const Trajectory<double>& tr);
+void write_trajectory_csv(std::ostream& out, const Trajectory<double, 3>& tr);
+
+/// The header line and the rows of a trajectory.
 std::string trajectory_csv(const Trajectory<double>& tr);
+std::string trajectory_csv(const Trajectory<double, 3>& tr);
 
 /// The `mirror:` reference CSV of an excitation (`exoleg excite`): the header t,theta1,theta2
 /// and one row per sample, t [s] to 6 significant digits, the angles [rad] to 10.

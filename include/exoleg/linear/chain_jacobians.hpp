@@ -1,0 +1,46 @@
+// exoleg: the Jacobians A = df/dx and B = df/du of a leg of N joints (LegChain,
+// model/chain.hpp) by forward-mode automatic differentiation (Eigen's AutoDiffScalar: Griewank
+// and Walther, "Evaluating Derivatives", 2nd ed., ch. 3), exact to rounding like the 2-link
+// leg's analytic state_jacobians() (linearize.hpp), which they equal for N = 2
+// (tests/linear/test_chain_jacobians.cpp).
+//
+// Fixed size: the derivative vector has 3N entries (the 2N states and the N torques), so no
+// allocation; float or double.
+#pragma once
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include "exoleg/dynamics/chain.hpp"
+
+namespace exoleg {
+
+/// A and B of xdot = f(x, u) for a leg of N joints.
+template <class Scalar, int N>
+struct ChainStateJacobians {
+  Eigen::Matrix<Scalar, 2 * N, 2 * N> A;  ///< df/dx, state order [t1, w1, ..., tN, wN]
+  Eigen::Matrix<Scalar, 2 * N, N> B;      ///< df/du [rad/(s^2 N m)], u = [tau1 .. tauN]
+};
+
+/// A = df/dx and B = df/du of the chain's state derivative at the state x [rad, rad/s] and
+/// the torques u [N m], by AutoDiff through the generic chain functions (dynamics/chain.hpp).
+template <class Scalar, int N>
+ChainStateJacobians<Scalar, N> chain_state_jacobians(
+    const LegChain<Scalar, N>& chain, const detail::identity_t<JointState<Scalar, N>>& x,
+    const detail::identity_t<JointVector<Scalar, N>>& u) noexcept {
+  using Derivatives = Eigen::Matrix<Scalar, 3 * N, 1>;
+  using AD = Eigen::AutoDiffScalar<Derivatives>;
+  const LegChain<AD, N> c = chain.template cast<AD>();
+  JointState<AD, N> xa;
+  JointVector<AD, N> ua;
+  for (int i = 0; i < 2 * N; ++i) xa(i) = AD(x(i), 3 * N, i);
+  for (int i = 0; i < N; ++i) ua(i) = AD(u(i), 3 * N, 2 * N + i);
+  const JointState<AD, N> f = state_derivative(c, xa, ua);
+  ChainStateJacobians<Scalar, N> J;
+  for (int r = 0; r < 2 * N; ++r) {
+    J.A.row(r) = f(r).derivatives().template head<2 * N>().transpose();
+    J.B.row(r) = f(r).derivatives().template tail<N>().transpose();
+  }
+  return J;
+}
+
+}  // namespace exoleg
