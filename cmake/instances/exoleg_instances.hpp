@@ -25,11 +25,11 @@
 // X(prefix, S) expands to the explicit instantiations for scalar S; prefix is `extern` for the
 // declarations (this header) and empty for the definitions (exoleg_instances.cpp).
 #define EXOLEG_ANALYSIS_INSTANCES(prefix, S)                                                     \
-  prefix template Modes<S> modes<S>(const Matrix4<S>&) noexcept;                                 \
-  prefix template Result<Matrix4<S>> try_solve_lyapunov<S>(const Matrix4<S>&,                    \
-                                                           const Matrix4<S>&) noexcept;          \
-  prefix template LinearAnalysis<S, 2> analyze<S, 2>(const StateSpace<S, 2>&) noexcept;          \
-  prefix template LinearAnalysis<S, 4> analyze<S, 4>(const StateSpace<S, 4>&) noexcept;
+  prefix template Modes<S, 4> modes<S, 4>(const Matrix4<S>&) noexcept;                           \
+  prefix template Result<Matrix4<S>> try_solve_lyapunov<S, 4>(const Matrix4<S>&,                 \
+                                                              const Matrix4<S>&) noexcept;       \
+  prefix template LinearAnalysis<S, 2> analyze<S, 2, 2>(const StateSpace<S, 2>&) noexcept;       \
+  prefix template LinearAnalysis<S, 4> analyze<S, 4, 2>(const StateSpace<S, 4>&) noexcept;
 
 #define EXOLEG_CONTROL_INSTANCES(prefix, S)                                                      \
   prefix template Result<CareSolution<S, 4>> solve_care<S, 4, 2>(                                \

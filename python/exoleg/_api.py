@@ -470,16 +470,30 @@ def linearize(
 
     Args:
         state: operating [theta1, omega1, theta2, omega2] [rad, rad/s] (default: the
-            hanging rest); torque: operating [tau1, tau2] [N m] (default 0).
+            hanging rest); torque: operating [tau1, tau2] [N m] (default 0). With links=3:
+            6 states and 3 torques (hip, knee, ankle); A, B, C, D, the modes, ranks and
+            Gramians have its sizes (6 states).
         equilibrium_for: linearize at the stable static equilibrium for these torques [N m]
             (instead of state/torque).
         outputs: "angles" (the paper's C) or "full" (y = x).
         paper_style: the paper's approximation (eq. 24/31), for reproducing the paper only;
-            paper_m11: its M11(0) [kg m^2].
+            paper_m11: its M11(0) [kg m^2]. 2-link only, as equilibrium_for.
     """
-    _check_leg(leg, "linearize")
+    _check_leg(leg)
     if outputs not in ("angles", "full"):
         raise ValueError(f"outputs: expected 'angles' or 'full', got {outputs!r}")
+    if leg.links == 3:
+        if paper_style or equilibrium_for is not None or paper_m11 is not None:
+            raise ValueError(
+                "paper_style, equilibrium_for, paper_m11: linearize() takes them for the 2-link "
+                "leg only so far; give the 3-link operating point as state and torque"
+            )
+        x3 = _vector("state", _or(state, (-np.pi / 2, 0.0, 0.0, 0.0, 0.0, 0.0)), 6, "rad, rad/s")
+        u3 = _vector("torque", _or(torque, (0.0, 0.0, 0.0)), 3, "N m")
+        for name, v in (("state", x3), ("torque", u3)):
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"{name}: expected finite numbers, got {v.tolist()!r}")
+        return _core.linearize3(leg._model, x3, u3, outputs == "full")
     kind = 2 if paper_style else (1 if equilibrium_for is not None else 0)
     x0 = _vector("state", _or(state, (-np.pi / 2, 0.0, 0.0, 0.0)), 4, "rad, rad/s")
     if equilibrium_for is not None:

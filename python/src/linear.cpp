@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "binding.hpp"
+#include "exoleg/linear/chain_jacobians.hpp"
 #include "exoleg/linear/operating_point.hpp"
 
 namespace exoleg::python {
@@ -29,30 +30,31 @@ Rank rank_of(const RankInfo<double, N>& r) {
   return Rank{r.rank, r.singular_values, r.tolerance};
 }
 
-/// A linearization and its analysis: dx' = A dx + B du, y = C dx + D du about (state, torque).
+/// A linearization and its analysis: dx' = A dx + B du, y = C dx + D du about (state, torque),
+/// of the 2-link leg (4 states) or the 3-link one (6): the sizes are the leg's.
 struct Linearization {
-  Eigen::Vector4d state;  ///< operating state [rad, rad/s, rad, rad/s]
-  Eigen::Vector2d torque;  ///< operating torque [N m]
-  Eigen::Vector4d xdot0;   ///< f(state, torque): zero at an equilibrium
-  Eigen::Matrix4d A;
-  Eigen::Matrix<double, 4, 2> B;
+  Eigen::VectorXd state;   ///< operating state [rad, rad/s, ...]
+  Eigen::VectorXd torque;  ///< operating torque [N m]
+  Eigen::VectorXd xdot0;   ///< f(state, torque): zero at an equilibrium
+  Eigen::MatrixXd A;
+  Eigen::MatrixXd B;
   Eigen::MatrixXd C;
   Eigen::MatrixXd D;
-  Eigen::Vector4cd eigenvalues;  ///< [1/s], ascending |lambda|
-  Eigen::Vector4d natural_frequency;  ///< [rad/s]
-  Eigen::Vector4d damping_ratio;
+  Eigen::VectorXcd eigenvalues;       ///< [1/s], ascending |lambda|
+  Eigen::VectorXd natural_frequency;  ///< [rad/s]
+  Eigen::VectorXd damping_ratio;
   bool stable = false;
   Rank controllability;
   Rank observability;
-  std::vector<Rank> input_rank;   ///< knee torque alone, ankle torque alone
+  std::vector<Rank> input_rank;   ///< each joint's torque alone
   std::vector<Rank> output_rank;  ///< each output alone
-  std::optional<Eigen::Matrix4d> controllability_gramian;  ///< when A is stable
-  std::optional<Eigen::Matrix4d> observability_gramian;    ///< when A is stable
+  std::optional<Eigen::MatrixXd> controllability_gramian;  ///< when A is stable
+  std::optional<Eigen::MatrixXd> observability_gramian;    ///< when A is stable
 };
 
-template <int NY>
-Linearization analysed(const StateSpace<double, NY>& ss) {
-  const LinearAnalysis<double, NY> r = analyze(ss);
+template <int NY, int N>
+Linearization analysed(const StateSpace<double, NY, N>& ss) {
+  const LinearAnalysis<double, NY, N> r = analyze(ss);
   Linearization l;
   l.state = ss.x0;
   l.torque = ss.u0;
@@ -107,6 +109,17 @@ Linearization linearize_at(const Model& m, int kind, const Eigen::Vector4d& stat
   return analysed(ss.value());
 }
 
+/// The exact linearization of the 3-link leg at (state, torque); full: y = x (else the angles).
+Linearization linearize3_at(const Model3& m, const JointState<double, 3>& state,
+                            const Eigen::Vector3d& torque, bool full) {
+  if (Error e = validate(m.leg)) raise_value_error(e);
+  if (!state.allFinite() || !torque.allFinite()) {
+    throw nb::value_error("state, torque: expected finite numbers");
+  }
+  if (full) return analysed(linearize<6>(m.leg, state, torque));
+  return analysed(linearize<3>(m.leg, state, torque));
+}
+
 struct EquilibriumPoint {
   Eigen::Vector2d angles;  ///< theta1, theta2 [rad] in (-pi, pi]
   bool stable = false;
@@ -148,7 +161,7 @@ void bind_linear(nb::module_& mod) {
   nb::class_<L>(mod, "Linearization",
                 "dx' = A dx + B du, y = C dx + D du about (state, torque), with its modes, "
                 "controllability, observability and Gramians (docs/control.md)")
-      .def_ro("state", &L::state, "operating state [rad, rad/s, rad, rad/s]")
+      .def_ro("state", &L::state, "operating state [rad, rad/s, ...]")
       .def_ro("torque", &L::torque, "operating torque [N m]")
       .def_ro("xdot0", &L::xdot0, "f(state, torque): zero at an equilibrium")
       .def_ro("A", &L::A)
@@ -159,9 +172,9 @@ void bind_linear(nb::module_& mod) {
       .def_ro("natural_frequency", &L::natural_frequency, "|lambda| [rad/s]")
       .def_ro("damping_ratio", &L::damping_ratio)
       .def_ro("stable", &L::stable)
-      .def_ro("controllability", &L::controllability, "rank of [B AB A^2B A^3B]")
-      .def_ro("observability", &L::observability, "rank of [C; CA; CA^2; CA^3]")
-      .def_ro("input_rank", &L::input_rank, "controllability from the knee, the ankle alone")
+      .def_ro("controllability", &L::controllability, "rank of [B AB ... A^(n-1)B]")
+      .def_ro("observability", &L::observability, "rank of [C; CA; ...; CA^(n-1)]")
+      .def_ro("input_rank", &L::input_rank, "controllability from each joint's torque alone")
       .def_ro("output_rank", &L::output_rank, "observability from each output alone")
       .def_ro("controllability_gramian", &L::controllability_gramian,
               "A Wc + Wc A' + B B' = 0 (None unless A is stable)")
@@ -172,6 +185,9 @@ void bind_linear(nb::module_& mod) {
           nb::call_guard<nb::gil_scoped_release>(),
           "exoleg::try_linearize at an OperatingPoint (kind 0: state, 1: equilibrium, 2: "
           "paper_style) and exoleg::analyze");
+  mod.def("linearize3", &linearize3_at, nb::arg("model"), nb::arg("state"), nb::arg("torque"),
+          nb::arg("full"), nb::call_guard<nb::gil_scoped_release>(),
+          "exoleg::linearize of the 3-link leg (LegChain<double, 3>) and exoleg::analyze");
 
   nb::class_<EquilibriumPoint>(mod, "Equilibrium", "A static equilibrium G(q) = tau")
       .def_ro("angles", &EquilibriumPoint::angles, "theta1, theta2 [rad]")

@@ -100,7 +100,7 @@ def test_value_errors(kwargs, words):
 
 def test_functions_of_the_two_link_leg_say_so():
     leg = leg3()
-    for call in (lambda: exoleg.linearize(leg), lambda: exoleg.equilibria(leg, (0.0, 0.0))):
+    for call in (lambda: exoleg.equilibria(leg, (0.0, 0.0)),):
         with pytest.raises(ValueError, match=r"2-link leg \(links=2\) so far"):
             call()
 
@@ -146,6 +146,49 @@ def test_simulate_refuses_taylor_and_wrong_lengths():
         exoleg.simulate(leg, (0.0, 0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="torque: expected 3 numbers"):
         exoleg.simulate(leg, torque=(1.0, 2.0))
+
+
+@pytest.mark.parametrize("outputs", ["angles", "full"])
+def test_linearize_equals_the_cli(cli, outputs):
+    leg = leg3(friction=(0.1, 0.2, 0.3))
+    state = (-1.0, 0.5, 0.8, -1.0, 0.2, 0.0)
+    torque = (1.0, 2.0, 0.5)
+    lin = exoleg.linearize(leg, state, torque, outputs=outputs)
+    j = cli.json("linearize", *leg.cli_args, "--state", ",".join(map(repr, state)), "--torque",
+                 ",".join(map(repr, torque)), "--outputs", outputs)
+    assert lin.A.shape == (6, 6) and lin.B.shape == (6, 3)
+    assert lin.C.shape == ((3, 6) if outputs == "angles" else (6, 6))
+    for key in ("A", "B", "C", "D"):
+        np.testing.assert_array_equal(getattr(lin, key), np.array(j[key]))
+    assert lin.controllability.rank == j["controllability"]["rank"] == 6
+    assert len(lin.input_rank) == 3
+    assert len(lin.eigenvalues) == 6
+
+
+def test_linearize_at_rest_is_the_mass_stiffness_problem():
+    """At the hanging rest without friction the modes are +-i w with w^2 the eigenvalues of
+    M^-1 K, K = dG/dq (central differences of exoleg.gravity): the frequencies of the
+    undamped leg."""
+    leg = leg3(friction=(0.0, 0.0, 0.0))
+    lin = exoleg.linearize(leg)
+    assert np.abs(lin.eigenvalues.real).max() < 1e-9 * np.abs(lin.eigenvalues).max()
+    q0 = np.array([-np.pi / 2, 0.0, 0.0])
+    h = 1e-6
+    K = np.column_stack([(exoleg.gravity(leg, q0 + h * e) - exoleg.gravity(leg, q0 - h * e)) / (2 * h)
+                         for e in np.eye(3)])
+    w2 = np.sort(np.linalg.eigvals(np.linalg.solve(exoleg.mass_matrix(leg, q0), K)).real)
+    np.testing.assert_allclose(np.sort(lin.natural_frequency)[::2], np.sqrt(w2), rtol=1e-6)
+    assert lin.controllability_gramian is None  # undamped: not asymptotically stable
+
+
+def test_linearize_refuses_the_two_link_options():
+    leg = leg3()
+    with pytest.raises(ValueError, match="2-link leg only so far"):
+        exoleg.linearize(leg, paper_style=True)
+    with pytest.raises(ValueError, match="state: expected 6 numbers"):
+        exoleg.linearize(leg, state=(0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="torque: expected finite"):
+        exoleg.linearize(leg, torque=(0.0, np.nan, 0.0))
 
 
 def test_pickles_as_itself():

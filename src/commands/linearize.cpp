@@ -4,8 +4,11 @@
 #include <iomanip>
 #include <memory>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "commands/lin_common.hpp"
+#include "exoleg/linear/chain_jacobians.hpp"
 #include "exoleg/linear/operating_point.hpp"
 #include "io/json.hpp"
 
@@ -72,23 +75,61 @@ void print_matrix(std::ostream& out, const char* name, const Eigen::MatrixBase<D
   out << name << " =\n" << M.format(fmt) << "\n";
 }
 
-template <int N>
-void print_rank(std::ostream& out, const char* name, const RankInfo<double, N>& r) {
-  out << name << ": rank " << r.rank << " of 4; singular values " << r.singular_values.transpose()
-      << " (tolerance " << r.tolerance << ")\n";
+template <int S>
+void print_rank(std::ostream& out, const std::string& name, const RankInfo<double, S>& r) {
+  out << name << ": rank " << r.rank << " of " << S << "; singular values "
+      << r.singular_values.transpose() << " (tolerance " << r.tolerance << ")\n";
 }
 
-template <int NY>
-void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
-  std::string kind;
-  const StateSpace<double, NY> ss = build<NY>(a, m, kind);
-  const LinearAnalysis<double, NY> r = analyze(ss);
+/// "B AB A^2B A^3B" for S states (the blocks of the controllability matrix), or with
+/// `observability` "C; CA; CA^2; CA^3".
+std::string blocks_text(int states, bool observability) {
+  std::string t;
+  for (int k = 0; k < states; ++k) {
+    const std::string power = k == 0 ? "" : (k == 1 ? "A" : "A^" + std::to_string(k));
+    if (observability) {
+      t += (k == 0 ? "C" : "; C" + power);
+    } else {
+      t += (k == 0 ? "B" : " " + power + "B");
+    }
+  }
+  return t;
+}
+
+/// The names of a leg's states ([theta1, omega1, ...]) and inputs ([tau1, ...]).
+std::vector<std::string> state_names(int joints) {
+  std::vector<std::string> v;
+  for (int i = 1; i <= joints; ++i) {
+    v.push_back("theta" + std::to_string(i));
+    v.push_back("omega" + std::to_string(i));
+  }
+  return v;
+}
+std::vector<std::string> input_names(int joints) {
+  std::vector<std::string> v;
+  for (int i = 1; i <= joints; ++i) v.push_back("tau" + std::to_string(i));
+  return v;
+}
+std::string joined(const std::vector<std::string>& v) {
+  std::string t;
+  for (const std::string& s : v) t += (t.empty() ? "" : " ") + s;
+  return t;
+}
+
+/// The report of a state-space model of N joints with NY outputs: text, or --json.
+template <int NY, int N>
+void report(const LinearizeArgs& a, const StateSpace<double, NY, N>& ss, const std::string& kind,
+            std::ostream& out) {
+  constexpr int S = 2 * N;
+  const LinearAnalysis<double, NY, N> r = analyze(ss);
+  const std::vector<std::string> states = state_names(N);
   if (a.json) {
     const nlohmann::json j = {
-        {"state_order", {"theta1", "omega1", "theta2", "omega2"}},
-        {"input_order", {"tau1", "tau2"}},
+        {"state_order", states},
+        {"input_order", input_names(N)},
         {"operating_point",
-         {{"state", vector_json(Eigen::Vector4d(ss.x0))}, {"torque", vector_json(ss.u0)}}},
+         {{"state", vector_json(Eigen::Matrix<double, S, 1>(ss.x0))},
+          {"torque", vector_json(ss.u0)}}},
         {"A", matrix_json(ss.A)},
         {"B", matrix_json(ss.B)},
         {"C", matrix_json(ss.C)},
@@ -103,10 +144,13 @@ void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
     out << j.dump(2) << "\n";
     return;
   }
+  std::vector<std::string> angles;
+  for (int i = 0; i < N; ++i) angles.push_back(states[static_cast<std::size_t>(2 * i)]);
   out << std::setprecision(6);
   out << kind << "\n";
-  out << "state x = [theta1 omega1 theta2 omega2] [rad, rad/s], input u = [tau1 tau2] [N m], "
-      << (NY == 2 ? "outputs y = [theta1 theta2]" : "outputs y = x") << "\n";
+  out << "state x = [" << joined(states) << "] [rad, rad/s], input u = ["
+      << joined(input_names(N)) << "] [N m], "
+      << (NY == N ? "outputs y = [" + joined(angles) + "]" : std::string("outputs y = x")) << "\n";
   out << "operating point: x0 = " << ss.x0.transpose() << ", u0 = " << ss.u0.transpose() << "\n";
   if (ss.xdot0.norm() > 1e-9 * (1 + ss.A.norm())) {
     out << "NOT an equilibrium: f(x0, u0) = " << ss.xdot0.transpose()
@@ -117,21 +161,26 @@ void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
   print_matrix(out, "C", ss.C);
   print_matrix(out, "D", ss.D);
   out << "modes (" << (r.stable ? "asymptotically stable" : "NOT asymptotically stable") << "):\n";
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < S; ++i) {
     out << "  lambda = " << std::setw(26) << std::left << lin::complex_text(r.modes.eigenvalues(i))
         << std::right << " 1/s   wn = " << std::setw(9) << r.modes.natural_frequency(i)
         << " rad/s   zeta = " << r.modes.damping_ratio(i) << "\n";
   }
-  print_rank(out, "controllability [B AB A^2B A^3B]", r.controllability_rank);
-  print_rank(out, "  knee torque alone (Co1)", r.input_rank[0]);
-  print_rank(out, "  ankle torque alone (Co2)", r.input_rank[1]);
-  print_rank(out, "observability [C; CA; CA^2; CA^3]", r.observability_rank);
-  static const char* const output_names[4] = {"theta1", "omega1", "theta2", "omega2"};
+  static const char* const joints2[] = {"knee", "ankle"};
+  static const char* const joints3[] = {"hip", "knee", "ankle"};
+  print_rank(out, "controllability [" + blocks_text(S, false) + "]", r.controllability_rank);
+  for (int j = 0; j < N; ++j) {
+    print_rank(out,
+               std::string("  ") + (N == 2 ? joints2[j] : joints3[j]) + " torque alone (Co" +
+                   std::to_string(j + 1) + ")",
+               r.input_rank[static_cast<std::size_t>(j)]);
+  }
+  print_rank(out, "observability [" + blocks_text(S, true) + "]", r.observability_rank);
   for (int i = 0; i < NY; ++i) {
-    const std::string name = std::string("  ") +
-                             (NY == 2 ? (i == 0 ? "theta1" : "theta2") : output_names[i]) +
-                             " alone (O" + std::to_string(i + 1) + ")";
-    print_rank(out, name.c_str(), r.output_rank[static_cast<std::size_t>(i)]);
+    const std::string& name =
+        NY == N ? angles[static_cast<std::size_t>(i)] : states[static_cast<std::size_t>(i)];
+    print_rank(out, "  " + name + " alone (O" + std::to_string(i + 1) + ")",
+               r.output_rank[static_cast<std::size_t>(i)]);
   }
   out << "PBH test per eigenvalue (smallest singular value of [lambda I - A, B] / [lambda I - A; "
          "C]):\n";
@@ -151,13 +200,46 @@ void report(const LinearizeArgs& a, const LegModeld& m, std::ostream& out) {
   }
 }
 
+/// --links 3: the exact linearization of the 3-link leg at --state and --torque (default: the
+/// hanging rest, zero torque).
+template <int NY>
+void report3(const LinearizeArgs& a, std::ostream& out) {
+  if (a.paper_style || !a.equilibrium_for.empty()) {
+    throw UsageError(std::string(a.paper_style ? "--paper-style" : "--equilibrium-for") +
+                     " takes the 2-link leg only so far (not with --links 3); give the "
+                     "operating point with --state and --torque");
+  }
+  const LegChain<double, 3> c = a.model.chain3();
+  JointState<double, 3> x0 = chain_hanging_rest<double, 3>();
+  Eigen::Vector3d u0 = Eigen::Vector3d::Zero();
+  if (!a.state.empty()) {
+    x0 = parse_fixed_vector<6>(a.state, "--state",
+                               "theta1,omega1,theta2,omega2,theta3,omega3 with --links 3");
+  }
+  if (!a.torque.empty()) {
+    u0 = parse_fixed_vector<3>(a.torque, "--torque", "tau1,tau2,tau3 in N m with --links 3");
+  }
+  report<NY, 3>(a, linearize<NY>(c, x0, u0),
+                "exact linearization of the 3-link leg (Jacobian of the full nonlinear model by "
+                "automatic differentiation)",
+                out);
+}
+
 /// The state-space model at the operating point, with the outputs --outputs asks for.
 void run(const LinearizeArgs& a, std::ostream& out) {
+  const bool full = a.outputs == "full";
+  if (a.model.three_links()) {
+    full ? report3<6>(a, out) : report3<3>(a, out);
+    return;
+  }
   const LegModeld m = a.model.model();
-  if (a.outputs == "full") {
-    report<4>(a, m, out);
+  std::string kind;
+  if (full) {
+    const StateSpace<double, 4> ss = build<4>(a, m, kind);
+    report(a, ss, kind, out);
   } else {
-    report<2>(a, m, out);
+    const StateSpace<double, 2> ss = build<2>(a, m, kind);
+    report(a, ss, kind, out);
   }
 }
 
@@ -170,11 +252,14 @@ void add_linearize_command(CLI::App& app, Action& action) {
       "modes, controllability and observability",
       run);
   a->model.add_to(*sub);
+  a->model.add_links_to(*sub);
   auto* state = sub->add_option(
       "--state", a->state,
-      "Operating state theta1,omega1,theta2,omega2 [rad, rad/s] (default -1.5708,0,0,0)");
-  auto* torque =
-      sub->add_option("--torque", a->torque, "Operating torque tau1,tau2 [N m] (default 0,0)");
+      "Operating state theta1,omega1,theta2,omega2 [rad, rad/s] (default -1.5708,0,0,0; with "
+      "--links 3: theta1,omega1,theta2,omega2,theta3,omega3, default -1.5708,0,0,0,0,0)");
+  auto* torque = sub->add_option(
+      "--torque", a->torque,
+      "Operating torque tau1,tau2 [N m] (default 0,0; with --links 3: tau1,tau2,tau3)");
   auto* eq = sub->add_option("--equilibrium-for", a->equilibrium_for,
                              "Linearize at the stable static equilibrium for torques tau1,tau2 "
                              "[N m]");
@@ -185,7 +270,9 @@ void add_linearize_command(CLI::App& app, Action& action) {
   auto* m11 = sub->add_option("--paper-m11", a->paper_m11,
                               "M11(0) [kg m^2] of the paper-style model (default: the model's "
                               "own; the paper's 1.0839 reproduces eq. 31)");
-  sub->add_option("--outputs", a->outputs, "Outputs: angles (the paper's C) or full (y = x)")
+  sub->add_option("--outputs", a->outputs,
+                  "Outputs: angles (the paper's C; the three angles with --links 3) or full "
+                  "(y = x)")
       ->check(CLI::IsMember({"angles", "full"}));
   sub->add_flag("--json", a->json, "One JSON object on stdout (SI units, radians)");
   eq->excludes(state)->excludes(torque);

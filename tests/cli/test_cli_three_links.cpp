@@ -1,5 +1,5 @@
 // The `exoleg` tool with --links 3 (the hip, knee and ankle leg, docs/model.md, "Three
-// links"): params, eval and simulate, against the 2-link tool (the 3-link leg with the hip hanging and still is
+// links"): params, eval, simulate and linearize, against the 2-link tool (the 3-link leg with the hip hanging and still is
 // the 2-link leg below the knee) and Table 1, and every rejected input.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -152,6 +152,48 @@ TEST_CASE("exoleg simulate --links 3: the CSV's columns, its energy, and the leg
   }
 }
 
+TEST_CASE("exoleg linearize --links 3: the library's linearization, as JSON and as text",
+          "[cli]") {
+  const auto r = run_cli({"linearize", "--links", "3", "--height", "1.75", "--mass", "70",
+                          "--state", "-1,0.5,0.8,-1,0.2,0", "--torque", "1,2,0.5", "--outputs",
+                          "full", "--json"});
+  REQUIRE(r.status == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["state_order"] ==
+        json({"theta1", "omega1", "theta2", "omega2", "theta3", "omega3"}));
+  CHECK(j["input_order"] == json({"tau1", "tau2", "tau3"}));
+  const exoleg::LegChain<double, 3> c =
+      exoleg::try_make_leg_chain3(exoleg::Subject<double>{1.75, 70.0},
+                                  exoleg::ThreeLinkOptions<double>{})
+          .value();
+  exoleg::JointState<double, 3> x;
+  x << -1, 0.5, 0.8, -1, 0.2, 0;
+  const auto ss = exoleg::linearize<6>(c, x, Eigen::Vector3d(1, 2, 0.5));
+  REQUIRE(j["A"].size() == 6);
+  REQUIRE(j["B"].size() == 6);
+  REQUIRE(j["C"].size() == 6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    REQUIRE(j["A"][i].size() == 6);
+    REQUIRE(j["B"][i].size() == 3);
+    const auto row = static_cast<Eigen::Index>(i);
+    for (std::size_t k = 0; k < 6; ++k) {
+      CHECK(j["A"][i][k].get<double>() == ss.A(row, static_cast<Eigen::Index>(k)));
+    }
+    for (std::size_t k = 0; k < 3; ++k) {
+      CHECK(j["B"][i][k].get<double>() == ss.B(row, static_cast<Eigen::Index>(k)));
+    }
+  }
+  CHECK(j["eigenvalues"].size() == 6);
+  CHECK(j["controllability"]["rank"] == 6);
+  CHECK(j["observability"]["rank"] == 6);
+  const auto text = run_cli({"linearize", "--links", "3", "--height", "1.75", "--mass", "70"});
+  REQUIRE(text.status == 0);
+  CHECK_THAT(text.out, Catch::Contains("outputs y = [theta1 theta2 theta3]"));
+  CHECK_THAT(text.out, Catch::Contains("hip torque alone (Co1): rank 6 of 6"));
+  CHECK_THAT(text.out, Catch::Contains("modes (asymptotically stable)"));
+  CHECK_THAT(text.out, Catch::Contains("controllability Gramian"));
+}
+
 TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the option",
           "[cli][validation]") {
   const std::vector<std::string> base = {"--height", "1.8", "--mass", "80"};
@@ -169,6 +211,10 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
       {{"simulate", "--links", "3", "--torque", "1,2"}, "--torque"},
       {{"simulate", "--links", "3", "--integrator", "taylor"}, "--integrator taylor"},
       {{"simulate", "--links", "3", "--state", "0,0,0,0,0,2e6"}, "--state"},
+      {{"linearize", "--links", "3", "--state", "0,0,0,0"}, "--state"},
+      {{"linearize", "--links", "3", "--torque", "0,0"}, "--torque"},
+      {{"linearize", "--links", "3", "--paper-style"}, "--paper-style"},
+      {{"linearize", "--links", "3", "--equilibrium-for", "1,1"}, "--equilibrium-for"},
   };
   for (const auto& [args, option] : bad) {
     std::vector<std::string> full = args;

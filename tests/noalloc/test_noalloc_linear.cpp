@@ -45,3 +45,30 @@ TEMPLATE_TEST_CASE("Linearization, analysis and equilibria do not allocate", "[n
   CHECK(ranks == 20 * 12);
   CHECK(std::isfinite(static_cast<double>(sink)));
 }
+
+TEMPLATE_TEST_CASE("The 3-link leg's Jacobians, linearization and analysis do not allocate",
+                   "[noalloc][lin]", float, double) {
+  using S = TestType;
+  const LegChain<S, 3> c =
+      try_make_leg_chain3(Subject<double>{1.75, 70.0}, ThreeLinkOptions<double>{})
+          .value()
+          .template cast<S>();
+  const JointVector<S, 3> tau(S(1), S(2), S(0.5));
+  S sink = S(0);
+  int ranks = 0;
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 5; ++i) {
+    const JointState<S, 3> x = chain_hanging_rest<S, 3>();
+    const ChainStateJacobians<S, 3> J = chain_state_jacobians(c, x, tau);
+    const StateSpace<S, 6, 3> ss = linearize<6>(c, x, tau);
+    const LinearAnalysis<S, 6, 3> r = analyze(ss);
+    ranks += r.pbh[0].controllable ? 1 : 0;
+    sink += J.A.sum() + r.modes.natural_frequency.sum() + r.observability_gramian.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(ranks == 5);
+  CHECK(std::isfinite(static_cast<double>(sink)));
+}

@@ -5,12 +5,14 @@
 // (tests/linear/test_chain_jacobians.cpp).
 //
 // Fixed size: the derivative vector has 3N entries (the 2N states and the N torques), so no
-// allocation; float or double.
+// allocation; float or double. Also the exact linearization of a chain (StateSpace, as
+// linearize() of the 2-link leg).
 #pragma once
 
 #include <unsupported/Eigen/AutoDiff>
 
 #include "exoleg/dynamics/chain.hpp"
+#include "exoleg/linear/linearize.hpp"
 
 namespace exoleg {
 
@@ -41,6 +43,35 @@ ChainStateJacobians<Scalar, N> chain_state_jacobians(
     J.B.row(r) = f(r).derivatives().template tail<N>().transpose();
   }
   return J;
+}
+
+/// The hanging rest of a leg of N joints: x = [-pi/2, 0, 0, ...] (the whole leg straight down,
+/// at rest; docs/model.md).
+template <class Scalar, int N>
+JointState<Scalar, N> chain_hanging_rest() noexcept {
+  JointState<Scalar, N> x = JointState<Scalar, N>::Zero();
+  x(0) = -Scalar(kHalfPi);
+  return x;
+}
+
+/// The exact linearization of a leg of N joints at (x0, u0): A and B its AutoDiff Jacobians
+/// (chain_state_jacobians), C the NY outputs (N: the joint angles; 2N: the state), D = 0, and
+/// xdot0 = f(x0, u0).
+/// \param[in] x0 operating state [rad, rad/s]; u0 operating torques [N m]
+template <int NY, class Scalar, int N>
+StateSpace<Scalar, NY, N> linearize(const LegChain<Scalar, N>& chain,
+                                    const detail::identity_t<JointState<Scalar, N>>& x0,
+                                    const detail::identity_t<JointVector<Scalar, N>>& u0) noexcept {
+  const ChainStateJacobians<Scalar, N> J = chain_state_jacobians(chain, x0, u0);
+  StateSpace<Scalar, NY, N> ss;
+  ss.A = J.A;
+  ss.B = J.B;
+  ss.C = output_matrix<Scalar, NY, N>();
+  ss.D.setZero();
+  ss.x0 = x0;
+  ss.u0 = u0;
+  ss.xdot0 = state_derivative(chain, x0, u0);
+  return ss;
 }
 
 }  // namespace exoleg

@@ -113,15 +113,16 @@ State<Scalar> hanging_rest() noexcept {
   return x;
 }
 
-/// Output matrix y = C x with NY = 2 (the joint angles [theta1, theta2], the paper's C of
-/// eq. 24) or NY = 4 (the full state, y = x, in the state order [t1, w1, t2, w2]).
-template <class Scalar, int NY>
-Eigen::Matrix<Scalar, NY, 4> output_matrix() noexcept {
-  static_assert(NY == 2 || NY == 4, "outputs are the 2 joint angles or the 4 states");
-  Eigen::Matrix<Scalar, NY, 4> C;
-  if constexpr (NY == 2) {
-    C << Scalar(1), Scalar(0), Scalar(0), Scalar(0),  //
-        Scalar(0), Scalar(0), Scalar(1), Scalar(0);
+/// Output matrix y = C x of a leg of N joints with NY = N (the joint angles [theta1, theta2],
+/// the paper's C of eq. 24, and theta3 for three links) or NY = 2N (the full state, y = x, in
+/// the state order [t1, w1, t2, w2, ...]).
+template <class Scalar, int NY, int N = 2>
+Eigen::Matrix<Scalar, NY, 2 * N> output_matrix() noexcept {
+  static_assert(NY == N || NY == 2 * N, "outputs are the N joint angles or the 2N states");
+  Eigen::Matrix<Scalar, NY, 2 * N> C;
+  if constexpr (NY == N) {
+    C.setZero();
+    for (int i = 0; i < N; ++i) C(i, 2 * i) = Scalar(1);
   } else {
     C.setIdentity();
   }
@@ -132,17 +133,20 @@ Eigen::Matrix<Scalar, NY, 4> output_matrix() noexcept {
 /// dx = x - x0, du = u - u0:
 ///   d(dx)/dt = xdot0 + A dx + B du,     dy = C dx + D du,
 /// where xdot0 = f(x0, u0) is zero exactly when (x0, u0) is an equilibrium. Rows and columns
-/// are in the paper's order: states [t1, w1, t2, w2], inputs [tau1, tau2].
-template <class Scalar, int NY = 2>
+/// are in the paper's order: states [t1, w1, t2, w2], inputs [tau1, tau2]; for a leg of N
+/// joints (N = 3: the hip, knee and ankle leg of model/chain.hpp), states [t1, w1, ..., tN, wN]
+/// and inputs [tau1 .. tauN].
+template <class Scalar, int NY = 2, int N = 2>
 struct StateSpace {
   static constexpr int outputs = NY;
-  Matrix4<Scalar> A;               ///< df/dx [1/s^2 per rad, 1/s per rad/s ...]
-  Matrix42<Scalar> B;              ///< df/du [rad/(s^2 N m)]
-  Eigen::Matrix<Scalar, NY, 4> C;  ///< output matrix (angles, or the full state)
-  Eigen::Matrix<Scalar, NY, 2> D;  ///< feedthrough (zero for this plant)
-  State<Scalar> x0;                ///< operating state [rad, rad/s, rad, rad/s]
-  Vector2<Scalar> u0;              ///< operating torque [N m]
-  State<Scalar> xdot0;             ///< f(x0, u0): zero at an equilibrium
+  static constexpr int joints = N;
+  Eigen::Matrix<Scalar, 2 * N, 2 * N> A;  ///< df/dx [1/s^2 per rad, 1/s per rad/s ...]
+  Eigen::Matrix<Scalar, 2 * N, N> B;      ///< df/du [rad/(s^2 N m)]
+  Eigen::Matrix<Scalar, NY, 2 * N> C;     ///< output matrix (angles, or the full state)
+  Eigen::Matrix<Scalar, NY, N> D;         ///< feedthrough (zero for this plant)
+  JointState<Scalar, N> x0;               ///< operating state [rad, rad/s, ...]
+  JointVector<Scalar, N> u0;              ///< operating torque [N m]
+  JointState<Scalar, N> xdot0;            ///< f(x0, u0): zero at an equilibrium
 };
 
 template <int NY = 2>
