@@ -25,9 +25,9 @@ namespace exoleg::control {
 using exoleg::Rk4Plant;  // its home is sim/plant.hpp; control::Rk4Plant keeps working
 
 /// How a closed-loop run ended.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct ClosedLoopRun {
-  State<Scalar> x = State<Scalar>::Zero();  ///< the last state [rad, rad/s]
+  JointState<Scalar, N> x = JointState<Scalar, N>::Zero();  ///< the last state [rad, rad/s]
   long ticks = 0;      ///< controller samples run (each: tick, observer, plant advance)
   bool finite = true;  ///< false: the plant returned a non-finite state (a failed plant
                        ///< step, e.g. CvodePlant); `x` is that state and the run stopped
@@ -54,18 +54,20 @@ struct NoPatient {};
 ///            controller measured
 /// \param[in,out] patient NoPatient, or the patient in the leg (its state, e.g. a delay line,
 ///            advances once per tick)
-template <class Scalar, class Session, class Plant, class ReferenceFn, class Observer,
+template <class Scalar, int S, class Session, class Plant, class ReferenceFn, class Observer,
           class Patient = NoPatient>
-ClosedLoopRun<Scalar> run_closed_loop(Session& session, const Plant& plant,
-                                      const State<Scalar>& x0, ReferenceFn&& reference,
-                                      const Scalar& dt, long ticks, Observer&& observer,
-                                      Patient&& patient = NoPatient{}) noexcept {
+ClosedLoopRun<Scalar, S / 2> run_closed_loop(Session& session, const Plant& plant,
+                                             const Eigen::Matrix<Scalar, S, 1>& x0,
+                                             ReferenceFn&& reference, const Scalar& dt,
+                                             long ticks, Observer&& observer,
+                                             Patient&& patient = NoPatient{}) noexcept {
+  constexpr int N = S / 2;  // joints: the state has 2N entries
   constexpr bool kHasPatient = !std::is_same_v<std::decay_t<Patient>, NoPatient>;
-  ClosedLoopRun<Scalar> run;
+  ClosedLoopRun<Scalar, N> run;
   run.x = x0;
   for (long k = 0; k < ticks; ++k) {
     const Scalar t = Scalar(k) * dt;
-    const Reference<Scalar> raw = reference(t, run.x);
+    const Reference<Scalar, N> raw = reference(t, run.x);
     if constexpr (kHasPatient) {
       const Vector2<Scalar> tp = patient.torque(t, raw, run.x);
       const TickResult<Scalar> r = session.tick(run.x, raw, dt);
@@ -77,7 +79,7 @@ ClosedLoopRun<Scalar> run_closed_loop(Session& session, const Plant& plant,
       }
       run.x = plant.advance(run.x, Vector2<Scalar>(r.torque + tp), t, dt);
     } else {
-      const TickResult<Scalar> r = session.tick(run.x, raw, dt);
+      const TickResult<Scalar, N> r = session.tick(run.x, raw, dt);
       observer(t, run.x, r);
       run.x = plant.advance(run.x, r.torque, t, dt);
     }

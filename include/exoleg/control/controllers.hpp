@@ -24,6 +24,10 @@
 // Modeling and Control", 2nd ed., ch. 9 (PD with gravity compensation, sec. 9.3; inverse
 // dynamics / computed torque, sec. 9.4).
 //
+// Each controller is templated on the number of joints N, 2 by default (LegModel, the paper's
+// leg); N = 3 takes the hip-knee-ankle LegChain and its closed form (LegOf, LegCoefficientsOf,
+// dynamics/chain.hpp). The trigonometry overloads are the 2-link leg's (the firmware's).
+//
 // Fixed size, allocation-free, noexcept, free of double arithmetic.
 #pragma once
 
@@ -35,54 +39,77 @@ namespace exoleg::control {
 /// Gravity (and optionally viscous friction) compensation: tau = G(q) [+ B qd], with G and B of
 /// the believed model (paper eq. 20 G(1,1), G(2,1); eq. 11 with theta_dot). It ignores the
 /// reference: the leg is made weightless and a therapist (or the patient) moves it.
-template <class Scalar>
+template <class Scalar, int N = 2>
 class GravityCompensation {
  public:
-  explicit GravityCompensation(const LegModel<Scalar>& model,
-                               bool compensate_friction = false) noexcept
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
+  explicit GravityCompensation(const Model& model, bool compensate_friction = false) noexcept
       : model_(model), coef_(coefficients(model)), friction_(compensate_friction) {}
 
-  /// \param[in] x measured state [rad, rad/s, rad, rad/s]; ref, dt unused
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
-                         const Scalar& /*dt*/) noexcept {
+  /// \param[in] x measured state [rad, rad/s, ...]; ref, dt unused
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& /*ref*/,
+                            const Scalar& /*dt*/) noexcept {
     return law(x, gravity(coef_, angles(x)));
   }
-  /// update() with G from the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& /*ref*/, const Scalar& /*dt*/) noexcept {
+  /// update() with G from the joint trigonometry trig of x's angles (2-link).
+  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+                            const Reference<Scalar, N>& /*ref*/, const Scalar& /*dt*/) noexcept {
     return law(x, gravity(coef_, trig));
   }
   void reset() noexcept {}
-  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
 
  private:
   /// tau = G [+ B qd], saturated; g = G(q) [N m].
-  EXOLEG_INLINE Command<Scalar> law(const State<Scalar>& x,
-                                    const Vector2<Scalar>& g) const noexcept {
-    Vector2<Scalar> tau = g;
+  EXOLEG_INLINE Command<Scalar, N> law(const StateN& x, const VectorN& g) const noexcept {
+    VectorN tau = g;
     if (friction_) tau += friction(coef_, velocities(x));
     return saturate(tau, model_.torque_limit);
   }
 
-  LegModel<Scalar> model_;
-  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
+  Model model_;
+  LegCoefficientsOf<Scalar, N> coef_;  ///< of model_, computed once
   bool friction_;
 };
+
+/// The default PD gains of N joints (PdGains): for 2, the values below; for 3 (hip, knee,
+/// ankle), tuned on the 3-link leg of 1.75 m, 70 kg for normal gait (docs/control.md, "Three
+/// links").
+template <class Scalar, int N>
+JointVector<Scalar, N> default_pd_kp() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(100), Scalar(10));
+  } else {
+    return JointVector<Scalar, N>(Scalar(1500), Scalar(800), Scalar(200));
+  }
+}
+template <class Scalar, int N>
+JointVector<Scalar, N> default_pd_kd() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(12), Scalar(0.8));
+  } else {
+    return JointVector<Scalar, N>(Scalar(60), Scalar(25), Scalar(4));
+  }
+}
 
 /// Gains of the PD + gravity controller. Defaults tuned for an adult leg (shank inertia about
 /// the knee ~1 kg m^2, foot about the ankle ~0.06 kg m^2): knee about 10 rad/s, ankle about
 /// 13 rad/s natural frequency, both near 0.6 damping ratio.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct PdGains {
-  Vector2<Scalar> kp = Vector2<Scalar>(Scalar(100), Scalar(10));  ///< [N m/rad]
-  Vector2<Scalar> kd = Vector2<Scalar>(Scalar(12), Scalar(0.8));  ///< [N m s/rad]
+  JointVector<Scalar, N> kp = default_pd_kp<Scalar, N>();  ///< [N m/rad]
+  JointVector<Scalar, N> kd = default_pd_kd<Scalar, N>();  ///< [N m s/rad]
   /// Integral gain [N m/(rad s)]; zero (default) disables the integrator.
-  Vector2<Scalar> ki = Vector2<Scalar>::Zero();
+  JointVector<Scalar, N> ki = JointVector<Scalar, N>::Zero();
 
   template <class Other>
-  [[nodiscard]] PdGains<Other> cast() const noexcept {
-    return PdGains<Other>{kp.template cast<Other>(), kd.template cast<Other>(),
-                          ki.template cast<Other>()};
+  [[nodiscard]] PdGains<Other, N> cast() const noexcept {
+    return PdGains<Other, N>{kp.template cast<Other>(), kd.template cast<Other>(),
+                             ki.template cast<Other>()};
   }
 };
 
@@ -95,40 +122,45 @@ struct PdGains {
 /// Anti-windup: the integrator is frozen on a joint whose torque is saturated in the direction
 /// the error would push it (conditional integration, Astrom & Hagglund, "Advanced PID
 /// Control", 2006, sec. 3.5), and its contribution is clamped to the torque limit.
-template <class Scalar>
+template <class Scalar, int N = 2>
 class PdGravity {
  public:
-  explicit PdGravity(const LegModel<Scalar>& model,
-                     const PdGains<Scalar>& gains = PdGains<Scalar>{}) noexcept
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
+  explicit PdGravity(const Model& model, const PdGains<Scalar, N>& gains = PdGains<Scalar, N>{}) noexcept
       : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
   /// \param[in] x measured state; ref reference; dt sample period [s] (used by the integrator)
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
-                         const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& ref,
+                            const Scalar& dt) noexcept {
     return law(x, gravity(coef_, angles(x)), ref, dt);
   }
-  /// update() with G from the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+  /// update() with G from the joint trigonometry trig of x's angles (2-link).
+  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+                            const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
     return law(x, gravity(coef_, trig), ref, dt);
   }
   /// Clears the integrator.
   void reset() noexcept { integral_.setZero(); }
-  [[nodiscard]] const Vector2<Scalar>& integral() const noexcept { return integral_; }
-  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
-  [[nodiscard]] const PdGains<Scalar>& gains() const noexcept { return gains_; }
+  [[nodiscard]] const VectorN& integral() const noexcept { return integral_; }
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
+  [[nodiscard]] const PdGains<Scalar, N>& gains() const noexcept { return gains_; }
 
  private:
   /// The law with g = G(q) [N m].
-  EXOLEG_INLINE Command<Scalar> law(const State<Scalar>& x, const Vector2<Scalar>& g,
-                                    const Reference<Scalar>& ref, const Scalar& dt) noexcept {
-    const Vector2<Scalar> e = ref.q - angles(x);
-    const Vector2<Scalar> ed = ref.qd - velocities(x);
-    const Vector2<Scalar> base = g + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
-    Command<Scalar> c = saturate(Vector2<Scalar>(base + integral_), model_.torque_limit);
-    for (int i = 0; i < 2; ++i) {
+  EXOLEG_INLINE Command<Scalar, N> law(const StateN& x, const VectorN& g,
+                                       const Reference<Scalar, N>& ref,
+                                       const Scalar& dt) noexcept {
+    const VectorN e = ref.q - angles(x);
+    const VectorN ed = ref.qd - velocities(x);
+    const VectorN base = g + gains_.kp.cwiseProduct(e) + gains_.kd.cwiseProduct(ed);
+    Command<Scalar, N> c = saturate(VectorN(base + integral_), model_.torque_limit);
+    for (int i = 0; i < N; ++i) {
       if (!(gains_.ki(i) > Scalar(0))) continue;
-      const bool bit = (c.saturated & (i == 0 ? kKneeSaturated : kAnkleSaturated)) != 0;
+      const bool bit = (c.saturated & saturation_bit(i)) != 0;
       const Scalar push = gains_.ki(i) * e(i) * dt;
       // Integrate unless saturated and the integration would drive further into the limit.
       if (!bit || (push * c.requested(i) < Scalar(0))) {
@@ -141,23 +173,23 @@ class PdGravity {
     return c;
   }
 
-  LegModel<Scalar> model_;
-  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
-  PdGains<Scalar> gains_;
-  Vector2<Scalar> integral_ = Vector2<Scalar>::Zero();  ///< integral term [N m]
+  Model model_;
+  LegCoefficientsOf<Scalar, N> coef_;  ///< of model_, computed once
+  PdGains<Scalar, N> gains_;
+  VectorN integral_ = VectorN::Zero();  ///< integral term [N m]
 };
 
 /// Gains of the computed-torque controller, in acceleration units: each joint's error obeys
 /// e'' + kd e' + kp e = 0 when the model is exact. Defaults: 20 rad/s natural frequency,
 /// critically damped (kp = 400 1/s^2, kd = 40 1/s).
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct ComputedTorqueGains {
-  Vector2<Scalar> kp = Vector2<Scalar>(Scalar(400), Scalar(400));  ///< [1/s^2]
-  Vector2<Scalar> kd = Vector2<Scalar>(Scalar(40), Scalar(40));    ///< [1/s]
+  JointVector<Scalar, N> kp = JointVector<Scalar, N>::Constant(Scalar(400));  ///< [1/s^2]
+  JointVector<Scalar, N> kd = JointVector<Scalar, N>::Constant(Scalar(40));   ///< [1/s]
 
   template <class Other>
-  [[nodiscard]] ComputedTorqueGains<Other> cast() const noexcept {
-    return ComputedTorqueGains<Other>{kp.template cast<Other>(), kd.template cast<Other>()};
+  [[nodiscard]] ComputedTorqueGains<Other, N> cast() const noexcept {
+    return ComputedTorqueGains<Other, N>{kp.template cast<Other>(), kd.template cast<Other>()};
   }
 };
 
@@ -166,34 +198,49 @@ struct ComputedTorqueGains {
 /// with M, c, G, B of the believed model (paper eq. 18-20 with the Lagrangian Coriolis term,
 /// docs/model.md, erratum 2). With an exact model and no saturation the closed loop is linear and
 /// decoupled.
-template <class Scalar>
+template <class Scalar, int N = 2>
 class ComputedTorque {
  public:
-  explicit ComputedTorque(const LegModel<Scalar>& model, const ComputedTorqueGains<Scalar>& gains =
-                                                             ComputedTorqueGains<Scalar>{}) noexcept
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
+  explicit ComputedTorque(const Model& model, const ComputedTorqueGains<Scalar, N>& gains =
+                                                  ComputedTorqueGains<Scalar, N>{}) noexcept
       : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
-                         const Scalar& dt) noexcept {
-    return update(x, joint_trig(angles(x)), ref, dt);
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& ref,
+                            const Scalar& dt) noexcept {
+    if constexpr (N == 2) {
+      return update(x, joint_trig(angles(x)), ref, dt);
+    } else {
+      const VectorN qd = velocities(x);
+      return saturate(inverse_dynamics(coef_, angles(x), qd, acceleration(x, ref)),
+                      model_.torque_limit);
+    }
   }
-  /// update() with M(q), c and G from the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& ref, const Scalar& /*dt*/) noexcept {
-    const Vector2<Scalar> q = angles(x);
-    const Vector2<Scalar> qd = velocities(x);
-    const Vector2<Scalar> v =
-        ref.qdd + gains_.kp.cwiseProduct(ref.q - q) + gains_.kd.cwiseProduct(ref.qd - qd);
-    return saturate(inverse_dynamics(coef_, trig, qd, v), model_.torque_limit);
+  /// update() with M(q), c and G from the joint trigonometry trig of x's angles (2-link).
+  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+                            const Reference<Scalar, N>& ref, const Scalar& /*dt*/) noexcept {
+    return saturate(inverse_dynamics(coef_, trig, velocities(x), acceleration(x, ref)),
+                    model_.torque_limit);
   }
   void reset() noexcept {}
-  [[nodiscard]] const LegModel<Scalar>& model() const noexcept { return model_; }
-  [[nodiscard]] const ComputedTorqueGains<Scalar>& gains() const noexcept { return gains_; }
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
+  [[nodiscard]] const ComputedTorqueGains<Scalar, N>& gains() const noexcept { return gains_; }
 
  private:
-  LegModel<Scalar> model_;
-  DynamicsCoefficients<Scalar> coef_;  ///< of model_, computed once
-  ComputedTorqueGains<Scalar> gains_;
+  /// The commanded acceleration qdd_ref + Kp (q_ref - q) + Kd (qd_ref - qd) [rad/s^2].
+  EXOLEG_INLINE VectorN acceleration(const StateN& x, const Reference<Scalar, N>& ref) const
+      noexcept {
+    return ref.qdd + gains_.kp.cwiseProduct(ref.q - angles(x)) +
+           gains_.kd.cwiseProduct(ref.qd - velocities(x));
+  }
+
+  Model model_;
+  LegCoefficientsOf<Scalar, N> coef_;  ///< of model_, computed once
+  ComputedTorqueGains<Scalar, N> gains_;
 };
 
 }  // namespace exoleg::control

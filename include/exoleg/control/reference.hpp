@@ -4,6 +4,7 @@
 //   experimentally confirmed mathematical model", J. Neurosci. 5(7), 1985, eq. 2 (zero
 //   velocity and acceleration at both ends).
 // - Sinusoid: flexion-extension cycles, q(t) = center + amplitude sin(2 pi f t + phase).
+// - GaitReference: normal walking for the 3-link leg (Schwartz et al. 2008, data/gait/).
 // - MirrorReference: master-slave mirroring (paper section 5): the healthy leg's measured
 //   angles, low-pass filtered, optionally scaled about a pivot, then always rate- and
 //   range-limited.
@@ -15,8 +16,11 @@
 // free of double arithmetic.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 
+#include "exoleg/control/gait_data.hpp"
 #include "exoleg/control/types.hpp"
 #include "exoleg/model/clinical.hpp"
 
@@ -25,17 +29,17 @@ namespace exoleg::control {
 /// Minimum-jerk move from `from` to `to` [rad] in `duration` [s] starting at `start` [s]
 /// (Flash & Hogan 1985): q = from + (to - from) s(tau), s = 10 tau^3 - 15 tau^4 + 6 tau^5,
 /// tau = (t - start) / duration clamped to [0, 1]. Holds `from` before and `to` after.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct MinimumJerk {
-  Vector2<Scalar> from = Vector2<Scalar>::Zero();  ///< start angles [rad]
-  Vector2<Scalar> to = Vector2<Scalar>::Zero();    ///< end angles [rad]
-  Scalar start = Scalar(0);                        ///< [s]
-  Scalar duration = Scalar(1);                     ///< [s], > 0
+  JointVector<Scalar, N> from = JointVector<Scalar, N>::Zero();  ///< start angles [rad]
+  JointVector<Scalar, N> to = JointVector<Scalar, N>::Zero();    ///< end angles [rad]
+  Scalar start = Scalar(0);                                      ///< [s]
+  Scalar duration = Scalar(1);                                   ///< [s], > 0
 
   /// The reference at time t [s].
-  [[nodiscard]] Reference<Scalar> sample(const Scalar& t) const noexcept {
-    Reference<Scalar> r;
-    const Vector2<Scalar> d = to - from;
+  [[nodiscard]] Reference<Scalar, N> sample(const Scalar& t) const noexcept {
+    Reference<Scalar, N> r;
+    const JointVector<Scalar, N> d = to - from;
     if (!(duration > Scalar(0)) || t >= start + duration) {
       r.q = to;
       return r;
@@ -60,18 +64,18 @@ struct MinimumJerk {
 
 /// Sinusoidal flexion-extension cycles per joint:
 ///   q_i(t) = center_i + amplitude_i sin(2 pi frequency_i t + phase_i)  [rad].
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct Sinusoid {
-  Vector2<Scalar> center = Vector2<Scalar>::Zero();     ///< [rad]
-  Vector2<Scalar> amplitude = Vector2<Scalar>::Zero();  ///< [rad]
-  Vector2<Scalar> frequency = Vector2<Scalar>::Zero();  ///< [Hz]
-  Vector2<Scalar> phase = Vector2<Scalar>::Zero();      ///< [rad]
+  JointVector<Scalar, N> center = JointVector<Scalar, N>::Zero();     ///< [rad]
+  JointVector<Scalar, N> amplitude = JointVector<Scalar, N>::Zero();  ///< [rad]
+  JointVector<Scalar, N> frequency = JointVector<Scalar, N>::Zero();  ///< [Hz]
+  JointVector<Scalar, N> phase = JointVector<Scalar, N>::Zero();      ///< [rad]
 
-  [[nodiscard]] Reference<Scalar> sample(const Scalar& t) const noexcept {
+  [[nodiscard]] Reference<Scalar, N> sample(const Scalar& t) const noexcept {
     using std::cos;
     using std::sin;
-    Reference<Scalar> r;
-    for (int i = 0; i < 2; ++i) {
+    Reference<Scalar, N> r;
+    for (int i = 0; i < N; ++i) {
       const Scalar w = Scalar(2.0 * kPi) * frequency(i);
       const Scalar a = w * t + phase(i);
       r.q(i) = center(i) + amplitude(i) * sin(a);
@@ -82,7 +86,92 @@ struct Sinusoid {
   }
 };
 
-/// Bits of LimitedReference::clipped.
+/// The stride times GaitReference takes [s]: 0.5 (a fast run of steps) to 20 (a very slow
+/// robot-guided stride); 1.1 s is normal adult walking (about 110 steps/min).
+inline constexpr double kGaitMinPeriod = 0.5;
+inline constexpr double kGaitMaxPeriod = 20.0;
+inline constexpr double kGaitDefaultPeriod = 1.1;
+
+/// Normal gait for the 3-link leg (hip, knee, ankle), repeating with the stride time
+/// `period` [s]: the mean curves of Schwartz et al. 2008 (gait_data.hpp, data/gait/README.md,
+/// CC BY-SA 4.0) from heel strike, as the Fourier series of kHarmonics harmonics of their 50
+/// samples per stride (the samples' discrete Fourier transform, truncated: the series is
+/// smooth and exactly periodic, and stays within 0.24 deg of every sample), turned into model
+/// angles by from_clinical (clinical.hpp): theta1 = hip flexion - pi/2, theta2 = -knee
+/// flexion, theta3 = dorsiflexion + pi/2. q, qd and qdd are the series and its derivatives.
+template <class Scalar>
+class GaitReference {
+ public:
+  static constexpr int kHarmonics = 10;
+
+  /// \param[in] period the stride time [s], in [kGaitMinPeriod, kGaitMaxPeriod]
+  explicit GaitReference(const Scalar& period = Scalar(kGaitDefaultPeriod)) noexcept
+      : period_(period) {
+    using std::cos;
+    using std::sin;
+    constexpr int n = kGaitSamples - 1;  // the 100 % sample is the next stride's 0 %
+    const Scalar deg = Scalar(kPi / 180.0);
+    // Clinical [deg] -> model [rad]: sign and offset per joint (from_clinical).
+    const JointVector<Scalar, 3> sign(deg, -deg, deg);
+    const JointVector<Scalar, 3> offset(-Scalar(kPi / 2.0), Scalar(0), Scalar(kPi / 2.0));
+    mean_ = offset;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        mean_(i) += sign(i) * Scalar(kGaitMeanDeg[j][i]) / Scalar(n);
+      }
+    }
+    for (int k = 1; k <= kHarmonics; ++k) {
+      JointVector<Scalar, 3> a = JointVector<Scalar, 3>::Zero();
+      JointVector<Scalar, 3> b = JointVector<Scalar, 3>::Zero();
+      for (int j = 0; j < n; ++j) {
+        const Scalar phase = Scalar(2.0 * kPi) * Scalar(k * j) / Scalar(n);
+        for (int i = 0; i < 3; ++i) {
+          const Scalar x = sign(i) * Scalar(kGaitMeanDeg[j][i]);
+          a(i) += Scalar(2) * x * cos(phase) / Scalar(n);
+          b(i) += Scalar(2) * x * sin(phase) / Scalar(n);
+        }
+      }
+      cos_[static_cast<std::size_t>(k - 1)] = a;
+      sin_[static_cast<std::size_t>(k - 1)] = b;
+    }
+  }
+
+  /// The reference at time t [s] (t = 0: heel strike).
+  [[nodiscard]] Reference<Scalar, 3> sample(const Scalar& t) const noexcept {
+    using std::cos;
+    using std::sin;
+    const Scalar w = Scalar(2.0 * kPi) / period_;
+    const Scalar c1 = cos(w * t);
+    const Scalar s1 = sin(w * t);
+    Scalar ck = c1;
+    Scalar sk = s1;
+    Reference<Scalar, 3> r;
+    r.q = mean_;
+    for (int k = 1; k <= kHarmonics; ++k) {
+      const JointVector<Scalar, 3>& a = cos_[static_cast<std::size_t>(k - 1)];
+      const JointVector<Scalar, 3>& b = sin_[static_cast<std::size_t>(k - 1)];
+      const Scalar wk = w * Scalar(k);
+      r.q += a * ck + b * sk;
+      r.qd += wk * (b * ck - a * sk);
+      r.qdd -= wk * wk * (a * ck + b * sk);
+      const Scalar next = ck * c1 - sk * s1;  // cos((k + 1) w t), sin((k + 1) w t)
+      sk = sk * c1 + ck * s1;
+      ck = next;
+    }
+    return r;
+  }
+
+  [[nodiscard]] const Scalar& period() const noexcept { return period_; }
+
+ private:
+  Scalar period_;
+  JointVector<Scalar, 3> mean_;
+  std::array<JointVector<Scalar, 3>, kHarmonics> cos_{};
+  std::array<JointVector<Scalar, 3>, kHarmonics> sin_{};
+};
+
+/// Bits of LimitedReference::clipped, for the 2-link leg. For N joints: range_clip_bit(i) =
+/// 1 << i, velocity_clip_bit(i) = 1 << (N + i) (the same bits for N = 2).
 enum ClipBit : std::uint8_t {
   kKneeRangeClipped = 1U,      ///< knee reference clipped into the range of motion
   kAnkleRangeClipped = 2U,     ///< ankle reference clipped into the range of motion
@@ -90,20 +179,32 @@ enum ClipBit : std::uint8_t {
   kAnkleVelocityClipped = 8U,  ///< ankle reference rate-limited
 };
 
+/// The clip bit of joint i's range of a leg of N joints.
+template <int N>
+constexpr std::uint8_t range_clip_bit(int joint) noexcept {
+  return static_cast<std::uint8_t>(1U << static_cast<unsigned>(joint));
+}
+/// The clip bit of joint i's velocity of a leg of N joints.
+template <int N>
+constexpr std::uint8_t velocity_clip_bit(int joint) noexcept {
+  return static_cast<std::uint8_t>(1U << static_cast<unsigned>(N + joint));
+}
+
 /// Soft limits for references.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct ReferenceLimits {
-  /// Allowed angles (default: AAOS range of motion, seated posture, clinical.hpp).
-  JointLimits<Scalar> range = joint_limits(RangeOfMotion<Scalar>{});
-  /// Largest reference speed per joint [rad/s] (default 90 deg/s knee and ankle, a slow
+  /// Allowed angles (default: AAOS range of motion, seated posture, clinical.hpp; with the
+  /// hip's for three joints).
+  JointLimits<Scalar, N> range = default_joint_limits<Scalar, N>();
+  /// Largest reference speed per joint [rad/s] (default 90 deg/s every joint, a slow
   /// passive-mobilization pace).
-  Vector2<Scalar> max_velocity = Vector2<Scalar>(deg_to_rad(Scalar(90)), deg_to_rad(Scalar(90)));
+  JointVector<Scalar, N> max_velocity = JointVector<Scalar, N>::Constant(deg_to_rad(Scalar(90)));
 };
 
 /// A reference after limiting, with what was clipped (ClipBit flags; 0 = untouched).
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct LimitedReference {
-  Reference<Scalar> ref;
+  Reference<Scalar, N> ref;
   std::uint8_t clipped = 0;
 };
 
@@ -111,21 +212,21 @@ struct LimitedReference {
 /// output so that jumps are rate-limited too. On a clipped joint the velocity becomes the
 /// finite difference of the clipped angle and the acceleration zero. A non-finite input is
 /// passed through unchanged (the safety supervisor faults on it).
-template <class Scalar>
+template <class Scalar, int N = 2>
 class ReferenceLimiter {
  public:
   explicit ReferenceLimiter(
-      const ReferenceLimits<Scalar>& limits = ReferenceLimits<Scalar>{}) noexcept
+      const ReferenceLimits<Scalar, N>& limits = ReferenceLimits<Scalar, N>{}) noexcept
       : limits_(limits) {}
 
   /// \param[in] raw the desired reference; dt time since the previous call [s] (> 0)
-  LimitedReference<Scalar> limit(const Reference<Scalar>& raw, const Scalar& dt) noexcept {
-    LimitedReference<Scalar> out;
+  LimitedReference<Scalar, N> limit(const Reference<Scalar, N>& raw, const Scalar& dt) noexcept {
+    LimitedReference<Scalar, N> out;
     out.ref = raw;
     if (!all_finite(raw.q) || !all_finite(raw.qd) || !all_finite(raw.qdd)) return out;
-    for (int i = 0; i < 2; ++i) {
-      const std::uint8_t range_bit = i == 0 ? kKneeRangeClipped : kAnkleRangeClipped;
-      const std::uint8_t speed_bit = i == 0 ? kKneeVelocityClipped : kAnkleVelocityClipped;
+    for (int i = 0; i < N; ++i) {
+      const std::uint8_t range_bit = range_clip_bit<N>(i);
+      const std::uint8_t speed_bit = velocity_clip_bit<N>(i);
       const Scalar vmax = limits_.max_velocity(i);
       Scalar q = raw.q(i);
       bool clipped = false;
@@ -167,11 +268,11 @@ class ReferenceLimiter {
 
   /// Forgets the last output (the next reference is only range-limited).
   void reset() noexcept { has_previous_ = false; }
-  [[nodiscard]] const ReferenceLimits<Scalar>& limits() const noexcept { return limits_; }
+  [[nodiscard]] const ReferenceLimits<Scalar, N>& limits() const noexcept { return limits_; }
 
  private:
-  ReferenceLimits<Scalar> limits_;
-  Vector2<Scalar> previous_ = Vector2<Scalar>::Zero();
+  ReferenceLimits<Scalar, N> limits_;
+  JointVector<Scalar, N> previous_ = JointVector<Scalar, N>::Zero();
   bool has_previous_ = false;
 };
 

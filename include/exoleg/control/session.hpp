@@ -33,12 +33,12 @@ struct TakesJointTrig<Controller, Scalar, std::void_t<UpdateWithTrig<Controller,
 
 namespace exoleg::control {
 
-/// What one tick produced.
-template <class Scalar>
+/// What one tick produced (N joints).
+template <class Scalar, int N = 2>
 struct TickResult {
-  Vector2<Scalar> torque = Vector2<Scalar>::Zero();  ///< to the motors [N m]
-  Reference<Scalar> ref;                             ///< the limited reference
-  Command<Scalar> command;    ///< the controller's command (zero once faulted)
+  JointVector<Scalar, N> torque = JointVector<Scalar, N>::Zero();  ///< to the motors [N m]
+  Reference<Scalar, N> ref;                                        ///< the limited reference
+  Command<Scalar, N> command;  ///< the controller's command (zero once faulted)
   std::uint8_t clipped = 0;   ///< ClipBit flags of the reference (soft limits)
   Fault fault = Fault::none;  ///< the latched fault
 };
@@ -49,20 +49,29 @@ struct TickResult {
 template <class Controller, class Scalar>
 inline constexpr bool kTakesJointTrig = exoleg::detail::TakesJointTrig<Controller, Scalar>::value;
 
-template <class Scalar, class Controller>
+/// The joints of a controller: its kJoints (the controllers of controllers.hpp), else 2.
+template <class Controller, class = void>
+struct ControllerJoints : std::integral_constant<int, 2> {};
+template <class Controller>
+struct ControllerJoints<Controller, std::void_t<decltype(Controller::kJoints)>>
+    : std::integral_constant<int, Controller::kJoints> {};
+
+/// One session of a controller of N joints (its kJoints: 2 unless it says otherwise).
+template <class Scalar, class Controller, int N = ControllerJoints<Controller>::value>
 class ControlSession {
  public:
-  ControlSession(const Controller& controller, const ReferenceLimits<Scalar>& reference_limits,
-                 const SafetyLimits<Scalar>& safety_limits) noexcept
+  using StateN = JointState<Scalar, N>;
+  ControlSession(const Controller& controller, const ReferenceLimits<Scalar, N>& reference_limits,
+                 const SafetyLimits<Scalar, N>& safety_limits) noexcept
       : controller_(controller), limiter_(reference_limits), supervisor_(safety_limits) {}
 
-  /// \param[in] x measured state [rad, rad/s, rad, rad/s]
+  /// \param[in] x measured state [rad, rad/s, ...]
   /// \param[in] raw_ref the therapy reference for this tick (model angles)
   /// \param[in] dt controller sample period [s]
-  TickResult<Scalar> tick(const State<Scalar>& x, const Reference<Scalar>& raw_ref,
-                          const Scalar& dt) noexcept {
+  TickResult<Scalar, N> tick(const StateN& x, const Reference<Scalar, N>& raw_ref,
+                             const Scalar& dt) noexcept {
     return run(x, raw_ref, dt,
-               [&](const Reference<Scalar>& ref) { return controller_.update(x, ref, dt); });
+               [&](const Reference<Scalar, N>& ref) { return controller_.update(x, ref, dt); });
   }
   /// tick() given the joint trigonometry trig of x's angles [1], for a caller that evaluates
   /// it anyway (the firmware's tick, for its RK4 prediction): a controller with
@@ -88,27 +97,27 @@ class ControlSession {
 
   [[nodiscard]] Fault fault() const noexcept { return supervisor_.fault(); }
   [[nodiscard]] Controller& controller() noexcept { return controller_; }
-  [[nodiscard]] SafetySupervisor<Scalar>& supervisor() noexcept { return supervisor_; }
+  [[nodiscard]] SafetySupervisor<Scalar, N>& supervisor() noexcept { return supervisor_; }
 
  private:
   /// Steps 1-3 with `update(limited reference)` as the controller's call.
   template <class Update>
-  TickResult<Scalar> run(const State<Scalar>& x, const Reference<Scalar>& raw_ref,
-                         const Scalar& dt, Update&& update) noexcept {
-    TickResult<Scalar> r;
-    const LimitedReference<Scalar> lim = limiter_.limit(raw_ref, dt);
+  TickResult<Scalar, N> run(const StateN& x, const Reference<Scalar, N>& raw_ref,
+                            const Scalar& dt, Update&& update) noexcept {
+    TickResult<Scalar, N> r;
+    const LimitedReference<Scalar, N> lim = limiter_.limit(raw_ref, dt);
     r.ref = lim.ref;
     r.clipped = lim.clipped;
     if (!supervisor_.faulted()) r.command = update(lim.ref);
-    const SafetyOutput<Scalar> out = supervisor_.evaluate(x, lim.ref, r.command, dt);
+    const SafetyOutput<Scalar, N> out = supervisor_.evaluate(x, lim.ref, r.command, dt);
     r.torque = out.torque;
     r.fault = out.fault;
     return r;
   }
 
   Controller controller_;
-  ReferenceLimiter<Scalar> limiter_;
-  SafetySupervisor<Scalar> supervisor_;
+  ReferenceLimiter<Scalar, N> limiter_;
+  SafetySupervisor<Scalar, N> supervisor_;
 };
 
 }  // namespace exoleg::control

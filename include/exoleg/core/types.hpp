@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <type_traits>
+#include <utility>
 #include <cstddef>
 
 namespace exoleg {
@@ -43,21 +45,37 @@ using JointArray = std::array<T, static_cast<std::size_t>(N)>;
 template <class Scalar, int N>
 using JointState = Eigen::Matrix<Scalar, 2 * N, 1>;
 
+namespace detail {
+// The element copies below are fold expressions over the joints, not loops: straight-line code
+// at every optimization level (GCC -O2 keeps a counted loop of two trips as a loop, which cost
+// the firmware's RK4 step 10 % of its instructions).
+template <class Scalar, int S, std::size_t... I>
+JointVector<Scalar, S / 2> angles_of(const Eigen::Matrix<Scalar, S, 1>& x,
+                                     std::index_sequence<I...>) noexcept {
+  JointVector<Scalar, S / 2> q;
+  ((q(static_cast<Eigen::Index>(I)) = x(static_cast<Eigen::Index>(2 * I))), ...);
+  return q;
+}
+template <class Scalar, int S, std::size_t... I>
+JointVector<Scalar, S / 2> velocities_of(const Eigen::Matrix<Scalar, S, 1>& x,
+                                         std::index_sequence<I...>) noexcept {
+  JointVector<Scalar, S / 2> qd;
+  ((qd(static_cast<Eigen::Index>(I)) = x(static_cast<Eigen::Index>(2 * I + 1))), ...);
+  return qd;
+}
+}  // namespace detail
+
 /// Joint angles [theta1, ..., thetaN] [rad] of a state of 2N entries.
 template <class Scalar, int S>
 JointVector<Scalar, S / 2> angles(const Eigen::Matrix<Scalar, S, 1>& x) noexcept {
   static_assert(S % 2 == 0, "a state has an angle and a velocity per joint");
-  JointVector<Scalar, S / 2> q;
-  for (int i = 0; i < S / 2; ++i) q(i) = x(2 * i);
-  return q;
+  return detail::angles_of(x, std::make_index_sequence<static_cast<std::size_t>(S / 2)>{});
 }
 /// Joint velocities [omega1, ..., omegaN] [rad/s] of a state of 2N entries.
 template <class Scalar, int S>
 JointVector<Scalar, S / 2> velocities(const Eigen::Matrix<Scalar, S, 1>& x) noexcept {
   static_assert(S % 2 == 0, "a state has an angle and a velocity per joint");
-  JointVector<Scalar, S / 2> qd;
-  for (int i = 0; i < S / 2; ++i) qd(i) = x(2 * i + 1);
-  return qd;
+  return detail::velocities_of(x, std::make_index_sequence<static_cast<std::size_t>(S / 2)>{});
 }
 namespace detail {
 /// T itself, in a context where a template argument is not deduced (std::type_identity, C++20):
@@ -71,16 +89,35 @@ template <class T>
 using identity_t = typename identity<T>::type;
 }  // namespace detail
 
+namespace detail {
+template <class Scalar, int N, std::size_t... I>
+JointState<Scalar, N> make_state_of(const JointVector<Scalar, N>& q,
+                                    const JointVector<Scalar, N>& qd,
+                                    std::index_sequence<I...>) noexcept {
+  JointState<Scalar, N> x;
+  ((x(static_cast<Eigen::Index>(2 * I)) = q(static_cast<Eigen::Index>(I)),
+    x(static_cast<Eigen::Index>(2 * I + 1)) = qd(static_cast<Eigen::Index>(I))),
+   ...);
+  return x;
+}
+template <class Scalar, int S, std::size_t... I>
+Eigen::Matrix<Scalar, S, 1> state_rate_of(const Eigen::Matrix<Scalar, S, 1>& x,
+                                          const JointVector<Scalar, S / 2>& qdd,
+                                          std::index_sequence<I...>) noexcept {
+  Eigen::Matrix<Scalar, S, 1> xd;
+  ((xd(static_cast<Eigen::Index>(2 * I)) = x(static_cast<Eigen::Index>(2 * I + 1)),
+    xd(static_cast<Eigen::Index>(2 * I + 1)) = qdd(static_cast<Eigen::Index>(I))),
+   ...);
+  return xd;
+}
+}  // namespace detail
+
 /// The state of given angles [rad] and velocities [rad/s], in the paper's order.
 template <class Scalar, int N>
 JointState<Scalar, N> make_state(const JointVector<Scalar, N>& q,
                                  const detail::identity_t<JointVector<Scalar, N>>& qd) noexcept {
-  JointState<Scalar, N> x;
-  for (int i = 0; i < N; ++i) {
-    x(2 * i) = q(i);
-    x(2 * i + 1) = qd(i);
-  }
-  return x;
+  return detail::make_state_of<Scalar, N>(q, qd,
+                                          std::make_index_sequence<static_cast<std::size_t>(N)>{});
 }
 /// The state derivative [w1, qdd1, ..., wN, qddN] of a state x and joint accelerations qdd
 /// [rad/s^2] (paper eq. 21/27).
@@ -88,12 +125,36 @@ template <class Scalar, int S>
 Eigen::Matrix<Scalar, S, 1> state_rate(
     const Eigen::Matrix<Scalar, S, 1>& x,
     const detail::identity_t<JointVector<Scalar, S / 2>>& qdd) noexcept {
-  Eigen::Matrix<Scalar, S, 1> xd;
-  for (int i = 0; i < S / 2; ++i) {
-    xd(2 * i) = x(2 * i + 1);
-    xd(2 * i + 1) = qdd(i);
-  }
-  return xd;
+  return detail::state_rate_of<Scalar, S>(
+      x, qdd, std::make_index_sequence<static_cast<std::size_t>(S / 2)>{});
+}
+
+namespace detail {
+template <class F, std::size_t... I>
+constexpr void for_each_joint_of(F& f, std::index_sequence<I...>) {
+  (f(static_cast<int>(I)), ...);
+}
+template <class P, std::size_t... I>
+constexpr int first_joint_of(P& p, std::index_sequence<I...>) {
+  int found = -1;
+  static_cast<void>(
+      ((p(static_cast<int>(I)) ? (found = static_cast<int>(I), true) : false) || ...));
+  return found;
+}
+}  // namespace detail
+
+/// Calls f(joint) for joint = 0 .. N-1 in order (an int, a constant in each call), as
+/// straight-line code: a fold expression, not a loop, at every optimization level (the
+/// firmware's tick at -O2 counts its instructions; docs/firmware.md).
+template <int N, class F>
+constexpr void for_each_joint(F&& f) {
+  detail::for_each_joint_of(f, std::make_index_sequence<static_cast<std::size_t>(N)>{});
+}
+/// The first joint in 0 .. N-1 for which p(joint) holds, or -1 (straight-line code, as
+/// for_each_joint; p is not called after the first that holds).
+template <int N, class P>
+constexpr int first_joint(P&& p) {
+  return detail::first_joint_of(p, std::make_index_sequence<static_cast<std::size_t>(N)>{});
 }
 
 /// Whether a scalar is finite (neither NaN nor infinite). Written with comparisons only, so it

@@ -467,6 +467,53 @@ JointVector<Scalar, 3> inverse_dynamics(
                                 detail::three_link_bias(k, t, qd));
 }
 
+/// Gravity torques G(q) [N m] of the 3-link leg by its closed form; q [rad].
+template <class Scalar>
+JointVector<Scalar, 3> gravity(const ThreeLinkCoefficients<Scalar>& k,
+                               const detail::identity_t<JointVector<Scalar, 3>>& q) noexcept {
+  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
+  const Scalar G3 = k.g3 * t.cphi3;
+  const Scalar G2 = k.g2 * t.cphi2 + G3;
+  return JointVector<Scalar, 3>(k.g1 * t.cphi1 + G2, G2, G3);
+}
+
+/// Viscous friction torques B qd [N m] of the closed form's constants; qd [rad/s].
+template <class Scalar>
+JointVector<Scalar, 3> friction(const ThreeLinkCoefficients<Scalar>& k,
+                                const detail::identity_t<JointVector<Scalar, 3>>& qd) noexcept {
+  return k.b.cwiseProduct(qd);
+}
+
+/// State derivative of the 3-link leg by its closed form (the constants computed once).
+template <class Scalar>
+JointState<Scalar, 3> state_derivative(
+    const ThreeLinkCoefficients<Scalar>& k, const detail::identity_t<JointState<Scalar, 3>>& x,
+    const detail::identity_t<JointVector<Scalar, 3>>& u) noexcept {
+  return state_rate(x, forward_dynamics(k, angles(x), velocities(x), u));
+}
+
+/// The leg model of N joints and the constants of its fast evaluation, for code templated on
+/// the joints (the controllers, the plant): N = 2 is the paper's LegModel with its
+/// DynamicsCoefficients, N = 3 the LegChain with its ThreeLinkCoefficients.
+template <class Scalar, int N>
+struct LegTypes;
+template <class Scalar>
+struct LegTypes<Scalar, 2> {
+  using Model = LegModel<Scalar>;
+  using Coefficients = DynamicsCoefficients<Scalar>;
+};
+template <class Scalar>
+struct LegTypes<Scalar, 3> {
+  using Model = LegChain<Scalar, 3>;
+  using Coefficients = ThreeLinkCoefficients<Scalar>;
+};
+/// The leg model of N joints (LegModel for 2, LegChain for 3).
+template <class Scalar, int N>
+using LegOf = typename LegTypes<Scalar, N>::Model;
+/// Its coefficients(model) type.
+template <class Scalar, int N>
+using LegCoefficientsOf = typename LegTypes<Scalar, N>::Coefficients;
+
 /// Kinetic energy T = 1/2 qd' M(q) qd [J]; q [rad], qd [rad/s].
 template <class Scalar, int N>
 Scalar kinetic_energy(const LegChain<Scalar, N>& c, const JointVector<Scalar, N>& q,

@@ -212,4 +212,16 @@ JointLimits<Scalar, 3> joint_limits(const HipRangeOfMotion<Scalar>& hip,
   return l;
 }
 
+/// The default range of motion of a leg of N joints as model angles [rad]: AAOS normal adult
+/// values, in the seated posture for the 2-link leg (joint_limits(RangeOfMotion)), with the
+/// hip's (joint_limits(HipRangeOfMotion, RangeOfMotion)) for the 3-link leg.
+template <class Scalar, int N>
+JointLimits<Scalar, N> default_joint_limits() noexcept {
+  if constexpr (N == 2) {
+    return joint_limits(RangeOfMotion<Scalar>{});
+  } else {
+    return joint_limits(HipRangeOfMotion<Scalar>{}, RangeOfMotion<Scalar>{});
+  }
+}
+
 }  // namespace exoleg

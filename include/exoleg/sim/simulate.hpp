@@ -419,7 +419,7 @@ struct ChainDerivative<Scalar, 3> {
   ThreeLinkCoefficients<Scalar> k;
   JointState<Scalar, 3> operator()(const JointState<Scalar, 3>& x,
                                    const JointVector<Scalar, 3>& tau) const noexcept {
-    return state_rate(x, forward_dynamics(k, angles(x), velocities(x), tau));
+    return state_derivative(k, x, tau);
   }
 };
 }  // namespace detail
