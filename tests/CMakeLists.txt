@@ -81,6 +81,9 @@ foreach(group model dynamics linear sim export control)
   exoleg_add_test_group(${group})
   exoleg_test_speedups(exoleg_${group}_tests)
 endforeach()
+# The gait data's CSV, which tests/control/test_gait.cpp checks gait_data.hpp against.
+target_compile_definitions(
+  exoleg_control_tests PRIVATE EXOLEG_GAIT_CSV="${PROJECT_SOURCE_DIR}/data/gait/schwartz2008_free.csv")
 # The trigonometry scans (FastTrig on 10^6 arguments, the kernel on exoleg::sincos and its
 # anchored RK4 stages over 10^5 steps) are built with optimisation whatever the build type, as
 # in their former programs, so that they take seconds, not minutes; hence without the shared

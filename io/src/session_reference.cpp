@@ -162,4 +162,23 @@ ReferenceSource parse_reference(const std::string& spec_in, const RecordingReade
   return src;
 }
 
+ReferenceSource3 parse_reference3(const std::string& spec_in, const std::string& option) {
+  const std::string spec = spec_in.empty() ? "gait" : spec_in;
+  const std::size_t colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (kind != "gait") {
+    throw InputError(option + ": unknown kind '" + kind +
+                     "' with --links 3 (gait[:period=S]; sine, minjerk and mirror are the "
+                     "2-link leg's)");
+  }
+  const Params p = parse_params(rest, kind, {"period"}, nullptr, option);
+  const double period = param(p, "period", control::kGaitDefaultPeriod, control::kGaitMinPeriod,
+                              control::kGaitMaxPeriod, kind, option);
+  ReferenceSource3 src;
+  src.description = spec;
+  src.reference = control::gait_reference(period);
+  return src;
+}
+
 }  // namespace exoleg::io

@@ -35,7 +35,9 @@ constexpr const char* kReferenceHelp =
     "  mirror:FILE.csv[,cutoff=2,knee-scale=1,ankle-scale=1]\n"
     "      master-slave mirroring of a recorded healthy leg: CSV with a header naming the\n"
     "      columns t and theta1,theta2 [s, rad] (or knee_flexion_deg,ankle_dorsiflexion_deg);\n"
-    "      linear interpolation, low-pass cutoff [Hz], scale about knee 90 / ankle 0 deg";
+    "      linear interpolation, low-pass cutoff [Hz], scale about knee 90 / ankle 0 deg\n"
+    "  gait[:period=1.1]  (with --links 3: hip, knee and ankle, the default there)\n"
+    "      normal walking (Schwartz et al. 2008, data/gait/), stride time period [s]";
 namespace {
 
 /// A number as text that parse_number reads back as the same double.
@@ -70,6 +72,7 @@ struct ControlArgs {
   // Patient-cooperative control (docs/control.md, "Patient-cooperative control").
   std::string patient;
   bool patient_given = false;  ///< --patient appeared (an empty specification is an error)
+  bool plant_given = false;    ///< --plant appeared (--links 3 has the RK4 plant only)
   std::string stiffness;
   std::string damping;
   std::string compensation = "full";
@@ -149,7 +152,124 @@ void check(const control::SessionOptions& o, const control::SessionReference* re
   throw UsageError(describe(e));
 }
 
+/// The real leg's subject of --plant-height and --plant-mass in `p` (the model's arguments,
+/// those options named in its messages); false when neither is given (the real leg is the
+/// believed one).
+bool plant_subject(const ControlArgs& a, ModelArgs& p) {
+  if (a.plant_height.empty() && a.plant_mass.empty()) return false;
+  if (!a.plant_height.empty()) {
+    p.height = a.plant_height;
+    p.height_option = "--plant-height";
+  }
+  if (!a.plant_mass.empty()) {
+    p.mass = a.plant_mass;
+    p.mass_option = "--plant-mass";
+  }
+  return true;
+}
+
+/// The CSV rows of a session to --output (its temporary file, committed at the end), to
+/// stdout, or nowhere (--json without --output).
+struct SessionOutput {
+  CsvRows csv;
+  std::unique_ptr<StreamedOutput> file;
+  SessionOutput(const ControlArgs& a, std::ostream& out, const std::string& header) {
+    if (!a.output.empty()) file = std::make_unique<StreamedOutput>(a.output, "--output");
+    if (file) {
+      csv.sink = [this](const std::string& rows) { file->write(rows); };
+    } else if (!a.json) {
+      csv.sink = [&out](const std::string& rows) { out << rows; };
+    }
+    csv.text.reserve(CsvRows::kChunk + 512);
+    csv.text.append(header);
+  }
+  /// The last rows; the file appears whole at --output only now (a failure or a signal before
+  /// leaves no file: the temporary file is removed).
+  void finish() {
+    csv.flush();
+    if (file) file->commit();
+  }
+};
+
+/// control --links 3: the hip, knee and ankle leg (control::simulate_session of SessionLegs3)
+/// on the RK4 plant, with gravity compensation, PD + gravity or computed torque, following
+/// gait[:period=S]; the 2-link leg's extras are refused, each by name.
+void run_control3(const ControlArgs& a, std::ostream& out) {
+  const std::pair<bool, const char*> two_link_only[] = {
+      {a.patient_given, "--patient"},         {!a.initial.empty(), "--initial"},
+      {!a.rom.empty(), "--rom"},              {!a.safe_damping.empty(), "--safe-damping"},
+      {!a.stiffness.empty(), "--stiffness"},  {!a.damping.empty(), "--damping"},
+      {!a.learning_gain.empty(), "--learning-gain"},
+      {a.plant_given && a.plant == "cvode", "--plant cvode"}};
+  for (const auto& [given, option] : two_link_only) {
+    if (given) {
+      throw UsageError(std::string(option) +
+                       ": the 2-link leg's only so far (not with --links 3)");
+    }
+  }
+  control::SessionLegs3 legs;
+  legs.believed = a.model.chain3();
+  legs.real = legs.believed;
+  ModelArgs real_args = a.model;
+  if (plant_subject(a, real_args)) legs.real = real_args.chain3();
+  control::SessionOptions o;
+  o.controller = control::controller_kind(a.controller).value();  // CLI::IsMember checked it
+  o.rate = a.rate;
+  o.t_end = a.t_end;
+  o.substeps = a.substeps;
+  if (const Error e = control::validate3(o)) {
+    if (e.code == Errc::unsupported) {
+      throw UsageError("--controller " + a.controller +
+                       ": with --links 3, gravity, pd-gravity or computed-torque");
+    }
+    check(o);
+  }
+  const ReferenceSource3 src = parse_reference3(a.reference);
+  SessionOutput output(a, out, session_csv_header3());
+  auto row = [&](const control::SessionRowOf<3>& r) {
+    append_csv_row(r, output.csv.text);
+    output.csv.row_done();
+  };
+  const Result<control::SessionSummaryOf<3>> result = control::simulate_session(
+      legs, src.reference, o, Rk4Plant<double, 3>{legs.real, a.substeps}, row);
+  if (!result.ok()) throw UsageError(describe(result.error()));
+  const control::SessionSummaryOf<3>& s = result.value();
+  if (s.plant_failed) {
+    char when[64];
+    std::snprintf(when, sizeof when, " on the sample at t = %g s", s.plant_failure_time);
+    throw RunFailure("the plant failed" + std::string(when) + ": the state became non-finite");
+  }
+  output.finish();
+  std::ostringstream plant;
+  plant << "RK4, " << a.substeps << " sub-steps per sample";
+  const std::string what = "controller " + a.controller + ", reference " + src.description +
+                           ", 3 links (hip, knee, ankle)";
+  std::cerr << summary_text(s, what, a.rate, a.t_end, plant.str());
+  if (a.json) {
+    nlohmann::json j = {{"links", 3},
+                        {"controller", a.controller},
+                        {"reference", src.description},
+                        {"rate", a.rate},
+                        {"t_end", a.t_end},
+                        {"period", s.period},
+                        {"rms_tracking_error", vector_json(s.rms_tracking_error())},
+                        {"rms_tracking_error_after_first_period",
+                         vector_json(s.rms_tracking_error_settled())},
+                        {"peak_torque", vector_json(s.peak_torque)},
+                        {"rms_torque", vector_json(s.rms_torque())},
+                        {"torque_limit", vector_json(s.safety.torque_limit)},
+                        {"saturated_ticks", s.saturated_ticks},
+                        {"clipped_ticks", s.clipped_ticks},
+                        {"fault", control::fault_name(s.fault)}};
+    out << j.dump(2) << "\n";
+  }
+}
+
 void run_control(const ControlArgs& a, std::ostream& out) {
+  if (a.model.three_links()) {
+    run_control3(a, out);
+    return;
+  }
   control::SessionLegs legs;
   legs.believed = a.model.model();
   // The real leg: another subject if --plant-height/--plant-mass are given (same overrides).
@@ -163,18 +283,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
     real_model_args.height = number_text(prior.height);
     real_model_args.mass = number_text(prior.mass);
   }
-  if (!a.plant_height.empty() || !a.plant_mass.empty()) {
-    ModelArgs& p = real_model_args;
-    if (!a.plant_height.empty()) {
-      p.height = a.plant_height;
-      p.height_option = "--plant-height";
-    }
-    if (!a.plant_mass.empty()) {
-      p.mass = a.plant_mass;
-      p.mass_option = "--plant-mass";
-    }
-    legs.real = p.model();
-  }
+  if (plant_subject(a, real_model_args)) legs.real = real_model_args.model();
   control::SessionOptions o;
   o.controller = control::controller_kind(a.controller).value();  // CLI::IsMember checked it
   o.rate = a.rate;
@@ -235,19 +344,10 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   // The rows go out as they are computed: to the --output file's temporary file (which
   // appears at --output, whole, only after the last row: StreamedOutput::commit), or to
   // stdout; memory stays flat.
-  CsvRows csv;
-  std::unique_ptr<StreamedOutput> file;
-  if (!a.output.empty()) file = std::make_unique<StreamedOutput>(a.output, "--output");
-  if (file) {
-    csv.sink = [&file](const std::string& rows) { file->write(rows); };
-  } else if (!a.json) {
-    csv.sink = [&out](const std::string& rows) { out << rows; };
-  }
-  csv.text.reserve(CsvRows::kChunk + 512);
-  csv.text.append(session_csv_header(has_patient));
+  SessionOutput output(a, out, session_csv_header(has_patient));
   auto row = [&](const control::SessionRow& r) {
-    append_csv_row(r, has_patient, csv.text);
-    csv.row_done();
+    append_csv_row(r, has_patient, output.csv.text);
+    output.csv.row_done();
   };
   auto session = [&](const auto& plant) {
     const Result<control::SessionSummary> s =
@@ -269,10 +369,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   const control::SessionSummary s = session(Rk4Plant<double>{legs.real, a.substeps});
 #endif
 
-  // The last rows; the file appears whole at --output only now (a failure or a signal before
-  // leaves no file: the temporary file is removed).
-  csv.flush();
-  if (file) file->commit();
+  output.finish();
   std::ostringstream plant;
   if (a.plant == "cvode") {
     plant << "CVODE BDF, restarted every sample";
@@ -312,9 +409,12 @@ void add_control_command(CLI::App& app, Action& action) {
       "nonlinear leg, with reference limits and the safety supervisor. CSV on stdout (or "
       "--output): t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault "
       "(SI units, fault = latched code, docs/control.md), with --patient followed by "
-      "tau_patient1,tau_patient2; summary on stderr (--json: on stdout as JSON)");
+      "tau_patient1,tau_patient2; with --links 3 "
+      "t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,tau2,"
+      "tau3,clipped,fault; summary on stderr (--json: on stdout as JSON)");
   auto args = std::make_shared<ControlArgs>();
   args->model.add_to(*sub);
+  args->model.add_links_to(*sub);
   sub->add_option("--controller", args->controller,
                   "gravity | pd-gravity | computed-torque | lqr | transparent | impedance | "
                   "assist-as-needed")
@@ -341,11 +441,13 @@ void add_control_command(CLI::App& app, Action& action) {
 #else
   const std::string cvode_tolerances = "not in this build";
 #endif
-  sub->add_option("--plant", args->plant,
-                  "Integrator of the real leg: cvode (BDF, " + cvode_tolerances +
-                      ", restarted at every sample) or rk4 (fixed sub-steps)")
-      ->check(CLI::IsMember({"rk4", "cvode"}))
-      ->capture_default_str();
+  CLI::Option* plant =
+      sub->add_option("--plant", args->plant,
+                      "Integrator of the real leg: cvode (BDF, " + cvode_tolerances +
+                          ", restarted at every sample) or rk4 (fixed sub-steps); with --links "
+                          "3: rk4")
+          ->check(CLI::IsMember({"rk4", "cvode"}))
+          ->capture_default_str();
   sub->add_option("--substeps", args->substeps,
                   "RK4 steps of the plant per controller sample with --plant rk4")
       ->check(CLI::Range(1, 1000))
@@ -387,8 +489,9 @@ void add_control_command(CLI::App& app, Action& action) {
   sub->add_flag("--json", args->json,
                 "The summary and the measures as one JSON object on stdout (SI units); the CSV "
                 "then goes only to --output");
-  sub->callback([&action, args, patient] {
+  sub->callback([&action, args, patient, plant] {
     args->patient_given = patient->count() > 0;
+    args->plant_given = plant->count() > 0;
     action = [args](std::ostream& out) { run_control(*args, out); };
   });
 }

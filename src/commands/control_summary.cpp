@@ -10,29 +10,54 @@ using control::Fault;
 
 /// What the supervisor outputs after a fault (control/safety.hpp, SafetySupervisor::
 /// safe_torque): zero, or the damping torque -D qd saturated at the torque limit.
-std::string safe_output_text(const control::SafetyLimits<double>& safety) {
+template <int N>
+std::string safe_output_text(const control::SafetyLimits<double, N>& safety) {
   if (safety.safe_damping.isZero()) return "zero torque from then on";
   std::ostringstream o;
-  o << std::setprecision(4)
-    << "from then on the damping torque -D qd with D = " << safety.safe_damping(0) << ", "
-    << safety.safe_damping(1) << " N m s/rad, saturated at the torque limit";
+  o << std::setprecision(4) << "from then on the damping torque -D qd with D = ";
+  for (int i = 0; i < N; ++i) o << (i == 0 ? "" : ", ") << safety.safe_damping(i);
+  o << " N m s/rad, saturated at the torque limit";
   return o.str();
 }
 
-std::string summary_text(const control::SessionSummary& s, const std::string& what, double rate,
-                         double t_end, const std::string& plant) {
-  const control::SafetyLimits<double>& safety = s.safety;
-  const Eigen::Vector2d rms = s.rms_tracking_error();
+namespace {
+/// "knee 1.2 deg, ankle 3.4 deg": each joint's name, value and unit.
+template <int N>
+std::string per_joint(const Eigen::Matrix<double, N, 1>& v, const char* unit) {
+  static const char* const names2[] = {"knee", "ankle"};
+  static const char* const names3[] = {"hip", "knee", "ankle"};
+  std::ostringstream o;
+  o << std::setprecision(4);
+  for (int i = 0; i < N; ++i) {
+    o << (i == 0 ? "" : ", ") << (N == 2 ? names2[i] : names3[i]) << " " << v(i) << " " << unit;
+  }
+  return o.str();
+}
+}  // namespace
+
+template <int N>
+std::string summary_text(const control::SessionSummaryOf<N>& s, const std::string& what,
+                         double rate, double t_end, const std::string& plant) {
+  const control::SafetyLimits<double, N>& safety = s.safety;
+  const Eigen::Matrix<double, N, 1> rms_deg = s.rms_tracking_error() * (180.0 / kPi);
   std::ostringstream sum;
   sum << std::setprecision(4);
   sum << "exoleg control: " << what << ", " << rate << " Hz for " << t_end << " s (plant: " << plant
       << ", zero-order hold)\n";
-  sum << "  RMS tracking error: knee " << rad_to_deg(rms(0)) << " deg, ankle " << rad_to_deg(rms(1))
-      << " deg" << (s.fault != Fault::none ? " (before the fault)" : "") << "\n";
-  sum << "  peak torque: knee " << s.peak_torque(0) << " N m, ankle " << s.peak_torque(1)
-      << " N m (limit " << safety.torque_limit(0) << ", " << safety.torque_limit(1)
+  sum << "  RMS tracking error: " << per_joint<N>(rms_deg, "deg")
+      << (s.fault != Fault::none ? " (before the fault)" : "") << "\n";
+  if (N == 3 && s.settled_rows > 0) {
+    const Eigen::Matrix<double, N, 1> settled = s.rms_tracking_error_settled() * (180.0 / kPi);
+    sum << "  RMS tracking error after the first period (" << s.period
+        << " s): " << per_joint<N>(settled, "deg") << "\n";
+  }
+  std::ostringstream limits;
+  limits << std::setprecision(4);
+  for (int i = 0; i < N; ++i) limits << (i == 0 ? "" : ", ") << safety.torque_limit(i);
+  sum << "  peak torque: " << per_joint<N>(s.peak_torque, "N m") << " (limit " << limits.str()
       << "); saturated ticks " << s.saturated_ticks << "; clipped reference ticks "
       << s.clipped_ticks << "\n";
+  if (N == 3) sum << "  RMS torque: " << per_joint<N>(s.rms_torque(), "N m") << "\n";
   if (s.fault == Fault::none) {
     sum << "  faults: none\n";
   } else {
@@ -41,5 +66,10 @@ std::string summary_text(const control::SessionSummary& s, const std::string& wh
   }
   return sum.str();
 }
+
+template std::string summary_text<2>(const control::SessionSummaryOf<2>&, const std::string&,
+                                     double, double, const std::string&);
+template std::string summary_text<3>(const control::SessionSummaryOf<3>&, const std::string&,
+                                     double, double, const std::string&);
 
 }  // namespace exoleg::cli

@@ -1,6 +1,7 @@
 // The `exoleg` tool with --links 3 (the hip, knee and ankle leg, docs/model.md, "Three
-// links"): params, eval, simulate and linearize, against the 2-link tool (the 3-link leg with the hip hanging and still is
-// the 2-link leg below the knee) and Table 1, and every rejected input.
+// links"): params, eval, simulate, linearize and control, against the 2-link tool (the 3-link
+// leg with the hip hanging and still is the 2-link leg below the knee), Table 1 and the
+// library, and every rejected input.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -194,6 +195,41 @@ TEST_CASE("exoleg linearize --links 3: the library's linearization, as JSON and 
   CHECK_THAT(text.out, Catch::Contains("controllability Gramian"));
 }
 
+TEST_CASE("exoleg control --links 3 --reference gait: the CSV and the summary of a stride",
+          "[cli]") {
+  const auto r = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                          "--torque-limit", "200,150,100", "--controller", "computed-torque",
+                          "--reference", "gait:period=1.2", "--t-end", "2.4", "--rate", "500"});
+  REQUIRE(r.status == 0);
+  const std::string header = r.out.substr(0, r.out.find('\n'));
+  CHECK(header ==
+        "t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,tau2,"
+        "tau3,clipped,fault");
+  std::size_t rows = 0;
+  for (const char ch : r.out) rows += ch == '\n' ? 1 : 0;
+  CHECK(rows == 1 + 1201);  // the header and the ticks 0 .. 2.4 s x 500 Hz
+  CHECK_THAT(r.err, Catch::Contains("3 links (hip, knee, ankle)"));
+  CHECK_THAT(r.err, Catch::Contains("faults: none"));
+  const auto j = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                          "--torque-limit", "200,150,100", "--controller", "pd-gravity",
+                          "--t-end", "2.2", "--json"});
+  REQUIRE(j.status == 0);
+  const json s = json::parse(j.out);
+  CHECK(s["links"] == 3);
+  CHECK(s["period"].get<double>() == 1.1);
+  CHECK(s["fault"] == "none");
+  REQUIRE(s["rms_tracking_error_after_first_period"].size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(s["rms_tracking_error_after_first_period"][i].get<double>() < 2 * exoleg::kPi / 180);
+    CHECK(s["rms_torque"][i].get<double>() < s["peak_torque"][i].get<double>());
+  }
+  // The default 15 N m per joint cannot carry the hip through a stride: the supervisor stops it.
+  const auto weak = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                             "--controller", "pd-gravity", "--t-end", "2.2", "--json"});
+  REQUIRE(weak.status == 0);
+  CHECK(json::parse(weak.out)["fault"] == "hip_tracking");
+}
+
 TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the option",
           "[cli][validation]") {
   const std::vector<std::string> base = {"--height", "1.8", "--mass", "80"};
@@ -215,6 +251,16 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
       {{"linearize", "--links", "3", "--torque", "0,0"}, "--torque"},
       {{"linearize", "--links", "3", "--paper-style"}, "--paper-style"},
       {{"linearize", "--links", "3", "--equilibrium-for", "1,1"}, "--equilibrium-for"},
+      {{"control", "--links", "3", "--controller", "lqr"}, "--controller lqr"},
+      {{"control", "--links", "3", "--controller", "pd-gravity", "--reference", "sine"},
+       "--reference"},
+      {{"control", "--links", "3", "--controller", "pd-gravity", "--reference",
+        "gait:period=0.1"},
+       "period"},
+      {{"control", "--links", "3", "--controller", "pd-gravity", "--patient", "effort=1"},
+       "--patient"},
+      {{"control", "--links", "3", "--controller", "pd-gravity", "--plant", "cvode"},
+       "--plant cvode"},
   };
   for (const auto& [args, option] : bad) {
     std::vector<std::string> full = args;

@@ -130,7 +130,8 @@ class PdGravity {
   using VectorN = JointVector<Scalar, N>;
   static constexpr int kJoints = N;
 
-  explicit PdGravity(const Model& model, const PdGains<Scalar, N>& gains = PdGains<Scalar, N>{}) noexcept
+  explicit PdGravity(const Model& model,
+                     const PdGains<Scalar, N>& gains = PdGains<Scalar, N>{}) noexcept
       : model_(model), coef_(coefficients(model)), gains_(gains) {}
 
   /// \param[in] x measured state; ref reference; dt sample period [s] (used by the integrator)

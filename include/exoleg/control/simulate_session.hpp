@@ -101,8 +101,8 @@ struct RecordedMotion {
   }
 };
 
-/// What a session's reference is.
-enum class ReferenceKind : std::uint8_t { sine, minimum_jerk, mirror };
+/// What a session's reference is (gait: the 3-link leg's, SessionReference3).
+enum class ReferenceKind : std::uint8_t { sine, minimum_jerk, mirror, gait };
 
 /// The therapy reference of a session (reference.hpp), in model angles. Build it with
 /// sine_reference(), minimum_jerk_reference() or mirror_reference() (clinical degrees).
@@ -124,6 +124,32 @@ struct SessionReference {
     return kind == ReferenceKind::mirror ? recording.at(t) : sample(t).q;
   }
 };
+
+/// The reference of a 3-link session (hip, knee, ankle), in model angles: normal gait
+/// (GaitReference, reference.hpp; periodic with the stride time) or a minimum-jerk move.
+struct SessionReference3 {
+  ReferenceKind kind = ReferenceKind::gait;
+  GaitReference<double> gait{};             ///< kind gait
+  MinimumJerk<double, 3> minimum_jerk{};    ///< kind minimum_jerk
+  double period = kGaitDefaultPeriod;       ///< [s] of the gait (its strides); 0 otherwise
+
+  /// The raw reference at t [s].
+  [[nodiscard]] Reference<double, 3> sample(double t) const noexcept {
+    return kind == ReferenceKind::gait ? gait.sample(t) : minimum_jerk.sample(t);
+  }
+  /// The raw angles at t [s] [rad].
+  [[nodiscard]] JointVector<double, 3> angles_at(double t) const noexcept { return sample(t).q; }
+};
+
+/// Normal walking with the stride time `period` [s] (GaitReference: Schwartz et al. 2008,
+/// data/gait/), from heel strike.
+inline SessionReference3 gait_reference(double period = kGaitDefaultPeriod) noexcept {
+  SessionReference3 r;
+  r.kind = ReferenceKind::gait;
+  r.gait = GaitReference<double>(period);
+  r.period = period;
+  return r;
+}
 
 /// Model angles [rad] of a seated knee flexion and ankle dorsiflexion [deg] (clinical.hpp).
 inline Vector2<double> seated_angles_deg(double knee_flexion, double dorsiflexion) noexcept {
@@ -205,6 +231,8 @@ struct SessionOptions {
   /// builds the Rk4Plant; a given plant has its own)
   int substeps = Rk4Plant<double>{}.substeps;
   RangeOfMotion<double> rom{};  ///< range of motion (validate(RangeOfMotion), clinical.hpp)
+  /// The hip's range of motion, of a 3-link session (AAOS, clinical.hpp)
+  HipRangeOfMotion<double> hip_rom{};
   /// Damping D [N m s/rad] of the safe output after a fault, each in [0, 100] (0: zero torque)
   Vector2<double> safe_damping = Vector2<double>::Zero();
   /// Impedance and assist-as-needed virtual stiffness [N m/rad] in [0, 10000] and damping
@@ -281,6 +309,12 @@ inline Error validate(const SessionOptions& o, const SessionReference& r) noexce
   return Error{};
 }
 
+/// The legs of a 3-link session (model/chain.hpp): the controller's belief and the plant.
+struct SessionLegs3 {
+  LegChain<double, 3> believed;  ///< the controller's model (with the exoskeleton)
+  LegChain<double, 3> real;      ///< the leg that moves (with the exoskeleton)
+};
+
 /// The legs of a session.
 struct SessionLegs {
   LegModel<double> believed;  ///< the controller's model of the leg (with the exoskeleton)
@@ -292,23 +326,34 @@ struct SessionLegs {
   LegModel<double> real_patient;
 };
 
-/// One row of a session: the tick at t with the state the controller measured.
-struct SessionRow {
-  double t = 0;                                               ///< [s]
-  State<double> x = State<double>::Zero();                    ///< measured [rad, rad/s]
-  TickResult<double> tick;                                    ///< limited ref, torque, fault
-  Vector2<double> patient_torque = Vector2<double>::Zero();   ///< [N m] (zero: no patient)
-  Vector2<double> support = Vector2<double>::Zero();          ///< assist-as-needed [N m]
+/// One row of a session of N joints: the tick at t with the state the controller measured.
+template <int N>
+struct SessionRowOf {
+  using VectorN = JointVector<double, N>;
+  double t = 0;                                                     ///< [s]
+  JointState<double, N> x = JointState<double, N>::Zero();          ///< measured [rad, rad/s]
+  TickResult<double, N> tick;                                       ///< limited ref, torque, fault
+  VectorN patient_torque = VectorN::Zero();  ///< [N m] (zero: no patient)
+  VectorN support = VectorN::Zero();         ///< assist-as-needed [N m]
 };
+/// A row of the 2-link leg's session.
+using SessionRow = SessionRowOf<2>;
 
-/// What a session gives back. Rows are the ticks 0..ticks (the last one measured, not
-/// advanced), fewer when the plant failed.
-struct SessionSummary {
+/// What a session of N joints gives back. Rows are the ticks 0..ticks (the last one measured,
+/// not advanced), fewer when the plant failed. The cooperative measures are the 2-link leg's.
+template <int N>
+struct SessionSummaryOf {
+  using VectorN = JointVector<double, N>;
   long rows = 0;  ///< rows handed to the sink
   /// sum over the rows before the fault of (ref.q - q)^2 [rad^2], and how many rows those are
-  Vector2<double> sum_sq_error = Vector2<double>::Zero();
+  VectorN sum_sq_error = VectorN::Zero();
   long tracked_rows = 0;
-  Vector2<double> peak_torque = Vector2<double>::Zero();  ///< max |tau| over the rows [N m]
+  /// the same over the rows from the end of the first period (a periodic reference: the first
+  /// stride or cycle left out, the start-up transient), before the fault
+  VectorN sum_sq_error_settled = VectorN::Zero();
+  long settled_rows = 0;
+  VectorN peak_torque = VectorN::Zero();    ///< max |tau| over the rows [N m]
+  VectorN sum_sq_torque = VectorN::Zero();  ///< sum of tau^2 over the rows [N^2 m^2]
   long saturated_ticks = 0;  ///< rows whose command was saturated at the torque limit
   long clipped_ticks = 0;    ///< rows whose reference was clipped (ClipBit)
   Fault fault = Fault::none;  ///< the fault that latched (none: none did)
@@ -316,7 +361,7 @@ struct SessionSummary {
   bool plant_failed = false;  ///< the plant returned a non-finite state: the run stopped
   double plant_failure_time = 0;  ///< [s] the sample that failed started at
   /// The supervisor's limits (torque limit, safe damping, range) the session ran with
-  SafetyLimits<double> safety{};
+  SafetyLimits<double, N> safety{};
   /// The cooperative measures of the whole session (patient torque zero without a patient)
   CooperativeMeasures<double> measures{};
   /// The measures per repetition of `period` (assist-as-needed or a patient, with a periodic
@@ -325,10 +370,22 @@ struct SessionSummary {
   double period = 0;  ///< the reference's period [s] (0: not periodic)
 
   /// RMS tracking error per joint [rad] over the rows before the fault.
-  [[nodiscard]] Vector2<double> rms_tracking_error() const noexcept {
+  [[nodiscard]] VectorN rms_tracking_error() const noexcept {
     return (sum_sq_error / static_cast<double>(std::max<long>(tracked_rows, 1))).cwiseSqrt();
   }
+  /// RMS tracking error per joint [rad] from the end of the first period (period > 0) to the
+  /// fault or the end; zero without a periodic reference or such rows.
+  [[nodiscard]] VectorN rms_tracking_error_settled() const noexcept {
+    return (sum_sq_error_settled / static_cast<double>(std::max<long>(settled_rows, 1)))
+        .cwiseSqrt();
+  }
+  /// RMS torque per joint [N m] over the rows.
+  [[nodiscard]] VectorN rms_torque() const noexcept {
+    return (sum_sq_torque / static_cast<double>(std::max<long>(rows, 1))).cwiseSqrt();
+  }
 };
+/// The summary of the 2-link leg's session.
+using SessionSummary = SessionSummaryOf<2>;
 
 /// The operating point of the LQR design of a session: the mean reference posture over
 /// t in [0, t_end] at min(ticks, 10000) + 1 even samples, limited to the range of motion [rad].
@@ -354,88 +411,119 @@ inline Vector2<double> support_of(const AssistAsNeeded<double>& c) noexcept {
   return c.support();
 }
 
-/// Adds a row to the summary.
-inline void add_row(const SessionRow& row, long k, long per, SessionSummary& s) {
-  const TickResult<double>& r = row.tick;
+/// Adds a row to the summary; `settled` says whether the row is past the first period.
+template <int N>
+void add_row(const SessionRowOf<N>& row, long k, long per, bool settled,
+             SessionSummaryOf<N>& s) {
+  const TickResult<double, N>& r = row.tick;
   if (r.fault == Fault::none) {
-    s.sum_sq_error += (r.ref.q - angles(row.x)).cwiseAbs2();
+    const JointVector<double, N> e2 = (r.ref.q - angles(row.x)).cwiseAbs2();
+    s.sum_sq_error += e2;
     ++s.tracked_rows;
+    if (settled) {
+      s.sum_sq_error_settled += e2;
+      ++s.settled_rows;
+    }
   } else if (s.fault == Fault::none) {
     s.fault = r.fault;
     s.fault_time = row.t;
   }
   s.peak_torque = s.peak_torque.cwiseMax(r.torque.cwiseAbs());
+  s.sum_sq_torque += r.torque.cwiseAbs2();
   s.clipped_ticks += r.clipped != 0 ? 1 : 0;
   s.saturated_ticks += r.command.is_saturated() ? 1 : 0;
-  s.measures.add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
-  if (per > 0) {
-    if (k % per == 0) s.repetitions.emplace_back();
-    s.repetitions.back().add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+  if constexpr (N == 2) {
+    s.measures.add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+    if (per > 0) {
+      if (k % per == 0) s.repetitions.emplace_back();
+      s.repetitions.back().add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+    }
   }
   ++s.rows;
 }
 
-/// The session with one controller on one plant (validated options).
-template <class Controller, class Plant, class RowSink>
-void run_session_with(const Controller& controller, const SessionLegs& legs,
-                      const SessionReference& src, const SessionOptions& o,
-                      const ReferenceLimits<double>& ref_limits,
-                      const SafetyLimits<double>& safety, const Plant& plant, RowSink& sink,
-                      SessionSummary& s) {
+/// The session with one controller on one plant (validated options), for N joints: `src` is
+/// the SessionReference (2 joints: a sine, a minimum-jerk move or a mirror, with the patient
+/// of `legs` when the options have one) or the SessionReference3 (3 joints: gait or a
+/// minimum-jerk move; no mirror, no patient).
+template <int N, class Controller, class Legs, class Source, class Plant, class RowSink>
+void run_session_with(const Controller& controller, const Legs& legs, const Source& src,
+                      const SessionOptions& o, const ReferenceLimits<double, N>& ref_limits,
+                      const SafetyLimits<double, N>& safety, const Plant& plant, RowSink& sink,
+                      SessionSummaryOf<N>& s) {
+  using StateN = JointState<double, N>;
+  using VectorN = JointVector<double, N>;
   const double dt = o.dt();
   const long ticks = o.ticks();
-  ControlSession<double, Controller> session(controller, ref_limits, safety);
-  MirrorOptions<double> mo = src.mirror;
-  mo.limits = ref_limits;
-  MirrorReference<double> mirror(mo);
+  ControlSession<double, Controller, N> session(controller, ref_limits, safety);
+  // The mirror (2 joints only) filters the recorded master leg.
+  constexpr bool kCanMirror = N == 2;
   const bool mirrored = src.kind == ReferenceKind::mirror;
-  auto raw = [&](double t, const State<double>&) {
-    if (mirrored) return mirror.update(src.recording.at(t), dt).ref;
+  MirrorOptions<double> mo;
+  if constexpr (kCanMirror) mo = src.mirror;
+  mo.limits = ReferenceLimits<double>{};
+  if constexpr (kCanMirror) mo.limits = ref_limits;
+  MirrorReference<double> mirror(mo);
+  auto raw = [&](double t, const StateN&) -> Reference<double, N> {
+    if constexpr (kCanMirror) {
+      if (mirrored) return mirror.update(src.recording.at(t), dt).ref;
+    }
     return src.sample(t);
   };
-  // Start at rest on the limited reference of t = 0 unless an initial state is given.
-  ReferenceLimiter<double> first(ref_limits);
-  const Reference<double> r0 =
-      mirrored ? set_point(first.limit(set_point(src.recording.at(0)), dt).ref.q)
-               : first.limit(src.sample(0), dt).ref;
-  const State<double> x0 = o.initial ? *o.initial : r0.state();
-  const bool with_patient = o.patient.has_value();
+  // Start at rest on the limited reference of t = 0 unless an initial state is given (the
+  // reference's velocity with it: a moving reference starts on its motion).
+  ReferenceLimiter<double, N> first(ref_limits);
+  const Reference<double, N> r0 = [&] {
+    if constexpr (kCanMirror) {
+      if (mirrored) return set_point(first.limit(set_point(src.recording.at(0)), dt).ref.q);
+    }
+    return first.limit(src.sample(0), dt).ref;
+  }();
+  StateN x0 = r0.state();
+  if constexpr (N == 2) {
+    if (o.initial) x0 = *o.initial;
+  }
+  const bool with_patient = N == 2 && o.patient.has_value();
   const bool repeats =
       s.period > 0 && (with_patient || o.controller == ControllerKind::assist_as_needed);
   const long per = repeats ? std::max<long>(1, std::lround(s.period / dt)) : 0;
   if (per > 0) s.repetitions.reserve(static_cast<std::size_t>(ticks / per + 2));
+  const long settle = s.period > 0 ? std::lround(s.period / dt) : ticks + 1;
   long k = 0;
-  auto observe = [&](double t, const State<double>& x, const TickResult<double>& r,
-                     const Vector2<double>& tp) {
-    SessionRow row;
+  auto observe = [&](double t, const StateN& x, const TickResult<double, N>& r,
+                     const VectorN& tp) {
+    SessionRowOf<N> row;
     row.t = t;
     row.x = x;
     row.tick = r;
     row.patient_torque = tp;
-    row.support = support_of(session.controller());
-    add_row(row, k++, per, s);
-    sink(static_cast<const SessionRow&>(row));
+    if constexpr (N == 2) row.support = support_of(session.controller());
+    add_row(row, k, per, k >= settle, s);
+    ++k;
+    sink(static_cast<const SessionRowOf<N>&>(row));
   };
-  ClosedLoopRun<double> run;
-  Vector2<double> last_tp = Vector2<double>::Zero();
+  ClosedLoopRun<double, N> run;
+  VectorN last_tp = VectorN::Zero();
   const double t_last = static_cast<double>(ticks) * dt;
-  if (with_patient) {
-    // On the heap: the delay line holds kPatientDelayCapacity references.
-    auto patient =
-        std::make_unique<SimulatedPatient<double>>(legs.real_patient, *o.patient, dt);
-    run = run_closed_loop(session, plant, x0, raw, dt, ticks, observe, *patient);
-    if (!run.finite) {
-      s.plant_failed = true;
-      s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
+  if constexpr (N == 2) {
+    if (with_patient) {
+      // On the heap: the delay line holds kPatientDelayCapacity references.
+      auto patient =
+          std::make_unique<SimulatedPatient<double>>(legs.real_patient, *o.patient, dt);
+      run = run_closed_loop(session, plant, x0, raw, dt, ticks, observe, *patient);
+      if (!run.finite) {
+        s.plant_failed = true;
+        s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
+        return;
+      }
+      const Reference<double> last = raw(t_last, run.x);
+      last_tp = patient->torque(t_last, last, run.x);
+      observe(t_last, run.x, session.tick(run.x, last, dt), last_tp);
       return;
     }
-    const Reference<double> last = raw(t_last, run.x);
-    last_tp = patient->torque(t_last, last, run.x);
-    observe(t_last, run.x, session.tick(run.x, last, dt), last_tp);
-    return;
   }
   run = run_closed_loop(session, plant, x0, raw, dt, ticks,
-                        [&](double t, const State<double>& x, const TickResult<double>& r) {
+                        [&](double t, const StateN& x, const TickResult<double, N>& r) {
                           observe(t, x, r, last_tp);
                         });
   if (!run.finite) {
@@ -488,8 +576,8 @@ Result<SessionSummary> simulate_session(const SessionLegs& legs,
   s.period = reference.period;
   const LegModel<double>& m = legs.believed;
   auto run = [&](const auto& controller, const SafetyLimits<double>& limits) {
-    detail::run_session_with(controller, legs, reference, options, ref_limits, limits, plant,
-                             sink, s);
+    detail::run_session_with<2>(controller, legs, reference, options, ref_limits, limits, plant,
+                                sink, s);
   };
   switch (options.controller) {
     case ControllerKind::gravity: run(GravityCompensation<double>(m), untracked); break;
@@ -525,6 +613,78 @@ Result<SessionSummary> simulate_session(const SessionLegs& legs,
                                         const SessionReference& reference,
                                         const SessionOptions& options, RowSink&& sink) {
   return simulate_session(legs, reference, options, Rk4Plant<double>{legs.real, options.substeps},
+                          std::forward<RowSink>(sink));
+}
+
+/// The options a 3-link session takes: validate(options), and none of the 2-link leg's
+/// extras. Errc::unsupported for the controllers other than gravity, pd_gravity and
+/// computed_torque (field "controller"), and for a patient, an initial state or a safe damping
+/// (fields "patient", "initial", "safe_damping": 2-link only so far).
+inline Error validate3(const SessionOptions& o) noexcept {
+  if (Error e = validate(o)) return e;
+  if (Error e = validate(o.hip_rom)) return e;
+  if (o.controller != ControllerKind::gravity && o.controller != ControllerKind::pd_gravity &&
+      o.controller != ControllerKind::computed_torque) {
+    return Error{Errc::unsupported, "controller", 0.0, 0.0, 0.0, ""};
+  }
+  if (o.patient) return Error{Errc::unsupported, "patient", 0.0, 0.0, 0.0, ""};
+  if (o.initial) return Error{Errc::unsupported, "initial", 0.0, 0.0, 0.0, ""};
+  if (!o.safe_damping.isZero()) return Error{Errc::unsupported, "safe_damping", 0.0, 0.0, 0.0, ""};
+  return Error{};
+}
+
+/// A simulated session of the 3-link leg (hip, knee, ankle): options.controller (gravity,
+/// pd_gravity, computed_torque; validate3) built on legs.believed with the default gains of
+/// three joints, sampled at options.rate, behind the reference limiter and the supervisor of
+/// three joints, on `plant` (Rk4Plant<double, 3> of legs.real). The range of motion is
+/// joint_limits(options.hip_rom, options.rom) (AAOS by default); the reference's speed is
+/// limited at the supervisor's speed limits (SafetyLimits<double, 3>: 360 deg/s hip, 600 deg/s
+/// knee and ankle), so that a normal stride passes. Otherwise as the 2-link simulate_session().
+template <class Plant, class RowSink>
+Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
+                                             const SessionReference3& reference,
+                                             const SessionOptions& options, const Plant& plant,
+                                             RowSink&& sink) {
+  if (Error e = validate3(options)) return e;
+  if (Error e = validate(legs.believed)) return e;
+  if (Error e = validate(legs.real)) return e;
+  if (reference.kind == ReferenceKind::gait &&
+      !(reference.period >= kGaitMinPeriod && reference.period <= kGaitMaxPeriod)) {
+    return Error{Errc::out_of_range, "period", reference.period, kGaitMinPeriod, kGaitMaxPeriod,
+                 "s"};
+  }
+  SafetyLimits<double, 3> safety;
+  safety.range = joint_limits(options.hip_rom, options.rom);
+  safety.torque_limit = legs.believed.torque_limit;
+  ReferenceLimits<double, 3> ref_limits;
+  ref_limits.range = safety.range;
+  ref_limits.max_velocity = safety.max_velocity;
+  SafetyLimits<double, 3> untracked = safety;
+  untracked.check_tracking = false;
+  SessionSummaryOf<3> s;
+  s.safety = safety;
+  s.period = reference.period;
+  auto run = [&](const auto& controller, const SafetyLimits<double, 3>& limits) {
+    detail::run_session_with<3>(controller, legs, reference, options, ref_limits, limits, plant,
+                                sink, s);
+  };
+  const LegChain<double, 3>& m = legs.believed;
+  switch (options.controller) {
+    case ControllerKind::gravity: run(GravityCompensation<double, 3>(m), untracked); break;
+    case ControllerKind::pd_gravity: run(PdGravity<double, 3>(m), safety); break;
+    case ControllerKind::computed_torque: run(ComputedTorque<double, 3>(m), safety); break;
+    default: break;  // refused by validate3
+  }
+  return s;
+}
+
+/// The 3-link simulate_session() on the RK4 plant of legs.real (options.substeps per sample).
+template <class RowSink>
+Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
+                                             const SessionReference3& reference,
+                                             const SessionOptions& options, RowSink&& sink) {
+  return simulate_session(legs, reference, options,
+                          Rk4Plant<double, 3>{legs.real, options.substeps},
                           std::forward<RowSink>(sink));
 }
 

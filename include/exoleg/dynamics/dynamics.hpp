@@ -149,7 +149,7 @@ Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar
 /// complement), a2 = (r2 - M21 a1) / M22. One division per solve, as Cramer's rule, and four
 /// operations fewer with fused multiply-adds, for code that solves many systems with the same
 /// M22 (the RK4 kernel, kernel.hpp, where M22 = k5 is a constant; its count in the firmware:
-/// docs/firmware.md, "The RK4 step in 346 instructions"). Agrees with solve_mass_matrix to
+/// docs/firmware.md, "The RK4 step in 345 instructions"). Agrees with solve_mass_matrix to
 /// rounding (tests/dynamics).
 template <class Scalar>
 Vector2<Scalar> solve_mass_matrix(const Matrix2<Scalar>& M, const Vector2<Scalar>& r,

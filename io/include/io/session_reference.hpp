@@ -26,6 +26,18 @@ struct ReferenceSource {
 ReferenceSource parse_reference(const std::string& spec,
                                 const std::string& option = "--reference");
 
+/// The reference of a 3-link session (the library's SessionReference3) and its text.
+struct ReferenceSource3 {
+  std::string description;  ///< the specification as given ("gait" when empty)
+  control::SessionReference3 reference;
+};
+
+/// Parses the reference of a 3-link session: gait[:period=S] (the default; period in
+/// [kGaitMinPeriod, kGaitMaxPeriod] s, default kGaitDefaultPeriod). Throws InputError naming
+/// `option`, the kind and the key.
+ReferenceSource3 parse_reference3(const std::string& spec,
+                                  const std::string& option = "--reference");
+
 /// Reads the recording of `mirror:FILE`: read_recording, or (fuzzing, tests) text in memory.
 using RecordingReader = std::function<Recording(const std::string& file)>;
 /// parse_reference with the mirror's file read by `read`.
