@@ -75,7 +75,7 @@ struct DynamicsKernel {
     } else {
       // Out of order (the desktop's double) the step is bound by its dependency chain, which
       // Cramer's rule keeps shorter than the pivot elimination (measured: docs/firmware.md,
-      // "The RK4 step in 346 instructions"). exoleg::forward_dynamics, bit for bit.
+      // "The RK4 step in 345 instructions"). exoleg::forward_dynamics, bit for bit.
       return exoleg::forward_dynamics(coef, t, qd, tau);
     }
   }

@@ -67,7 +67,7 @@ void rotate_series(const T& s, const T& c, const T& d, T& s_out, T& c_out,
 /// FastTrig's own error is up to 9.2e-8). double (and any other scalar): up to d^7 and d^8,
 /// the truncation below d^9/9! = 7.3e-20 and d^10/10! = 3.1e-22, under the rounding of the
 /// angle sum itself (ulp(1/32) = 3.5e-18 in s sin d + c cos d). The series' history:
-/// docs/firmware.md, "The RK4 step in 346 instructions".
+/// docs/firmware.md, "The RK4 step in 345 instructions".
 template <class Scalar>
 void rotate(const Scalar& s, const Scalar& c, const Scalar& d, const Scalar& z, Scalar& s_out,
             Scalar& c_out) noexcept {
