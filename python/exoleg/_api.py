@@ -518,7 +518,8 @@ class ControlSession:
     """A closed-loop session of control(): one NumPy array per column of the ``exoleg
     control`` CSV (``t`` [s], ``theta1``, ``omega1``, ``theta2``, ``omega2`` [rad, rad/s],
     ``ref_theta1``, ``ref_theta2`` [rad], ``tau1``, ``tau2`` [N m], ``clipped``, ``fault``),
-    ``columns`` (their names), ``summary`` (C++ ``control::SessionSummary``:
+    ``columns`` (their names; with links=3 also ``theta3``, ``omega3``, ``ref_theta3`` and
+    ``tau3``, as ``exoleg control --links 3``), ``summary`` (C++ ``control::SessionSummary``:
     rms_tracking_error [rad], peak_torque [N m], saturated_ticks, clipped_ticks, fault,
     fault_time [s]), ``reference`` (the specification), ``to_csv``."""
 
@@ -681,13 +682,40 @@ def control(
     syntax, parsed by the io target); rate [Hz]; t_end [s]; plant_height [m], plant_mass [kg]
     of the real leg; plant "cvode" or "rk4"; substeps; initial state [rad, rad/s]; rom [deg]
     (knee flexion min, max, dorsiflexion max, plantarflexion max); safe_damping [N m s/rad].
-    The session runs in C++ without the GIL."""
-    _check_leg(leg, "control")
+    The session runs in C++ without the GIL.
+
+    With a 3-link leg (links=3): controller "gravity", "pd-gravity" or "computed-torque",
+    reference "gait[:period=S]" (normal walking, the default; docs/control.md, "Three links:
+    gait"), the RK4 plant; initial, rom, safe_damping and plant="cvode" are the 2-link leg's
+    (ValueError). Its columns are those of ``exoleg control --links 3``, and the summary has
+    3-vectors (``rms_tracking_error_settled``: after the first stride; ``rms_torque``)."""
+    _check_leg(leg)
     if not isinstance(controller, str):
         raise ValueError(f"controller: expected a name, got {controller!r}")
     if reference is not None and not isinstance(reference, str):
         raise ValueError(f"reference: expected a specification (str), got {reference!r}")
     rate_default, t_end_default, substeps_default = _core.control_defaults
+    if leg.links == 3:
+        given = [name for name, v in (("initial", initial), ("rom", rom),
+                                      ("safe_damping", safe_damping)) if v is not None]
+        if plant is not None and str(plant) != "rk4":
+            given.append("plant")
+        if given:
+            raise ValueError(
+                f"{', '.join(given)}: the 2-link leg's only so far (control() with links=3 "
+                "runs the RK4 plant from the reference's start)"
+            )
+        run = _core.control3(
+            leg._model,
+            controller,
+            reference or "",
+            _number("rate", _or(rate, rate_default)),
+            _number("t_end", _or(t_end, t_end_default)),
+            None if plant_height is None else _number("plant_height", plant_height),
+            None if plant_mass is None else _number("plant_mass", plant_mass),
+            _integer("substeps", _or(substeps, int(substeps_default))),
+        )
+        return ControlSession(run)
     run = _core.control(
         leg._model,
         controller,

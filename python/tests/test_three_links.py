@@ -191,6 +191,38 @@ def test_linearize_refuses_the_two_link_options():
         exoleg.linearize(leg, torque=(0.0, np.nan, 0.0))
 
 
+def test_control_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
+    leg = leg3(torque_limit=(200, 150, 100))
+    run = exoleg.control(leg, "pd-gravity", "gait:period=1.1", t_end=2.2, rate=500)
+    assert run.columns[5:7] == ("theta3", "omega3") and run.columns[-3:] == ("tau3", "clipped",
+                                                                              "fault")
+    assert len(run.t) == 1101
+    s = run.summary
+    assert s.fault == "none"
+    assert s.patient_work_share is None
+    assert np.all(np.degrees(s.rms_tracking_error_settled) < 2.0)
+    # The hip carries the whole leg.
+    assert s.peak_torque[0] > s.peak_torque[1] > s.peak_torque[2]
+    np.testing.assert_allclose(s.rms_torque, np.sqrt(np.mean(np.stack([run.tau1, run.tau2,
+                                                                        run.tau3]) ** 2, axis=1)),
+                               rtol=1e-6)
+    path = tmp_path / "gait.csv"
+    run.to_csv(path)
+    expected = cli.run("control", *leg.cli_args, "--controller", "pd-gravity", "--reference",
+                       "gait:period=1.1", "--t-end", "2.2", "--rate", "500").stdout
+    assert path.read_text() == expected
+
+
+def test_control_refuses_the_two_link_options():
+    leg = leg3()
+    with pytest.raises(ValueError, match="initial, rom: the 2-link leg's only"):
+        exoleg.control(leg, "pd-gravity", initial=(0,) * 6, rom=(0, 135, 20, 50))
+    with pytest.raises(ValueError, match="with links=3: gravity, pd-gravity or computed-torque"):
+        exoleg.control(leg, "lqr", t_end=0.1)
+    with pytest.raises(ValueError, match="gait: period = 0.1 is out of range"):
+        exoleg.control(leg, "pd-gravity", "gait:period=0.1", t_end=0.1)
+
+
 def test_pickles_as_itself():
     leg = leg3(exo_mass_thigh=1.2, friction=(0.1, 0.2, 0.3))
     back = pickle.loads(pickle.dumps(leg))
