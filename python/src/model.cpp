@@ -220,6 +220,63 @@ Array peak_torques(const Model& like, const Column& height, const Column& mass, 
   return result;
 }
 
+/// Peak |tau_i| [N m] (n, 3) of each 3-link subject of `like`'s options over one motion (the
+/// rows of q, qd, qdd), by the closed-form inverse dynamics (ThreeLinkCoefficients).
+Array peak_torques3(const Model3& like, const Column& height, const Column& mass, const Rows& q,
+                    const Rows& qd, const Rows& qdd) {
+  const std::size_t n = height.shape(0);
+  const std::size_t t = q.shape(0);
+  if (mass.shape(0) != n) throw nb::value_error("internal: height and mass of unequal lengths");
+  check_rows({&qd, &qdd}, t);
+  double* out = nullptr;
+  Array result = new_array({n, 3}, out);
+  Error error;
+  std::size_t bad = 0;
+  {
+    nb::gil_scoped_release release;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Result<LegChain<double, 3>> leg =
+          try_make_leg_chain3(Subject<double>{height.data()[i], mass.data()[i]}, like.options);
+      if (!leg.ok()) {
+        error = leg.error();
+        bad = i;
+        break;
+      }
+      const ThreeLinkCoefficients<double> k = coefficients(leg.value());
+      Eigen::Vector3d peak = Eigen::Vector3d::Zero();
+      for (std::size_t j = 0; j < t; ++j) {
+        const Eigen::Vector3d tau = inverse_dynamics(k, row<3>(q, j), row<3>(qd, j), row<3>(qdd, j));
+        peak = peak.cwiseMax(tau.cwiseAbs());
+      }
+      Eigen::Map<Eigen::Vector3d>(out + 3 * i) = peak;
+    }
+  }
+  if (error) raise_value_error(error, "subjects[" + std::to_string(bad) + "]");
+  return result;
+}
+
+/// The library's normal-gait reference (control::GaitReference, stride time `period` [s])
+/// sampled at the times t [s]: q [rad], qd [rad/s], qdd [rad/s^2], each (n, 3).
+std::vector<Array> gait_reference(double period, const Column& t) {
+  if (!(period >= control::kGaitMinPeriod && period <= control::kGaitMaxPeriod)) {
+    raise_value_error(Error{Errc::out_of_range, "period", period, control::kGaitMinPeriod,
+                            control::kGaitMaxPeriod, "s"});
+  }
+  const control::GaitReference<double> gait(period);
+  const std::size_t n = t.shape(0);
+  double* q = nullptr;
+  double* qd = nullptr;
+  double* qdd = nullptr;
+  std::vector<Array> out{new_array({n, 3}, q), new_array({n, 3}, qd), new_array({n, 3}, qdd)};
+  for (std::size_t i = 0; i < n; ++i) {
+    const control::Reference<double, 3> r = gait.sample(t.data()[i]);
+    Eigen::Map<Eigen::Vector3d>(q + 3 * i) = r.q;
+    Eigen::Map<Eigen::Vector3d>(qd + 3 * i) = r.qd;
+    Eigen::Map<Eigen::Vector3d>(qdd + 3 * i) = r.qdd;
+  }
+  return out;
+}
+
 /// The library's minimum-jerk move (control/reference.hpp, Flash & Hogan 1985) sampled at the
 /// times t [s]: q [rad], qd [rad/s], qdd [rad/s^2], each (n, 2).
 std::vector<Array> min_jerk(const std::array<double, 2>& from, const std::array<double, 2>& to,
@@ -382,6 +439,12 @@ void bind_model(nb::module_& mod) {
   mod.def("peak_torques", &peak_torques, nb::arg("like"), nb::arg("height"), nb::arg("mass"),
           nb::arg("q"), nb::arg("qd"), nb::arg("qdd"),
           "Peak |tau1|, |tau2| [N m] (n, 2) of each subject over one motion (rows: samples)");
+  mod.def("peak_torques", &peak_torques3, nb::arg("like"), nb::arg("height"), nb::arg("mass"),
+          nb::arg("q"), nb::arg("qd"), nb::arg("qdd"),
+          "Peak |tau1|, |tau2|, |tau3| [N m] (n, 3) of each 3-link subject over one motion");
+  mod.def("gait_reference", &gait_reference, nb::arg("period"), nb::arg("t"),
+          "The library's normal-gait reference (control::GaitReference) at times t [s]: q "
+          "[rad], qd [rad/s], qdd [rad/s^2], each (n, 3)");
   mod.def("min_jerk", &min_jerk, nb::arg("start_angles"), nb::arg("end_angles"), nb::arg("start"),
           nb::arg("duration"), nb::arg("t"),
           "The library's minimum-jerk move (Flash & Hogan 1985) at times t [s]: q [rad], "

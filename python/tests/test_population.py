@@ -157,3 +157,54 @@ def test_study_progress_bar_and_bad_input(tmp_path):
         for w in words:
             assert w in r.stderr, (w, r.stderr)
     assert not (tmp_path / "bad").exists() or not any((tmp_path / "bad").iterdir())
+
+
+def test_gait_physics():
+    """The gait study's peaks are exoleg.inverse_dynamics' along the stride (the batched C++
+    loop against the package's own function), the reference is the control session's, and the
+    hip needs the most torque."""
+    task = pop.Gait(period=1.1)
+    m = task.motion()
+    assert m["t"][0] == 0.0 and m["t"][-1] == 1.1 and m["q"].shape == (len(m["t"]), 3)
+    np.testing.assert_allclose(m["q"][0], m["q"][-1], atol=1e-12)  # one whole stride
+    subjects = {
+        "height": np.array([1.90, 1.60]),
+        "mass": np.array([90.0, 55.0]),
+        "sex": np.array(["M", "F"]),
+    }
+    r = task(subjects)
+    for i in range(2):
+        leg = exoleg.LegModel(height=subjects["height"][i], mass=subjects["mass"][i], links=3)
+        tau = exoleg.inverse_dynamics(leg, m["q"], m["qd"], m["qdd"])
+        peaks = [r["peak_tau1"][i], r["peak_tau2"][i], r["peak_tau3"][i]]
+        np.testing.assert_allclose(peaks, np.abs(tau).max(axis=0), rtol=1e-12)
+        assert peaks[0] > peaks[1] > peaks[2]
+        assert not r["feasible"][i]  # 15 N m motors cannot walk a leg
+    assert r["peak_tau1"][0] > r["peak_tau1"][1]  # the heavier subject needs more
+    strong = pop.Gait(torque_limit=(300, 200, 100))(subjects)
+    assert strong["feasible"].all()
+    with pytest.raises(ValueError, match="period"):
+        pop.Gait(period=0.1)
+
+
+def test_gait_study_writes_three_joints(tmp_path):
+    out = tmp_path / "gait"
+    p = subprocess.run(
+        [sys.executable, "-m", "exoleg.population", "gait", "--subjects", "500", "--seed", "2",
+         "--torque-limit", "120,60,20", "--out", str(out), "--quiet"],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert p.returncode == 0, p.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["subjects"] == 500 and summary["torque_limit"] == [120.0, 60.0, 20.0]
+    for joint in ("hip", "knee", "ankle"):
+        assert set(summary[f"{joint}_torque_quantiles"]) == {"50", "90", "95", "99"}
+    rows = (out / "subjects.csv").read_text().splitlines()
+    assert rows[0] == "height,mass,sex,peak_tau1,peak_tau2,peak_tau3,feasible"
+    assert len(rows) == 501 and (out / "histogram.png").stat().st_size > 1000
+    bad = subprocess.run(
+        [sys.executable, "-m", "exoleg.population", "gait", "--subjects", "5", "--seed", "1",
+         "--torque-limit", "15,15", "--out", str(tmp_path / "bad")],
+        capture_output=True, text=True,
+    )
+    assert bad.returncode == 2 and "expected 3" in bad.stderr and bad.stdout == ""

@@ -11,6 +11,8 @@
 - KneeExtension: the seated knee extension of ``python -m exoleg.population knee-extension``
   (peak knee and ankle torques by inverse dynamics, vectorised in C++ over all subjects and
   samples).
+- Gait: a stride of normal walking on the 3-link leg of ``python -m exoleg.population gait``
+  (peak hip, knee and ankle torques, the same way).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import numpy as np
 from .. import _core
 from .._api import LegModel
 
-__all__ = ["SURVEY", "sample_subjects", "sweep", "KneeExtension", "Subjects"]
+__all__ = ["SURVEY", "sample_subjects", "sweep", "KneeExtension", "Gait", "Subjects"]
 
 #: Summary statistics of the 2012 Anthropometric Survey of U.S. Army Personnel (ANSUR II):
 #: C. C. Gordon, C. L. Blackwell, B. Bradtmiller et al., "2012 Anthropometric Survey of U.S.
@@ -174,6 +176,9 @@ class KneeExtension:
     gravity, torque_limit) shared by every subject.
     """
 
+    #: The joints of the results' peak_tau1, peak_tau2.
+    joints = ("knee", "ankle")
+
     def __init__(
         self, duration: float = 2.0, samples_per_second: int = 100, **model_options: Any
     ) -> None:
@@ -199,7 +204,7 @@ class KneeExtension:
         if like.links != 2:
             raise ValueError(
                 "model_options: links=3: the knee-extension study sizes the 2-link leg's knee "
-                "and ankle; a 3-link population study is not there yet"
+                "and ankle; the 3-link leg's study is Gait (python -m exoleg.population gait)"
             )
         self.torque_limit = tuple(float(v) for v in like.torque_limit)
 
@@ -226,10 +231,70 @@ class KneeExtension:
         h = np.ascontiguousarray(subjects["height"], dtype=np.float64)
         mass = np.ascontiguousarray(subjects["mass"], dtype=np.float64)
         peaks = _core.peak_torques(self._like()._model, h, mass, m["q"], m["qd"], m["qdd"])
-        limit = self.torque_limit
-        feasible = (peaks[:, 0] <= limit[0]) & (peaks[:, 1] <= limit[1])
         return {
             "peak_tau1": peaks[:, 0].copy(),
             "peak_tau2": peaks[:, 1].copy(),
-            "feasible": feasible,
+            "feasible": _feasible(peaks, self.torque_limit),
         }
+
+
+def _feasible(peaks: np.ndarray, limit: Sequence[float]) -> np.ndarray:
+    """Whether each subject's peaks (n, joints) are all within the torque limit."""
+    return np.all(peaks <= np.asarray(limit, dtype=np.float64)[None, :], axis=1)
+
+
+class Gait:
+    """One stride of normal walking on the 3-link leg (hip, knee, ankle; docs/control.md,
+    "Three links: gait"): the library's gait reference (control::GaitReference: the mean
+    curves of Schwartz et al. 2008, data/gait/) with the stride time `period` [s], the leg
+    passive (the device moves it: the Lokomat case), torques by inverse dynamics at
+    `samples_per_second` (the samples include t = 0 and t = period). Calling it on subjects
+    gives {"peak_tau1", "peak_tau2", "peak_tau3" [N m] (hip, knee, ankle), "feasible"}:
+    feasible when every peak is within the torque limit.
+
+    model_options: the 3-link LegModel keyword overrides (exo_mass_thigh, exo_mass_shank,
+    exo_mass_foot, friction, gravity, torque_limit: three values) shared by every subject.
+    """
+
+    #: The joints of the results' peak_tau1 .. peak_tau3.
+    joints = ("hip", "knee", "ankle")
+
+    def __init__(
+        self, period: float = 1.1, samples_per_second: int = 200, **model_options: Any
+    ) -> None:
+        lo, hi = 0.5, 20.0  # control::kGaitMinPeriod, kGaitMaxPeriod
+        if not (isinstance(period, (int, float)) and math.isfinite(period) and lo <= period <= hi):
+            raise ValueError(f"period = {period!r} is out of range; allowed: [{lo}, {hi}] s")
+        if (
+            isinstance(samples_per_second, bool)
+            or not isinstance(samples_per_second, int)
+            or not 1 <= samples_per_second <= 100_000
+        ):
+            raise ValueError(
+                f"samples_per_second = {samples_per_second!r} is out of range; "
+                "allowed: an integer in [1, 100000]"
+            )
+        self.period = float(period)
+        self.samples_per_second = samples_per_second
+        self.model_options = dict(model_options)
+        self.torque_limit = tuple(float(v) for v in self._like().torque_limit)
+
+    def _like(self) -> LegModel:
+        # Height and mass of this model are not used: each subject brings its own.
+        return LegModel(height=1.75, mass=70.0, links=3, **self.model_options)
+
+    def motion(self) -> Dict[str, np.ndarray]:
+        """t [s], q [rad], qd [rad/s], qdd [rad/s^2] of the stride, (n,) and (n, 3)."""
+        steps = max(1, int(round(self.period * self.samples_per_second)))
+        t = np.linspace(0.0, self.period, steps + 1)
+        q, qd, qdd = _core.gait_reference(self.period, t)
+        return {"t": t, "q": q, "qd": qd, "qdd": qdd}
+
+    def __call__(self, subjects: Subjects) -> Dict[str, np.ndarray]:
+        m = self.motion()
+        h = np.ascontiguousarray(subjects["height"], dtype=np.float64)
+        mass = np.ascontiguousarray(subjects["mass"], dtype=np.float64)
+        peaks = _core.peak_torques(self._like()._model, h, mass, m["q"], m["qd"], m["qdd"])
+        out = {f"peak_tau{i + 1}": peaks[:, i].copy() for i in range(3)}
+        out["feasible"] = _feasible(peaks, self.torque_limit)
+        return out
