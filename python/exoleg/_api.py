@@ -509,9 +509,10 @@ def equilibria(leg: LegModel, torque: ArrayLike) -> Any:
     equilibria`` (C++ ``exoleg::try_equilibria``): ``torque``, ``equilibria`` (a list, each
     with ``angles`` [rad], ``stable``, ``eigenvalues`` [1/s]), ``min_ankle_torque`` and
     ``max_ankle_torque`` [N m] (the ankle torques with an equilibrium at this knee torque).
-    ValueError beyond the torques that have an equilibrium."""
-    _check_leg(leg, "equilibria")
-    return _core.equilibria(leg._model, _vector("torque", torque, 2, "N m"))
+    ValueError beyond the torques that have an equilibrium. With links=3: torque (hip, knee,
+    ankle), up to eight equilibria of three angles, the ankle torques [-g3, g3]."""
+    _check_leg(leg)
+    return _core.equilibria(leg._model, _vector("torque", torque, leg.links, "N m"))
 
 
 class ControlSession:

@@ -121,13 +121,13 @@ Linearization linearize3_at(const Model3& m, const JointState<double, 3>& state,
 }
 
 struct EquilibriumPoint {
-  Eigen::Vector2d angles;  ///< theta1, theta2 [rad] in (-pi, pi]
+  Eigen::VectorXd angles;  ///< theta1, theta2 (, theta3) [rad] in (-pi, pi]
   bool stable = false;
-  Eigen::Vector4cd eigenvalues;  ///< of A there [1/s]
+  Eigen::VectorXcd eigenvalues;  ///< of A there [1/s]
 };
 
 struct EquilibriumSet {
-  Eigen::Vector2d torque;  ///< [N m]
+  Eigen::VectorXd torque;  ///< [N m]
   std::vector<EquilibriumPoint> equilibria;
   /// the smallest and largest ankle torque with an equilibrium at this knee torque [N m]
   double max_ankle_torque = 0;
@@ -146,6 +146,30 @@ EquilibriumSet equilibria_for(const Model& m, const Eigen::Vector2d& torque) {
   const AnkleTorqueRange<double> range = ankle_torque_range(m.leg, torque(0));
   s.max_ankle_torque = range.max;
   s.min_ankle_torque = range.min;
+  return s;
+}
+
+/// The 3-link leg's equilibria (try_equilibria of the LegChain); the ankle torques with an
+/// equilibrium are [-g3, g3] (the foot's m3 d3 g), whatever the others.
+EquilibriumSet equilibria3_for(const Model3& m, const Eigen::Vector3d& torque) {
+  const Result<Equilibria<double, 3>> r = try_equilibria(m.leg, torque);
+  if (!r.ok()) {
+    const std::string field = r.error().field == nullptr ? "" : r.error().field;
+    Error named = r.error();
+    const std::string name =
+        "torque (" + field.substr(0, field.find('_')) + ")";  // hip, knee or ankle
+    named.field = name.c_str();
+    throw nb::value_error(to_string(named).c_str());
+  }
+  EquilibriumSet s;
+  s.torque = torque;
+  for (int i = 0; i < r.value().count; ++i) {
+    const Equilibrium<double, 3>& e = r.value().branch[static_cast<std::size_t>(i)];
+    s.equilibria.push_back(EquilibriumPoint{e.angles, e.stable, e.eigenvalues});
+  }
+  const double g3 = coefficients(m.leg).g3;
+  s.max_ankle_torque = g3;
+  s.min_ankle_torque = -g3;
   return s;
 }
 
@@ -190,7 +214,7 @@ void bind_linear(nb::module_& mod) {
           "exoleg::linearize of the 3-link leg (LegChain<double, 3>) and exoleg::analyze");
 
   nb::class_<EquilibriumPoint>(mod, "Equilibrium", "A static equilibrium G(q) = tau")
-      .def_ro("angles", &EquilibriumPoint::angles, "theta1, theta2 [rad]")
+      .def_ro("angles", &EquilibriumPoint::angles, "theta1, theta2 (, theta3) [rad]")
       .def_ro("stable", &EquilibriumPoint::stable)
       .def_ro("eigenvalues", &EquilibriumPoint::eigenvalues, "[1/s]");
   nb::class_<EquilibriumSet>(mod, "Equilibria", "Every static equilibrium of a constant torque")
@@ -201,6 +225,8 @@ void bind_linear(nb::module_& mod) {
       .def("__len__", [](const EquilibriumSet& s) { return s.equilibria.size(); });
   mod.def("equilibria", &equilibria_for, nb::arg("model"), nb::arg("torque"),
           "exoleg::try_equilibria and exoleg::ankle_torque_range");
+  mod.def("equilibria", &equilibria3_for, nb::arg("model"), nb::arg("torque"),
+          "exoleg::try_equilibria of the 3-link leg");
 }
 
 }  // namespace exoleg::python

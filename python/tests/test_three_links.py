@@ -98,11 +98,26 @@ def test_value_errors(kwargs, words):
         exoleg.LegModel(height=1.75, mass=70.0, **kwargs)
 
 
-def test_functions_of_the_two_link_leg_say_so():
+def test_equilibria_hold_the_leg_still_and_equal_the_cli(cli):
     leg = leg3()
-    for call in (lambda: exoleg.equilibria(leg, (0.0, 0.0)),):
-        with pytest.raises(ValueError, match=r"2-link leg \(links=2\) so far"):
-            call()
+    torque = (3.0, 1.0, 0.5)
+    eq = exoleg.equilibria(leg, torque)
+    assert len(eq) == 8
+    for e in eq.equilibria:
+        q = np.asarray(e.angles)
+        # G(q) = tau: at rest the leg does not move (exoleg.gravity, the batched dynamics).
+        np.testing.assert_allclose(exoleg.gravity(leg, q), torque, atol=1e-9)
+        assert len(e.eigenvalues) == 6
+    stable = [e for e in eq.equilibria if e.stable]
+    assert len(stable) == 1 and stable[0] is not None
+    j = cli.json("equilibria", *leg.cli_args, "--torque", "3,1,0.5")
+    assert len(j["equilibria"]) == 8
+    np.testing.assert_allclose(j["equilibria"][0]["angles"], eq.equilibria[0].angles, atol=0)
+    assert j["equilibria"][0]["stable"] and eq.equilibria[0].stable
+    with pytest.raises(ValueError, match=r"torque \(ankle\)"):
+        exoleg.equilibria(leg, (0.0, 0.0, 1e3))
+    with pytest.raises(ValueError, match="torque: expected 3 numbers"):
+        exoleg.equilibria(leg, (0.0, 0.0))
 
 
 @pytest.mark.parametrize("integrator", [i for i in exoleg.INTEGRATORS if i != "taylor"])

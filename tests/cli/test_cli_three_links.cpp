@@ -261,6 +261,9 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
        "--patient"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--plant", "cvode"},
        "--plant cvode"},
+      {{"equilibria", "--links", "3", "--torque", "0,0"}, "--torque"},
+      {{"equilibria", "--links", "3", "--torque", "0,0,9"}, "--torque (ankle)"},
+      {{"equilibria", "--links", "3", "--torque", "60,0,0"}, "--torque (hip)"},
   };
   for (const auto& [args, option] : bad) {
     std::vector<std::string> full = args;

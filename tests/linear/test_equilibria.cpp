@@ -143,3 +143,42 @@ TEST_CASE("Long damped simulations settle at the stable equilibrium",
   CHECK(std::abs(x(3)) > 0.1);
   CHECK(std::abs(x(2)) > 10.0);  // several turns of the ankle
 }
+
+TEST_CASE("The 3-link leg's static equilibria solve G(q) = tau, the stable branch first",
+          "[linear][equilibria][chain]") {
+  const LegChain<double, 3> c =
+      try_make_leg_chain3(Subject<double>{1.75, 70.0}, ThreeLinkOptions<double>{}).value();
+  const ThreeLinkCoefficients<double> k = coefficients(c);
+  test::Sampler<double> rnd;
+  for (int n = 0; n < 200; ++n) {
+    // Torques inside the limits: tau3 in (-g3, g3), tau2 - tau3 in (-g2, g2), tau1 - tau2 in
+    // (-g1, g1).
+    const double t3 = rnd.uniform_double(-0.99, 0.99) * k.g3;
+    const double t2 = t3 + rnd.uniform_double(-0.99, 0.99) * k.g2;
+    const double t1 = t2 + rnd.uniform_double(-0.99, 0.99) * k.g1;
+    const Eigen::Vector3d tau(t1, t2, t3);
+    const Result<Equilibria<double, 3>> r = try_equilibria(c, tau);
+    REQUIRE(r.ok());
+    const Equilibria<double, 3>& eq = r.value();
+    CHECK(eq.count == 8);
+    int stable = 0;
+    for (int i = 0; i < eq.count; ++i) {
+      const Equilibrium<double, 3>& e = eq.branch[static_cast<std::size_t>(i)];
+      // The generic chain's gravity (Newton-Euler's derivation, not the closed form used here).
+      CHECK((gravity(c, e.angles) - tau).cwiseAbs().maxCoeff() <= 1e-9 * (1 + tau.norm()));
+      stable += e.stable ? 1 : 0;
+    }
+    CHECK(stable == 1);
+    CHECK(eq.branch[0].stable);
+  }
+  // At zero torque the first is the hanging rest.
+  const Equilibria<double, 3> rest = try_equilibria(c, Eigen::Vector3d::Zero().eval()).value();
+  CHECK((rest.branch[0].angles - Eigen::Vector3d(-kPi / 2, 0, 0)).norm() < 1e-12);
+  // Beyond the limits: the torque that admits none, named.
+  CHECK(std::string(try_equilibria(c, Eigen::Vector3d(0, 0, 1.01 * k.g3)).error().field) ==
+        "ankle_torque");
+  CHECK(std::string(try_equilibria(c, Eigen::Vector3d(0, 1.01 * k.g2, 0)).error().field) ==
+        "knee_torque");
+  CHECK(std::string(try_equilibria(c, Eigen::Vector3d(1.01 * k.g1, 0, 0)).error().field) ==
+        "hip_torque");
+}

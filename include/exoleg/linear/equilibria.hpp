@@ -16,23 +16,25 @@
 #include <array>
 
 #include "exoleg/linear/analysis.hpp"
+#include "exoleg/linear/chain_jacobians.hpp"
 #include "exoleg/linear/linearize.hpp"
 
 namespace exoleg {
 
-/// One static equilibrium q* with G(q*) = tau, and the modes of the linearization there.
-template <class Scalar>
+/// One static equilibrium q* with G(q*) = tau, and the modes of the linearization there (N
+/// joints: 2, or 3 for the hip-knee-ankle leg).
+template <class Scalar, int N = 2>
 struct Equilibrium {
-  Vector2<Scalar> angles;              ///< [theta1, theta2] in (-pi, pi] [rad]
-  ComplexVector4<Scalar> eigenvalues;  ///< of A at (q*, 0, tau), as modes() sorts them [1/s]
-  bool stable;                         ///< asymptotically stable (is_stable)
+  JointVector<Scalar, N> angles;              ///< [theta1, theta2, ...] in (-pi, pi] [rad]
+  ComplexVector<Scalar, 2 * N> eigenvalues;  ///< of A at (q*, 0, tau), as modes() sorts [1/s]
+  bool stable;                                ///< asymptotically stable (is_stable)
 };
 
-/// All equilibria for one torque (at most four; `count` of them are valid).
-template <class Scalar>
+/// All equilibria for one torque (at most 2^N; `count` of them are valid).
+template <class Scalar, int N = 2>
 struct Equilibria {
-  Vector2<Scalar> torque;                       ///< [tau1, tau2] [N m]
-  std::array<Equilibrium<Scalar>, 4> branch{};  ///< valid entries: [0, count)
+  JointVector<Scalar, N> torque;  ///< [tau1, tau2, ...] [N m]
+  std::array<Equilibrium<Scalar, N>, (1U << static_cast<unsigned>(N))> branch{};  ///< [0, count)
   int count = 0;
 };
 
@@ -154,6 +156,78 @@ Result<Vector2<Scalar>> try_stable_equilibrium(const LegModel<Scalar>& m,
                                                const Vector2<Scalar>& tau) noexcept {
   if (Error e = detail::check_equilibrium_torque(m, tau)) return e;
   return detail::equilibrium_branch(m, tau, Scalar(-1), Scalar(-1));
+}
+
+// ---- The 3-link leg (hip, knee, ankle; model/chain.hpp) ----
+//
+// At rest G(q) = tau reads, with the closed form's G (dynamics/chain.hpp, ThreeLinkCoefficients)
+// and the absolute angles phi1 = t1, phi2 = t1 + t2, phi3 = t1 + t2 + t3:
+//   g3 cos phi3 = tau3,   g2 cos phi2 = tau2 - tau3,   g1 cos phi1 = tau1 - tau2,
+// two branches per link, at most eight equilibria; none when |tau3| > g3 (the foot turns over),
+// |tau2 - tau3| > g2 (the shank) or |tau1 - tau2| > g1 (the thigh).
+
+namespace detail {
+/// Rejects torques of the 3-link leg for which G(q) = tau has no solution: fields
+/// "ankle_torque" (tau3 in [-g3, g3]), "knee_torque" (tau2 in tau3 + [-g2, g2]), "hip_torque"
+/// (tau1 in tau2 + [-g1, g1]).
+template <class Scalar>
+Error check_equilibrium_torque(const LegChain<Scalar, 3>& c,
+                               const JointVector<Scalar, 3>& tau) noexcept {
+  const char* const names[3] = {"hip_torque", "knee_torque", "ankle_torque"};
+  for (int i = 0; i < 3; ++i) {
+    if (Error e = detail::check_range(names[i], tau(i), -1e300, 1e300, "N m")) return e;
+  }
+  const ThreeLinkCoefficients<Scalar> k = coefficients(c);
+  const double g[3] = {static_cast<double>(k.g1), static_cast<double>(k.g2),
+                       static_cast<double>(k.g3)};
+  const double t2 = static_cast<double>(tau(1));
+  const double t3 = static_cast<double>(tau(2));
+  if (Error e = detail::check_range("ankle_torque", tau(2), -g[2], g[2], "N m")) return e;
+  if (Error e = detail::check_range("knee_torque", tau(1), t3 - g[1], t3 + g[1], "N m")) return e;
+  return detail::check_range("hip_torque", tau(0), t2 - g[0], t2 + g[0], "N m");
+}
+}  // namespace detail
+
+/// Every static equilibrium G(q) = tau of the 3-link leg with its angles in (-pi, pi], with its
+/// stability (the modes of the AutoDiff linearization, linear/chain_jacobians.hpp). The first
+/// is the stable branch (every link below its joint).
+/// \param[in] tau constant torques [hip, knee, ankle] [N m]
+/// \return the equilibria, or the error naming the torque that admits none
+///         (detail::check_equilibrium_torque)
+template <class Scalar>
+Result<Equilibria<Scalar, 3>> try_equilibria(const LegChain<Scalar, 3>& c,
+                                             const JointVector<Scalar, 3>& tau) noexcept {
+  using std::acos;
+  using std::max;
+  using std::min;
+  if (Error e = detail::check_equilibrium_torque(c, tau)) return e;
+  const ThreeLinkCoefficients<Scalar> k = coefficients(c);
+  auto clamped = [](const Scalar& v) { return max(Scalar(-1), min(Scalar(1), v)); };
+  const Scalar a1 = acos(clamped((tau(0) - tau(1)) / k.g1));
+  const Scalar a2 = acos(clamped((tau(1) - tau(2)) / k.g2));
+  const Scalar a3 = acos(clamped(tau(2) / k.g3));
+  Equilibria<Scalar, 3> out;
+  out.torque = tau;
+  for (unsigned b = 0; b < 8; ++b) {
+    // Bit i set: link i above its joint (the + branch of its acos).
+    const Scalar p1 = (b & 1U) != 0 ? a1 : -a1;
+    const Scalar p2 = (b & 2U) != 0 ? a2 : -a2;
+    const Scalar p3 = (b & 4U) != 0 ? a3 : -a3;
+    const JointVector<Scalar, 3> q(detail::wrap_angle(p1), detail::wrap_angle(p2 - p1),
+                                   detail::wrap_angle(p3 - p2));
+    bool duplicate = false;
+    for (int i = 0; i < out.count; ++i) {
+      duplicate = duplicate || out.branch[static_cast<std::size_t>(i)].angles == q;
+    }
+    if (duplicate) continue;
+    Equilibrium<Scalar, 3>& e = out.branch[static_cast<std::size_t>(out.count++)];
+    e.angles = q;
+    const Modes<Scalar, 6> md =
+        modes(chain_state_jacobians(c, make_state(q, JointVector<Scalar, 3>::Zero().eval()), tau).A);
+    e.eigenvalues = md.eigenvalues;
+    e.stable = is_stable(md);
+  }
+  return out;
 }
 
 #if EXOLEG_HAS_EXCEPTIONS
