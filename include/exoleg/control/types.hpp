@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "exoleg/dynamics/chain.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
@@ -30,11 +31,17 @@ struct Reference {
   }
 };
 
-/// A reference held still at q (zero velocity and acceleration): a set point.
-template <class Scalar, int N>
-Reference<Scalar, N> set_point(const Eigen::Matrix<Scalar, N, 1>& q) noexcept {
-  Reference<Scalar, N> r;
-  r.q = q;
+/// A reference held still at q (zero velocity and acceleration): a set point of as many
+/// joints as q has entries, in q's scalar, or in `Scalar` when it is given
+/// (set_point<float>(q_double.cast<float>()), an Eigen expression, works too).
+template <class Scalar = void, class Derived>
+Reference<std::conditional_t<std::is_void_v<Scalar>, typename Derived::Scalar, Scalar>,
+          Derived::RowsAtCompileTime>
+set_point(const Eigen::MatrixBase<Derived>& q) noexcept {
+  using S = std::conditional_t<std::is_void_v<Scalar>, typename Derived::Scalar, Scalar>;
+  static_assert(Derived::ColsAtCompileTime == 1, "a set point is a vector of joint angles");
+  Reference<S, Derived::RowsAtCompileTime> r;
+  r.q = q.template cast<S>();
   return r;
 }
 

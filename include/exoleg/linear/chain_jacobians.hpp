@@ -9,6 +9,8 @@
 // linearize() of the 2-link leg).
 #pragma once
 
+#include <Eigen/Core>
+// AutoDiff needs Eigen/Core first.
 #include <unsupported/Eigen/AutoDiff>
 
 #include "exoleg/dynamics/chain.hpp"
