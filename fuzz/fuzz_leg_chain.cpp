@@ -66,9 +66,11 @@ void check_leg_chain(const double (&v)[12], const double (&state)[9]) {
   const JointVector<Scalar, 3> qdd = forward_dynamics(c, q, qd, tau);
   EXOLEG_FUZZ_CHECK(qdd.allFinite(), what);
   const JointVector<Scalar, 3> back = inverse_dynamics(c, q, qd, qdd);
-  // tau back to M's rounding: |M| |qdd| plus the bias's size, times the precision.
+  // tau back to M's rounding: |M| |qdd| plus the bias's size, times the precision. The
+  // velocity terms' size is |M| |qd|^2, not |c|: c cancels (to 0 at theta2 = theta3 = 0 with the
+  // hip alone moving) while its terms, summed in another order by each algorithm, do not.
   const double scale = 1 + static_cast<double>(tau.cwiseAbs().maxCoeff()) +
-                       static_cast<double>(M.norm() * qdd.norm()) +
+                       static_cast<double>(M.norm() * (qdd.norm() + qd.squaredNorm())) +
                        static_cast<double>(gravity(c, q).norm() + coriolis(c, q, qd).norm());
   const double tol = (sizeof(Scalar) == 4 ? 1e-3 : 1e-9) * scale;
   EXOLEG_FUZZ_CHECK(static_cast<double>((back - tau).cwiseAbs().maxCoeff()) <= tol, what);
