@@ -95,3 +95,93 @@ TEMPLATE_TEST_CASE("DynamicsKernel from base parameters equals the kernel of the
             exoleg::rk4_step(from_base, x, tau, S(1e-3)));
   }
 }
+
+// ---- The 3-link kernel (the three-joint firmware's prediction) ----
+
+namespace {
+LegChain<double, 3> sampled_chain(test::Sampler<double>& s) {
+  // A subject in the human range (1.0-2.2 m, 30-150 kg) with random exoskeleton masses.
+  ThreeLinkOptions<double> o;
+  o.exo_mass_thigh = s.uniform_double(0, 3);
+  o.exo_mass_shank = s.uniform_double(0, 2);
+  o.exo_mass_foot = s.uniform_double(0, 1);
+  const Subject<double> subject{s.uniform_double(1.0, 2.2), s.uniform_double(30, 150)};
+  return try_make_leg_chain3(subject, o).value();
+}
+JointState<double, 3> chain_rk4(const LegChain<double, 3>& c, const JointState<double, 3>& x,
+                                const JointVector<double, 3>& u, double h) {
+  // The generic chain (composite-rigid-body M, recursive Newton-Euler bias, Cholesky): a
+  // second derivation beside the kernel's closed form.
+  auto f = [&c](double, const JointState<double, 3>& xs, const JointVector<double, 3>& us) {
+    return state_derivative(c, xs, us);
+  };
+  return rk4_step(f, 0.0, x, u, h);
+}
+JointVector<double, 3> sample3(test::Sampler<double>& s, double scale) {
+  const Vector2<double> a = s.speeds();
+  const Vector2<double> b = s.speeds();
+  return JointVector<double, 3>(a(0), a(1), b(0)) * scale;
+}
+}  // namespace
+
+TEST_CASE("ThreeLinkKernel<double, StdTrig> equals the generic chain's dynamics to rounding",
+          "[firmware][kernel][chain]") {
+  test::Sampler<double> s;
+  for (int i = 0; i < 500; ++i) {
+    const LegChain<double, 3> c = sampled_chain(s);
+    const auto k = ThreeLinkKernel<double, StdTrig>::make(c);
+    const JointVector<double, 3> q = sample3(s, 1.0);
+    const JointVector<double, 3> qd = sample3(s, 1.0);
+    const JointVector<double, 3> tau = sample3(s, 5.0);
+    const auto trig = ThreeLinkKernel<double, StdTrig>::trig_of(q);
+    const JointVector<double, 3> a = k.forward_dynamics(trig, qd, tau);
+    const JointVector<double, 3> b = forward_dynamics(c, q, qd, tau);
+    for (int j = 0; j < 3; ++j) REQUIRE(test::near(a(j), b(j), 1e-10));
+    const JointMatrix<double, 3> Mk = k.mass_matrix(trig);
+    const JointMatrix<double, 3> Mc = mass_matrix(c, q);
+    REQUIRE((Mk - Mc).cwiseAbs().maxCoeff() <= 1e-12 * Mc.norm());
+    const JointState<double, 3> x = make_state(q, qd);
+    const JointState<double, 3> ya = exoleg::rk4_step(k, x, tau, 1e-3);
+    const JointState<double, 3> yb = chain_rk4(c, x, tau, 1e-3);
+    for (int j = 0; j < 6; ++j) REQUIRE(test::near(ya(j), yb(j), 1e-10));
+  }
+}
+
+TEST_CASE("ThreeLinkKernel's anchored RK4 stages equal fresh trigonometry (double)",
+          "[firmware][kernel][chain]") {
+  test::Sampler<double> s;
+  int anchored = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const LegChain<double, 3> c = sampled_chain(s);
+    const auto fresh = ThreeLinkKernel<double, StdTrig>::make(c);
+    const auto anchor = ThreeLinkKernel<double, SincosTrig>::make(c);
+    // Speeds from slow (every stage rotated) to beyond kAnchorMaxShift (full sincos).
+    const JointState<double, 3> x =
+        make_state(sample3(s, 1.0), sample3(s, i % 4 == 0 ? 8.0 : 1.0));
+    const JointVector<double, 3> tau = sample3(s, 5.0);
+    const JointState<double, 3> ya = exoleg::rk4_step(anchor, x, tau, 1e-3);
+    const JointState<double, 3> yb = exoleg::rk4_step(fresh, x, tau, 1e-3);
+    for (int j = 0; j < 6; ++j) REQUIRE(test::near(ya(j), yb(j), 1e-12));
+    anchored += velocities(x).norm() * 1e-3 < kAnchorMaxShift / 2 ? 1 : 0;
+  }
+  REQUIRE(anchored > 1000);  // most steps took the rotated stages
+}
+
+TEST_CASE("ThreeLinkKernel<float, FastTrig> RK4 step agrees with the generic chain in double",
+          "[firmware][kernel][chain]") {
+  test::Sampler<double> s;
+  for (int i = 0; i < 5000; ++i) {
+    const LegChain<double, 3> c = sampled_chain(s);
+    const auto kf = ThreeLinkKernel<float, FastTrig>::make(c.cast<float>());
+    const JointVector<double, 3> q = sample3(s, 1.0);
+    const JointVector<double, 3> qd = sample3(s, i % 2 == 0 ? 1.0 : 6.0);
+    const JointVector<double, 3> tau = sample3(s, 5.0);
+    const JointState<float, 3> xf = make_state(q, qd).cast<float>();
+    const JointState<double, 3> y = chain_rk4(c.cast<float>().cast<double>(), xf.cast<double>(),
+                                              tau.cast<float>().cast<double>(), 1e-3);
+    const JointState<float, 3> yf = exoleg::rk4_step(kf, xf, tau.cast<float>(), 1e-3f);
+    // Float rounding of the state and of one step's accelerations (the foot's small inertia
+    // gives accelerations of 10^3 rad/s^2 and more): 2e-5 relative, or absolute below 1.
+    for (int j = 0; j < 6; ++j) REQUIRE(test::near(static_cast<double>(yf(j)), y(j), 2e-5));
+  }
+}

@@ -319,6 +319,10 @@ struct ThreeLinkCoefficients {
   Scalar h2, h3, h23;  ///< of cos theta2, cos theta3, cos(theta2 + theta3) [kg m^2]
   Scalar g1, g2, g3;   ///< of cos phi1, cos phi2, cos phi3 in G [N m]
   JointVector<Scalar, 3> b;  ///< viscous friction [N m s/rad]
+  /// The constant diagonal of the mass matrix in the links' absolute angles (the forward
+  /// dynamics' form, below): A1 = J1 + (m2 + m3) L1^2, A2 = J2 + m3 L2^2, A3 = J3 [kg m^2], and
+  /// inv_A1 = 1 / A1 [1/(kg m^2)].
+  Scalar A1, A2, A3, inv_A1;
 };
 
 /// The closed form's constants of a 3-link chain (the formulas above).
@@ -339,6 +343,10 @@ ThreeLinkCoefficients<Scalar> coefficients(const LegChain<Scalar, 3>& c) noexcep
   k.g2 = (l2.mass * l2.com + l3.mass * l2.length) * c.gravity;
   k.g3 = l3.mass * l3.com * c.gravity;
   k.b = c.friction;
+  k.A1 = J(l1) + (l2.mass + l3.mass) * l1.length * l1.length;
+  k.A2 = J(l2) + l3.mass * l2.length * l2.length;
+  k.A3 = J(l3);
+  k.inv_A1 = Scalar(1) / k.A1;
   return k;
 }
 
@@ -351,15 +359,17 @@ struct ThreeLinkTrig {
   Scalar cphi1, cphi2, cphi3;
 };
 
+/// The closed form's trigonometry from the sines and cosines of the three joint angles (from
+/// any trigonometry policy: exoleg::sincos here, the firmware's FastTrig in ThreeLinkKernel).
 template <class Scalar>
-ThreeLinkTrig<Scalar> three_link_trig(const JointVector<Scalar, 3>& q) noexcept {
-  const Scalar s1 = sin_of(q(0));
-  const Scalar c1 = cos_of(q(0));
+ThreeLinkTrig<Scalar> three_link_trig_from(const Scalar& s1, const Scalar& c1, const Scalar& s2,
+                                           const Scalar& c2, const Scalar& s3,
+                                           const Scalar& c3) noexcept {
   ThreeLinkTrig<Scalar> t{};
-  t.s2 = sin_of(q(1));
-  t.c2 = cos_of(q(1));
-  t.s3 = sin_of(q(2));
-  t.c3 = cos_of(q(2));
+  t.s2 = s2;
+  t.c2 = c2;
+  t.s3 = s3;
+  t.c3 = c3;
   t.c23 = t.c2 * t.c3 - t.s2 * t.s3;
   t.s23 = t.s2 * t.c3 + t.c2 * t.s3;
   t.cphi1 = c1;
@@ -367,6 +377,22 @@ ThreeLinkTrig<Scalar> three_link_trig(const JointVector<Scalar, 3>& q) noexcept 
   const Scalar sphi2 = s1 * t.c2 + c1 * t.s2;
   t.cphi3 = t.cphi2 * t.c3 - sphi2 * t.s3;
   return t;
+}
+
+/// The closed form's trigonometry of angles q [rad]: for float and double one exoleg::sincos
+/// per angle (the first two in one sincos2: one SIMD evaluation in double), the sums by the
+/// angle-sum identities; generic scalars (AutoDiff) through std::sin/std::cos.
+template <class Scalar>
+ThreeLinkTrig<Scalar> three_link_trig(const JointVector<Scalar, 3>& q) noexcept {
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    Scalar s1, c1, s2, c2, s3, c3;
+    sincos2(q(0), q(1), s1, c1, s2, c2);
+    sincos(q(2), s3, c3);
+    return three_link_trig_from(s1, c1, s2, c2, s3, c3);
+  } else {
+    return three_link_trig_from(sin_of(q(0)), cos_of(q(0)), sin_of(q(1)), cos_of(q(1)),
+                                sin_of(q(2)), cos_of(q(2)));
+  }
 }
 
 template <class Scalar>
@@ -392,26 +418,22 @@ JointVector<Scalar, 3> three_link_bias(const ThreeLinkCoefficients<Scalar>& k,
                                        const ThreeLinkTrig<Scalar>& t,
                                        const JointVector<Scalar, 3>& qd) noexcept {
   // dM/dq2 = -[[2A, A, C], [A, 0, 0], [C, 0, 0]], dM/dq3 = -[[2(B + C), 2B + C, B + C],
-  // [2B + C, 2B, B], [B + C, B, 0]] with A = h2 s2 + h23 s23, B = h3 s3, C = h23 s23.
+  // [2B + C, 2B, B], [B + C, B, 0]] with A = h2 s2 + h23 s23, B = h3 s3, C = h23 s23. With
+  // them, c = Mdot qd - 1/2 [0, qd' dM/dq2 qd, qd' dM/dq3 qd] expands and collects to
+  //   c1 = -A w2 (2 w1 + w2) - (B + C) S,  c2 = A w1^2 - B S,  c3 = C w1^2 + B (w1 + w2)^2,
+  //   S = w3 (2 w1 + 2 w2 + w3)
+  // (the products of the velocities grouped; 15 operations instead of 40: the firmware's
+  // three-joint RK4 step evaluates it four times per tick).
   const Scalar C = k.h23 * t.s23;
   const Scalar A = k.h2 * t.s2 + C;
   const Scalar B = k.h3 * t.s3;
   const Scalar w1 = qd(0), w2 = qd(1), w3 = qd(2);
-  // Mdot = dM/dq2 w2 + dM/dq3 w3 (negated entries: D = -Mdot).
-  const Scalar d11 = Scalar(2) * (A * w2 + (B + C) * w3);
-  const Scalar d12 = A * w2 + (Scalar(2) * B + C) * w3;
-  const Scalar d13 = C * w2 + (B + C) * w3;
-  const Scalar d22 = Scalar(2) * B * w3;
-  const Scalar d23 = B * w3;
-  // qd' dM/dq_k qd for k = 2, 3 (negated).
-  const Scalar e2 = Scalar(2) * A * w1 * w1 + Scalar(2) * A * w1 * w2 + Scalar(2) * C * w1 * w3;
-  const Scalar e3 = Scalar(2) * (B + C) * w1 * w1 + Scalar(2) * (Scalar(2) * B + C) * w1 * w2 +
-                    Scalar(2) * (B + C) * w1 * w3 + Scalar(2) * B * w2 * w2 +
-                    Scalar(2) * B * w2 * w3;
-  // c = Mdot qd - 1/2 [0, qd' dM/dq2 qd, qd' dM/dq3 qd].
-  const Scalar cor1 = -(d11 * w1 + d12 * w2 + d13 * w3);
-  const Scalar cor2 = -(d12 * w1 + d22 * w2 + d23 * w3) + Scalar(0.5) * e2;
-  const Scalar cor3 = -(d13 * w1 + d23 * w2) + Scalar(0.5) * e3;
+  const Scalar w12 = w1 + w2;
+  const Scalar S = w3 * (w12 + w12 + w3);
+  const Scalar w1w1 = w1 * w1;
+  const Scalar cor1 = -(A * w2 * (w1 + w12) + (B + C) * S);
+  const Scalar cor2 = A * w1w1 - B * S;
+  const Scalar cor3 = C * w1w1 + B * w12 * w12;
   const Scalar G3 = k.g3 * t.cphi3;
   const Scalar G2 = k.g2 * t.cphi2 + G3;
   const Scalar G1 = k.g1 * t.cphi1 + G2;
@@ -419,21 +441,51 @@ JointVector<Scalar, 3> three_link_bias(const ThreeLinkCoefficients<Scalar>& k,
                                 cor3 + G3 + k.b(2) * w3);
 }
 
-/// M a = r for the 3-link leg's symmetric positive definite M by LDL' (Golub and Van Loan alg.
-/// 4.1.2, no square roots), fixed size.
+/// Forward dynamics qdd [rad/s^2] of the 3-link leg given the closed form's trigonometry t,
+/// qd [rad/s] and tau [N m], solved in the links' absolute angles phi1 = theta1, phi2 = theta1 +
+/// theta2, phi3 = phi2 + theta3 (theta = T phi, T lower bidiagonal with 1, -1), where the mass
+/// matrix has a constant diagonal (docs/model.md, "Three links"). Lagrange's equations with the
+/// absolute angles as coordinates (Spong et al. sec. 6.4; the same kinetic and potential energy
+/// as the relative-angle form above, M = T' M_phi T):
+///   M_phi = [[A1, h2 c2, h23 c23], [h2 c2, A2, h3 c3], [h23 c23, h3 c3, A3]],
+///   c_i = sum_j mu_ij sin(phi_i - phi_j) w_j^2 (mu_ij the coefficient of M_phi,ij, w = phid):
+///   c = [-h2 s2 w2^2 - h23 s23 w3^2, h2 s2 w1^2 - h3 s3 w3^2, h23 s23 w1^2 + h3 s3 w2^2],
+///   G = [g1 cos phi1, g2 cos phi2, g3 cos phi3],
+/// the joint torques acting as T' (tau - B qd) = [n1 - n2, n2 - n3, n3]; then qdd = T phidd.
+/// M_phi phidd = r by LDL' (Golub and Van Loan alg. 4.1.2) with the constant first pivot A1:
+/// two divisions. About 55 operations where the relative-angle M, bias and LDL' took 80 (the
+/// three-joint firmware's RK4 step evaluates it four times a tick: docs/firmware.md).
 template <class Scalar>
-JointVector<Scalar, 3> solve_ldlt3(const JointMatrix<Scalar, 3>& M,
-                                   const JointVector<Scalar, 3>& r) noexcept {
-  const Scalar d1 = M(0, 0);
-  const Scalar l21 = M(1, 0) / d1, l31 = M(2, 0) / d1;
-  const Scalar d2 = M(1, 1) - l21 * M(1, 0);
-  const Scalar l32 = (M(2, 1) - l31 * M(1, 0)) / d2;
-  const Scalar d3 = M(2, 2) - l31 * M(2, 0) - l32 * l32 * d2;
-  const Scalar y1 = r(0), y2 = r(1) - l21 * y1, y3 = r(2) - l31 * y1 - l32 * y2;
+JointVector<Scalar, 3> three_link_forward_dynamics(const ThreeLinkCoefficients<Scalar>& k,
+                                                   const ThreeLinkTrig<Scalar>& t,
+                                                   const JointVector<Scalar, 3>& qd,
+                                                   const JointVector<Scalar, 3>& tau) noexcept {
+  // Absolute angular velocities and the net joint torques.
+  const Scalar w1 = qd(0);
+  const Scalar w2 = w1 + qd(1);
+  const Scalar w3 = w2 + qd(2);
+  const Scalar n1 = tau(0) - k.b(0) * qd(0);
+  const Scalar n2 = tau(1) - k.b(1) * qd(1);
+  const Scalar n3 = tau(2) - k.b(2) * qd(2);
+  // The right-hand side T' n - c - G in absolute angles.
+  const Scalar hs2 = k.h2 * t.s2, hs3 = k.h3 * t.s3, hs23 = k.h23 * t.s23;
+  const Scalar p1 = w1 * w1, p2 = w2 * w2, p3 = w3 * w3;
+  const Scalar r1 = (n1 - n2) + hs2 * p2 + hs23 * p3 - k.g1 * t.cphi1;
+  const Scalar r2 = (n2 - n3) - hs2 * p1 + hs3 * p3 - k.g2 * t.cphi2;
+  const Scalar r3 = n3 - hs23 * p1 - hs3 * p2 - k.g3 * t.cphi3;
+  // M_phi x = r by LDL' with the constant pivot A1.
+  const Scalar m12 = k.h2 * t.c2, m13 = k.h23 * t.c23, m23 = k.h3 * t.c3;
+  const Scalar l21 = m12 * k.inv_A1, l31 = m13 * k.inv_A1;
+  const Scalar d2 = k.A2 - l21 * m12;
+  const Scalar l32 = (m23 - l31 * m12) / d2;
+  const Scalar d3 = k.A3 - l31 * m13 - l32 * l32 * d2;
+  const Scalar y2 = r2 - l21 * r1;
+  const Scalar y3 = r3 - l31 * r1 - l32 * y2;
   const Scalar x3 = y3 / d3;
   const Scalar x2 = y2 / d2 - l32 * x3;
-  const Scalar x1 = y1 / d1 - l21 * x2 - l31 * x3;
-  return JointVector<Scalar, 3>(x1, x2, x3);
+  const Scalar x1 = r1 * k.inv_A1 - l21 * x2 - l31 * x3;
+  // Back to the joints: qdd = T phidd.
+  return JointVector<Scalar, 3>(x1, x2 - x1, x3 - x2);
 }
 }  // namespace detail
 
@@ -451,9 +503,18 @@ JointVector<Scalar, 3> forward_dynamics(
     const ThreeLinkCoefficients<Scalar>& k, const detail::identity_t<JointVector<Scalar, 3>>& q,
     const detail::identity_t<JointVector<Scalar, 3>>& qd,
     const detail::identity_t<JointVector<Scalar, 3>>& tau) noexcept {
-  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
-  return detail::solve_ldlt3(detail::three_link_mass_matrix(k, t),
-                             JointVector<Scalar, 3>(tau - detail::three_link_bias(k, t, qd)));
+  return detail::three_link_forward_dynamics(k, detail::three_link_trig(q), qd, tau);
+}
+
+/// Inverse dynamics tau = M qdd + c + G + B qd [N m] of the 3-link leg by its closed form,
+/// given the trigonometry t of the angles; qd [rad/s], qdd [rad/s^2].
+template <class Scalar>
+JointVector<Scalar, 3> inverse_dynamics(
+    const ThreeLinkCoefficients<Scalar>& k, const detail::ThreeLinkTrig<Scalar>& t,
+    const detail::identity_t<JointVector<Scalar, 3>>& qd,
+    const detail::identity_t<JointVector<Scalar, 3>>& qdd) noexcept {
+  return JointVector<Scalar, 3>(detail::three_link_mass_matrix(k, t) * qdd +
+                                detail::three_link_bias(k, t, qd));
 }
 
 /// Inverse dynamics tau = M qdd + c + G + B qd [N m] of the 3-link leg by its closed form.
@@ -462,19 +523,24 @@ JointVector<Scalar, 3> inverse_dynamics(
     const ThreeLinkCoefficients<Scalar>& k, const detail::identity_t<JointVector<Scalar, 3>>& q,
     const detail::identity_t<JointVector<Scalar, 3>>& qd,
     const detail::identity_t<JointVector<Scalar, 3>>& qdd) noexcept {
-  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
-  return JointVector<Scalar, 3>(detail::three_link_mass_matrix(k, t) * qdd +
-                                detail::three_link_bias(k, t, qd));
+  return inverse_dynamics(k, detail::three_link_trig(q), qd, qdd);
+}
+
+/// Gravity torques G [N m] of the 3-link leg by its closed form, given the trigonometry t of
+/// the angles (three_link_trig, or ThreeLinkKernel::joint_trig_of through another policy).
+template <class Scalar>
+JointVector<Scalar, 3> gravity(const ThreeLinkCoefficients<Scalar>& k,
+                               const detail::ThreeLinkTrig<Scalar>& t) noexcept {
+  const Scalar G3 = k.g3 * t.cphi3;
+  const Scalar G2 = k.g2 * t.cphi2 + G3;
+  return JointVector<Scalar, 3>(k.g1 * t.cphi1 + G2, G2, G3);
 }
 
 /// Gravity torques G(q) [N m] of the 3-link leg by its closed form; q [rad].
 template <class Scalar>
 JointVector<Scalar, 3> gravity(const ThreeLinkCoefficients<Scalar>& k,
                                const detail::identity_t<JointVector<Scalar, 3>>& q) noexcept {
-  const detail::ThreeLinkTrig<Scalar> t = detail::three_link_trig(q);
-  const Scalar G3 = k.g3 * t.cphi3;
-  const Scalar G2 = k.g2 * t.cphi2 + G3;
-  return JointVector<Scalar, 3>(k.g1 * t.cphi1 + G2, G2, G3);
+  return gravity(k, detail::three_link_trig(q));
 }
 
 /// Viscous friction torques B qd [N m] of the closed form's constants; qd [rad/s].
@@ -501,11 +567,13 @@ template <class Scalar>
 struct LegTypes<Scalar, 2> {
   using Model = LegModel<Scalar>;
   using Coefficients = DynamicsCoefficients<Scalar>;
+  using Trig = JointTrig<Scalar>;
 };
 template <class Scalar>
 struct LegTypes<Scalar, 3> {
   using Model = LegChain<Scalar, 3>;
   using Coefficients = ThreeLinkCoefficients<Scalar>;
+  using Trig = detail::ThreeLinkTrig<Scalar>;
 };
 /// The leg model of N joints (LegModel for 2, LegChain for 3).
 template <class Scalar, int N>
@@ -513,6 +581,10 @@ using LegOf = typename LegTypes<Scalar, N>::Model;
 /// Its coefficients(model) type.
 template <class Scalar, int N>
 using LegCoefficientsOf = typename LegTypes<Scalar, N>::Coefficients;
+/// The trigonometry its closed form evaluates once per state (JointTrig for 2, ThreeLinkTrig
+/// for 3): what the controllers' trigonometry overloads take.
+template <class Scalar, int N>
+using JointTrigOf = typename LegTypes<Scalar, N>::Trig;
 
 /// Kinetic energy T = 1/2 qd' M(q) qd [J]; q [rad], qd [rad/s].
 template <class Scalar, int N>

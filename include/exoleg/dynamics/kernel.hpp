@@ -15,8 +15,14 @@
 // The kernel's RK4 step (the firmware's prediction, with the later stages' trigonometry rotated
 // from the step's start) is integration, so it lives in the simulation layer:
 // exoleg/sim/kernel_rk4.hpp, rk4_step(kernel, x, u, h).
+//
+// ThreeLinkKernel is the same for the hip-knee-ankle leg (the three-joint firmware): the
+// closed form of dynamics/chain.hpp (ThreeLinkCoefficients, its forward dynamics solved in the
+// links' absolute angles, one source) with the three joint angles' sines and cosines from the
+// policy, one sincos per angle, the sums by the angle-sum identities (three_link_trig_from).
 #pragma once
 
+#include "exoleg/dynamics/chain.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
 #include "exoleg/dynamics/fast_trig.hpp"
 
@@ -55,6 +61,8 @@ struct DynamicsKernel {
     Trig::sincos2(theta1, theta2, a.s1, a.c1, a.s2, a.c2);
     return a;
   }
+  /// trig_of(q(0), q(1)): the joints' angles as a vector, as ThreeLinkKernel takes them.
+  static AngleTrig trig_of(const Vector2<Scalar>& q) noexcept { return trig_of(q(0), q(1)); }
 
   /// What M and the bias need, with cos(t1 + t2) = cos t1 cos t2 - sin t1 sin t2.
   static JointTrig<Scalar> joint_trig_of(const AngleTrig& a) noexcept {
@@ -98,5 +106,72 @@ struct DynamicsKernel {
     return state_rate(x, forward_dynamics(a, velocities(x), u));
   }
 };
+
+/// The 3-link leg's kernel: ThreeLinkCoefficients and a trigonometry policy.
+/// Invariant: `coef` is valid (from a valid LegChain<Scalar, 3>).
+template <class Scalar, class Trig = SincosTrig>
+struct ThreeLinkKernel {
+  ThreeLinkCoefficients<Scalar> coef{};  ///< K1..K3, h2, h3, h23, A1..A3 [kg m^2], g1..g3, b
+
+  static ThreeLinkKernel make(const ThreeLinkCoefficients<Scalar>& k) noexcept {
+    ThreeLinkKernel d;
+    d.coef = k;
+    return d;
+  }
+  /// The kernel of a 3-link leg (computes its coefficients once).
+  static ThreeLinkKernel make(const LegChain<Scalar, 3>& c) noexcept {
+    return make(coefficients(c));
+  }
+
+  /// sin and cos of the three joint angles.
+  struct AngleTrig {
+    Scalar s1, c1;  ///< of theta1 (hip)
+    Scalar s2, c2;  ///< of theta2 (knee)
+    Scalar s3, c3;  ///< of theta3 (ankle)
+  };
+
+  /// The trigonometry of angles q [rad] through the policy (one sincos per angle).
+  static AngleTrig trig_of(const JointVector<Scalar, 3>& q) noexcept {
+    AngleTrig a;
+    Trig::sincos2(q(0), q(1), a.s1, a.c1, a.s2, a.c2);
+    Trig::sincos(q(2), a.s3, a.c3);
+    return a;
+  }
+  /// What the closed form's M, bias and G need (the angle sums by their identities).
+  static detail::ThreeLinkTrig<Scalar> joint_trig_of(const AngleTrig& a) noexcept {
+    return detail::three_link_trig_from(a.s1, a.c1, a.s2, a.c2, a.s3, a.c3);
+  }
+
+  /// M(q) [kg m^2] given the trigonometry of q.
+  JointMatrix<Scalar, 3> mass_matrix(const AngleTrig& a) const noexcept {
+    return detail::three_link_mass_matrix(coef, joint_trig_of(a));
+  }
+
+  /// qdd = M^-1 (tau - c - G - B qd) [rad/s^2] given the trigonometry of q, qd [rad/s], tau
+  /// [N m]: exoleg::forward_dynamics(ThreeLinkCoefficients, ...) with the policy's sincos (its
+  /// solve in the links' absolute angles, detail::three_link_forward_dynamics).
+  JointVector<Scalar, 3> forward_dynamics(const AngleTrig& a, const JointVector<Scalar, 3>& qd,
+                                          const JointVector<Scalar, 3>& tau) const noexcept {
+    return detail::three_link_forward_dynamics(coef, joint_trig_of(a), qd, tau);
+  }
+
+  /// xdot = [w1, qdd1, w2, qdd2, w3, qdd3] for x = [t1, w1, t2, w2, t3, w3], u [N m].
+  JointState<Scalar, 3> state_derivative(const JointState<Scalar, 3>& x,
+                                         const JointVector<Scalar, 3>& u) const noexcept {
+    return state_derivative(trig_of(angles(x)), x, u);
+  }
+  /// state_derivative(x, u) given the trigonometry of x's angles (or the same values obtained
+  /// otherwise: the RK4 step's rotated stages, sim/kernel_rk4.hpp).
+  JointState<Scalar, 3> state_derivative(const AngleTrig& a, const JointState<Scalar, 3>& x,
+                                         const JointVector<Scalar, 3>& u) const noexcept {
+    return state_rate(x, forward_dynamics(a, velocities(x), u));
+  }
+};
+
+/// The kernel of a leg of N joints: DynamicsKernel for 2, ThreeLinkKernel for 3 (code
+/// templated on the joints: the firmware's loop core).
+template <class Scalar, int N, class Trig = SincosTrig>
+using KernelOf = std::conditional_t<N == 2, DynamicsKernel<Scalar, Trig>,
+                                    ThreeLinkKernel<Scalar, Trig>>;
 
 }  // namespace exoleg

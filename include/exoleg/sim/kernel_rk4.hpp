@@ -157,4 +157,55 @@ EXOLEG_FLATTEN State<Scalar> rk4_step(const DynamicsKernel<Scalar, Trig>& kernel
   return rk4_step(kernel, kernel.trig_of(x(0), x(2)), x, u, h);
 }
 
+/// rk4_step(kernel, x, u, h) of the 3-link kernel given base = kernel.trig_of(angles(x)): the
+/// same anchored stages as the 2-link step above (each joint angle's sine and cosine rotated
+/// by its stage increment while d1^2 + d2^2 + d3^2 <= kAnchorMaxShift^2, the policy's sincos
+/// beyond). One sincos per angle per step instead of four.
+template <class Scalar, class Trig>
+EXOLEG_FLATTEN JointState<Scalar, 3> rk4_step(
+    const ThreeLinkKernel<Scalar, Trig>& kernel,
+    const typename ThreeLinkKernel<Scalar, Trig>::AngleTrig& base,
+    const detail::identity_t<JointState<Scalar, 3>>& x,
+    const detail::identity_t<JointVector<Scalar, 3>>& u,
+    const detail::identity_t<Scalar>& h) noexcept {
+  using AngleTrig = typename ThreeLinkKernel<Scalar, Trig>::AngleTrig;
+  using StateN = JointState<Scalar, 3>;
+  using VectorN = JointVector<Scalar, 3>;
+  if constexpr (Trig::kAnchoredSteps) {
+    auto later_stage = [&kernel, &base](const Scalar& /*t*/, const StateN& xs,
+                                        const VectorN& us, const StateN& d) noexcept {
+      const Scalar d1 = d(0);
+      const Scalar d2 = d(2);
+      const Scalar d3 = d(4);
+      const Scalar z1 = d1 * d1;
+      const Scalar z2 = d2 * d2;
+      const Scalar z3 = d3 * d3;
+      if (z1 + z2 + z3 <= Scalar(kAnchorMaxShift * kAnchorMaxShift)) {
+        AngleTrig a;
+        detail::rotate(base.s1, base.c1, d1, z1, a.s1, a.c1);
+        detail::rotate(base.s2, base.c2, d2, z2, a.s2, a.c2);
+        detail::rotate(base.s3, base.c3, d3, z3, a.s3, a.c3);
+        return kernel.state_derivative(a, xs, us);
+      }
+      return kernel.state_derivative(kernel.trig_of(angles(xs)), xs, us);
+    };
+    return exoleg::rk4_step_from(later_stage, Scalar(0), x, kernel.state_derivative(base, x, u),
+                                 u, h);
+  } else {
+    auto f = [&kernel](const Scalar& /*t*/, const StateN& xs, const VectorN& us,
+                       const StateN& /*d*/) noexcept { return kernel.state_derivative(xs, us); };
+    return exoleg::rk4_step_from(f, Scalar(0), x, kernel.state_derivative(base, x, u), u, h);
+  }
+}
+
+/// One RK4 step of h [s] of the 3-link kernel from x [rad, rad/s] with u [N m] held.
+template <class Scalar, class Trig>
+EXOLEG_FLATTEN JointState<Scalar, 3> rk4_step(
+    const ThreeLinkKernel<Scalar, Trig>& kernel,
+    const detail::identity_t<JointState<Scalar, 3>>& x,
+    const detail::identity_t<JointVector<Scalar, 3>>& u,
+    const detail::identity_t<Scalar>& h) noexcept {
+  return rk4_step(kernel, kernel.trig_of(angles(x)), x, u, h);
+}
+
 }  // namespace exoleg
