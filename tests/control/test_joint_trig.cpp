@@ -155,3 +155,62 @@ TEMPLATE_TEST_CASE("ControlSession::tick with the joint trigonometry: the same t
     REQUIRE(c.fault == e.fault);
   }
 }
+
+TEMPLATE_TEST_CASE("3-joint controllers given the closed form's trigonometry command what they "
+                   "compute alone",
+                   "[control][trig][chain]", float, double) {
+  // The firmware's three-joint tick gives the controller ThreeLinkKernel's trigonometry; here
+  // it comes from std::sin/std::cos of the test (each field from its own angle sum).
+  using S = TestType;
+  STATIC_REQUIRE(kTakesJointTrig<GravityCompensation<S, 3>, S>);
+  STATIC_REQUIRE(kTakesJointTrig<PdGravity<S, 3>, S>);
+  STATIC_REQUIRE(kTakesJointTrig<ComputedTorque<S, 3>, S>);
+  ThreeLinkOptions<double> o;
+  o.torque_limit = JointVector<double, 3>(200, 150, 100);
+  const LegChain<S, 3> leg =
+      try_make_leg_chain3(Subject<double>{1.75, 70}, o).value().template cast<S>();
+  PdGains<S, 3> gains;
+  gains.ki = JointVector<S, 3>(S(20), S(10), S(2));
+  GravityCompensation<S, 3> g_a(leg, true), g_b(leg, true);
+  PdGravity<S, 3> pd_a(leg, gains), pd_b(leg, gains);
+  ComputedTorque<S, 3> ct_a(leg), ct_b(leg);
+  test::Sampler<S> s;
+  auto sample3 = [&s](double scale) {
+    const Vector2<S> a = s.speeds();
+    const Vector2<S> b = s.speeds();
+    return JointVector<S, 3>(a(0), a(1), b(0)) * static_cast<S>(scale);
+  };
+  for (int i = 0; i < 3000; ++i) {
+    const JointVector<S, 3> q = sample3(0.3);
+    const JointState<S, 3> x = make_state(q, sample3(1.0));
+    Reference<S, 3> ref;
+    ref.q = sample3(0.3);
+    ref.qd = sample3(1.0);
+    ref.qdd = sample3(10.0);
+    const double q1 = static_cast<double>(q(0)), q2 = static_cast<double>(q(1)),
+                 q3 = static_cast<double>(q(2));
+    detail::ThreeLinkTrig<S> trig{};
+    trig.c2 = static_cast<S>(std::cos(q2));
+    trig.s2 = static_cast<S>(std::sin(q2));
+    trig.c3 = static_cast<S>(std::cos(q3));
+    trig.s3 = static_cast<S>(std::sin(q3));
+    trig.c23 = static_cast<S>(std::cos(q2 + q3));
+    trig.s23 = static_cast<S>(std::sin(q2 + q3));
+    trig.cphi1 = static_cast<S>(std::cos(q1));
+    trig.cphi2 = static_cast<S>(std::cos(q1 + q2));
+    trig.cphi3 = static_cast<S>(std::cos(q1 + q2 + q3));
+    // Torques of up to 10^3 N m here (computed torque at 10 rad/s^2 and more).
+    const double tol = std::is_same_v<S, float> ? 1e-4 : 1e-11;
+    for (auto [a, b] : {std::pair{g_a.update(x, trig, ref, S(1e-3)), g_b.update(x, ref, S(1e-3))},
+                        std::pair{pd_a.update(x, trig, ref, S(1e-3)), pd_b.update(x, ref, S(1e-3))},
+                        std::pair{ct_a.update(x, trig, ref, S(1e-3)),
+                                  ct_b.update(x, ref, S(1e-3))}}) {
+      for (int j = 0; j < 3; ++j) {
+        INFO("sample " << i << " joint " << j);
+        REQUIRE(test::near(static_cast<double>(a.requested(j)),
+                           static_cast<double>(b.requested(j)), tol));
+      }
+      REQUIRE(a.saturated == b.saturated);
+    }
+  }
+}

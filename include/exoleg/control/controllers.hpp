@@ -26,7 +26,8 @@
 //
 // Each controller is templated on the number of joints N, 2 by default (LegModel, the paper's
 // leg); N = 3 takes the hip-knee-ankle LegChain and its closed form (LegOf, LegCoefficientsOf,
-// dynamics/chain.hpp). The trigonometry overloads are the 2-link leg's (the firmware's).
+// dynamics/chain.hpp); their trigonometry overloads take the closed form's trigonometry of N
+// joints (JointTrigOf: JointTrig for 2, ThreeLinkTrig for 3; the firmware's kernels give it).
 //
 // Fixed size, allocation-free, noexcept, free of double arithmetic.
 #pragma once
@@ -55,8 +56,8 @@ class GravityCompensation {
                             const Scalar& /*dt*/) noexcept {
     return law(x, gravity(coef_, angles(x)));
   }
-  /// update() with G from the joint trigonometry trig of x's angles (2-link).
-  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+  /// update() with G from the joint trigonometry trig of x's angles.
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
                             const Reference<Scalar, N>& /*ref*/, const Scalar& /*dt*/) noexcept {
     return law(x, gravity(coef_, trig));
   }
@@ -139,8 +140,8 @@ class PdGravity {
                             const Scalar& dt) noexcept {
     return law(x, gravity(coef_, angles(x)), ref, dt);
   }
-  /// update() with G from the joint trigonometry trig of x's angles (2-link).
-  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+  /// update() with G from the joint trigonometry trig of x's angles.
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
                             const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
     return law(x, gravity(coef_, trig), ref, dt);
   }
@@ -221,8 +222,8 @@ class ComputedTorque {
                       model_.torque_limit);
     }
   }
-  /// update() with M(q), c and G from the joint trigonometry trig of x's angles (2-link).
-  Command<Scalar, N> update(const StateN& x, const JointTrig<Scalar>& trig,
+  /// update() with M(q), c and G from the joint trigonometry trig of x's angles.
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
                             const Reference<Scalar, N>& ref, const Scalar& /*dt*/) noexcept {
     return saturate(inverse_dynamics(coef_, trig, velocities(x), acceleration(x, ref)),
                     model_.torque_limit);

@@ -106,7 +106,7 @@ class GaitReference {
 
   /// \param[in] period the stride time [s], in [kGaitMinPeriod, kGaitMaxPeriod]
   explicit GaitReference(const Scalar& period = Scalar(kGaitDefaultPeriod)) noexcept
-      : period_(period) {
+      : period_(period), w_(Scalar(2.0 * kPi) / period) {
     using std::cos;
     using std::sin;
     constexpr int n = kGaitSamples - 1;  // the 100 % sample is the next stride's 0 %
@@ -140,24 +140,53 @@ class GaitReference {
   [[nodiscard]] Reference<Scalar, 3> sample(const Scalar& t) const noexcept {
     using std::cos;
     using std::sin;
-    const Scalar w = Scalar(2.0 * kPi) / period_;
-    const Scalar c1 = cos(w * t);
-    const Scalar s1 = sin(w * t);
+    const Scalar wt = frequency() * t;
+    return sample_phase(cos(wt), sin(wt));
+  }
+
+  /// The stride's angular frequency w = 2 pi / period [rad/s].
+  [[nodiscard]] const Scalar& frequency() const noexcept { return w_; }
+
+  /// The reference given c1 = cos(w t) and s1 = sin(w t) of the stride's phase w t (w =
+  /// frequency()), for a caller with its own trigonometry and clock (the firmware's tick count
+  /// and FastTrig): the series through the harmonics' angle-sum recurrence.
+  [[nodiscard]] Reference<Scalar, 3> sample_phase(const Scalar& c1,
+                                                  const Scalar& s1) const noexcept {
+    // Per harmonic k and joint: p = a ck + b sk (its term of q), m = b ck - a sk; qd gains
+    // k w m and qdd loses (k w)^2 p. The sums of k m and k^2 p are scaled by w and w^2 once.
+    // The nine sums in locals, each joint's written out: the firmware's compiler keeps them
+    // in registers (a loop over the joints went through the stack: 857 instructions a call).
     Scalar ck = c1;
     Scalar sk = s1;
-    Reference<Scalar, 3> r;
-    r.q = mean_;
-    for (int k = 1; k <= kHarmonics; ++k) {
-      const JointVector<Scalar, 3>& a = cos_[static_cast<std::size_t>(k - 1)];
-      const JointVector<Scalar, 3>& b = sin_[static_cast<std::size_t>(k - 1)];
-      const Scalar wk = w * Scalar(k);
-      r.q += a * ck + b * sk;
-      r.qd += wk * (b * ck - a * sk);
-      r.qdd -= wk * wk * (a * ck + b * sk);
+    Scalar q0 = mean_(0), q1 = mean_(1), q2 = mean_(2);
+    Scalar qd0 = Scalar(0), qd1 = Scalar(0), qd2 = Scalar(0);
+    Scalar qdd0 = Scalar(0), qdd1 = Scalar(0), qdd2 = Scalar(0);
+    Scalar kf = Scalar(0);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kHarmonics); ++k) {
+      const JointVector<Scalar, 3>& a = cos_[k];
+      const JointVector<Scalar, 3>& b = sin_[k];
+      kf += Scalar(1);  // k + 1
+      const Scalar kk = kf * kf;
+      auto joint = [&](int i, Scalar& q, Scalar& qd, Scalar& qdd) {
+        const Scalar p = a(i) * ck + b(i) * sk;
+        const Scalar m = b(i) * ck - a(i) * sk;
+        q += p;
+        qd += kf * m;
+        qdd += kk * p;
+      };
+      joint(0, q0, qd0, qdd0);
+      joint(1, q1, qd1, qdd1);
+      joint(2, q2, qd2, qdd2);
       const Scalar next = ck * c1 - sk * s1;  // cos((k + 1) w t), sin((k + 1) w t)
       sk = sk * c1 + ck * s1;
       ck = next;
     }
+    const Scalar w = w_;
+    const Scalar ww = -(w * w);
+    Reference<Scalar, 3> r;
+    r.q = JointVector<Scalar, 3>(q0, q1, q2);
+    r.qd = JointVector<Scalar, 3>(w * qd0, w * qd1, w * qd2);
+    r.qdd = JointVector<Scalar, 3>(ww * qdd0, ww * qdd1, ww * qdd2);
     return r;
   }
 
@@ -165,6 +194,7 @@ class GaitReference {
 
  private:
   Scalar period_;
+  Scalar w_;  ///< 2 pi / period_ [rad/s]
   JointVector<Scalar, 3> mean_;
   std::array<JointVector<Scalar, 3>, kHarmonics> cos_{};
   std::array<JointVector<Scalar, 3>, kHarmonics> sin_{};

@@ -20,14 +20,14 @@
 #include "exoleg/control/safety.hpp"
 
 namespace exoleg::detail {
-template <class Controller, class Scalar, class = void>
+template <class Controller, class Scalar, int N, class = void>
 struct TakesJointTrig : std::false_type {};
-template <class Controller, class Scalar>
+template <class Controller, class Scalar, int N>
 using UpdateWithTrig = decltype(std::declval<Controller&>().update(
-    std::declval<const State<Scalar>&>(), std::declval<const JointTrig<Scalar>&>(),
-    std::declval<const control::Reference<Scalar>&>(), std::declval<const Scalar&>()));
-template <class Controller, class Scalar>
-struct TakesJointTrig<Controller, Scalar, std::void_t<UpdateWithTrig<Controller, Scalar>>>
+    std::declval<const JointState<Scalar, N>&>(), std::declval<const JointTrigOf<Scalar, N>&>(),
+    std::declval<const control::Reference<Scalar, N>&>(), std::declval<const Scalar&>()));
+template <class Controller, class Scalar, int N>
+struct TakesJointTrig<Controller, Scalar, N, std::void_t<UpdateWithTrig<Controller, Scalar, N>>>
     : std::true_type {};
 }  // namespace exoleg::detail
 
@@ -44,17 +44,19 @@ struct TickResult {
 };
 
 
-/// Whether Controller has update(x, trig, ref, dt) (controllers.hpp): a law that uses the
-/// trigonometry of the measured angles and can take it from the caller.
-template <class Controller, class Scalar>
-inline constexpr bool kTakesJointTrig = exoleg::detail::TakesJointTrig<Controller, Scalar>::value;
-
 /// The joints of a controller: its kJoints (the controllers of controllers.hpp), else 2.
 template <class Controller, class = void>
 struct ControllerJoints : std::integral_constant<int, 2> {};
 template <class Controller>
 struct ControllerJoints<Controller, std::void_t<decltype(Controller::kJoints)>>
     : std::integral_constant<int, Controller::kJoints> {};
+
+/// Whether Controller has update(x, trig, ref, dt) (controllers.hpp): a law that uses the
+/// trigonometry of the measured angles (JointTrigOf its joints) and can take it from the
+/// caller.
+template <class Controller, class Scalar, int N = ControllerJoints<Controller>::value>
+inline constexpr bool kTakesJointTrig =
+    exoleg::detail::TakesJointTrig<Controller, Scalar, N>::value;
 
 /// One session of a controller of N joints (its kJoints: 2 unless it says otherwise).
 template <class Scalar, class Controller, int N = ControllerJoints<Controller>::value>
@@ -77,10 +79,10 @@ class ControlSession {
   /// it anyway (the firmware's tick, for its RK4 prediction): a controller with
   /// update(x, trig, ref, dt) takes it instead of evaluating its own (kTakesJointTrig); the
   /// others ignore it.
-  TickResult<Scalar> tick(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                          const Reference<Scalar>& raw_ref, const Scalar& dt) noexcept {
-    return run(x, raw_ref, dt, [&](const Reference<Scalar>& ref) {
-      if constexpr (kTakesJointTrig<Controller, Scalar>) {
+  TickResult<Scalar, N> tick(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                             const Reference<Scalar, N>& raw_ref, const Scalar& dt) noexcept {
+    return run(x, raw_ref, dt, [&](const Reference<Scalar, N>& ref) {
+      if constexpr (kTakesJointTrig<Controller, Scalar, N>) {
         return controller_.update(x, trig, ref, dt);
       } else {
         return controller_.update(x, ref, dt);
