@@ -8,6 +8,8 @@
 #   exoleg_fw_sil_nan|range|stuck   the same with a fault injected at t = 3 s
 #   exoleg_fw_sil_cpu_fault   a UsageFault mid-session: the handler zeroes the torque first
 #   exoleg_fw_bench           instruction counts (TIM2 under -icount shift=0)
+#   exoleg_fw_board3, exoleg_fw_sil3, exoleg_fw_bench3   the same for the hip-knee-ankle
+#                             device (EXOLEG_FW_JOINTS=3: the same loop core, N = 3; gait)
 #   exoleg_fw_malloc_probe    (not built by default) must fail to link: there is no heap
 if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "firmware/ needs the ARM cross toolchain: cmake --preset firmware")
@@ -75,5 +77,11 @@ exoleg_fw_image(exoleg_fw_sil_range SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW
 exoleg_fw_image(exoleg_fw_sil_stuck SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW_INJECTION=3)
 exoleg_fw_image(exoleg_fw_sil_cpu_fault SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW_CPU_FAULT=1)
 exoleg_fw_image(exoleg_fw_bench SOURCES apps/bench_main.cpp board/sil/sil_board.cpp)
+# The three-joint build: the same sources with N = 3.
+exoleg_fw_image(exoleg_fw_board3 SOURCES apps/board_main.cpp board/stm32f405/board.cpp
+                DEFINITIONS EXOLEG_FW_JOINTS=3)
+exoleg_fw_image(exoleg_fw_sil3 SOURCES ${sil_sources} DEFINITIONS EXOLEG_FW_JOINTS=3)
+exoleg_fw_image(exoleg_fw_bench3 SOURCES apps/bench_main.cpp board/sil/sil_board.cpp
+                DEFINITIONS EXOLEG_FW_JOINTS=3)
 exoleg_fw_image(exoleg_fw_malloc_probe EXCLUDE SOURCES apps/malloc_probe.cpp
                 board/sil/sil_board.cpp)

@@ -2,12 +2,18 @@
 // Each measured part is a separate non-inlined function; the count includes its call and
 // return (~5-10 instructions) and excludes the timer read overhead (measured and subtracted).
 // Inputs are random-ish states in the therapy range; the maximum over the samples is printed.
+// With EXOLEG_FW_JOINTS=3 (exoleg_fw_bench3): the hip-knee-ankle device's parts instead (the
+// 3-link kernel's RK4 step, PD + gravity of three joints, the gait therapy).
 #include <cstdint>
 
 #include "board/sil/sil_board.hpp"
 #include "board/stm32f405/cycle_counter.hpp"
 #include "apps/session_setup.hpp"
 #include "exoleg/control/cooperative.hpp"
+
+#ifndef EXOLEG_FW_JOINTS
+#define EXOLEG_FW_JOINTS 2
+#endif
 
 namespace {
 using namespace exoleg;
@@ -98,29 +104,88 @@ std::uint32_t count(F f) noexcept {
   return b - a - overhead;
 }
 
-/// Maximum count of f over 64 states (a small LCG; angles in the therapy range and beyond).
+// The 3-link device's parts (exoleg_fw_bench3).
+sil::Setup<float, FastTrig, 3> g_setup3;
+ThreeLinkKernel<float, FastTrig> g_fast3;
+JointState<float, 3> g_x3;
+JointVector<float, 3> g_u3;
+control::Reference<float, 3> g_ref3;
+__attribute__((noinline)) void rk4_fast3() noexcept {
+  const JointState<float, 3> y = exoleg::rk4_step(g_fast3, g_x3, g_u3, 1e-3f);
+  g_sink = y.sum();
+}
+/// The library's own 3-link path in float: rk4_step over state_derivative of the closed form
+/// (exoleg::sincos for every stage).
+__attribute__((noinline)) void rk4_naive3() noexcept {
+  auto f = [](float, const JointState<float, 3>& x, const JointVector<float, 3>& u) noexcept {
+    return state_derivative(g_fast3.coef, x, u);
+  };
+  const JointState<float, 3> y = rk4_step(f, 0.0f, g_x3, g_u3, 1e-3f);
+  g_sink = y.sum();
+}
+/// One evaluation of the 3-link kernel given the trigonometry (M, bias, solve): a fourth of
+/// the RK4 step's dynamics.
+ThreeLinkKernel<float, FastTrig>::AngleTrig g_trig3;
+__attribute__((noinline)) void derivative3() noexcept {
+  const JointState<float, 3> y = g_fast3.state_derivative(g_trig3, g_x3, g_u3);
+  g_sink = y.sum();
+}
+__attribute__((noinline)) void controller_call3() noexcept {
+  const control::Command<float, 3> c = g_setup3.controller.update(g_x3, g_ref3, 1e-3f);
+  g_sink = c.torque.sum();
+}
+__attribute__((noinline)) void reference_call3() noexcept {
+  g_ref3 = g_setup3.therapy.at(static_cast<std::uint32_t>(1000.0f * (g_x3(1) + 5.0f)), 1e-3f);
+}
+
+/// Maximum count of f over 64 states (a small LCG; angles in the therapy range and beyond;
+/// the 3-link state and torque beside the 2-link one, in gait's range).
 template <class F>
 std::uint32_t max_count(F f) noexcept {
   std::uint32_t seed = 12345u;
-  auto next = [&seed]() noexcept {
-    seed = seed * 1664525u + 1013904223u;
-    return static_cast<float>(seed >> 8) * (1.0f / 16777216.0f);  // [0, 1)
+  std::uint32_t seed3 = 54321u;  // its own stream: the 2-link states stay those of before
+  auto next_of = [](std::uint32_t& state) noexcept {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) * (1.0f / 16777216.0f);  // [0, 1)
   };
+  auto next = [&]() noexcept { return next_of(seed); };
+  auto next3 = [&]() noexcept { return next_of(seed3); };
   std::uint32_t worst = 0;
   for (int i = 0; i < 64; ++i) {
     g_x << -3.0f + 3.0f * next(), -5.0f + 10.0f * next(), 0.5f + 1.5f * next(),
         -5.0f + 10.0f * next();
     g_u << -15.0f + 30.0f * next(), -15.0f + 30.0f * next();
+    g_x3 << -2.2f + 1.0f * next3(), -5.0f + 10.0f * next3(), -1.2f + 1.2f * next3(),
+        -7.0f + 14.0f * next3(), 1.2f + 0.8f * next3(), -5.0f + 10.0f * next3();
+    g_u3 << -100.0f + 200.0f * next3(), -60.0f + 120.0f * next3(), -30.0f + 60.0f * next3();
     const std::uint32_t n = count(f);
     if (n > worst) worst = n;
   }
   return worst;
 }
 
+
+
 void print_count(const char* key, std::uint32_t v) {
   Line line;
   line.text("B ").text(key).space().unsigned_integer(v);
   sil::print(line);
+}
+
+/// The three-joint bench (exoleg_fw_bench3).
+int main3() noexcept {
+  if (!sil::make_setup(g_setup3)) return 1;
+  g_fast3 = ThreeLinkKernel<float, FastTrig>::make(g_setup3.model);
+  print_count("timer_overhead", overhead);
+  print_count("call_overhead", max_count(empty_call));
+  print_count("rk4_step_instructions", max_count(rk4_fast3));
+  print_count("rk4_step_naive_instructions", max_count(rk4_naive3));
+  g_trig3 = ThreeLinkKernel<float, FastTrig>::trig_of(JointVector<float, 3>(-1.5f, -0.3f, 1.6f));
+  print_count("state_derivative_instructions", max_count(derivative3));
+  g_ref3 = g_setup3.therapy.at(123u, 1e-3f);
+  print_count("controller_instructions", max_count(controller_call3));
+  print_count("reference_instructions", max_count(reference_call3));
+  return 0;
 }
 }  // namespace
 
@@ -128,6 +193,7 @@ int main() {
   cycle_counter_start();
   overhead = 0;
   overhead = count([]() noexcept {});
+  if (EXOLEG_FW_JOINTS == 3) return main3();
   if (!sil::make_setup(g_setup)) return 1;
   g_model = g_setup.model;
   g_fast = DynamicsKernel<float, FastTrig>::make(g_model);

@@ -1,5 +1,6 @@
 // exoleg firmware: the STM32F405 board image. Builds the patient's model at start-up (double,
-// once), casts it to float, and runs the loop core from the TIM3 interrupt at 1 kHz.
+// once), casts it to float, and runs the loop core from the TIM3 interrupt at 1 kHz. With
+// EXOLEG_FW_JOINTS=3: the hip-knee-ankle device (the gait session's setup).
 #include <cstdint>
 #include <new>
 
@@ -9,6 +10,9 @@
 
 #ifndef EXOLEG_FW_BOARD_SMOKE
 #define EXOLEG_FW_BOARD_SMOKE 0
+#endif
+#ifndef EXOLEG_FW_JOINTS
+#define EXOLEG_FW_JOINTS 2
 #endif
 #if EXOLEG_FW_BOARD_SMOKE
 // Smoke variant for QEMU: after kSmokeTicks interrupts, exit through semihosting with 0 if the
@@ -20,11 +24,12 @@ namespace {
 using namespace exoleg;
 using namespace exoleg::fw;
 
-using Loop = MotorLoop<board::Stm32Context, control::PdGravity<float>,
-                       KneeSineTherapy<float, FastTrig>, float, FastTrig>;
+constexpr int kJoints = EXOLEG_FW_JOINTS;
+using Loop = MotorLoop<board::Stm32Context<kJoints>, control::PdGravity<float, kJoints>,
+                       sil::TherapyOf<float, FastTrig, kJoints>, float, FastTrig>;
 
-board::Stm32Context g_context;
-sil::Setup<float, FastTrig> g_setup;
+board::Stm32Context<kJoints> g_context;
+sil::Setup<float, FastTrig, kJoints> g_setup;
 alignas(Loop) unsigned char g_loop_storage[sizeof(Loop)];
 Loop* g_loop = nullptr;
 }  // namespace
@@ -48,7 +53,7 @@ extern "C" void TIM3_IRQHandler() {
 
 int main() {
   if (!sil::make_setup(g_setup)) return 1;
-  g_context.zero_angle = Vector2<float>(g_setup.x0(0), g_setup.x0(2));
+  g_context.zero_angle = angles(g_setup.x0);
   // Placement new into static storage: no heap (the linker script has none).
   g_loop = new (g_loop_storage)
       Loop(g_context, g_setup.model, g_setup.controller, g_setup.therapy, g_setup.config);

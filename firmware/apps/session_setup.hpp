@@ -8,14 +8,23 @@
 // Patient: 1.75 m, 75 kg with the paper's exoskeleton hardware, seated (thigh horizontal).
 // Therapy: knee flexion-extension between 90 and 60 degrees of flexion at 0.25 Hz, ankle held
 // neutral. The virtual patient pushes with a known torque, which the effort estimate must find.
+//
+// The hip-knee-ankle device (N = 3, the three-joint build): the same patient's 3-link leg
+// (Table 1's thigh, shank and foot with the default exoskeleton masses), the pelvis held;
+// therapy: normal gait (GaitTherapy) at a stride of 1.1 s from heel strike, PD + gravity with
+// the gait gains of docs/control.md ("Three links") and motors of 200, 150, 100 N m; the
+// patient pushes weakly at each joint (the Lokomat case is a passive leg), and the effort
+// estimate must find it.
 #pragma once
 
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "core/motor_loop.hpp"
 #include "core/therapy.hpp"
 #include "exoleg/control/controllers.hpp"
+#include "exoleg/model/chain.hpp"
 #include "exoleg/model/leg_model.hpp"
 
 namespace exoleg::fw::sil {
@@ -29,19 +38,43 @@ inline constexpr std::uint32_t kSettleTicks = 1000;  ///< effort error measured 
 inline constexpr double kMaxRmsKneeError = 0.05;    ///< [rad] (2.9 deg)
 inline constexpr double kMaxRmsAnkleError = 0.02;   ///< [rad]
 inline constexpr double kMaxRmsEffortError = 0.25;  ///< [N m], after kSettleTicks
+/// The gait session's (N = 3): 2 deg RMS per joint, the desktop's gait target
+/// (docs/control.md, "Three links"), and the effort estimate's error per joint [N m].
+inline constexpr double kMaxRmsGaitError = 0.0349;  ///< [rad] (2 deg)
+inline constexpr double kMaxRmsGaitEffortError[3] = {3.0, 1.5, 0.5};  ///< hip, knee, ankle
+
+/// The session's per-joint limits of a leg of N joints [rad], [N m].
+template <int N>
+constexpr double max_rms_error(int joint) noexcept {
+  if constexpr (N == 2) {
+    return joint == 0 ? kMaxRmsKneeError : kMaxRmsAnkleError;
+  } else {
+    return kMaxRmsGaitError;
+  }
+}
+template <int N>
+constexpr double max_rms_effort_error(int joint) noexcept {
+  if constexpr (N == 2) {
+    return kMaxRmsEffortError;
+  } else {
+    return kMaxRmsGaitEffortError[joint];
+  }
+}
 
 /// Exit code of a run that did not meet its limits (faults exit with their FaultCode).
 inline constexpr int kExitLimitsNotMet = 100;
 
 enum class Injection : std::uint8_t { none = 0, nan_angle = 1, out_of_range = 2, stuck = 3 };
 
-/// The fault an injection must produce (its code is the image's exit code).
+/// The fault an injection must produce (its code is the image's exit code); the injections
+/// act on the first joint (the knee of 2, the hip of 3).
+template <int N = 2>
 constexpr FaultCode expected_fault(Injection i) noexcept {
   switch (i) {
     case Injection::nan_angle:
       return code(Fault::sensor_not_finite);  // 1
     case Injection::out_of_range:
-      return code(Fault::knee_out_of_range);  // 3
+      return code(control::joint_fault<N>(0, control::JointCheck::range));  // 3 (knee)
     case Injection::stuck:
       return code(FirmwareFault::encoder_stuck);  // 32
     case Injection::none:
@@ -52,23 +85,25 @@ constexpr FaultCode expected_fault(Injection i) noexcept {
 
 /// The SIL board's hardware context: virtual encoders reading the virtual leg (with a fault
 /// injected from kInjectTick on) and the torque command the current loop would receive.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct SilContext {
-  Vector2<Scalar> leg_angles = Vector2<Scalar>::Zero();  ///< true angles of the virtual leg
-  Vector2<Scalar> torque = Vector2<Scalar>::Zero();      ///< last command [N m]
+  using VectorN = JointVector<Scalar, N>;
+  VectorN leg_angles = VectorN::Zero();  ///< true angles of the virtual leg
+  VectorN torque = VectorN::Zero();      ///< last command [N m]
   Injection injection = Injection::none;
   std::uint32_t reads = 0;
-  Vector2<Scalar> frozen = Vector2<Scalar>::Zero();
+  VectorN frozen = VectorN::Zero();
 
-  Vector2<Scalar> read_joint_angles() noexcept {
-    Vector2<Scalar> q = leg_angles;
+  VectorN read_joint_angles() noexcept {
+    VectorN q = leg_angles;
     if (reads >= kInjectTick) {
       switch (injection) {
         case Injection::nan_angle:
           q(0) = std::numeric_limits<Scalar>::quiet_NaN();
           break;
         case Injection::out_of_range:
-          q(0) = Scalar(0.5);  // 29 deg of knee hyperextension
+          // 29 deg of knee hyperextension; for 3 joints 147 deg of hip flexion
+          q(0) = Scalar(N == 2 ? 0.5 : 1.0);
           break;
         case Injection::stuck:  // the knee encoder repeats its last good reading from now on
           q(0) = frozen(0);
@@ -81,46 +116,82 @@ struct SilContext {
     ++reads;
     return q;
   }
-  void command_torque(const Vector2<Scalar>& t) noexcept { torque = t; }
+  void command_torque(const VectorN& t) noexcept { torque = t; }
 };
 
-template <class Scalar, class Trig>
-using SessionLoop = MotorLoop<SilContext<Scalar>, control::PdGravity<Scalar>,
-                              KneeSineTherapy<Scalar, Trig>, Scalar, Trig>;
+/// The therapy of a device of N joints: knee flexion-extension (2), gait (3).
+template <class Scalar, class Trig, int N>
+using TherapyOf =
+    std::conditional_t<N == 2, KneeSineTherapy<Scalar, Trig>, GaitTherapy<Scalar, Trig>>;
 
-/// The patient's own torque [knee, ankle] [N m] at t [s]: slow pushes the effort estimate
-/// must recover.
-template <class Scalar, class Trig>
-Vector2<Scalar> patient_torque(const Scalar& t) noexcept {
+template <class Scalar, class Trig, int N = 2>
+using SessionLoop = MotorLoop<SilContext<Scalar, N>, control::PdGravity<Scalar, N>,
+                              TherapyOf<Scalar, Trig, N>, Scalar, Trig>;
+
+/// The patient's own torque [N m] at t [s] ([knee, ankle]; [hip, knee, ankle]): slow pushes
+/// the effort estimate must recover.
+template <class Scalar, class Trig, int N = 2>
+JointVector<Scalar, N> patient_torque(const Scalar& t) noexcept {
   Scalar s1;
   Scalar c1;
   Scalar s2;
   Scalar c2;
   Trig::sincos(Scalar(2 * kPi * 0.1) * t, s1, c1);
   Trig::sincos(Scalar(2 * kPi * 0.15) * t, s2, c2);
-  return Vector2<Scalar>(Scalar(0.8) * s1, Scalar(0.2) * s2);
+  if constexpr (N == 2) {
+    return Vector2<Scalar>(Scalar(0.8) * s1, Scalar(0.2) * s2);
+  } else {
+    return JointVector<Scalar, 3>(Scalar(1.5) * s2, Scalar(0.8) * s1, Scalar(0.2) * s2);
+  }
 }
 
 /// A model with every field zero: the default member value of Setup, which make_setup()
 /// overwrites whole with the patient's model before the loop starts.
-template <class Scalar>
-LegModel<Scalar> zero_model() noexcept {
-  LegModel<Scalar> m{};
+template <class Scalar, int N = 2>
+LegOf<Scalar, N> zero_model() noexcept {
+  LegOf<Scalar, N> m{};
   m.friction.setZero();
   m.torque_limit.setZero();
   return m;
 }
 
-/// Everything a session needs, built at start-up: the LegModel in double from the patient's
+/// Everything a session needs, built at start-up: the leg in double from the patient's
 /// height and mass (non-throwing), then cast to the loop's scalar.
-template <class Scalar, class Trig>
+template <class Scalar, class Trig, int N = 2>
 struct Setup {
-  LegModel<Scalar> model = zero_model<Scalar>();
-  LoopConfig<Scalar> config;
-  control::PdGravity<Scalar> controller{zero_model<Scalar>()};
-  KneeSineTherapy<Scalar, Trig> therapy;
-  State<Scalar> x0;
+  LegOf<Scalar, N> model = zero_model<Scalar, N>();
+  LoopConfig<Scalar, N> config;
+  control::PdGravity<Scalar, N> controller{zero_model<Scalar, N>()};
+  TherapyOf<Scalar, Trig, N> therapy;
+  JointState<Scalar, N> x0;
 };
+
+/// Builds the gait session's setup (N = 3) into `out`; false only if the built-in patient
+/// were invalid.
+template <class Scalar, class Trig>
+bool make_setup(Setup<Scalar, Trig, 3>& out) noexcept {
+  ThreeLinkOptions<double> options;
+  options.torque_limit = JointVector<double, 3>(200.0, 150.0, 100.0);  // [N m]
+  const Result<LegChain<double, 3>> built =
+      try_make_leg_chain3(Subject<double>{1.75, 75.0}, options);
+  if (!built.ok()) return false;
+  const LegChain<Scalar, 3> model = built.value().template cast<Scalar>();
+  LoopConfig<Scalar, 3> config;
+  config.dt = Scalar(1e-3);
+  // The control layer's defaults for 3 joints: the AAOS ranges with the hip's, the speed
+  // limits of normal gait, tracking and saturation timers; the motor limits of the model.
+  config.safety.torque_limit = model.torque_limit;
+  config.reference_limits.range = config.safety.range;
+  config.reference_limits.max_velocity = config.safety.max_velocity;
+  const control::PdGravity<Scalar, 3> controller(model);  // the gait gains (PdGains<., 3>)
+  const GaitTherapy<Scalar, Trig> therapy =
+      GaitTherapy<Scalar, Trig>::make(Scalar(control::kGaitDefaultPeriod), config.dt);
+  // At heel strike, at rest on the reference's angles.
+  const control::Reference<Scalar, 3> r0 = therapy.at(0u, config.dt);
+  const JointState<Scalar, 3> x0 = make_state(r0.q, r0.qd);
+  out = Setup<Scalar, Trig, 3>{model, config, controller, therapy, x0};
+  return true;
+}
 
 /// Builds the session setup into `out`; false only if the built-in patient were invalid.
 template <class Scalar, class Trig>
@@ -146,22 +217,22 @@ bool make_setup(Setup<Scalar, Trig>& out) noexcept {
 }
 
 /// One trace sample (every kTraceEvery ticks).
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct Sample {
   std::uint32_t tick;
-  Vector2<Scalar> q;        ///< measured [rad]
-  Vector2<Scalar> q_ref;    ///< reference [rad]
-  Vector2<Scalar> torque;   ///< commanded [N m]
-  Vector2<Scalar> effort;   ///< estimated patient torque [N m]
-  Vector2<Scalar> patient;  ///< true patient torque [N m]
+  JointVector<Scalar, N> q;        ///< measured [rad]
+  JointVector<Scalar, N> q_ref;    ///< reference [rad]
+  JointVector<Scalar, N> torque;   ///< commanded [N m]
+  JointVector<Scalar, N> effort;   ///< estimated patient torque [N m]
+  JointVector<Scalar, N> patient;  ///< true patient torque [N m]
   FaultCode fault;
 };
 
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct Summary {
-  Scalar rms_error[2] = {Scalar(0), Scalar(0)};         ///< tracking [rad]
-  Scalar peak_torque[2] = {Scalar(0), Scalar(0)};       ///< |commanded| [N m]
-  Scalar rms_effort_error[2] = {Scalar(0), Scalar(0)};  ///< estimate - true [N m]
+  Scalar rms_error[static_cast<std::size_t>(N)] = {};         ///< tracking [rad]
+  Scalar peak_torque[static_cast<std::size_t>(N)] = {};     ///< |commanded| [N m]
+  Scalar rms_effort_error[static_cast<std::size_t>(N)] = {};  ///< estimate - true [N m]
   FaultCode fault = 0;
   std::uint32_t fault_tick = 0;
   bool zero_torque_after_fault = true;  ///< every command from the fault tick on was zero
@@ -172,34 +243,34 @@ struct Summary {
 /// Runs the session. `leg_step(x, tau, dt)` advances the virtual leg one tick; `sink(sample)`
 /// receives the trace; `timed_tick(loop)` calls loop.ISR_tick() (the firmware counts its
 /// instructions there).
-template <class Scalar, class Trig, class LegStep, class Sink, class TimedTick>
-Summary<Scalar> run(const Setup<Scalar, Trig>& setup, Injection injection, LegStep&& leg_step,
-                    Sink&& sink, TimedTick&& timed_tick) noexcept {
-  SilContext<Scalar> ctx;
+template <class Scalar, class Trig, int N, class LegStep, class Sink, class TimedTick>
+Summary<Scalar, N> run(const Setup<Scalar, Trig, N>& setup, Injection injection,
+                       LegStep&& leg_step, Sink&& sink, TimedTick&& timed_tick) noexcept {
+  using VectorN = JointVector<Scalar, N>;
+  SilContext<Scalar, N> ctx;
   ctx.injection = injection;
-  SessionLoop<Scalar, Trig> loop(ctx, setup.model, setup.controller, setup.therapy, setup.config);
-  State<Scalar> x = setup.x0;
+  SessionLoop<Scalar, Trig, N> loop(ctx, setup.model, setup.controller, setup.therapy,
+                                    setup.config);
+  JointState<Scalar, N> x = setup.x0;
   const Scalar dt = setup.config.dt;
-  Summary<Scalar> sum;
-  Scalar sq_err[2] = {Scalar(0), Scalar(0)};
-  Scalar sq_eff[2] = {Scalar(0), Scalar(0)};
+  Summary<Scalar, N> sum;
+  Scalar sq_err[static_cast<std::size_t>(N)] = {};
+  Scalar sq_eff[static_cast<std::size_t>(N)] = {};
   std::uint32_t effort_samples = 0;
   for (std::uint32_t k = 0; k < kTicks; ++k) {
     const Scalar t = static_cast<Scalar>(k) * dt;
-    ctx.leg_angles = Vector2<Scalar>(x(0), x(2));
+    ctx.leg_angles = angles(x);
     timed_tick(loop);
-    const TickStatus<Scalar>& st = loop.status();
-    const Vector2<Scalar> patient = patient_torque<Scalar, Trig>(t);
+    const TickStatus<Scalar, N>& st = loop.status();
+    const VectorN patient = patient_torque<Scalar, Trig, N>(t);
     if (st.mode == Mode::fault) {
       if (sum.fault == 0) {
         sum.fault = st.fault;
         sum.fault_tick = st.fault_tick;
       }
-      if (!(ctx.torque(0) == Scalar(0) && ctx.torque(1) == Scalar(0))) {
-        sum.zero_torque_after_fault = false;
-      }
+      if (!(ctx.torque.array() == Scalar(0)).all()) sum.zero_torque_after_fault = false;
     } else {
-      for (int i = 0; i < 2; ++i) {
+      for (int i = 0; i < N; ++i) {
         const Scalar e = st.reference.q(i) - st.q(i);
         sq_err[i] += e * e;
         const Scalar a = ctx.torque(i) < Scalar(0) ? -ctx.torque(i) : ctx.torque(i);
@@ -213,26 +284,26 @@ Summary<Scalar> run(const Setup<Scalar, Trig>& setup, Injection injection, LegSt
       ++sum.ticks;
     }
     if (k % kTraceEvery == 0) {
-      sink(Sample<Scalar>{k, st.q, st.reference.q, ctx.torque, st.effort, patient, st.fault});
+      sink(Sample<Scalar, N>{k, st.q, st.reference.q, ctx.torque, st.effort, patient, st.fault});
     }
-    x = leg_step(x, Vector2<Scalar>(ctx.torque + patient), dt);
+    x = leg_step(x, VectorN(ctx.torque + patient), dt);
   }
   using std::sqrt;
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < N; ++i) {
     sum.rms_error[i] = sum.ticks > 0 ? sqrt(sq_err[i] / static_cast<Scalar>(sum.ticks)) : Scalar(0);
     sum.rms_effort_error[i] =
         effort_samples > 0 ? sqrt(sq_eff[i] / static_cast<Scalar>(effort_samples)) : Scalar(0);
   }
   if (injection == Injection::none) {
-    const bool ok = sum.fault == 0 && sum.rms_error[0] <= Scalar(kMaxRmsKneeError) &&
-                    sum.rms_error[1] <= Scalar(kMaxRmsAnkleError) &&
-                    sum.peak_torque[0] <= setup.model.torque_limit(0) &&
-                    sum.peak_torque[1] <= setup.model.torque_limit(1) &&
-                    sum.rms_effort_error[0] <= Scalar(kMaxRmsEffortError) &&
-                    sum.rms_effort_error[1] <= Scalar(kMaxRmsEffortError);
+    bool ok = sum.fault == 0;
+    for (int i = 0; i < N; ++i) {
+      ok = ok && sum.rms_error[i] <= Scalar(max_rms_error<N>(i)) &&
+           sum.peak_torque[i] <= setup.model.torque_limit(i) &&
+           sum.rms_effort_error[i] <= Scalar(max_rms_effort_error<N>(i));
+    }
     sum.exit_code = ok ? 0 : kExitLimitsNotMet;
   } else {
-    const bool ok = sum.fault == expected_fault(injection) && sum.fault_tick == kInjectTick &&
+    const bool ok = sum.fault == expected_fault<N>(injection) && sum.fault_tick == kInjectTick &&
                     sum.zero_torque_after_fault;
     sum.exit_code = ok ? static_cast<int>(sum.fault) : kExitLimitsNotMet;
   }

@@ -2,7 +2,8 @@
 // the portable loop core in float with the fast trigonometry; a compact trace every 10 ms and a
 // summary through semihosting; the exit code says whether the run met its limits or which
 // fault latched (apps/session_setup.hpp). Built once per injection (EXOLEG_FW_INJECTION 0..3) and once
-// with EXOLEG_FW_CPU_FAULT (a UsageFault in the middle of the session).
+// with EXOLEG_FW_CPU_FAULT (a UsageFault in the middle of the session). With
+// EXOLEG_FW_JOINTS=3: the hip-knee-ankle device's 10 s gait session (the same code, N = 3).
 #include <cstdint>
 
 #include "board/sil/sil_board.hpp"
@@ -15,15 +16,20 @@
 #ifndef EXOLEG_FW_CPU_FAULT
 #define EXOLEG_FW_CPU_FAULT 0
 #endif
+#ifndef EXOLEG_FW_JOINTS
+#define EXOLEG_FW_JOINTS 2
+#endif
 
 namespace {
 using namespace exoleg;
 using namespace exoleg::fw;
 using Trig = FastTrig;
-using Loop = sil::SessionLoop<float, Trig>;
+constexpr int kJoints = EXOLEG_FW_JOINTS;
+using Loop = sil::SessionLoop<float, Trig, kJoints>;
+using VectorN = JointVector<float, kJoints>;
 
-sil::Setup<float, Trig> g_setup;
-DynamicsKernel<float, Trig> g_leg;  // the virtual leg's dynamics
+sil::Setup<float, Trig, kJoints> g_setup;
+KernelOf<float, kJoints, Trig> g_leg;  // the virtual leg's dynamics
 std::uint32_t g_tick_max = 0;
 std::uint64_t g_tick_sum = 0;
 std::uint32_t g_ticks_timed = 0;
@@ -33,15 +39,9 @@ std::uint32_t g_overhead = 0;
 /// reachability analysis start here).
 __attribute__((noinline)) void sil_tick(Loop& loop) noexcept {
   loop.ISR_tick();
-  sil::g_current_loop.torque[0] = loop.status().torque(0);
-  sil::g_current_loop.torque[1] = loop.status().torque(1);
+  for (int i = 0; i < kJoints; ++i) sil::g_current_loop.torque[i] = loop.status().torque(i);
 }
 
-void print_value(const char* key, float v) {
-  Line line;
-  line.text("S ").text(key).space().fixed(v, 6);
-  sil::print(line);
-}
 void print_count(const char* key, std::uint64_t v) {
   Line line;
   line.text("S ").text(key).space().unsigned_integer(v);
@@ -59,7 +59,7 @@ int main() {
     g_overhead = b - a;
   }
   if (!sil::make_setup(g_setup)) return sil::kExitLimitsNotMet;
-  g_leg = DynamicsKernel<float, Trig>::make(g_setup.model);
+  g_leg = KernelOf<float, kJoints, Trig>::make(g_setup.model);
   const auto injection = static_cast<sil::Injection>(EXOLEG_FW_INJECTION);
   {
     Line line;
@@ -67,20 +67,26 @@ int main() {
         .integer(EXOLEG_FW_INJECTION)
         .text(" cpu_fault ")
         .integer(EXOLEG_FW_CPU_FAULT)
-        .text("; T tick q1 q2 qref1 qref2 tau1 tau2 effort1 effort2 patient1 patient2 fault");
+        .text(" joints ")
+        .integer(kJoints)
+        .text(kJoints == 2 ? "; T tick q1 q2 qref1 qref2 tau1 tau2 effort1 effort2 patient1 "
+                             "patient2 fault"
+                           : "; T tick q1 q2 q3 qref1 qref2 qref3 tau1 tau2 tau3 effort1 "
+                             "effort2 effort3 patient1 patient2 patient3 fault");
     sil::print(line);
   }
-  const sil::Summary<float> sum = sil::run<float, Trig>(
+  const sil::Summary<float, kJoints> sum = sil::run<float, Trig, kJoints>(
       g_setup, injection,
-      [](const State<float>& x, const Vector2<float>& tau, float dt) noexcept {
+      [](const JointState<float, kJoints>& x, const VectorN& tau, float dt) noexcept {
         return exoleg::rk4_step(g_leg, x, tau, dt);
       },
-      [](const sil::Sample<float>& s) noexcept {
+      [](const sil::Sample<float, kJoints>& s) noexcept {
         Line line;
         line.text("T ").unsigned_integer(s.tick);
-        const Vector2<float>* columns[] = {&s.q, &s.q_ref, &s.torque, &s.effort, &s.patient};
-        for (const Vector2<float>* c : columns)
-          line.space().fixed((*c)(0), 6).space().fixed((*c)(1), 6);
+        const VectorN* columns[] = {&s.q, &s.q_ref, &s.torque, &s.effort, &s.patient};
+        for (const VectorN* c : columns) {
+          for (int i = 0; i < kJoints; ++i) line.space().fixed((*c)(i), 6);
+        }
         line.space().unsigned_integer(s.fault);
         sil::print(line);
       },
@@ -110,12 +116,23 @@ int main() {
           ++g_ticks_timed;
         }
       });
-  print_value("rms_error_knee_rad", sum.rms_error[0]);
-  print_value("rms_error_ankle_rad", sum.rms_error[1]);
-  print_value("peak_torque_knee_Nm", sum.peak_torque[0]);
-  print_value("peak_torque_ankle_Nm", sum.peak_torque[1]);
-  print_value("rms_effort_error_knee_Nm", sum.rms_effort_error[0]);
-  print_value("rms_effort_error_ankle_Nm", sum.rms_effort_error[1]);
+  const char* names[3] = {"knee", "ankle", ""};
+  if (kJoints == 3) {
+    names[0] = "hip";
+    names[1] = "knee";
+    names[2] = "ankle";
+  }
+  auto print_joints = [&names](const char* what, const char* unit, const float* v) {
+    for (int i = 0; i < kJoints; ++i) {
+      Line line;
+      line.text("S ").text(what).text("_").text(names[i]).text("_").text(unit).space();
+      line.fixed(v[i], 6);
+      sil::print(line);
+    }
+  };
+  print_joints("rms_error", "rad", sum.rms_error);
+  print_joints("peak_torque", "Nm", sum.peak_torque);
+  print_joints("rms_effort_error", "Nm", sum.rms_effort_error);
   print_count("fault", sum.fault);
   print_count("fault_tick", sum.fault_tick);
   print_count("zero_torque_after_fault", sum.zero_torque_after_fault ? 1u : 0u);

@@ -8,6 +8,8 @@
 // quantization (float: ulp(pi) / dt^2 ~ 0.2 N m per kg m^2 at 1 kHz; a 14-bit encoder is worse).
 // The measured velocity is the raw backward difference, which lags by dt/2; the prediction
 // starts from it, so both sides carry the same lag and it cancels to first order.
+// For N joints: the 2-link DynamicsKernel or the 3-link ThreeLinkKernel (KernelOf), the same
+// equations with M(q) a 3 x 3 matrix.
 #pragma once
 
 #include "exoleg/dynamics/kernel.hpp"
@@ -15,10 +17,12 @@
 
 namespace exoleg::fw {
 
-template <class Scalar, class Trig>
+template <class Scalar, class Trig, int N = 2>
 class EffortEstimator {
  public:
-  using Kernel = DynamicsKernel<Scalar, Trig>;
+  using Kernel = KernelOf<Scalar, N, Trig>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
 
   /// \param[in] dt tick period [s]; alpha low-pass coefficient in (0, 1]
   EffortEstimator(const Kernel& dynamics, const Scalar& dt,
@@ -32,33 +36,47 @@ class EffortEstimator {
 
   /// Predicts the state one tick after x [rad, rad/s] under torque u [N m] (one RK4 step).
   /// The step's trigonometry of x also gives cos theta2 for M(q) in the next update().
-  void predict(const State<Scalar>& x, const Vector2<Scalar>& u) noexcept {
-    predict(x, Kernel::trig_of(x(0), x(2)), u);
+  void predict(const StateN& x, const VectorN& u) noexcept {
+    predict(x, Kernel::trig_of(angles(x)), u);
   }
-  /// predict() given base = Kernel::trig_of(x(0), x(2)), for a tick that has it already (the
+  /// predict() given base = Kernel::trig_of(angles(x)), for a tick that has it already (the
   /// loop evaluates it once for the controller and the prediction). The same bits.
-  void predict(const State<Scalar>& x, const typename Kernel::AngleTrig& base,
-               const Vector2<Scalar>& u) noexcept {
-    cos_theta2_from_ = base.c2;
+  void predict(const StateN& x, const typename Kernel::AngleTrig& base,
+               const VectorN& u) noexcept {
+    if constexpr (N == 2) {
+      cos_theta2_from_ = base.c2;
+    } else {
+      // M(q) of the 3-link leg needs cos theta2, cos theta3, cos(theta2 + theta3) only.
+      mass_trig_.c2 = base.c2;
+      mass_trig_.c3 = base.c3;
+      mass_trig_.c23 = base.c2 * base.c3 - base.s2 * base.s3;
+    }
     x_pred_ = exoleg::rk4_step(dyn_, base, x, u, dt_);
     have_prediction_ = true;
   }
 
   /// Compares the measured velocity qd [rad/s] with the last prediction; returns the filtered
-  /// effort [knee, ankle] [N m].
-  const Vector2<Scalar>& update(const Vector2<Scalar>& qd) noexcept {
+  /// effort per joint ([knee, ankle]; [hip, knee, ankle]) [N m].
+  const VectorN& update(const VectorN& qd) noexcept {
     if (!have_prediction_) return effort_;
-    const Vector2<Scalar> dv(qd(0) - x_pred_(1), qd(1) - x_pred_(3));
-    const Matrix2<Scalar> M = mass_matrix_cos(dyn_.coef, cos_theta2_from_);
-    const Vector2<Scalar> raw((M(0, 0) * dv(0) + M(0, 1) * dv(1)) * inv_dt_,
-                              (M(1, 0) * dv(0) + M(1, 1) * dv(1)) * inv_dt_);
-    effort_ += alpha_ * (raw - effort_);
+    if constexpr (N == 2) {
+      const Vector2<Scalar> dv(qd(0) - x_pred_(1), qd(1) - x_pred_(3));
+      const Matrix2<Scalar> M = mass_matrix_cos(dyn_.coef, cos_theta2_from_);
+      const Vector2<Scalar> raw((M(0, 0) * dv(0) + M(0, 1) * dv(1)) * inv_dt_,
+                                (M(1, 0) * dv(0) + M(1, 1) * dv(1)) * inv_dt_);
+      effort_ += alpha_ * (raw - effort_);
+    } else {
+      const VectorN dv = qd - velocities(x_pred_);
+      const VectorN raw =
+          (detail::three_link_mass_matrix(dyn_.coef, mass_trig_) * dv) * inv_dt_;
+      effort_ += alpha_ * (raw - effort_);
+    }
     return effort_;
   }
 
-  [[nodiscard]] const State<Scalar>& prediction() const noexcept { return x_pred_; }
+  [[nodiscard]] const StateN& prediction() const noexcept { return x_pred_; }
   [[nodiscard]] bool has_prediction() const noexcept { return have_prediction_; }
-  [[nodiscard]] const Vector2<Scalar>& effort() const noexcept { return effort_; }
+  [[nodiscard]] const VectorN& effort() const noexcept { return effort_; }
 
  private:
 
@@ -68,8 +86,10 @@ class EffortEstimator {
   Scalar alpha_;
   bool have_prediction_ = false;
   Scalar cos_theta2_from_ = Scalar(1);  ///< cos theta2 of the state the prediction started from
-  State<Scalar> x_pred_ = State<Scalar>::Zero();
-  Vector2<Scalar> effort_ = Vector2<Scalar>::Zero();
+  /// (N = 3) the cosines of that state's M (c2, c3, c23; the other fields unused)
+  detail::ThreeLinkTrig<Scalar> mass_trig_{};
+  StateN x_pred_ = StateN::Zero();
+  VectorN effort_ = VectorN::Zero();
 };
 
 }  // namespace exoleg::fw

@@ -19,10 +19,12 @@ class EncoderMonitor {
   ///            must exceed the encoder resolution (2 counts or more), or a slow joint trips it
   explicit EncoderMonitor(const Scalar& stuck_motion) noexcept : stuck_motion_(stuck_motion) {}
 
-  /// True if reading q [rad] repeats q_prev on a joint that moved at qd_prev [rad/s] over dt.
-  [[nodiscard]] bool stuck(const Vector2<Scalar>& q, const Vector2<Scalar>& q_prev,
-                           const Vector2<Scalar>& qd_prev, const Scalar& dt) const noexcept {
-    for (int i = 0; i < 2; ++i) {
+  /// True if reading q [rad] repeats q_prev on a joint that moved at qd_prev [rad/s] over dt
+  /// (any number of joints N).
+  template <int N>
+  [[nodiscard]] bool stuck(const JointVector<Scalar, N>& q, const JointVector<Scalar, N>& q_prev,
+                           const JointVector<Scalar, N>& qd_prev, const Scalar& dt) const noexcept {
+    for (int i = 0; i < N; ++i) {
       const Scalar motion = qd_prev(i) * dt;
       const bool moved = motion > stuck_motion_ || motion < -stuck_motion_;
       if (moved && q(i) == q_prev(i)) return true;

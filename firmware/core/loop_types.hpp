@@ -25,19 +25,21 @@ constexpr FaultCode code(FirmwareFault f) noexcept { return static_cast<FaultCod
 
 enum class Mode : std::uint8_t { starting, running, fault };
 
-/// Everything one tick computed, for telemetry and tests.
-template <class Scalar>
+/// Everything one tick computed, for telemetry and tests; N joints (2: knee, ankle; 3: hip,
+/// knee, ankle).
+template <class Scalar, int N = 2>
 struct TickStatus {
+  using VectorN = JointVector<Scalar, N>;
   Mode mode = Mode::starting;
-  FaultCode fault = 0;                               ///< latched fault (0 = none)
-  std::uint32_t tick = 0;                            ///< ticks since start/reset
-  std::uint32_t fault_tick = 0;                      ///< tick at which `fault` latched
-  Vector2<Scalar> q = Vector2<Scalar>::Zero();       ///< measured angles [rad]
-  Vector2<Scalar> qd = Vector2<Scalar>::Zero();      ///< estimated velocities [rad/s]
-  control::Reference<Scalar> reference{};            ///< the limited therapy reference
-  std::uint8_t clipped = 0;                          ///< reference ClipBit flags (soft limits)
-  Vector2<Scalar> torque = Vector2<Scalar>::Zero();  ///< commanded, after saturation [N m]
-  Vector2<Scalar> effort = Vector2<Scalar>::Zero();  ///< estimated patient torque [N m]
+  FaultCode fault = 0;                     ///< latched fault (0 = none)
+  std::uint32_t tick = 0;                  ///< ticks since start/reset
+  std::uint32_t fault_tick = 0;            ///< tick at which `fault` latched
+  VectorN q = VectorN::Zero();             ///< measured angles [rad]
+  VectorN qd = VectorN::Zero();            ///< estimated velocities [rad/s]
+  control::Reference<Scalar, N> reference{};  ///< the limited therapy reference
+  std::uint8_t clipped = 0;                ///< reference clip bits (soft limits)
+  VectorN torque = VectorN::Zero();        ///< commanded, after saturation [N m]
+  VectorN effort = VectorN::Zero();        ///< estimated patient torque [N m]
 };
 
 }  // namespace exoleg::fw

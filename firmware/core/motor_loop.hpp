@@ -2,9 +2,10 @@
 //
 // A template over its hardware context (the moteus pattern): the exact code that the
 // board's loop-timer interrupt runs also compiles on the host, where tests instantiate it with
-// a mock context. Only board files touch registers. The context provides
-//   Vector2<Scalar> read_joint_angles() noexcept;          // encoders [theta1, theta2] [rad]
-//   void command_torque(const Vector2<Scalar>&) noexcept;  // to the current loop [N m]
+// a mock context. Only board files touch registers. For a leg of N joints (the controller's
+// kJoints: 2 for the knee/ankle device, 3 for the hip-knee-ankle one) the context provides
+//   JointVector<Scalar, N> read_joint_angles() noexcept;          // encoders [rad]
+//   void command_torque(const JointVector<Scalar, N>&) noexcept;  // to the current loop [N m]
 // the therapy `control::Reference<Scalar> at(std::uint32_t tick, const Scalar& dt)`, and the
 // controller is any control-layer controller (control/controllers.hpp: `update(x, ref, dt)`).
 //
@@ -14,7 +15,10 @@
 // control::ControlSession::tick (reference limiter, controller with saturation, given that
 // trigonometry; the control layer's latched safety supervisor) -> torque command -> RK4
 // prediction of the next tick from the same trigonometry
-// [-> on-line identification, only when LoopConfig::identification.enabled].
+// [-> on-line identification, only when LoopConfig::identification.enabled; 2 joints only: its
+// base parameters are the 2-link leg's].
+// For 3 joints the kernel is ThreeLinkKernel (KernelOf), whose trigonometry the controllers'
+// overloads for 3 joints take (JointTrigOf).
 // A fault latches (moteus: `status_.mode = kFault; status_.fault = code;`) and commands zero
 // torque in the same tick and every tick after, until `reset`. After a fault the firmware
 // commands exactly zero, whatever SafetyLimits::safe_damping says: the sensors that faulted
@@ -32,11 +36,13 @@
 #include "exoleg/core/config.hpp"  // EXOLEG_FLATTEN
 #include "exoleg/core/constants.hpp"
 
+#include <type_traits>
+
 namespace exoleg::fw {
 
 /// Loop settings in physical units; the per-tick coefficients follow from dt, so the same
 /// configuration works from 1 kHz (default) to 10 kHz.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct LoopConfig {
   Scalar dt = Scalar(1e-3);  ///< tick period [s]: 1e-3 (1 kHz, default) down to 1e-4 (10 kHz)
   /// Velocity low-pass cut-off [Hz]; 0 = raw backward difference (default: the effort
@@ -45,10 +51,11 @@ struct LoopConfig {
   Scalar effort_cutoff = Scalar(2);  ///< effort low-pass cut-off [Hz]
   Scalar stuck_speed = Scalar(0.1);  ///< EncoderMonitor: speed [rad/s] above which a repeated
                                      ///< reading is a stuck encoder (> 2 counts per tick)
-  SafetyLimits<Scalar> safety{};     ///< the control layer's supervisor limits
-  control::ReferenceLimits<Scalar> reference_limits{};  ///< soft limits of the reference
+  SafetyLimits<Scalar, N> safety{};  ///< the control layer's supervisor limits
+  control::ReferenceLimits<Scalar, N> reference_limits{};  ///< soft limits of the reference
   /// On-line identification (core/parameter_estimator.hpp): off by default; when enabled,
-  /// every running tick feeds the measured angles and the command to the float RLS.
+  /// every running tick feeds the measured angles and the command to the float RLS (2 joints;
+  /// ignored for 3).
   IdentificationConfig<Scalar> identification{};
 };
 
@@ -61,28 +68,38 @@ Scalar lowpass_alpha(const Scalar& fc, const Scalar& dt) noexcept {
   return wdt / (Scalar(1) + wdt);
 }
 
+/// What the loop keeps for the on-line identification: the estimator for 2 joints, nothing
+/// for 3.
+struct NoIdentification {};
+
 template <class Context, class Controller, class Therapy, class Scalar, class Trig>
 class MotorLoop {
  public:
-  /// \param[in] model the patient's LegModel in the loop's scalar (cast from the double model
-  ///            built at start-up), for the RK4 prediction and the effort estimate
-  MotorLoop(Context& context, const LegModel<Scalar>& model, const Controller& controller,
-            const Therapy& therapy, const LoopConfig<Scalar>& config) noexcept
+  static constexpr int kJoints = control::ControllerJoints<Controller>::value;
+  static constexpr int N = kJoints;
+  using VectorN = JointVector<Scalar, N>;
+  using Model = LegOf<Scalar, N>;
+  using Identification =
+      std::conditional_t<N == 2, ParameterEstimator<Scalar, Trig>, NoIdentification>;
+
+  /// \param[in] model the patient's leg (LegModel; LegChain<., 3> for 3 joints) in the loop's
+  ///            scalar (cast from the double model built at start-up), for the RK4 prediction
+  ///            and the effort estimate
+  MotorLoop(Context& context, const Model& model, const Controller& controller,
+            const Therapy& therapy, const LoopConfig<Scalar, N>& config) noexcept
       : ctx_(context),
         session_(controller, config.reference_limits, config.safety),
         therapy_(therapy),
         encoder_(config.stuck_speed * config.dt),
         velocity_(config.dt, lowpass_alpha(config.velocity_cutoff, config.dt)),
-        effort_(DynamicsKernel<Scalar, Trig>::make(model), config.dt,
-                lowpass_alpha(config.effort_cutoff, config.dt)),
-        identification_(base_parameters(make_coefficients(model)), config.identification,
-                        config.dt),
-        identify_(config.identification.enabled),
+        effort_(Kernel::make(model), config.dt, lowpass_alpha(config.effort_cutoff, config.dt)),
+        identification_(make_identification(model, config)),
+        identify_(N == 2 && config.identification.enabled),
         dt_(config.dt) {}
 
   /// One loop period; called from the loop-timer interrupt.
   EXOLEG_FLATTEN void ISR_tick() noexcept {
-    const Vector2<Scalar> q = ctx_.read_joint_angles();
+    const VectorN q = ctx_.read_joint_angles();
     status_.q = q;
     status_.tick = tick_;
     if (status_.mode == Mode::fault) {
@@ -95,14 +112,14 @@ class MotorLoop {
       return;
     }
     if (!have_prev_) velocity_.reset(q);
-    const Vector2<Scalar> qd = velocity_.update(q);
+    const VectorN qd = velocity_.update(q);
     status_.qd = qd;
     status_.effort = effort_.update(qd);
 
-    const State<Scalar> x = make_state(q, qd);
+    const JointState<Scalar, N> x = make_state(q, qd);
     // One sincos per angle for both the controller (gravity, M, c) and the prediction.
-    const typename Kernel::AngleTrig trig = Kernel::trig_of(q(0), q(1));
-    const control::TickResult<Scalar> r =
+    const typename Kernel::AngleTrig trig = Kernel::trig_of(q);
+    const control::TickResult<Scalar, N> r =
         session_.tick(x, Kernel::joint_trig_of(trig), therapy_.at(tick_, dt_), dt_);
     status_.reference = r.ref;
     status_.clipped = r.clipped;
@@ -120,7 +137,9 @@ class MotorLoop {
     status_.mode = Mode::running;
 
     effort_.predict(x, trig, r.torque);
-    if (identify_) identification_.update(q, r.torque);
+    if constexpr (N == 2) {
+      if (identify_) identification_.update(q, r.torque);
+    }
     q_prev_ = q;
     have_prev_ = true;
     ++tick_;
@@ -128,28 +147,38 @@ class MotorLoop {
 
   /// Clears a latched fault and restarts from rest (an operator action, never automatic).
   void reset() noexcept {
-    status_ = TickStatus<Scalar>{};
+    status_ = TickStatus<Scalar, N>{};
     session_.reset();
     tick_ = 0;
     have_prev_ = false;
     effort_.reset();
-    identification_.restart();
+    if constexpr (N == 2) identification_.restart();
   }
 
-  [[nodiscard]] const TickStatus<Scalar>& status() const noexcept { return status_; }
-  [[nodiscard]] const EffortEstimator<Scalar, Trig>& effort_estimator() const noexcept {
+  [[nodiscard]] const TickStatus<Scalar, N>& status() const noexcept { return status_; }
+  [[nodiscard]] const EffortEstimator<Scalar, Trig, N>& effort_estimator() const noexcept {
     return effort_;
   }
-  /// The on-line parameter estimate (meaningful when config.identification.enabled).
-  [[nodiscard]] const ParameterEstimator<Scalar, Trig>& parameter_estimator() const noexcept {
+  /// The on-line parameter estimate (2 joints; meaningful when config.identification.enabled).
+  [[nodiscard]] const Identification& parameter_estimator() const noexcept {
     return identification_;
   }
 
  private:
-  using Kernel = DynamicsKernel<Scalar, Trig>;
+  using Kernel = KernelOf<Scalar, N, Trig>;
+
+  static Identification make_identification(const Model& model,
+                                            const LoopConfig<Scalar, N>& config) noexcept {
+    if constexpr (N == 2) {
+      return ParameterEstimator<Scalar, Trig>(base_parameters(make_coefficients(model)),
+                                              config.identification, config.dt);
+    } else {
+      return NoIdentification{};
+    }
+  }
 
   void command_zero() noexcept {
-    const Vector2<Scalar> zero = Vector2<Scalar>::Zero();
+    const VectorN zero = VectorN::Zero();
     ctx_.command_torque(zero);
     status_.torque = zero;
   }
@@ -165,15 +194,15 @@ class MotorLoop {
   control::ControlSession<Scalar, Controller> session_;
   Therapy therapy_;
   EncoderMonitor<Scalar> encoder_;
-  VelocityEstimator<Scalar> velocity_;
-  EffortEstimator<Scalar, Trig> effort_;
-  ParameterEstimator<Scalar, Trig> identification_;
+  VelocityEstimator<Scalar, N> velocity_;
+  EffortEstimator<Scalar, Trig, N> effort_;
+  Identification identification_;
   bool identify_;
   Scalar dt_;
   std::uint32_t tick_ = 0;
   bool have_prev_ = false;
-  Vector2<Scalar> q_prev_ = Vector2<Scalar>::Zero();
-  TickStatus<Scalar> status_{};
+  VectorN q_prev_ = VectorN::Zero();
+  TickStatus<Scalar, N> status_{};
 };
 
 }  // namespace exoleg::fw

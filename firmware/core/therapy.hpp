@@ -1,4 +1,5 @@
-// exoleg firmware: the knee flexion-extension therapy reference of the SIL session.
+// exoleg firmware: the therapy references of the SIL sessions: knee flexion-extension (the
+// knee/ankle device) and normal gait (the hip-knee-ankle device).
 //
 // control::Sinusoid (control/reference.hpp) takes the time in seconds; in float a time of
 // t = tick * dt loses resolution as the session grows (ulp(3600 s) = 0.24 ms), and it calls
@@ -9,6 +10,7 @@
 
 #include <cstdint>
 
+#include "exoleg/control/reference.hpp"
 #include "exoleg/control/types.hpp"
 #include "exoleg/core/constants.hpp"
 
@@ -42,6 +44,34 @@ struct KneeSineTherapy {
     r.qd = Vector2<Scalar>(a * w * s, Scalar(0));
     r.qdd = Vector2<Scalar>(a * w * w * c, Scalar(0));
     return r;
+  }
+};
+
+/// Normal gait for the hip-knee-ankle device (control::GaitReference: Schwartz et al. 2008,
+/// data/gait/README.md), by tick count as KneeSineTherapy: the phase w (tick mod P) dt with P
+/// the stride in ticks, one sincos per tick through the policy, the harmonics by
+/// GaitReference::sample_phase's recurrence (one source with the desktop's reference). The
+/// stride is P dt, P = period / dt rounded, so that it repeats exactly with the ticks.
+template <class Scalar, class Trig>
+struct GaitTherapy {
+  control::GaitReference<Scalar> gait{};
+  std::uint32_t period_ticks = 1100u;  ///< P [ticks]
+
+  /// The therapy of stride time `period` [s] (in [kGaitMinPeriod, kGaitMaxPeriod]) at tick
+  /// period dt [s].
+  static GaitTherapy make(const Scalar& period, const Scalar& dt) noexcept {
+    const auto ticks = static_cast<std::uint32_t>(period / dt + Scalar(0.5));
+    return GaitTherapy{control::GaitReference<Scalar>(static_cast<Scalar>(ticks) * dt), ticks};
+  }
+
+  /// The reference at tick `tick` of period dt [s].
+  [[nodiscard]] control::Reference<Scalar, 3> at(std::uint32_t tick,
+                                                 const Scalar& dt) const noexcept {
+    const Scalar t = static_cast<Scalar>(tick % period_ticks) * dt;
+    Scalar s;
+    Scalar c;
+    Trig::sincos(gait.frequency() * t, s, c);
+    return gait.sample_phase(c, s);
   }
 };
 

@@ -4,13 +4,12 @@
 #include "board/stm32f405/board_hooks.hpp"
 
 namespace exoleg::fw::sil {
-CurrentLoopCommand g_current_loop = {{0.0f, 0.0f}};
+CurrentLoopCommand g_current_loop = {{0.0f, 0.0f, 0.0f}};
 }  // namespace exoleg::fw::sil
 
 extern "C" {
 void board_command_zero_torque() noexcept {
-  exoleg::fw::sil::g_current_loop.torque[0] = 0.0f;
-  exoleg::fw::sil::g_current_loop.torque[1] = 0.0f;
+  for (volatile float& t : exoleg::fw::sil::g_current_loop.torque) t = 0.0f;
 }
 
 void board_report_cpu_fault() noexcept {

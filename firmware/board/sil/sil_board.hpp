@@ -7,9 +7,10 @@
 
 namespace exoleg::fw::sil {
 
-/// The SIL board's current-loop command [knee, ankle] [N m] (what the motors would get).
+/// The SIL board's current-loop command per joint [N m] (what the motors would get): [knee,
+/// ankle], or [hip, knee, ankle] in the three-joint build.
 struct CurrentLoopCommand {
-  volatile float torque[2];
+  volatile float torque[3];
 };
 extern CurrentLoopCommand g_current_loop;
 

@@ -6,8 +6,8 @@
 
 namespace exoleg::fw::board {
 
-EncoderCounts g_encoder_counts = {{0, 0}};
-CurrentLoopCommand g_current_loop = {{0.0f, 0.0f}};
+EncoderCounts g_encoder_counts = {{0, 0, 0}};
+CurrentLoopCommand g_current_loop = {{0.0f, 0.0f, 0.0f}};
 
 void start_loop_timer(std::uint32_t rate_hz) noexcept {
   reg::at(reg::kRccApb1enr) |= reg::kRccApb1Tim3;
@@ -25,8 +25,7 @@ void start_loop_timer(std::uint32_t rate_hz) noexcept {
 
 extern "C" {
 void board_command_zero_torque() noexcept {
-  exoleg::fw::board::g_current_loop.torque[0] = 0.0f;
-  exoleg::fw::board::g_current_loop.torque[1] = 0.0f;
+  for (volatile float& t : exoleg::fw::board::g_current_loop.torque) t = 0.0f;
 }
 void board_report_cpu_fault() noexcept {}
 void board_exit(int /*code*/) noexcept {

@@ -17,29 +17,36 @@ namespace exoleg::fw::board {
 inline constexpr std::uint32_t kApb1TimerClockHz = 84000000u;     ///< 168 MHz core, APB1 x2
 inline constexpr std::uint32_t kEncoderCountsPerTurn = 1u << 14;  ///< 14-bit absolute encoder
 
+/// Joints the board's seams have room for: [knee, ankle] on the knee/ankle device, [hip, knee,
+/// ankle] on the hip-knee-ankle one (the three-joint build).
+inline constexpr int kMaxJoints = 3;
+
 struct EncoderCounts {
-  volatile std::int32_t counts[2];  ///< [knee, ankle], zero at the calibrated angle
+  volatile std::int32_t counts[kMaxJoints];  ///< per joint, zero at the calibrated angle
 };
 struct CurrentLoopCommand {
-  volatile float torque[2];  ///< [knee, ankle] [N m]
+  volatile float torque[kMaxJoints];  ///< per joint [N m]
 };
 extern EncoderCounts g_encoder_counts;
 extern CurrentLoopCommand g_current_loop;
 
-/// The loop core's hardware context on the real board.
+/// The loop core's hardware context on the real board, for N joints.
+template <int N = 2>
 struct Stm32Context {
-  Vector2<float> zero_angle = Vector2<float>::Zero();  ///< angle at count 0 [rad]
+  static_assert(N <= kMaxJoints, "the board has seams for three joints");
+  JointVector<float, N> zero_angle = JointVector<float, N>::Zero();  ///< angle at count 0 [rad]
 
-  Vector2<float> read_joint_angles() noexcept {
+  JointVector<float, N> read_joint_angles() noexcept {
     constexpr float kRadPerCount =
         static_cast<float>(kTwoPi) / static_cast<float>(kEncoderCountsPerTurn);
-    return Vector2<float>(
-        zero_angle(0) + kRadPerCount * static_cast<float>(g_encoder_counts.counts[0]),
-        zero_angle(1) + kRadPerCount * static_cast<float>(g_encoder_counts.counts[1]));
+    JointVector<float, N> q;
+    for (int i = 0; i < N; ++i) {
+      q(i) = zero_angle(i) + kRadPerCount * static_cast<float>(g_encoder_counts.counts[i]);
+    }
+    return q;
   }
-  void command_torque(const Vector2<float>& tau) noexcept {
-    g_current_loop.torque[0] = tau(0);
-    g_current_loop.torque[1] = tau(1);
+  void command_torque(const JointVector<float, N>& tau) noexcept {
+    for (int i = 0; i < N; ++i) g_current_loop.torque[i] = tau(i);
   }
 };
 
