@@ -37,6 +37,10 @@ run_image exoleg_fw_sil_nan 1
 run_image exoleg_fw_sil_range 3
 run_image exoleg_fw_sil_stuck 32
 run_image exoleg_fw_sil_cpu_fault 33
+echo "-- firmware: the three-joint build's gait session (hip, knee, ankle) under QEMU"
+run_image exoleg_fw_sil3 0
+grep -q '^S rms_error_hip_rad ' "$out/exoleg_fw_sil3.txt" ||
+  { echo "FAIL: the three-joint session reported no hip" >&2; exit 1; }
 grep -q '^F cpu_fault torque_after_handler 0.000000 0.000000$' "$out/exoleg_fw_sil_cpu_fault.txt" ||
   { echo "FAIL: the CPU fault handler did not zero the torque" >&2; exit 1; }
 
@@ -91,6 +95,23 @@ if r["details"]["flash_bytes"] > 32 * 1024:
     problems.append("flash %d > 32 KB" % r["details"]["flash_bytes"])
 if r["details"]["static_ram_bytes"] > 4 * 1024:
     problems.append("static RAM %d > 4 KB" % r["details"]["static_ram_bytes"])
+t = r["three_link"]
+if t["forbidden_symbols"]:
+    problems.append("three_link: forbidden symbols reachable: %s" % t["forbidden_symbols"])
+if t["sil_exit_code"] != 0:
+    problems.append("three_link: SIL exit code %d" % t["sil_exit_code"])
+for key in ("text", "data", "bss", "stack_tick", "rk4_step_instructions",
+            "controller_instructions", "tick_instructions"):
+    if not isinstance(t[key], int) or t[key] <= 0:
+        problems.append("three_link: %s not measured" % key)
+if t["details"]["flash_bytes"] > 48 * 1024:
+    problems.append("three_link: flash %d > 48 KB" % t["details"]["flash_bytes"])
+if t["details"]["static_ram_bytes"] > 8 * 1024:
+    problems.append("three_link: static RAM %d > 8 KB" % t["details"]["static_ram_bytes"])
+for name in ("", "three_link: "):
+    reach = (t if name else r)["details"]["sil_tick_reachable_functions"]
+    if reach < 2:
+        problems.append("%sthe SIL tick's call graph has %d functions: blind" % (name, reach))
 if problems:
     sys.exit("FAIL: " + "; ".join(problems))
 print("   report ok")
