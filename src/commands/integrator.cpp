@@ -15,23 +15,25 @@ IntegratorKind integrator_kind(const std::string& name) {
   throw UsageError("--integrator: '" + name + "' is not one of " + kIntegratorNames);
 }
 
+void reject_run_input(const Error& e) {
+  if (e.code == Errc::unsupported && e.field != nullptr && std::string_view(e.field) == "linear") {
+    throw UsageError("--integrator taylor expands the nonlinear model only; the linear model "
+                     "takes rk4, dopri5, dop853 or CVODE");
+  }
+  if (e.code == Errc::unsupported && e.field != nullptr &&
+      std::string_view(e.field) == "integrator") {
+    throw UsageError("--integrator taylor takes the 2-link leg only (its series are of the "
+                     "2-link closed form); with --links 3 use rk4, dopri5, dop853 or CVODE");
+  }
+  throw UsageError(describe(e));
+}
+
 namespace {
 /// A run's result, or the CLI's error: UsageError for rejected input (naming the option,
 /// option_of_field), RunFailure (exit 3) for an integrator that stopped early.
 template <int N>
 Simulation<double, N> checked(Simulation<double, N> sim) {
-  if (sim.status == SimulationStatus::invalid_input) {
-    const Error& e = sim.input_error;
-    if (e.code == Errc::unsupported && std::string_view(e.field) == "linear") {
-      throw UsageError("--integrator taylor expands the nonlinear model only; the linear model "
-                       "takes rk4, dopri5, dop853 or CVODE");
-    }
-    if (e.code == Errc::unsupported && std::string_view(e.field) == "integrator") {
-      throw UsageError("--integrator taylor takes the 2-link leg only (its series are of the "
-                       "2-link closed form); with --links 3 use rk4, dopri5, dop853 or CVODE");
-    }
-    throw UsageError(describe(e));
-  }
+  if (sim.status == SimulationStatus::invalid_input) reject_run_input(sim.input_error);
   if (sim.status == SimulationStatus::integrator_failure) {
     throw RunFailure(std::string(sim.stats.method) + " failed: " + to_string(sim.failure));
   }

@@ -28,6 +28,11 @@ IntegratorKind integrator_kind(const std::string& name);
 /// Throws UsageError unless `name` is one of kIntegratorNames (built into this exoleg).
 inline void check_integrator_name(const std::string& name) { (void)integrator_kind(name); }
 
+/// Throws the UsageError of a run's rejected input `e` (a problem's, a model's or the
+/// integrator settings'): describe(e), naming the option, or for Errc::unsupported the
+/// integrator that does not take a linear model or a 3-link leg (taylor) and the ones that do.
+[[noreturn]] void reject_run_input(const Error& e);
+
 /// Runs a simulation of the leg, or of the linear model `linear` when it is given (the
 /// library's simulate(model, problem, kind, settings, linear)); throws UsageError for rejected
 /// input (naming the option, option_of_field) and RunFailure (exit 3) with the integrator's

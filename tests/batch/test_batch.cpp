@@ -38,15 +38,19 @@ std::vector<BatchCase<double>> population(int n) {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-bool identical(const BatchSummary<double>& a, const BatchSummary<double>& b) {
-  bool same =
-      a.status == b.status && a.message == b.message && same_bits(a.theta1_min, b.theta1_min) &&
-      same_bits(a.theta1_max, b.theta1_max) && same_bits(a.theta2_min, b.theta2_min) &&
-      same_bits(a.theta2_max, b.theta2_max) && same_bits(a.peak_speed, b.peak_speed) &&
-      same_bits(a.initial_energy, b.initial_energy) && same_bits(a.final_energy, b.final_energy) &&
-      a.stats.steps == b.stats.steps && a.stats.rhs_evals == b.stats.rhs_evals &&
-      a.stats.error_test_failures == b.stats.error_test_failures;
-  for (int i = 0; i < 4; ++i) same = same && same_bits(a.final_state(i), b.final_state(i));
+template <int N>
+bool identical(const BatchSummary<double, N>& a, const BatchSummary<double, N>& b) {
+  bool same = a.status == b.status && a.message == b.message &&
+              same_bits(a.peak_speed, b.peak_speed) &&
+              same_bits(a.initial_energy, b.initial_energy) &&
+              same_bits(a.final_energy, b.final_energy) && a.stats.steps == b.stats.steps &&
+              a.stats.rhs_evals == b.stats.rhs_evals &&
+              a.stats.error_test_failures == b.stats.error_test_failures;
+  for (int j = 0; j < N; ++j) {
+    same = same && same_bits(a.theta_min(j), b.theta_min(j)) &&
+           same_bits(a.theta_max(j), b.theta_max(j));
+  }
+  for (int i = 0; i < 2 * N; ++i) same = same && same_bits(a.final_state(i), b.final_state(i));
   return same;
 }
 
@@ -113,8 +117,8 @@ TEST_CASE("Batch results are bit-identical for 1, 2 and 3 threads and equal simu
     const Simulation<double> s = simulate(make_leg_model(cases[i].subject), cases[i].problem, o);
     CHECK(identical(one[i], summarize(s)));
     CHECK(one[i].stats.t_reached == 2.0);
-    CHECK(one[i].theta1_min <= one[i].final_state(0));
-    CHECK(one[i].theta1_max >= one[i].final_state(0));
+    CHECK(one[i].theta_min(0) <= one[i].final_state(0));
+    CHECK(one[i].theta_max(0) >= one[i].final_state(0));
   }
   // Different subjects give different motions (the batch does not repeat one case).
   CHECK(!identical(one[0], one[1]));
@@ -222,4 +226,62 @@ TEST_CASE("An odd number of cases: the last runs alone, whatever the number of t
     CHECK(identical(one[i], summarize(simulate(make_leg_model(cases[i].subject),
                                                cases[i].problem, o))));
   }
+}
+
+TEST_CASE("A batch of 3-link legs: each case as simulate() alone, any threads, energy kept",
+          "[batch][three_link]") {
+  std::vector<BatchCase<double, 3>> cases;
+  for (int i = 0; i < 5; ++i) {
+    BatchCase<double, 3> c;
+    c.subject = {1.55 + 0.1 * i, 55.0 + 10.0 * i};
+    c.model_options.friction.setZero();  // frictionless: T + V is a constant of the motion
+    c.problem.initial_state << -1.2 + 0.1 * i, 0.5, 0.3, -0.2 * i, 0.1, 0.0;
+    c.problem.t_end = 1.5;
+    c.problem.dt_out = 0.05;
+    cases.push_back(c);
+  }
+  Dop853Options<double> o;
+  o.rtol = 1e-10;
+  o.atol = 1e-10;
+  const std::vector<BatchSummary<double, 3>> one = simulate_batch(cases, o, 1);
+  const std::vector<BatchSummary<double, 3>> two = simulate_batch(cases, o, 2);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    INFO("case " << i);
+    REQUIRE(one[i].ok());
+    CHECK(identical(one[i], two[i]));
+    const Simulation<double, 3> alone =
+        simulate(make_leg_chain3_unchecked(cases[i].subject, cases[i].model_options),
+                 cases[i].problem, o);
+    CHECK(identical(one[i], summarize(alone)));
+    // The extremes bound every output of every joint; one of them is reached.
+    for (const JointState<double, 3>& x : alone.trajectory.state) {
+      for (int j = 0; j < 3; ++j) {
+        CHECK(one[i].theta_min(j) <= x(2 * j));
+        CHECK(one[i].theta_max(j) >= x(2 * j));
+        CHECK(one[i].peak_speed >= std::abs(x(2 * j + 1)));
+      }
+    }
+    CHECK(one[i].initial_energy == Approx(one[i].final_energy).epsilon(1e-7));
+  }
+  CHECK(!identical(one[0], one[1]));
+}
+
+TEST_CASE("3-link batches report bad cases in their slot and refuse taylor",
+          "[batch][three_link]") {
+  std::vector<BatchCase<double, 3>> cases(3);
+  for (BatchCase<double, 3>& c : cases) {
+    c.subject = {1.75, 75.0};
+    c.problem.t_end = 0.5;
+    c.problem.dt_out = 0.1;
+  }
+  cases[1].model_options.friction(2) = -1.0;  // the ankle's friction below 0
+  Rk4Options<double> rk4;
+  const std::vector<BatchSummary<double, 3>> r = simulate_batch(cases, rk4, 2);
+  CHECK(r[0].ok());
+  CHECK(r[2].ok());
+  CHECK(r[1].status == SimulationStatus::invalid_input);
+  CHECK(r[1].message.find("friction") != std::string::npos);
+  const std::vector<BatchSummary<double, 3>> t = simulate_batch(cases, TaylorOptions<double>{}, 1);
+  CHECK(t[0].status == SimulationStatus::invalid_input);
+  CHECK(t[0].message.find("integrator") != std::string::npos);
 }

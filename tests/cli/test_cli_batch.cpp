@@ -174,4 +174,57 @@ TEST_CASE("exoleg batch: bad subjects files exit 2 naming the file and line", "[
         std::string::npos);
   std::remove(file.c_str());
 }
+
+TEST_CASE("exoleg batch --links 3: each row is exoleg simulate --links 3's end state",
+          "[cli][batch][three_link]") {
+  const std::string file = write_temp(
+      "subjects3.csv", "height,mass,theta1,theta3,tau1\n1.75,75,-1.2,0.2,5\n1.6,55,-1.5,0,0\n");
+  const std::vector<std::string> a = {"batch",   "--links", "3",       "--subjects", file,
+                                      "--t-end", "1",       "--state", "-1.57,0,0.3,0,0,0"};
+  std::vector<std::string> one = a;
+  one.insert(one.end(), {"--threads", "1"});
+  std::vector<std::string> two = a;
+  two.insert(two.end(), {"--threads", "2"});
+  const CliResult r1 = run_cli(one);
+  const CliResult r2 = run_cli(two);
+  REQUIRE(r1.status == 0);
+  CHECK(r1.out == r2.out);
+  const std::vector<std::string> l = lines(r1.out);
+  REQUIRE(l.size() == 3);
+  CHECK(l[0] ==
+        "row,height,mass,t_reached,theta1_min,theta1_max,theta2_min,theta2_max,theta3_min,"
+        "theta3_max,peak_speed,theta1_end,omega1_end,theta2_end,omega2_end,theta3_end,"
+        "omega3_end,energy_start,energy_end,steps,rejected_steps,rhs_evals");
+  const std::vector<std::string> row = split(l[1]);
+  REQUIRE(row.size() == 22);
+  // Row 1: theta1 and theta3 from the file, theta2 = 0.3 from --state, tau1 = 5 from the file.
+  const CliResult s = run_cli({"simulate", "--links", "3", "--height", "1.75", "--mass", "75",
+                               "--state", "-1.2,0,0.3,0,0.2,0", "--torque", "5,0,0", "--t-end",
+                               "1", "--dt-out", "1", "--integrator", "dop853"});
+  REQUIRE(s.status == 0);
+  const std::vector<std::string> last = split(lines(s.out).back());
+  for (std::size_t j = 0; j < 6; ++j) {
+    CHECK(std::stod(row[11 + j]) == Approx(std::stod(last[1 + j])).margin(1e-12));
+  }
+  CHECK(std::stod(row[4]) <= -1.2);  // theta1_min at most the start
+  // A 3-link column in a 2-link batch, a 2-entry --state with --links 3, taylor: exit 2.
+  const CliResult col = run_cli({"batch", "--subjects", file});
+  CHECK(col.status == 2);
+  CHECK(col.err.find("unknown column 'theta3'") != std::string::npos);
+  CHECK(col.err.find("with --links 3") != std::string::npos);
+  const CliResult state = run_cli({"batch", "--links", "3", "--subjects", file, "--state",
+                                   "0,0,0,0"});
+  CHECK(state.status == 2);
+  CHECK(state.err.find("--state") != std::string::npos);
+  CHECK(state.err.find("theta3") != std::string::npos);
+  const CliResult friction = run_cli({"batch", "--links", "3", "--subjects", file,
+                                      "--friction", "0.1,0.1"});
+  CHECK(friction.status == 2);
+  CHECK(friction.err.find("--friction") != std::string::npos);
+  const CliResult taylor = run_cli({"batch", "--links", "3", "--subjects", file,
+                                    "--integrator", "taylor"});
+  CHECK(taylor.status == 2);
+  CHECK(taylor.err.find("taylor") != std::string::npos);
+  std::remove(file.c_str());
+}
 #endif

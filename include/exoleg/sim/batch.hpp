@@ -3,7 +3,8 @@
 //   parallel_for(n, threads, fn)          fn(i) for i in [0, n), a static partition over
 //                                         std::threads (no pool, no scheduler)
 //   simulate_batch(cases, options, threads)  one simulation per case (subject, initial state,
-//                                         torque), each reduced to a BatchSummary
+//                                         torque), each reduced to a BatchSummary; a leg of
+//                                         N = 2 joints (knee, ankle) or 3 (hip, knee, ankle)
 //
 // Determinism: the cases are independent (each builds its own model and integrator state,
 // nothing is shared but the read-only inputs and each case's own output slot), so every
@@ -25,6 +26,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "exoleg/model/chain.hpp"
 #include "exoleg/model/leg_model.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
 #include "exoleg/sim/lockstep.hpp"
@@ -66,38 +68,56 @@ void parallel_for(std::size_t n, unsigned threads, Fn&& fn) {
   }
 }
 
-/// One simulation of a batch: a subject (with the hardware and friction of `options`) and the
-/// problem to simulate for it.
+/// The subject's hardware and friction options of a leg of N joints (ModelOptions for 2,
+/// ThreeLinkOptions for 3), and its checked construction: try_make_leg_model,
+/// try_make_leg_chain3 (model/chain.hpp).
+template <class Scalar, int N>
+struct BatchLeg;
 template <class Scalar>
+struct BatchLeg<Scalar, 2> {
+  using Options = ModelOptions<Scalar>;
+  static Result<LegModel<Scalar>> make(const Subject<Scalar>& s, const Options& o) noexcept {
+    return try_make_leg_model(s, o);
+  }
+};
+template <class Scalar>
+struct BatchLeg<Scalar, 3> {
+  using Options = ThreeLinkOptions<Scalar>;
+  static Result<LegChain<Scalar, 3>> make(const Subject<Scalar>& s, const Options& o) noexcept {
+    return try_make_leg_chain3(s, o);
+  }
+};
+
+/// One simulation of a batch: a subject (with the hardware and friction of `model_options`)
+/// and the problem to simulate for it; N joints (2: knee and ankle, 3: hip, knee and ankle).
+template <class Scalar, int N = 2>
 struct BatchCase {
   Subject<Scalar> subject{};
-  ModelOptions<Scalar> model_options{};
-  SimulationProblem<Scalar> problem{};
+  typename BatchLeg<Scalar, N>::Options model_options{};
+  SimulationProblem<Scalar, N> problem{};
 };
 
 /// What a batch keeps of one simulation: extremes over the output grid and the end state.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct BatchSummary {
   SimulationStatus status = SimulationStatus::complete;
-  std::string message;            ///< why it was rejected or failed ("" when complete)
-  Scalar theta1_min = Scalar(0);  ///< smallest theta1 on the output grid [rad]
-  Scalar theta1_max = Scalar(0);  ///< largest theta1 [rad]
-  Scalar theta2_min = Scalar(0);  ///< smallest theta2 [rad]
-  Scalar theta2_max = Scalar(0);  ///< largest theta2 [rad]
-  Scalar peak_speed = Scalar(0);  ///< largest |omega1| or |omega2| [rad/s]
-  State<Scalar> final_state = State<Scalar>::Zero();  ///< at the last output [rad, rad/s]
-  Scalar initial_energy = Scalar(0);                  ///< T + V at t = 0 [J]
-  Scalar final_energy = Scalar(0);                    ///< T + V at the last output [J]
-  Scalar t_reached = Scalar(0);                       ///< [s]
-  IntegratorStats stats;  ///< steps, rejected steps, rhs evaluations, ...
+  std::string message;  ///< why it was rejected or failed ("" when complete)
+  JointVector<Scalar, N> theta_min = JointVector<Scalar, N>::Zero();  ///< per joint [rad]
+  JointVector<Scalar, N> theta_max = JointVector<Scalar, N>::Zero();  ///< per joint [rad]
+  Scalar peak_speed = Scalar(0);  ///< largest |omega_i| of any joint [rad/s]
+  JointState<Scalar, N> final_state = JointState<Scalar, N>::Zero();  ///< last output
+  Scalar initial_energy = Scalar(0);  ///< T + V at t = 0 [J]
+  Scalar final_energy = Scalar(0);    ///< T + V at the last output [J]
+  Scalar t_reached = Scalar(0);       ///< [s]
+  IntegratorStats stats;              ///< steps, rejected steps, rhs evaluations, ...
 
   [[nodiscard]] bool ok() const noexcept { return status == SimulationStatus::complete; }
 };
 
 /// Reduces one finished simulation to its summary.
-template <class Scalar>
-BatchSummary<Scalar> summarize(const Simulation<Scalar>& sim) {
-  BatchSummary<Scalar> s;
+template <class Scalar, int N>
+BatchSummary<Scalar, N> summarize(const Simulation<Scalar, N>& sim) {
+  BatchSummary<Scalar, N> s;
   s.status = sim.status;
   s.stats = sim.stats;
   s.t_reached = static_cast<Scalar>(sim.stats.t_reached);
@@ -105,16 +125,13 @@ BatchSummary<Scalar> summarize(const Simulation<Scalar>& sim) {
 #if EXOLEG_HAS_EXCEPTIONS
   if (sim.status == SimulationStatus::integrator_failure) s.message = to_string(sim.failure);
 #endif
-  const Trajectory<Scalar>& tr = sim.trajectory;
+  const Trajectory<Scalar, N>& tr = sim.trajectory;
   if (tr.size() == 0) return s;
-  s.theta1_min = s.theta1_max = tr.state[0](0);
-  s.theta2_min = s.theta2_max = tr.state[0](2);
-  for (const State<Scalar>& x : tr.state) {
-    s.theta1_min = std::min(s.theta1_min, x(0));
-    s.theta1_max = std::max(s.theta1_max, x(0));
-    s.theta2_min = std::min(s.theta2_min, x(2));
-    s.theta2_max = std::max(s.theta2_max, x(2));
-    s.peak_speed = std::max({s.peak_speed, std::abs(x(1)), std::abs(x(3))});
+  s.theta_min = s.theta_max = angles(tr.state[0]);
+  for (const JointState<Scalar, N>& x : tr.state) {
+    s.theta_min = s.theta_min.cwiseMin(angles(x));
+    s.theta_max = s.theta_max.cwiseMax(angles(x));
+    s.peak_speed = std::max(s.peak_speed, velocities(x).cwiseAbs().maxCoeff());
   }
   s.final_state = tr.state.back();
   s.initial_energy = tr.energy.front();
@@ -124,31 +141,40 @@ BatchSummary<Scalar> summarize(const Simulation<Scalar>& sim) {
 
 namespace detail {
 
-/// One case of a batch into its summary slot.
-template <class Scalar, class Options>
-void batch_one(const BatchCase<Scalar>& c, const Options& options, BatchSummary<Scalar>& out) {
-  const Result<LegModel<Scalar>> model = try_make_leg_model(c.subject, c.model_options);
+/// One case of a batch into its summary slot. Taylor's series are of the 2-link closed form
+/// only: a 3-link case with TaylorOptions is rejected (Errc::unsupported, field "integrator").
+template <class Scalar, int N, class Options>
+void batch_one(const BatchCase<Scalar, N>& c, const Options& options,
+               BatchSummary<Scalar, N>& out) {
+  const auto model = BatchLeg<Scalar, N>::make(c.subject, c.model_options);
   if (!model.ok()) {
     out.status = SimulationStatus::invalid_input;
     out.message = to_string(model.error());
     return;
   }
-  out = summarize(simulate(model.value(), c.problem, options));
+  if constexpr (N != 2 && std::is_same_v<Options, TaylorOptions<Scalar>>) {
+    out.status = SimulationStatus::invalid_input;
+    out.message = to_string(Error{Errc::unsupported, "integrator", 0.0, 0.0, 0.0, ""});
+  } else {
+    out = summarize(simulate(model.value(), c.problem, options));
+  }
 }
 
 }  // namespace detail
 
 /// Simulates every case with the integrator `options` selects (Rk4Options, Dopri5Options,
-/// Dop853Options, CvodeOptions: any simulate() overload) on `threads` threads (0: every core)
-/// and returns one summary per case, in order. A case whose subject or problem is invalid gets
-/// status invalid_input and the error in its message; the others still run. With DOPRI5 and
-/// DOP853, cases 2j and 2j + 1 run together (simulate_pair). Results do not depend on
-/// `threads`, and each is the summary of simulate() for its case alone.
-template <class Scalar, class Options>
-std::vector<BatchSummary<Scalar>> simulate_batch(const std::vector<BatchCase<Scalar>>& cases,
-                                                 const Options& options, unsigned threads = 0) {
-  std::vector<BatchSummary<Scalar>> out(cases.size());
-  if constexpr (detail::kLockstepPairs<Options>) {
+/// Dop853Options, CvodeOptions: any simulate() overload; TaylorOptions for 2 joints) on
+/// `threads` threads (0: every core) and returns one summary per case, in order. A case whose
+/// subject or problem is invalid gets status invalid_input and the error in its message; the
+/// others still run. With DOPRI5 and DOP853 and 2 joints, cases 2j and 2j + 1 run together
+/// (simulate_pair). Results do not depend on `threads`, and each is the summary of simulate()
+/// for its case alone.
+template <class Scalar, int N, class Options>
+std::vector<BatchSummary<Scalar, N>> simulate_batch(const std::vector<BatchCase<Scalar, N>>& cases,
+                                                    const Options& options,
+                                                    unsigned threads = 0) {
+  std::vector<BatchSummary<Scalar, N>> out(cases.size());
+  if constexpr (N == 2 && detail::kLockstepPairs<Options>) {
     const std::size_t n = cases.size();
     parallel_for((n + 1) / 2, threads, [&cases, &options, &out, n](std::size_t j) {
       const std::size_t a = 2 * j;
