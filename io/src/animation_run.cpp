@@ -1,6 +1,7 @@
 // exoleg io: the run an animation draws (io/animation_run.hpp), read by the one CSV reader.
 #include "io/animation_run.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "io/bounded_read.hpp"
@@ -11,25 +12,41 @@
 namespace exoleg::io {
 
 AnimationRun parse_animation_run(const std::string& text, const std::string& path,
-                                 const std::string& option) {
+                                 const std::string& option, int joints) {
+  if (joints != 2 && joints != 3) {
+    throw InputError(option + ": a leg of " + std::to_string(joints) +
+                     " joints; allowed: 2 (knee, ankle) or 3 (hip, knee, ankle)");
+  }
   CsvReader csv(text, path, option);
   if (!csv.read_header()) {
     throw InputError(option + ": '" + path + "' is empty (expected a CSV with a header line)");
   }
+  // The columns of one group, for joints 1..N: "theta" -> theta1, theta2[, theta3].
+  auto group = [joints](const std::string& stem) {
+    std::vector<std::string> g;
+    for (int j = 1; j <= joints; ++j) g.push_back(stem + std::to_string(j));
+    return g;
+  };
   AnimationRun run;
-  for (const char* name : {"t", "theta1", "theta2"}) {
+  std::vector<std::string> required = {"t"};
+  for (const std::string& name : group("theta")) required.push_back(name);
+  for (const std::string& name : required) {
     if (csv.column(name) < 0) {
-      throw InputError(option + ": '" + path + "' has no column " + name +
-                       " (needs t, theta1, theta2: a CSV of exoleg simulate or exoleg control)");
+      std::string needs;
+      for (const std::string& r : required) needs += (needs.empty() ? "" : ", ") + r;
+      throw InputError(option + ": '" + path + "' has no column " + name + " (needs " + needs +
+                       ": a CSV of exoleg simulate or exoleg control" +
+                       (joints == 3 ? " with --links 3)" : ")"));
     }
-    run.columns.emplace_back(name);
+    run.columns.push_back(name);
   }
-  // The optional pairs are drawn only when both columns are there.
-  const char* const pairs[][2] = {{"tau1", "tau2"}, {"ref_theta1", "ref_theta2"}};
-  for (const auto& pair : pairs) {
-    if (csv.column(pair[0]) >= 0 && csv.column(pair[1]) >= 0) {
-      run.columns.emplace_back(pair[0]);
-      run.columns.emplace_back(pair[1]);
+  // The optional groups are drawn only when every column of one is there.
+  for (const char* stem : {"tau", "ref_theta"}) {
+    const std::vector<std::string> g = group(stem);
+    if (std::all_of(g.begin(), g.end(), [&csv](const std::string& n) {
+          return csv.column(n) >= 0;
+        })) {
+      run.columns.insert(run.columns.end(), g.begin(), g.end());
     }
   }
   std::vector<std::size_t> index;
@@ -62,8 +79,9 @@ AnimationRun parse_animation_run(const std::string& text, const std::string& pat
   return run;
 }
 
-AnimationRun read_animation_run(const std::string& path, const std::string& option) {
-  return parse_animation_run(read_text_file(path, option), path, option);
+AnimationRun read_animation_run(const std::string& path, const std::string& option,
+                                int joints) {
+  return parse_animation_run(read_text_file(path, option), path, option, joints);
 }
 
 }  // namespace exoleg::io

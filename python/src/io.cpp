@@ -82,8 +82,10 @@ std::tuple<Array, Array, Array, Array> read_session_log(const std::string& path,
 /// A run to animate, read and checked by io's reader (as `exoleg animate --input`): its
 /// column names and a (rows, columns) array.
 std::tuple<std::vector<std::string>, Array> read_animation_run(const std::string& path,
-                                                               const std::string& argument) {
-  const io::AnimationRun run = io_call([&] { return io::read_animation_run(path, argument); });
+                                                               const std::string& argument,
+                                                               int joints) {
+  const io::AnimationRun run =
+      io_call([&] { return io::read_animation_run(path, argument, joints); });
   double* out = nullptr;
   Array a = new_array({run.rows(), run.columns.size()}, out);
   std::copy(run.values.begin(), run.values.end(), out);
@@ -113,7 +115,9 @@ void bind_io(nb::module_& mod) {
           "The log CSV at path (io's log reader): t [s], q [rad], tau [N m], qd [rad/s] or "
           "an empty (0, 2) array; ValueError naming `argument`, the line and the column");
   mod.def("read_animation_run", &read_animation_run, nb::arg("path"), nb::arg("argument"),
-          "The run's CSV at path as `exoleg animate` reads it: (columns, values (rows, columns))");
+          nb::arg("joints") = 2,
+          "The run's CSV at path as `exoleg animate` reads it, for a leg of `joints` joints (2 "
+          "or 3): (columns, values (rows, columns))");
   mod.def("produce_file", &produce_file, nb::arg("path"), nb::arg("suffix"), nb::arg("produce"),
           nb::arg("argument"),
           "produce(tmp) writes a temporary file, then renamed to path (io's "

@@ -76,3 +76,31 @@ def test_animate_bad_input_leaves_no_file(tmp_path: pathlib.Path):
     with pytest.raises(TypeError, match="run"):
         exoleg.animate(leg, 42, out)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv", "good.csv"]
+
+
+def test_animate_the_three_link_leg(tmp_path: pathlib.Path):
+    leg3 = exoleg.LegModel(height=1.75, mass=70.0, links=3)
+    sim = exoleg.simulate(leg3, state=[-1.2, 0, 0.3, 0, 0, 0], t_end=1.0, dt_out=0.01,
+                          integrator="rk4")
+    gif = tmp_path / "sim3.gif"
+    assert exoleg.animate(leg3, sim, gif, fps=10, python=DEBIAN_PYTHON) == 11
+    assert gif_frames(gif)[0] == 11
+    session = exoleg.control(leg3, "pd-gravity", reference="gait", t_end=1.0)
+    gif2 = tmp_path / "gait3.gif"
+    assert exoleg.animate(leg3, session, gif2, fps=5) == 6
+    assert gif_frames(gif2)[0] == 6
+    csv = tmp_path / "sim3.csv"
+    sim.to_csv(csv)
+    assert exoleg.animate(leg3, csv, tmp_path / "csv3.gif", fps=5, python=DEBIAN_PYTHON) == 6
+    # A run of the other leg: a clear error, no file.
+    leg2 = exoleg.LegModel(height=1.75, mass=70.0)
+    sim2 = exoleg.simulate(leg2, t_end=0.2, dt_out=0.05, integrator="rk4")
+    with pytest.raises(ValueError, match="joints"):
+        exoleg.animate(leg3, sim2, tmp_path / "x.gif")
+    with pytest.raises(ValueError, match="joints"):
+        exoleg.animate(leg2, sim, tmp_path / "y.gif")
+    two = tmp_path / "two.csv"
+    sim2.to_csv(two)
+    with pytest.raises(ValueError, match="theta3"):
+        exoleg.animate(leg3, two, tmp_path / "z.gif")
+    assert not any(p.name in ("x.gif", "y.gif", "z.gif") for p in tmp_path.iterdir())

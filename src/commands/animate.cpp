@@ -3,6 +3,7 @@
 // python3-matplotlib and python3-pil; reproduce/plot.hpp runs it).
 #include <memory>
 #include <ostream>
+#include <sstream>
 
 #include "common/cli.hpp"
 #include "reproduce/plot.hpp"
@@ -20,20 +21,31 @@ struct AnimateArgs {
 };
 
 void run(const AnimateArgs& a, std::ostream& out) {
-  const LegModeld m = a.model.model();
-  const Anthropometry<double> anth = a.model.anthropometry();
   AnimationRequest r;
   r.fps = parse_number(a.fps, "--fps");
   r.python = a.python;
   r.input = a.input;  // read and checked by run_animation (io/animation_run.hpp)
   r.output = a.output;
-  // The lengths the dynamics use (LegModel) and the thigh's from Table 1 (anthropometry).
-  r.lengths << anth.thigh.length, m.shank.length, m.foot.length;
-  r.torque_limit = m.torque_limit;
   std::ostringstream title;
-  title << "exoleg: " << anth.subject.height << " m, " << anth.subject.mass << " kg"
-        << (a.model.has_coefficients() ? " (identified: " + a.model.coefficients_file + ")" : "")
-        << ", " << a.input;
+  if (a.model.three_links()) {
+    // The hip at the origin: thigh, shank and foot all move (LegChain's lengths).
+    const LegChain<double, 3> c = a.model.chain3();
+    r.joints = 3;
+    r.lengths << c.links[0].length, c.links[1].length, c.links[2].length;
+    r.torque_limit = {c.torque_limit(0), c.torque_limit(1), c.torque_limit(2)};
+    const Subject<double> s = a.model.subject();
+    title << "exoleg: " << s.height << " m, " << s.mass << " kg, 3 links, " << a.input;
+  } else {
+    const LegModeld m = a.model.model();
+    const Anthropometry<double> anth = a.model.anthropometry();
+    // The lengths the dynamics use (LegModel) and the thigh's from Table 1 (anthropometry).
+    r.lengths << anth.thigh.length, m.shank.length, m.foot.length;
+    r.torque_limit = {m.torque_limit(0), m.torque_limit(1)};
+    title << "exoleg: " << anth.subject.height << " m, " << anth.subject.mass << " kg"
+          << (a.model.has_coefficients() ? " (identified: " + a.model.coefficients_file + ")"
+                                         : "")
+          << ", " << a.input;
+  }
   r.title = title.str();
   r.script = find_script(a.script, "animate_leg.py", "--script");
   const int frames = run_animation(r);
@@ -49,9 +61,11 @@ void add_animate_command(CLI::App& app, Action& action) {
       "scale, the reference pose as a ghost, the joint torques as bars, the time",
       run);
   a->model.add_to(*sub);
+  a->model.add_links_to(*sub);
   sub->add_option("--input", a->input,
                   "The run: a CSV with t, theta1, theta2 (and tau1, tau2, "
-                  "ref_theta1, ref_theta2 when present)")
+                  "ref_theta1, ref_theta2 when present; with --links 3 also theta3, tau3, "
+                  "ref_theta3: the hip at the origin, every segment moving)")
       ->required();
   sub->add_option("--output", a->output, "leg.gif, or leg.mp4 (needs ffmpeg); written atomically")
       ->required();

@@ -172,7 +172,7 @@ void reproduce(const ReproduceArgs& a, std::ostream& out) {
     anim.fps = kReleaseGifFps;
     anim.lengths << anthropometry(Subject<double>{t1.height, t1.mass}).thigh.length,
         m1.shank.length, m1.foot.length;
-    anim.torque_limit = m1.torque_limit;
+    anim.torque_limit = {m1.torque_limit(0), m1.torque_limit(1)};
     anim.title = "Test 1 (1.90 m, 90 kg): release from the horizontal, no torque";
     try {
       (void)run_animation(anim);

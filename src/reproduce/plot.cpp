@@ -173,7 +173,7 @@ int run_animation(const AnimationRequest& r) {
   require_writable_output(r.output, "--output");
   // The run is read and checked here, once (io/animation_run.hpp); the script gets only
   // its checked numbers: native doubles, row after row, in a registered temporary file.
-  const AnimationRun run_data = read_animation_run(r.input);
+  const AnimationRun run_data = read_animation_run(r.input, "--input", r.joints);
   const std::string bytes(reinterpret_cast<const char*>(run_data.values.data()),
                           run_data.values.size() * sizeof(double));
   const ScratchFile data(".f64", bytes, "--input");
@@ -193,7 +193,8 @@ int run_animation(const AnimationRequest& r) {
             r.python, {r.script, "--data", data.path(), "--columns", columns, "--rows",
                        std::to_string(run_data.rows()), "--output", tmp, "--fps", fps.str(),
                        "--lengths", csv_numbers(r.lengths.data(), 3), "--torque-limit",
-                       csv_numbers(r.torque_limit.data(), 2), "--thigh-angle", angle.str(),
+                       csv_numbers(r.torque_limit.data(), static_cast<int>(r.torque_limit.size())),
+                       "--thigh-angle", angle.str(),
                        "--title", r.title});
         if (run.status == 2) throw UsageError(last_line(run.output));
         if (run.status != 0) {

@@ -39,9 +39,11 @@ struct AnimationRequest {
   std::string input;   ///< a CSV of exoleg simulate or exoleg control (io/animation_run.hpp)
   std::string output;  ///< .gif or .mp4
   double fps = 25;     ///< [frames/s]
+  int joints = 2;  ///< 2: knee and ankle (the thigh drawn fixed), 3: hip, knee and ankle
   Eigen::Vector3d lengths = Eigen::Vector3d::Zero();  ///< thigh, shank, foot [m]
-  Eigen::Vector2d torque_limit{15, 15};               ///< knee, ankle [N m]: the bars' scale
-  double thigh_angle = 0;                             ///< hip-to-knee direction from +x [rad]
+  /// Knee, ankle (hip, knee, ankle for 3 joints) [N m]: the bars' scale; one per joint.
+  std::vector<double> torque_limit{15, 15};
+  double thigh_angle = 0;  ///< hip-to-knee direction from +x [rad] (2 joints: it is fixed)
   std::string title;
 };
 

@@ -3,7 +3,8 @@
 
   - a 2-s `exoleg simulate` run at 20 frames/s gives a GIF of 41 frames, each at least
     640 x 480 pixels, 50 ms apart; a 1-s `exoleg control` run (with ref_theta1,ref_theta2, the
-    ghost) at 10 frames/s gives 11 frames; the frames differ (the leg moves);
+    ghost) at 10 frames/s gives 11 frames; the frames differ (the leg moves); the same for
+    the 3-link leg (--links 3: a release and a gait session);
   - bad input (no angle columns, a time column that does not increase, an unwritable or
     unsupported output, a missing input, an fps out of range, an MP4 without ffmpeg) gets exit
     status 2, one line on stderr, nothing on stdout, and no file (no temporary file either).
@@ -32,12 +33,13 @@ def gif_frames(path):
     return im.format, frames, durations
 
 
-def check_gif(exe, work, name, run_args, fps, want_frames):
+def check_gif(exe, work, name, run_args, fps, want_frames, links=()):
     csv = os.path.join(work, name + ".csv")
     r = run(exe, *run_args, "--output", csv)
     check(r.returncode == 0, f"{name}: the run failed: {r.stderr}")
     gif = os.path.join(work, name + ".gif")
-    a = run(exe, "animate", "--input", csv, *SUBJECT, "--output", gif, "--fps", str(fps))
+    a = run(exe, "animate", "--input", csv, *SUBJECT, *links, "--output", gif, "--fps",
+            str(fps))
     check(a.returncode == 0 and a.stderr == "", f"{name}: animate exit {a.returncode}: {a.stderr}")
     check(f"{want_frames} frames" in a.stdout, f"{name}: animate said {a.stdout!r}")
     fmt, frames, durations = gif_frames(gif)
@@ -73,6 +75,8 @@ def check_rejected(exe, work):
         ["--input", good, "--output", work + "/"],
         ["--input", good, "--output", out, "--fps", "0"],
         ["--input", good, "--output", out, "--fps", "abc"],
+        ["--input", good, "--output", out, "--links", "3"],  # a 2-link run: no theta3
+        ["--input", good, "--output", out, "--links", "4"],
     ]
     if shutil.which("ffmpeg") is None:
         cases.append(["--input", good, "--output", os.path.join(work, "leg.mp4")])
@@ -94,6 +98,16 @@ def main(argv):
               ["control", *SUBJECT, "--controller", "pd-gravity", "--t-end", "1"], 10, 11)
     with open(os.path.join(work, "control.csv")) as f:
         check("ref_theta1" in f.readline(), "the control CSV has no reference (no ghost tested)")
+    # The 3-link leg: a release from the hip and a gait session (the ghost: ref_theta1..3).
+    links3 = ("--links", "3")
+    check_gif(exe, work, "sim3",
+              ["simulate", *SUBJECT, *links3, "--state", "-1.2,0,0.3,0,0,0", "--t-end", "1",
+               "--dt-out", "0.01"], 10, 11, links3)
+    check_gif(exe, work, "gait3",
+              ["control", *SUBJECT, *links3, "--controller", "pd-gravity", "--reference", "gait",
+               "--t-end", "1"], 10, 11, links3)
+    with open(os.path.join(work, "gait3.csv")) as f:
+        check("ref_theta3" in f.readline(), "the 3-link control CSV has no ref_theta3")
     check_rejected(exe, work)
     return check.summary()
 
