@@ -579,17 +579,28 @@ def _animation_python() -> str:
     return "/usr/bin/python3"
 
 
-def _run_columns(run: Any) -> Dict[str, np.ndarray]:
+def _run_columns(run: Any, joints: int = 2) -> Dict[str, np.ndarray]:
     """The columns animate() draws, in the order scripts/animate_leg.py takes them: t, theta1,
-    theta2, then tau1, tau2 and ref_theta1, ref_theta2 when the run has them."""
+    theta2 (theta3 for 3 joints), then tau1, tau2 (tau3) and ref_theta1, ref_theta2
+    (ref_theta3) when the run has them."""
+    js = range(1, joints + 1)
     if isinstance(run, Simulation):
-        return {"t": run.t, "theta1": run.x[:, 0], "theta2": run.x[:, 2], "tau1": run.tau[:, 0],
-                "tau2": run.tau[:, 1]}
+        if run.x.shape[1] != 2 * joints:
+            raise ValueError(
+                f"run: a simulation of {run.x.shape[1] // 2} joints, the leg has {joints}"
+            )
+        cols = {"t": run.t}
+        cols.update({f"theta{j}": run.x[:, 2 * j - 2] for j in js})
+        cols.update({f"tau{j}": run.tau[:, j - 1] for j in js})
+        return cols
     if isinstance(run, ControlSession):
-        names = ["t", "theta1", "theta2", "tau1", "tau2", "ref_theta1", "ref_theta2"]
-        return {n: getattr(run, n) for n in names}
+        if f"theta{joints}" not in run.columns or (joints == 2 and "theta3" in run.columns):
+            raise ValueError("run: a session of another number of joints than the leg's")
+        names = (["t"] + [f"theta{j}" for j in js] + [f"tau{j}" for j in js]
+                 + [f"ref_theta{j}" for j in js])
+        return {n: run[n] for n in names}
     if isinstance(run, (str, os.PathLike)):
-        names, values = _core.read_animation_run(os.fspath(run), "run")
+        names, values = _core.read_animation_run(os.fspath(run), "run", joints)
         return {n: np.ascontiguousarray(values[:, i]) for i, n in enumerate(names)}
     raise TypeError(
         "run: expected a Simulation, a ControlSession or the path of a CSV, got "
@@ -607,6 +618,9 @@ def animate(
     """The run in motion, as ``exoleg animate`` (docs/simulation.md): the leg drawn to scale
     from `leg`, the reference pose as a ghost when the run has ``ref_theta1, ref_theta2``, the
     knee and ankle torques [N m] as bars, the time [s]; one frame every 1/fps s of the run.
+    With a 3-link leg (links=3) the run is of the 3-link leg (theta3; a Simulation or
+    ControlSession of it, or a CSV of ``exoleg simulate/control --links 3``): the hip at the
+    origin, every segment moving, the hip, knee and ankle torques as bars.
 
     Args:
         leg: the model whose lengths [m] are drawn.
@@ -620,20 +634,23 @@ def animate(
 
     Returns the number of frames. ValueError for bad input, RuntimeError when drawing fails.
     """
-    _check_leg(leg, "animate")
+    _check_leg(leg)
     from . import animate_leg  # the drawing's one source (scripts/animate_leg.py)
 
     fps = _number("fps", fps)
     out = os.fspath(output)
-    columns = _run_columns(run)
+    joints = leg.links
+    columns = _run_columns(run, joints)
     p = leg.params()
     lengths = [p.thigh.length, p.shank.length, p.foot.length]
     limits = [float(v) for v in p.torque_limit]
     title = f"exoleg: {p.subject.height:g} m, {p.subject.mass:g} kg"
+    if joints == 3:
+        title += ", 3 links"
     if isinstance(run, (str, os.PathLike)):
         title += ", " + os.fspath(run)
     try:
-        kind = animate_leg.check(fps, lengths, limits, out)
+        kind = animate_leg.check(fps, lengths, limits, out, joints)
     except animate_leg.BadInput as e:
         raise ValueError(str(e).lstrip("-")) from None
     t = columns["t"]
@@ -685,7 +702,7 @@ def control(
     (knee flexion min, max, dorsiflexion max, plantarflexion max); safe_damping [N m s/rad].
     The session runs in C++ without the GIL.
 
-    With a 3-link leg (links=3): controller "gravity", "pd-gravity" or "computed-torque",
+    With a 3-link leg (links=3): controller "gravity", "pd-gravity", "computed-torque" or "lqr",
     reference "gait[:period=S]" (normal walking, the default; docs/control.md, "Three links:
     gait"), the RK4 plant; initial, rom, safe_damping and plant="cvode" are the 2-link leg's
     (ValueError). Its columns are those of ``exoleg control --links 3``, and the summary has

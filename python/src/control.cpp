@@ -187,7 +187,7 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
   const std::optional<control::ControllerKind> kind = control::controller_kind(controller);
   if (!kind) {
     throw nb::value_error(("controller: '" + controller +
-                           "' is not one of gravity, pd-gravity, computed-torque (3 links)")
+                           "' is not one of gravity, pd-gravity, computed-torque, lqr (3 links)")
                               .c_str());
   }
   control::SessionOptions o;
@@ -198,7 +198,7 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
   if (Error e = control::validate3(o)) {
     if (e.code == Errc::unsupported) {
       throw nb::value_error(("controller: '" + controller +
-                             "' with links=3: gravity, pd-gravity or computed-torque")
+                             "' with links=3: gravity, pd-gravity, computed-torque or lqr")
                                 .c_str());
     }
     raise_value_error(e);

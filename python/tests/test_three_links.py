@@ -228,12 +228,27 @@ def test_control_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
     assert path.read_text() == expected
 
 
+def test_control_lqr_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
+    leg = leg3(torque_limit=(200, 150, 100))
+    run = exoleg.control(leg, "lqr", "gait", t_end=2.2, rate=500)
+    assert run.summary.fault == "none"
+    settled = np.degrees(run.summary.rms_tracking_error_settled)
+    assert settled.shape == (3,) and np.all(settled < 5.0)
+    path = tmp_path / "lqr.csv"
+    run.to_csv(path)
+    expected = cli.run("control", *leg.cli_args, "--controller", "lqr", "--reference", "gait",
+                       "--t-end", "2.2", "--rate", "500").stdout
+    assert path.read_text() == expected
+
+
 def test_control_refuses_the_two_link_options():
     leg = leg3()
     with pytest.raises(ValueError, match="initial, rom: the 2-link leg's only"):
         exoleg.control(leg, "pd-gravity", initial=(0,) * 6, rom=(0, 135, 20, 50))
-    with pytest.raises(ValueError, match="with links=3: gravity, pd-gravity or computed-torque"):
-        exoleg.control(leg, "lqr", t_end=0.1)
+    with pytest.raises(
+        ValueError, match="with links=3: gravity, pd-gravity, computed-torque or lqr"
+    ):
+        exoleg.control(leg, "impedance", t_end=0.1)
     with pytest.raises(ValueError, match="gait: period = 0.1 is out of range"):
         exoleg.control(leg, "pd-gravity", "gait:period=0.1", t_end=0.1)
 

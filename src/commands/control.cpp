@@ -220,7 +220,7 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
   if (const Error e = control::validate3(o)) {
     if (e.code == Errc::unsupported) {
       throw UsageError("--controller " + a.controller +
-                       ": with --links 3, gravity, pd-gravity or computed-torque");
+                       ": with --links 3, gravity, pd-gravity, computed-torque or lqr");
     }
     check(o);
   }

@@ -251,7 +251,7 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
       {{"linearize", "--links", "3", "--torque", "0,0"}, "--torque"},
       {{"linearize", "--links", "3", "--paper-style"}, "--paper-style"},
       {{"linearize", "--links", "3", "--equilibrium-for", "1,1"}, "--equilibrium-for"},
-      {{"control", "--links", "3", "--controller", "lqr"}, "--controller lqr"},
+      {{"control", "--links", "3", "--controller", "transparent"}, "--controller transparent"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--reference", "sine"},
        "--reference"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--reference",

@@ -131,6 +131,84 @@ TEMPLATE_TEST_CASE("LQR of the exact linear model: residual, stability, Kleinman
   }
 }
 
+TEMPLATE_TEST_CASE("LQR of the 3-link leg: residual, stability, Kleinman, regulation",
+                   "[care][three_link]", float, double) {
+  using S = TestType;
+  const LqrWeights<double, 3> w;
+  const Subject<double> subjects[] = {{1.55, 50}, {1.75, 70}, {1.95, 110}};
+  // Operating points: the hanging rest, and standing postures with the hip, knee and ankle
+  // flexed (model angles: theta1 from +x, theta2 = -knee flexion, theta3 ankle).
+  const Eigen::Vector3d postures[] = {
+      {-kPi / 2, 0, 0}, {-kPi / 2 + 0.4, -0.6, 0.2}, {-kPi / 2 - 0.2, -0.2, -0.15}};
+  for (const Subject<double>& subject : subjects) {
+    for (const Eigen::Vector3d& q0 : postures) {
+      INFO(subject.height << " m, q0 " << q0.transpose());
+      const LegChain<S, 3> m = try_make_leg_chain3(subject).value().template cast<S>();
+      const Result<LqrDesign<S, 3>> design =
+          design_lqr(m, JointVector<S, 3>(q0.template cast<S>()));
+      REQUIRE(design.ok());
+      const LqrDesign<S, 3>& d = design.value();
+      const Eigen::Matrix<double, 6, 6> A = d.A.template cast<double>();
+      const Eigen::Matrix<double, 6, 3> B = d.B.template cast<double>();
+      const Eigen::Matrix<double, 6, 6> P = d.P.template cast<double>();
+      const Eigen::Matrix<double, 6, 6> res = care_residual<double, 6, 3>(A, B, w.Q, w.R, P);
+      const double scale = (A.transpose() * P).norm() + w.Q.norm();
+      CHECK(res.norm() <= (std::is_same_v<S, float> ? 1e-3 : 1e-10) * scale);
+      CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(P).eigenvalues().minCoeff() >
+            0);
+      const Eigen::Matrix<double, 3, 6> K = d.K.template cast<double>();
+      CHECK(Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>>(A - B * K)
+                .eigenvalues()
+                .real()
+                .maxCoeff() < 0);
+      // The operating torque holds the posture: G(q0) (the leg at rest there).
+      CHECK((d.u0.template cast<double>() - gravity(try_make_leg_chain3(subject).value(), q0))
+                .norm() <= (std::is_same_v<S, float> ? 1e-3 : 1e-9) *
+                               (1 + static_cast<double>(d.u0.norm())));
+      // Kleinman's iteration from the default PD gains of three joints, in double.
+      const PdGains<double, 3> pd;
+      Eigen::Matrix<double, 3, 6> K0 = Eigen::Matrix<double, 3, 6>::Zero();
+      for (int i = 0; i < 3; ++i) {
+        K0(i, 2 * i) = pd.kp(i);
+        K0(i, 2 * i + 1) = pd.kd(i);
+      }
+      REQUIRE(Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>>(A - B * K0)
+                  .eigenvalues()
+                  .real()
+                  .maxCoeff() < 0);
+      const Result<CareSolution<double, 6>> kl =
+          solve_care_kleinman<double, 6, 3>(A, B, w.Q, w.R, K0);
+      REQUIRE(kl.ok());
+      CHECK((kl.value().P - P).norm() <= (std::is_same_v<S, float> ? 1e-3 : 1e-9) * P.norm());
+    }
+  }
+  // Regulation on the nonlinear leg: from 10 deg off on every joint back to the hanging rest
+  // (RK4, the law sampled at every step).
+  const LegChain<S, 3> m = try_make_leg_chain3(Subject<double>{1.75, 70}).value().template cast<S>();
+  const JointVector<S, 3> rest(-S(kPi / 2), S(0), S(0));
+  const Result<LqrDesign<S, 3>> design = design_lqr(m, rest);
+  REQUIRE(design.ok());
+  Lqr<S, 3> lqr(m, design.value().K);
+  SimulationProblem<S, 3> p;
+  p.initial_state = make_state(rest, JointVector<S, 3>::Zero());
+  for (int i = 0; i < 3; ++i) p.initial_state(2 * i) += deg_to_rad(S(10));
+  p.torque.law = [&lqr](S, const JointState<S, 3>& x) {
+    return JointVector<S, 3>(lqr.update(x, set_point(JointVector<S, 3>(-S(kPi / 2), S(0), S(0))),
+                                        S(0.001))
+                                 .torque);
+  };
+  p.t_end = S(4);
+  p.dt_out = S(0.5);
+  Rk4Options<S> rk4;
+  rk4.step = S(0.001);
+  const Simulation<S, 3> sim = simulate(m, p, rk4);
+  REQUIRE(sim.ok());
+  const JointState<S, 3> end = sim.trajectory.state.back();
+  const S tol = std::is_same_v<S, float> ? S(1e-4) : S(1e-7);
+  CHECK((angles(end) - rest).cwiseAbs().maxCoeff() <= tol);
+  CHECK(velocities(end).cwiseAbs().maxCoeff() <= S(10) * tol);
+}
+
 TEST_CASE("Lyapunov solver against its definition", "[care]") {
   Matrix4<double> F;
   F << -1, 2, 0, 0.5, 0, -3, 1, 0, 0.2, 0, -2, 1, 0, 0, -0.3, -1;

@@ -126,12 +126,33 @@ TEST_CASE("PD + gravity and computed torque follow normal gait on the 3-link leg
   }
 }
 
+TEST_CASE("LQR about the mean gait posture follows normal gait on the 3-link leg",
+          "[control][gait][lqr]") {
+  const LegChain<double, 3> leg = gait_leg();
+  const SessionLegs3 legs{leg, leg};
+  SessionOptions o;
+  o.controller = ControllerKind::lqr;
+  o.t_end = 3 * 1.1;
+  const Result<SessionSummaryOf<3>> r =
+      simulate_session(legs, gait_reference(1.1), o, [](const SessionRowOf<3>&) {});
+  REQUIRE(r.ok());
+  const SessionSummaryOf<3>& s = r.value();
+  const Eigen::Vector3d settled_deg = s.rms_tracking_error_settled() / (kPi / 180);
+  INFO("RMS after the first stride [deg] " << settled_deg.transpose());
+  // One linearization about the mean posture, the gravity of the reference fed forward: it
+  // tracks the stride without a fault, within 5 deg per joint (PD + gravity's 2 deg target
+  // is for the tracking controllers; docs/control.md).
+  CHECK(s.fault == Fault::none);
+  CHECK(s.saturated_ticks == 0);
+  for (int i = 0; i < 3; ++i) CHECK(settled_deg(i) < 5.0);
+}
+
 TEST_CASE("A 3-link session refuses the 2-link leg's extras, naming them", "[control][gait]") {
   SessionLegs3 legs{gait_leg(), gait_leg()};
   auto none = [](const SessionRowOf<3>&) {};
   SessionOptions o;
   o.t_end = 0.01;
-  o.controller = ControllerKind::lqr;
+  o.controller = ControllerKind::transparent;
   CHECK(std::string(simulate_session(legs, gait_reference(), o, none).error().field) ==
         "controller");
   o.controller = ControllerKind::pd_gravity;

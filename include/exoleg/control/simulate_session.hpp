@@ -388,10 +388,12 @@ struct SessionSummaryOf {
 using SessionSummary = SessionSummaryOf<2>;
 
 /// The operating point of the LQR design of a session: the mean reference posture over
-/// t in [0, t_end] at min(ticks, 10000) + 1 even samples, limited to the range of motion [rad].
-inline Vector2<double> mean_reference(const SessionReference& r, const JointLimits<double>& range,
+/// t in [0, t_end] at min(ticks, 10000) + 1 even samples, limited to the range of motion [rad]
+/// (the 2-link SessionReference or the 3-link SessionReference3, joints N).
+template <class Ref, int N>
+JointVector<double, N> mean_reference(const Ref& r, const JointLimits<double, N>& range,
                                       double t_end, long ticks) noexcept {
-  Vector2<double> mean = Vector2<double>::Zero();
+  JointVector<double, N> mean = JointVector<double, N>::Zero();
   const long n = std::min<long>(ticks, 10000);
   for (long k = 0; k <= n; ++k) {
     const double t = t_end * static_cast<double>(k) / static_cast<double>(n);
@@ -617,14 +619,14 @@ Result<SessionSummary> simulate_session(const SessionLegs& legs,
 }
 
 /// The options a 3-link session takes: validate(options), and none of the 2-link leg's
-/// extras. Errc::unsupported for the controllers other than gravity, pd_gravity and
-/// computed_torque (field "controller"), and for a patient, an initial state or a safe damping
+/// extras. Errc::unsupported for the controllers other than gravity, pd_gravity,
+/// computed_torque and lqr (field "controller"), and for a patient, an initial state or a safe damping
 /// (fields "patient", "initial", "safe_damping": 2-link only so far).
 inline Error validate3(const SessionOptions& o) noexcept {
   if (Error e = validate(o)) return e;
   if (Error e = validate(o.hip_rom)) return e;
   if (o.controller != ControllerKind::gravity && o.controller != ControllerKind::pd_gravity &&
-      o.controller != ControllerKind::computed_torque) {
+      o.controller != ControllerKind::computed_torque && o.controller != ControllerKind::lqr) {
     return Error{Errc::unsupported, "controller", 0.0, 0.0, 0.0, ""};
   }
   if (o.patient) return Error{Errc::unsupported, "patient", 0.0, 0.0, 0.0, ""};
@@ -634,7 +636,7 @@ inline Error validate3(const SessionOptions& o) noexcept {
 }
 
 /// A simulated session of the 3-link leg (hip, knee, ankle): options.controller (gravity,
-/// pd_gravity, computed_torque; validate3) built on legs.believed with the default gains of
+/// pd_gravity, computed_torque, lqr about the mean reference posture; validate3) built on legs.believed with the default gains of
 /// three joints, sampled at options.rate, behind the reference limiter and the supervisor of
 /// three joints, on `plant` (Rk4Plant<double, 3> of legs.real). The range of motion is
 /// joint_limits(options.hip_rom, options.rom) (AAOS by default); the reference's speed is
@@ -673,6 +675,13 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
     case ControllerKind::gravity: run(GravityCompensation<double, 3>(m), untracked); break;
     case ControllerKind::pd_gravity: run(PdGravity<double, 3>(m), safety); break;
     case ControllerKind::computed_torque: run(ComputedTorque<double, 3>(m), safety); break;
+    case ControllerKind::lqr: {
+      const Result<LqrDesign<double, 3>> d = design_lqr(
+          m, mean_reference(reference, safety.range, options.t_end, options.ticks()));
+      if (!d.ok()) return d.error();
+      run(Lqr<double, 3>(m, d.value().K), safety);
+      break;
+    }
     default: break;  // refused by validate3
   }
   return s;
