@@ -65,6 +65,34 @@ TEMPLATE_TEST_CASE("Controllers, references, supervisor and session do not alloc
   CHECK(std::isfinite(static_cast<double>(sink)));
 }
 
+TEMPLATE_TEST_CASE("The 3-link LQR design and tick do not allocate", "[noalloc][three_link]",
+                   float, double) {
+  using S = TestType;
+  const LegChain<S, 3> m =
+      try_make_leg_chain3(Subject<double>{1.75, 70}).value().template cast<S>();
+  const JointVector<S, 3> q0(-S(kPi / 2) + S(0.3), -S(0.4), S(0.1));
+  S sink = S(0);
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    // The AutoDiff Jacobians (fixed-size derivative vectors) and the 6 x 6 CARE.
+    const Result<LqrDesign<S, 3>> design = design_lqr(m, q0);
+    if (!design.ok()) sink = std::numeric_limits<S>::quiet_NaN();  // fails the check below
+    Lqr<S, 3> lqr(m, design.value().K);
+    JointState<S, 3> x = make_state(q0, JointVector<S, 3>::Zero());
+    x(0) += S(0.05);
+    for (int k = 0; k < 100; ++k) {
+      sink += lqr.update(x, set_point(q0), S(0.001)).torque.sum();
+      x(1) += S(0.001);
+    }
+    sink += design.value().P.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(std::isfinite(static_cast<double>(sink)));
+}
+
 TEST_CASE("The allocation counter sees the array, nothrow and over-aligned forms of new",
           "[noalloc]") {
   // The plain form: test_noalloc_dynamics.cpp. Eigen's fixed-size types with 32-byte
