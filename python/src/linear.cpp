@@ -81,10 +81,11 @@ Linearization analysed(const StateSpace<double, NY, N>& ss) {
 /// The equilibrium torque's fields as the Python argument `argument` ("torque (ankle)").
 [[noreturn]] void raise_equilibrium_error(const Error& e, const std::string& argument) {
   const std::string field = e.field == nullptr ? "" : e.field;
-  if (field == "knee_torque" || field == "ankle_torque") {
+  if (field == "hip_torque" || field == "knee_torque" || field == "ankle_torque") {
     Error named = e;
     const std::string name =
-        argument + (field == "ankle_torque" ? " (ankle)" : " (knee)");
+        argument + (field == "ankle_torque" ? " (ankle)"
+                                            : (field == "hip_torque" ? " (hip)" : " (knee)"));
     named.field = name.c_str();
     throw nb::value_error(to_string(named).c_str());
   }
@@ -109,15 +110,23 @@ Linearization linearize_at(const Model& m, int kind, const Eigen::Vector4d& stat
   return analysed(ss.value());
 }
 
-/// The exact linearization of the 3-link leg at (state, torque); full: y = x (else the angles).
-Linearization linearize3_at(const Model3& m, const JointState<double, 3>& state,
+/// The exact linearization of the 3-link leg at an OperatingPoint (kind 0: state, 1: the
+/// stable equilibrium of `torque`); full: y = x (else the angles).
+Linearization linearize3_at(const Model3& m, int kind, const JointState<double, 3>& state,
                             const Eigen::Vector3d& torque, bool full) {
   if (Error e = validate(m.leg)) raise_value_error(e);
-  if (!state.allFinite() || !torque.allFinite()) {
-    throw nb::value_error("state, torque: expected finite numbers");
+  OperatingPoint<double, 3> p;
+  p.kind = static_cast<OperatingPointKind>(kind);
+  p.state = state;
+  p.torque = torque;
+  if (full) {
+    const Result<StateSpace<double, 6, 3>> ss = try_linearize<6>(m.leg, p);
+    if (!ss.ok()) raise_equilibrium_error(ss.error(), kind == 1 ? "equilibrium_for" : "torque");
+    return analysed(ss.value());
   }
-  if (full) return analysed(linearize<6>(m.leg, state, torque));
-  return analysed(linearize<3>(m.leg, state, torque));
+  const Result<StateSpace<double, 3, 3>> ss = try_linearize<3>(m.leg, p);
+  if (!ss.ok()) raise_equilibrium_error(ss.error(), kind == 1 ? "equilibrium_for" : "torque");
+  return analysed(ss.value());
 }
 
 struct EquilibriumPoint {
@@ -209,9 +218,10 @@ void bind_linear(nb::module_& mod) {
           nb::call_guard<nb::gil_scoped_release>(),
           "exoleg::try_linearize at an OperatingPoint (kind 0: state, 1: equilibrium, 2: "
           "paper_style) and exoleg::analyze");
-  mod.def("linearize3", &linearize3_at, nb::arg("model"), nb::arg("state"), nb::arg("torque"),
-          nb::arg("full"), nb::call_guard<nb::gil_scoped_release>(),
-          "exoleg::linearize of the 3-link leg (LegChain<double, 3>) and exoleg::analyze");
+  mod.def("linearize3", &linearize3_at, nb::arg("model"), nb::arg("kind"), nb::arg("state"),
+          nb::arg("torque"), nb::arg("full"), nb::call_guard<nb::gil_scoped_release>(),
+          "exoleg::try_linearize of the 3-link leg (LegChain<double, 3>) at an OperatingPoint "
+          "(kind 0: state, 1: equilibrium) and exoleg::analyze");
 
   nb::class_<EquilibriumPoint>(mod, "Equilibrium", "A static equilibrium G(q) = tau")
       .def_ro("angles", &EquilibriumPoint::angles, "theta1, theta2 (, theta3) [rad]")

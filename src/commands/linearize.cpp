@@ -201,28 +201,44 @@ void report(const LinearizeArgs& a, const StateSpace<double, NY, N>& ss, const s
 }
 
 /// --links 3: the exact linearization of the 3-link leg at --state and --torque (default: the
-/// hanging rest, zero torque).
+/// hanging rest, zero torque), or at the stable static equilibrium of --equilibrium-for.
 template <int NY>
 void report3(const LinearizeArgs& a, std::ostream& out) {
-  if (a.paper_style || !a.equilibrium_for.empty()) {
-    throw UsageError(std::string(a.paper_style ? "--paper-style" : "--equilibrium-for") +
-                     " takes the 2-link leg only so far (not with --links 3); give the "
-                     "operating point with --state and --torque");
+  if (a.paper_style) {
+    throw UsageError("--paper-style takes the 2-link leg only (the paper's approximation; not "
+                     "with --links 3); give the operating point with --state and --torque or "
+                     "--equilibrium-for");
   }
   const LegChain<double, 3> c = a.model.chain3();
-  JointState<double, 3> x0 = chain_hanging_rest<double, 3>();
-  Eigen::Vector3d u0 = Eigen::Vector3d::Zero();
-  if (!a.state.empty()) {
-    x0 = parse_fixed_vector<6>(a.state, "--state",
-                               "theta1,omega1,theta2,omega2,theta3,omega3 with --links 3");
+  OperatingPoint<double, 3> p;
+  if (!a.equilibrium_for.empty()) {
+    p.kind = OperatingPointKind::equilibrium;
+    p.torque = parse_fixed_vector<3>(a.equilibrium_for, "--equilibrium-for",
+                                     "tau1,tau2,tau3 in N m with --links 3");
+  } else {
+    if (!a.state.empty()) {
+      p.state = parse_fixed_vector<6>(a.state, "--state",
+                                      "theta1,omega1,theta2,omega2,theta3,omega3 with --links 3");
+    }
+    if (!a.torque.empty()) {
+      p.torque =
+          parse_fixed_vector<3>(a.torque, "--torque", "tau1,tau2,tau3 in N m with --links 3");
+    }
   }
-  if (!a.torque.empty()) {
-    u0 = parse_fixed_vector<3>(a.torque, "--torque", "tau1,tau2,tau3 in N m with --links 3");
+  const Result<StateSpace<double, NY, 3>> ss = try_linearize<NY>(c, p);
+  if (!ss.ok()) {
+    if (p.kind == OperatingPointKind::equilibrium) {
+      lin::throw_no_equilibrium(ss.error(), "--equilibrium-for");
+    }
+    throw UsageError(describe(ss.error()));
   }
-  report<NY, 3>(a, linearize<NY>(c, x0, u0),
-                "exact linearization of the 3-link leg (Jacobian of the full nonlinear model by "
-                "automatic differentiation)",
-                out);
+  std::string kind =
+      "exact linearization of the 3-link leg (Jacobian of the full nonlinear model by automatic "
+      "differentiation)";
+  if (p.kind == OperatingPointKind::equilibrium) {
+    kind += " at the stable static equilibrium for the given torque";
+  }
+  report<NY, 3>(a, ss.value(), kind, out);
 }
 
 /// The state-space model at the operating point, with the outputs --outputs asks for.
@@ -262,7 +278,7 @@ void add_linearize_command(CLI::App& app, Action& action) {
       "Operating torque tau1,tau2 [N m] (default 0,0; with --links 3: tau1,tau2,tau3)");
   auto* eq = sub->add_option("--equilibrium-for", a->equilibrium_for,
                              "Linearize at the stable static equilibrium for torques tau1,tau2 "
-                             "[N m]");
+                             "[N m] (tau1,tau2,tau3 with --links 3)");
   auto* paper =
       sub->add_flag("--paper-style", a->paper_style,
                     "The paper's approximation (eq. 24/31) at the hanging rest instead of the "

@@ -4,7 +4,9 @@
 // library, and every rejected input.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -195,6 +197,37 @@ TEST_CASE("exoleg linearize --links 3: the library's linearization, as JSON and 
   CHECK_THAT(text.out, Catch::Contains("controllability Gramian"));
 }
 
+TEST_CASE("exoleg linearize --links 3 --equilibrium-for: at equilibria's stable branch",
+          "[cli]") {
+  const std::vector<std::string> subject = {"--links", "3", "--height", "1.75", "--mass", "70"};
+  std::vector<std::string> lin = {"linearize", "--equilibrium-for", "5,2,0.5", "--json"};
+  lin.insert(lin.begin() + 1, subject.begin(), subject.end());
+  std::vector<std::string> eq = {"equilibria", "--torque", "5,2,0.5", "--json"};
+  eq.insert(eq.begin() + 1, subject.begin(), subject.end());
+  const auto l = run_cli(lin);
+  const auto e = run_cli(eq);
+  REQUIRE(l.status == 0);
+  REQUIRE(e.status == 0);
+  const json jl = json::parse(l.out);
+  const json je = json::parse(e.out);
+  const json stable = je["equilibria"][0];
+  REQUIRE(stable["stable"] == true);
+  const json& at = jl["operating_point"];
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(at["state"][2 * i].get<double>() ==
+          Approx(stable["angles"][i].get<double>()).margin(1e-12));
+    CHECK(at["state"][2 * i + 1].get<double>() == 0.0);
+    CHECK(at["torque"][i].get<double>() == std::vector<double>{5, 2, 0.5}[i]);
+  }
+  for (const json& ev : jl["eigenvalues"]) CHECK(ev["re"].get<double>() < 0);
+  std::vector<std::string> over = {"linearize", "--equilibrium-for", "500,2,0.5"};
+  over.insert(over.begin() + 1, subject.begin(), subject.end());
+  const auto o = run_cli(over);
+  CHECK(o.status == 2);
+  CHECK_THAT(o.err, Catch::Contains("--equilibrium-for (hip)"));
+  CHECK_THAT(o.err, Catch::Contains("the thigh turns over"));
+}
+
 TEST_CASE("exoleg control --links 3 --reference gait: the CSV and the summary of a stride",
           "[cli]") {
   const auto r = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
@@ -230,6 +263,45 @@ TEST_CASE("exoleg control --links 3 --reference gait: the CSV and the summary of
   CHECK(json::parse(weak.out)["fault"] == "hip_tracking");
 }
 
+#ifdef EXOLEG_TEST_WITH_CVODE
+TEST_CASE("exoleg control --links 3 --plant cvode: the RK4 plant's session to its error",
+          "[cli]") {
+  std::vector<std::string> a = {"control",      "--links",     "3",          "--height",
+                                "1.75",         "--mass",      "70",         "--torque-limit",
+                                "200,150,100",  "--controller", "pd-gravity", "--t-end",
+                                "0.5",          "--rate",      "500"};
+  const auto rk4 = run_cli(a);
+  a.insert(a.end(), {"--plant", "cvode"});
+  const auto cvode = run_cli(a);
+  REQUIRE(rk4.status == 0);
+  REQUIRE(cvode.status == 0);
+  CHECK_THAT(cvode.err, Catch::Contains("plant: CVODE BDF, restarted every sample"));
+  // The same closed loop on two integrators of the same leg: the angles agree to CVODE's
+  // tolerance (rtol 1e-8) accumulated over 250 samples.
+  std::istringstream ra(rk4.out);
+  std::istringstream ca(cvode.out);
+  std::string lr;
+  std::string lc;
+  std::getline(ra, lr);
+  std::getline(ca, lc);
+  REQUIRE(lr == lc);
+  int rows = 0;
+  double worst = 0;
+  while (std::getline(ra, lr) && std::getline(ca, lc)) {
+    std::istringstream fr(lr);
+    std::istringstream fc(lc);
+    std::string vr;
+    std::string vc;
+    for (int col = 0; col < 7 && std::getline(fr, vr, ',') && std::getline(fc, vc, ','); ++col) {
+      if (col > 0) worst = std::max(worst, std::abs(std::stod(vr) - std::stod(vc)));
+    }
+    ++rows;
+  }
+  CHECK(rows == 251);
+  CHECK(worst < 1e-4);
+}
+#endif
+
 TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the option",
           "[cli][validation]") {
   const std::vector<std::string> base = {"--height", "1.8", "--mass", "80"};
@@ -259,8 +331,6 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
        "period"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--patient", "effort=1"},
        "--patient"},
-      {{"control", "--links", "3", "--controller", "pd-gravity", "--plant", "cvode"},
-       "--plant cvode"},
       {{"equilibria", "--links", "3", "--torque", "0,0"}, "--torque"},
       {{"equilibria", "--links", "3", "--torque", "0,0,9"}, "--torque (ankle)"},
       {{"equilibria", "--links", "3", "--torque", "60,0,0"}, "--torque (hip)"},

@@ -54,3 +54,41 @@ TEST_CASE("try_linearize names what it rejects", "[linear]") {
   p.paper_m11 = 0;
   CHECK(std::string(try_linearize<2>(m, p).error().field) == "paper_m11");
 }
+
+TEMPLATE_TEST_CASE("try_linearize of the 3-link leg at a state and at an equilibrium",
+                   "[linear][three_link]", float, double) {
+  using S = TestType;
+  const LegChain<S, 3> c =
+      try_make_leg_chain3(Subject<double>{1.8, 80}).value().template cast<S>();
+  OperatingPoint<S, 3> p;
+  CHECK(p.state == chain_hanging_rest<S, 3>());
+  p.state << S(-1.2), S(0.5), S(0.3), S(-0.2), S(0.1), S(0);
+  p.torque << S(5), S(2), S(0.5);
+  const auto at_state = try_linearize<6>(c, p);
+  REQUIRE(at_state.ok());
+  CHECK(at_state.value().A == linearize<6>(c, p.state, p.torque).A);
+
+  p.kind = OperatingPointKind::equilibrium;
+  const auto at_eq = try_linearize<3>(c, p);
+  REQUIRE(at_eq.ok());
+  // The point is try_equilibria's first (stable) branch, at rest, and an equilibrium:
+  // f(x0, u0) = 0 to round-off (G ~ 100 N m over the foot's ~0.01 kg m^2).
+  const Equilibria<S, 3> all = try_equilibria(c, p.torque).value();
+  CHECK(all.branch[0].stable);
+  const JointVector<S, 3> q = angles(at_eq.value().x0);
+  CHECK((q - all.branch[0].angles).cwiseAbs().maxCoeff() <=
+        S(100) * std::numeric_limits<S>::epsilon());
+  CHECK(velocities(at_eq.value().x0).isZero());
+  CHECK(at_eq.value().xdot0.norm() < S(1e5) * std::numeric_limits<S>::epsilon());
+  CHECK((gravity(c, q) - p.torque).norm() <= S(1000) * std::numeric_limits<S>::epsilon());
+
+  p.torque(0) = S(500);  // beyond the thigh's g1 + tau2: it turns over
+  const Error hip = try_linearize<3>(c, p).error();
+  CHECK(std::string(hip.field) == "hip_torque");
+  CHECK(hip.code == Errc::out_of_range);
+  p.kind = OperatingPointKind::paper_style;
+  CHECK(try_linearize<3>(c, p).error().code == Errc::unsupported);
+  p = OperatingPoint<S, 3>{};
+  p.state(5) = std::numeric_limits<S>::quiet_NaN();
+  CHECK(std::string(try_linearize<3>(c, p).error().field) == "state");
+}

@@ -186,7 +186,36 @@ Error check_equilibrium_torque(const LegChain<Scalar, 3>& c,
   if (Error e = detail::check_range("knee_torque", tau(1), t3 - g[1], t3 + g[1], "N m")) return e;
   return detail::check_range("hip_torque", tau(0), t2 - g[0], t2 + g[0], "N m");
 }
+
+/// Branch b of G(q) = tau for the 3-link leg, angles in (-pi, pi]: bit i of b set puts link i
+/// above its joint (the + branch of its acos), b = 0 every link below (the hanging rest's
+/// continuation). Precondition: check_equilibrium_torque passed.
+template <class Scalar>
+JointVector<Scalar, 3> three_link_branch(const ThreeLinkCoefficients<Scalar>& k,
+                                         const JointVector<Scalar, 3>& tau, unsigned b) noexcept {
+  using std::acos;
+  using std::max;
+  using std::min;
+  auto clamped = [](const Scalar& v) { return max(Scalar(-1), min(Scalar(1), v)); };
+  const Scalar a1 = acos(clamped((tau(0) - tau(1)) / k.g1));
+  const Scalar a2 = acos(clamped((tau(1) - tau(2)) / k.g2));
+  const Scalar a3 = acos(clamped(tau(2) / k.g3));
+  const Scalar p1 = (b & 1U) != 0 ? a1 : -a1;
+  const Scalar p2 = (b & 2U) != 0 ? a2 : -a2;
+  const Scalar p3 = (b & 4U) != 0 ? a3 : -a3;
+  return JointVector<Scalar, 3>(wrap_angle(p1), wrap_angle(p2 - p1), wrap_angle(p3 - p2));
+}
 }  // namespace detail
+
+/// The equilibrium of the 3-link leg that continues the hanging rest (every link below its
+/// joint: branch 0 of try_equilibria, without its modes); stable whenever friction is
+/// positive and the torque strictly inside the limits. Errors: check_equilibrium_torque's.
+template <class Scalar>
+Result<JointVector<Scalar, 3>> try_stable_equilibrium(const LegChain<Scalar, 3>& c,
+                                                      const JointVector<Scalar, 3>& tau) noexcept {
+  if (Error e = detail::check_equilibrium_torque(c, tau)) return e;
+  return detail::three_link_branch(coefficients(c), tau, 0U);
+}
 
 /// Every static equilibrium G(q) = tau of the 3-link leg with its angles in (-pi, pi], with its
 /// stability (the modes of the AutoDiff linearization, linear/chain_jacobians.hpp). The first
@@ -197,24 +226,12 @@ Error check_equilibrium_torque(const LegChain<Scalar, 3>& c,
 template <class Scalar>
 Result<Equilibria<Scalar, 3>> try_equilibria(const LegChain<Scalar, 3>& c,
                                              const JointVector<Scalar, 3>& tau) noexcept {
-  using std::acos;
-  using std::max;
-  using std::min;
   if (Error e = detail::check_equilibrium_torque(c, tau)) return e;
   const ThreeLinkCoefficients<Scalar> k = coefficients(c);
-  auto clamped = [](const Scalar& v) { return max(Scalar(-1), min(Scalar(1), v)); };
-  const Scalar a1 = acos(clamped((tau(0) - tau(1)) / k.g1));
-  const Scalar a2 = acos(clamped((tau(1) - tau(2)) / k.g2));
-  const Scalar a3 = acos(clamped(tau(2) / k.g3));
   Equilibria<Scalar, 3> out;
   out.torque = tau;
   for (unsigned b = 0; b < 8; ++b) {
-    // Bit i set: link i above its joint (the + branch of its acos).
-    const Scalar p1 = (b & 1U) != 0 ? a1 : -a1;
-    const Scalar p2 = (b & 2U) != 0 ? a2 : -a2;
-    const Scalar p3 = (b & 4U) != 0 ? a3 : -a3;
-    const JointVector<Scalar, 3> q(detail::wrap_angle(p1), detail::wrap_angle(p2 - p1),
-                                   detail::wrap_angle(p3 - p2));
+    const JointVector<Scalar, 3> q = detail::three_link_branch(k, tau, b);
     bool duplicate = false;
     for (int i = 0; i < out.count; ++i) {
       duplicate = duplicate || out.branch[static_cast<std::size_t>(i)].angles == q;

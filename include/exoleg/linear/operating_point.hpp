@@ -16,15 +16,16 @@ namespace exoleg {
 /// the hanging rest (for reproducing the paper only, docs/model.md erratum 5).
 enum class OperatingPointKind { state, equilibrium, paper_style };
 
-/// A requested operating point. Plain data; `validate` is part of try_linearize.
-template <class Scalar>
+/// A requested operating point of a leg of N joints (2, or 3: hip, knee, ankle). Plain data;
+/// `validate` is part of try_linearize.
+template <class Scalar, int N = 2>
 struct OperatingPoint {
   OperatingPointKind kind = OperatingPointKind::state;
-  /// kind state: the operating state [rad, rad/s, rad, rad/s] (default: the hanging rest).
-  State<Scalar> state = hanging_rest<Scalar>();
+  /// kind state: the operating state [rad, rad/s, ...] (default: the hanging rest).
+  JointState<Scalar, N> state = chain_hanging_rest<Scalar, N>();
   /// kind state: the operating torque; kind equilibrium: the constant torque whose stable
   /// equilibrium is the point [N m].
-  Vector2<Scalar> torque = Vector2<Scalar>::Zero();
+  JointVector<Scalar, N> torque = JointVector<Scalar, N>::Zero();
   /// kind paper_style: M11 at theta2 = 0 [kg m^2], allowed [1e-6, 1000]; NaN: the model's own
   /// (paper_style_inertia). The paper prints 1.0839 for its test 1.
   Scalar paper_m11 = Scalar(NAN);
@@ -32,12 +33,12 @@ struct OperatingPoint {
 
 /// Checks the request's numbers: the state and torque finite (fields "state", "torque"), the
 /// paper's M11(0) in range ("paper_m11"). Whether an equilibrium exists is try_linearize's.
-template <class Scalar>
-Error validate(const OperatingPoint<Scalar>& p) noexcept {
-  for (int i = 0; i < 4; ++i) {
+template <class Scalar, int N>
+Error validate(const OperatingPoint<Scalar, N>& p) noexcept {
+  for (int i = 0; i < 2 * N; ++i) {
     if (Error e = detail::check_range("state", p.state(i), -1e300, 1e300, "")) return e;
   }
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (Error e = detail::check_range("torque", p.torque(i), -1e300, 1e300, "N m")) return e;
   }
   using std::isnan;
@@ -71,6 +72,29 @@ Result<StateSpace<Scalar, NY>> try_linearize(const LegModel<Scalar>& m,
       break;
   }
   return linearize<NY>(m, p.state, p.torque);
+}
+
+/// The state-space model of the 3-link leg at the requested point: linearize (exact, the
+/// AutoDiff Jacobians of chain_jacobians.hpp) at the state, or at try_stable_equilibrium's
+/// angles at rest. Errors: validate's; for kind equilibrium, check_equilibrium_torque's
+/// ("hip_torque", "knee_torque", "ankle_torque"); Errc::unsupported, field "paper_style", for
+/// the paper's approximation (of the 2-link leg only).
+template <int NY = 3, class Scalar>
+Result<StateSpace<Scalar, NY, 3>> try_linearize(const LegChain<Scalar, 3>& c,
+                                                const OperatingPoint<Scalar, 3>& p) noexcept {
+  if (Error e = validate(p)) return e;
+  switch (p.kind) {
+    case OperatingPointKind::paper_style:
+      return Error{Errc::unsupported, "paper_style", 0.0, 0.0, 0.0, ""};
+    case OperatingPointKind::equilibrium: {
+      const Result<JointVector<Scalar, 3>> q = try_stable_equilibrium(c, p.torque);
+      if (!q.ok()) return q.error();
+      return linearize<NY>(c, make_state(q.value(), JointVector<Scalar, 3>::Zero()), p.torque);
+    }
+    case OperatingPointKind::state:
+      break;
+  }
+  return linearize<NY>(c, p.state, p.torque);
 }
 
 }  // namespace exoleg
