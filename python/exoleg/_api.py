@@ -474,26 +474,30 @@ def linearize(
             6 states and 3 torques (hip, knee, ankle); A, B, C, D, the modes, ranks and
             Gramians have its sizes (6 states).
         equilibrium_for: linearize at the stable static equilibrium for these torques [N m]
-            (instead of state/torque).
+            (instead of state/torque; 3 torques with links=3).
         outputs: "angles" (the paper's C) or "full" (y = x).
         paper_style: the paper's approximation (eq. 24/31), for reproducing the paper only;
-            paper_m11: its M11(0) [kg m^2]. 2-link only, as equilibrium_for.
+            paper_m11: its M11(0) [kg m^2]. 2-link only.
     """
     _check_leg(leg)
     if outputs not in ("angles", "full"):
         raise ValueError(f"outputs: expected 'angles' or 'full', got {outputs!r}")
     if leg.links == 3:
-        if paper_style or equilibrium_for is not None or paper_m11 is not None:
+        if paper_style or paper_m11 is not None:
             raise ValueError(
-                "paper_style, equilibrium_for, paper_m11: linearize() takes them for the 2-link "
-                "leg only so far; give the 3-link operating point as state and torque"
+                "paper_style, paper_m11: the paper's approximation is of the 2-link leg only; "
+                "give the 3-link operating point as state and torque, or equilibrium_for"
             )
         x3 = _vector("state", _or(state, (-np.pi / 2, 0.0, 0.0, 0.0, 0.0, 0.0)), 6, "rad, rad/s")
-        u3 = _vector("torque", _or(torque, (0.0, 0.0, 0.0)), 3, "N m")
+        if equilibrium_for is not None:
+            u3 = _vector("equilibrium_for", equilibrium_for, 3, "N m")
+        else:
+            u3 = _vector("torque", _or(torque, (0.0, 0.0, 0.0)), 3, "N m")
         for name, v in (("state", x3), ("torque", u3)):
             if not np.all(np.isfinite(v)):
                 raise ValueError(f"{name}: expected finite numbers, got {v.tolist()!r}")
-        return _core.linearize3(leg._model, x3, u3, outputs == "full")
+        return _core.linearize3(leg._model, 1 if equilibrium_for is not None else 0, x3, u3,
+                                outputs == "full")
     kind = 2 if paper_style else (1 if equilibrium_for is not None else 0)
     x0 = _vector("state", _or(state, (-np.pi / 2, 0.0, 0.0, 0.0)), 4, "rad, rad/s")
     if equilibrium_for is not None:
@@ -704,8 +708,9 @@ def control(
 
     With a 3-link leg (links=3): controller "gravity", "pd-gravity", "computed-torque" or "lqr",
     reference "gait[:period=S]" (normal walking, the default; docs/control.md, "Three links:
-    gait"), the RK4 plant; initial, rom, safe_damping and plant="cvode" are the 2-link leg's
-    (ValueError). Its columns are those of ``exoleg control --links 3``, and the summary has
+    gait"), the RK4 plant by default (plant="cvode": CVODE restarted every sample, as
+    ``exoleg control --links 3 --plant cvode``); initial, rom and safe_damping are the 2-link
+    leg's (ValueError). Its columns are those of ``exoleg control --links 3``, and the summary has
     3-vectors (``rms_tracking_error_settled``: after the first stride; ``rms_torque``)."""
     _check_leg(leg)
     if not isinstance(controller, str):
@@ -716,12 +721,10 @@ def control(
     if leg.links == 3:
         given = [name for name, v in (("initial", initial), ("rom", rom),
                                       ("safe_damping", safe_damping)) if v is not None]
-        if plant is not None and str(plant) != "rk4":
-            given.append("plant")
         if given:
             raise ValueError(
                 f"{', '.join(given)}: the 2-link leg's only so far (control() with links=3 "
-                "runs the RK4 plant from the reference's start)"
+                "runs from the reference's start)"
             )
         run = _core.control3(
             leg._model,
@@ -732,6 +735,7 @@ def control(
             None if plant_height is None else _number("plant_height", plant_height),
             None if plant_mass is None else _number("plant_mass", plant_mass),
             _integer("substeps", _or(substeps, int(substeps_default))),
+            "rk4" if plant is None else str(plant),
         )
         return ControlSession(run)
     run = _core.control(

@@ -177,13 +177,21 @@ ControlRun run_control(const Model& m, const std::string& controller,
   return run;
 }
 
-/// A 3-link session (control::simulate_session of SessionLegs3) on the RK4 plant: the leg
+/// A 3-link session (control::simulate_session of SessionLegs3) on the RK4 or CVODE plant: the leg
 /// of `m` (the real leg of plant_height, plant_mass with its options), following
 /// gait[:period=S].
 ControlRun run_control3(const Model3& m, const std::string& controller,
                         const std::string& reference, double rate, double t_end,
                         std::optional<double> plant_height, std::optional<double> plant_mass,
-                        int substeps) {
+                        int substeps, const std::string& plant) {
+#if !EXOLEG_WITH_CVODE
+  if (plant == "cvode") {
+    throw nb::value_error("plant: 'cvode': this exoleg is built without SUNDIALS");
+  }
+#endif
+  if (plant != "cvode" && plant != "rk4") {
+    throw nb::value_error(("plant: '" + plant + "' is not one of rk4, cvode").c_str());
+  }
   const std::optional<control::ControllerKind> kind = control::controller_kind(controller);
   if (!kind) {
     throw nb::value_error(("controller: '" + controller +
@@ -241,7 +249,16 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
   Result<control::SessionSummaryOf<3>> s = Error{};
   {
     nb::gil_scoped_release release;
+#if EXOLEG_WITH_CVODE
+    if (plant == "cvode") {
+      s = control::simulate_session(legs, src.reference, o,
+                                    CvodePlantOf<3>{legs.real, CvodeOptions{}}, sink);
+    } else {
+      s = control::simulate_session(legs, src.reference, o, sink);
+    }
+#else
     s = control::simulate_session(legs, src.reference, o, sink);
+#endif
   }
   if (!s.ok()) raise_value_error(s.error());
   if (s.value().plant_failed) {
@@ -304,8 +321,8 @@ void bind_control(nb::module_& mod) {
           "plant_mass with the model's options); ValueError for rejected input");
   mod.def("control3", &run_control3, nb::arg("model"), nb::arg("controller"),
           nb::arg("reference"), nb::arg("rate"), nb::arg("t_end"), nb::arg("plant_height").none(),
-          nb::arg("plant_mass").none(), nb::arg("substeps"),
-          "control::simulate_session of the 3-link leg (gait[:period=S], RK4 plant); "
+          nb::arg("plant_mass").none(), nb::arg("substeps"), nb::arg("plant"),
+          "control::simulate_session of the 3-link leg (gait[:period=S], plant rk4 or cvode); "
           "ValueError for rejected input");
   const control::SessionOptions defaults;
   mod.attr("control_defaults") =

@@ -198,12 +198,27 @@ def test_linearize_at_rest_is_the_mass_stiffness_problem():
 
 def test_linearize_refuses_the_two_link_options():
     leg = leg3()
-    with pytest.raises(ValueError, match="2-link leg only so far"):
+    with pytest.raises(ValueError, match="2-link leg only"):
         exoleg.linearize(leg, paper_style=True)
+    with pytest.raises(ValueError, match=r"equilibrium_for \(hip\)"):
+        exoleg.linearize(leg, equilibrium_for=(500.0, 2.0, 0.5))
+    with pytest.raises(ValueError, match="equilibrium_for: expected 3"):
+        exoleg.linearize(leg, equilibrium_for=(1.0, 1.0))
     with pytest.raises(ValueError, match="state: expected 6 numbers"):
         exoleg.linearize(leg, state=(0.0, 0.0, 0.0, 0.0))
     with pytest.raises(ValueError, match="torque: expected finite"):
         exoleg.linearize(leg, torque=(0.0, np.nan, 0.0))
+
+
+def test_linearize_at_the_equilibrium_of_a_torque_as_the_cli(cli):
+    leg = leg3()
+    lin = exoleg.linearize(leg, equilibrium_for=(5.0, 2.0, 0.5), outputs="full")
+    j = cli.json("linearize", *leg.cli_args, "--equilibrium-for", "5,2,0.5", "--outputs", "full")
+    np.testing.assert_array_equal(lin.state, j["operating_point"]["state"])
+    np.testing.assert_array_equal(lin.A, j["A"])
+    eq = exoleg.equilibria(leg, (5.0, 2.0, 0.5))
+    np.testing.assert_allclose(lin.state[::2], eq.equilibria[0].angles, rtol=0, atol=1e-12)
+    assert lin.stable
 
 
 def test_control_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
@@ -238,6 +253,19 @@ def test_control_lqr_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
     run.to_csv(path)
     expected = cli.run("control", *leg.cli_args, "--controller", "lqr", "--reference", "gait",
                        "--t-end", "2.2", "--rate", "500").stdout
+    assert path.read_text() == expected
+
+
+def test_control_on_the_cvode_plant_writes_the_cli_csv(cli, tmp_path):
+    leg = leg3(torque_limit=(200, 150, 100))
+    run = exoleg.control(leg, "pd-gravity", "gait", t_end=0.4, rate=500, plant="cvode")
+    assert run.summary.fault == "none"
+    rk4 = exoleg.control(leg, "pd-gravity", "gait", t_end=0.4, rate=500)
+    assert np.max(np.abs(run.theta1 - rk4.theta1)) < 1e-4
+    path = tmp_path / "cvode.csv"
+    run.to_csv(path)
+    expected = cli.run("control", *leg.cli_args, "--controller", "pd-gravity", "--reference",
+                       "gait", "--t-end", "0.4", "--rate", "500", "--plant", "cvode").stdout
     assert path.read_text() == expected
 
 

@@ -72,7 +72,7 @@ struct ControlArgs {
   // Patient-cooperative control (docs/control.md, "Patient-cooperative control").
   std::string patient;
   bool patient_given = false;  ///< --patient appeared (an empty specification is an error)
-  bool plant_given = false;    ///< --plant appeared (--links 3 has the RK4 plant only)
+  bool plant_given = false;    ///< --plant appeared (--links 3: RK4 unless it says cvode)
   std::string stiffness;
   std::string damping;
   std::string compensation = "full";
@@ -84,9 +84,11 @@ struct ControlArgs {
 
 /// Why the plant stopped, for RunFailure.
 std::string plant_failure(const Rk4Plant<double>&) { return "the state became non-finite"; }
+std::string plant_failure(const Rk4Plant<double, 3>&) { return "the state became non-finite"; }
 #if EXOLEG_CLI_WITH_CVODE
-std::string plant_failure(const CvodePlant& p) {
-  const Simulation<double>& s = p.failure;
+template <int N>
+std::string plant_failure(const CvodePlantOf<N>& p) {
+  const Simulation<double, N>& s = p.failure;
   if (s.status == SimulationStatus::invalid_input)
     return "CVODE rejected the sample: " + describe(s.input_error);
   if (s.status == SimulationStatus::integrator_failure)
@@ -199,8 +201,7 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
       {a.patient_given, "--patient"},         {!a.initial.empty(), "--initial"},
       {!a.rom.empty(), "--rom"},              {!a.safe_damping.empty(), "--safe-damping"},
       {!a.stiffness.empty(), "--stiffness"},  {!a.damping.empty(), "--damping"},
-      {!a.learning_gain.empty(), "--learning-gain"},
-      {a.plant_given && a.plant == "cvode", "--plant cvode"}};
+      {!a.learning_gain.empty(), "--learning-gain"}};
   for (const auto& [given, option] : two_link_only) {
     if (given) {
       throw UsageError(std::string(option) +
@@ -230,18 +231,36 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
     append_csv_row(r, output.csv.text);
     output.csv.row_done();
   };
-  const Result<control::SessionSummaryOf<3>> result = control::simulate_session(
-      legs, src.reference, o, Rk4Plant<double, 3>{legs.real, a.substeps}, row);
-  if (!result.ok()) throw UsageError(describe(result.error()));
-  const control::SessionSummaryOf<3>& s = result.value();
-  if (s.plant_failed) {
-    char when[64];
-    std::snprintf(when, sizeof when, " on the sample at t = %g s", s.plant_failure_time);
-    throw RunFailure("the plant failed" + std::string(when) + ": the state became non-finite");
-  }
+  // The RK4 plant unless --plant cvode is given (the 2-link leg's default is CVODE).
+  const bool cvode = a.plant_given && a.plant == "cvode";
+#if !EXOLEG_CLI_WITH_CVODE
+  if (cvode) throw UsageError("--plant cvode: this exoleg is built without SUNDIALS");
+#endif
+  auto session = [&](const auto& plant) {
+    const Result<control::SessionSummaryOf<3>> r =
+        control::simulate_session(legs, src.reference, o, plant, row);
+    if (!r.ok()) throw UsageError(describe(r.error()));
+    if (r.value().plant_failed) {
+      char when[64];
+      std::snprintf(when, sizeof when, " on the sample at t = %g s", r.value().plant_failure_time);
+      throw RunFailure("the plant failed" + std::string(when) + ": " + plant_failure(plant));
+    }
+    return r.value();
+  };
+#if EXOLEG_CLI_WITH_CVODE
+  const control::SessionSummaryOf<3> s =
+      cvode ? session(CvodePlantOf<3>{legs.real, CvodeOptions{}})
+            : session(Rk4Plant<double, 3>{legs.real, a.substeps});
+#else
+  const control::SessionSummaryOf<3> s = session(Rk4Plant<double, 3>{legs.real, a.substeps});
+#endif
   output.finish();
   std::ostringstream plant;
-  plant << "RK4, " << a.substeps << " sub-steps per sample";
+  if (cvode) {
+    plant << "CVODE BDF, restarted every sample";
+  } else {
+    plant << "RK4, " << a.substeps << " sub-steps per sample";
+  }
   const std::string what = "controller " + a.controller + ", reference " + src.description +
                            ", 3 links (hip, knee, ankle)";
   std::cerr << summary_text(s, what, a.rate, a.t_end, plant.str());
@@ -445,7 +464,7 @@ void add_control_command(CLI::App& app, Action& action) {
       sub->add_option("--plant", args->plant,
                       "Integrator of the real leg: cvode (BDF, " + cvode_tolerances +
                           ", restarted at every sample) or rk4 (fixed sub-steps); with --links "
-                          "3: rk4")
+                          "3 the default is rk4")
           ->check(CLI::IsMember({"rk4", "cvode"}))
           ->capture_default_str();
   sub->add_option("--substeps", args->substeps,

@@ -90,4 +90,41 @@ TEST_CASE("CvodePlant: a failed period gives a non-finite state and says why", "
   CHECK(rejected.failure.status == SimulationStatus::invalid_input);
   CHECK(std::string(rejected.failure.input_error.field) == "rtol");
 }
+
+TEST_CASE("CvodePlantOf<3> and Rk4Plant<double, 3> agree with one CVODE run of the 3-link leg",
+          "[sim][plant][three_link]") {
+  // The 2-link test above for the hip, knee and ankle: a constant torque held over 200 periods
+  // of 5 ms by each plant against one uninterrupted run at tight tolerances.
+  const LegChain<double, 3> c = try_make_leg_chain3(Subject<double>{1.75, 70}).value();
+  const Eigen::Vector3d tau(8.0, 3.0, 0.4);
+  JointState<double, 3> x0;
+  x0 << -1.3, 0.0, 0.4, 0.0, 0.1, 0.0;
+  CvodeOptions tight;
+  tight.rtol = 1e-11;
+  tight.atol = 1e-13;
+  SimulationProblem<double, 3> p;
+  p.initial_state = x0;
+  p.torque.constant = tau;
+  p.t_end = 1.0;
+  p.dt_out = 1.0;
+  const Simulation<double, 3> whole = simulate(c, p, tight);
+  REQUIRE(whole.ok());
+  const JointState<double, 3> reference = whole.trajectory.state.back();
+  const CvodePlantOf<3> cvode{c, CvodeOptions{}};
+  const Rk4Plant<double, 3> rk4{c, 20};
+  JointState<double, 3> xc = x0;
+  JointState<double, 3> xr = x0;
+  for (int k = 0; k < 200; ++k) {
+    xc = cvode.advance(xc, tau, 0.005 * k, 0.005);
+    xr = rk4.advance(xr, tau, 0.005 * k, 0.005);
+  }
+  CHECK(cvode.failure.ok());
+  CHECK((xc - reference).cwiseAbs().maxCoeff() < 1e-5);  // rtol 1e-8 restarted 200 times
+  CHECK((xr - reference).cwiseAbs().maxCoeff() < 1e-7);  // RK4 O(h^4), h = 0.25 ms
+  CvodeOptions starved;
+  starved.max_steps = 1;
+  const CvodePlantOf<3> failing{c, starved};
+  CHECK_FALSE(all_finite(failing.advance(x0, tau, 0.0, 0.01)));
+  CHECK(failing.failure.status == SimulationStatus::integrator_failure);
+}
 #endif

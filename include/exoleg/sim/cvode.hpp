@@ -432,34 +432,41 @@ inline Simulation<double> simulate_linear(const LegModeld& model,
 /// by CVODE over each controller period with the torque held. CVODE restarts at every sample:
 /// the held torque jumps there, and a multistep method must not step across a discontinuity
 /// of the right-hand side (CVODE 6.4 user guide, sec. 2.4 "Advice on controlling
-/// discontinuities"). Desktop only: it allocates and is not noexcept.
-struct CvodePlant {
-  explicit CvodePlant(const LegModeld& real_leg, const CvodeOptions& cvode_options = {})
+/// discontinuities"). A leg of N joints: the 2-link LegModeld (CvodePlant) or the 3-link
+/// LegChain (CvodePlantOf<3>). Desktop only: it allocates and is not noexcept.
+template <int N>
+struct CvodePlantOf {
+  using Leg = LegOf<double, N>;
+  explicit CvodePlantOf(const Leg& real_leg, const CvodeOptions& cvode_options = {})
       : model(real_leg), options(cvode_options) {}
 
-  LegModeld model;       ///< the *real* leg
+  Leg model;             ///< the *real* leg
   CvodeOptions options;  ///< tolerances and method of every restart
 
   /// The state at t + dt [rad, rad/s] from x at t with tau [N m] held. When CVODE fails or
   /// rejects the step the result is not finite (run_closed_loop stops there) and
   /// `failure` holds the run that failed: its status, input_error or failure (flag name,
   /// message), with failure.t_reached relative to the start of the period.
-  [[nodiscard]] State<double> advance(const State<double>& x, const Vector2<double>& tau,
-                                      double /*t*/, double dt) const {
-    SimulationProblem<double> p;
+  [[nodiscard]] JointState<double, N> advance(const JointState<double, N>& x,
+                                              const JointVector<double, N>& tau, double /*t*/,
+                                              double dt) const {
+    SimulationProblem<double, N> p;
     p.initial_state = x;
     p.torque.constant = tau;
     p.t_end = dt;
     p.dt_out = dt;
-    Simulation<double> s = simulate(model, p, options);
+    Simulation<double, N> s = simulate(model, p, options);
     if (!s.ok() || s.trajectory.state.empty()) {
       failure = std::move(s);
-      return State<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+      return JointState<double, N>::Constant(std::numeric_limits<double>::quiet_NaN());
     }
     return s.trajectory.state.back();
   }
 
-  mutable Simulation<double> failure{};  ///< the last failed period (status complete: none)
+  mutable Simulation<double, N> failure{};  ///< the last failed period (status complete: none)
 };
+
+/// The CVODE plant of the 2-link leg.
+using CvodePlant = CvodePlantOf<2>;
 
 }  // namespace exoleg
