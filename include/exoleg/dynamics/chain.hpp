@@ -473,16 +473,18 @@ JointVector<Scalar, 3> three_link_forward_dynamics(const ThreeLinkCoefficients<S
   const Scalar r1 = (n1 - n2) + hs2 * p2 + hs23 * p3 - k.g1 * t.cphi1;
   const Scalar r2 = (n2 - n3) - hs2 * p1 + hs3 * p3 - k.g2 * t.cphi2;
   const Scalar r3 = n3 - hs23 * p1 - hs3 * p2 - k.g3 * t.cphi3;
-  // M_phi x = r by LDL' with the constant pivot A1.
+  // M_phi x = r by LDL' with the constant pivot A1: l21 = m12 / A1, l31 = m13 / A1, the second
+  // pivot d2 = A2 - l21 m12, u = m23 - l31 m12 (= l32 d2). The third pivot and the forward
+  // substitution carry a factor d2, so that x3 and 1/d2 are two independent divisions:
+  //   x3 = (d2 (r3 - l31 r1) - u y2) / (d2 (A3 - l31 m13) - u^2),  x2 = (y2 - u x3) / d2.
   const Scalar m12 = k.h2 * t.c2, m13 = k.h23 * t.c23, m23 = k.h3 * t.c3;
   const Scalar l21 = m12 * k.inv_A1, l31 = m13 * k.inv_A1;
   const Scalar d2 = k.A2 - l21 * m12;
-  const Scalar l32 = (m23 - l31 * m12) / d2;
-  const Scalar d3 = k.A3 - l31 * m13 - l32 * l32 * d2;
+  const Scalar u = m23 - l31 * m12;
   const Scalar y2 = r2 - l21 * r1;
-  const Scalar y3 = r3 - l31 * r1 - l32 * y2;
-  const Scalar x3 = y3 / d3;
-  const Scalar x2 = y2 / d2 - l32 * x3;
+  const Scalar x3 = (d2 * (r3 - l31 * r1) - u * y2) / (d2 * (k.A3 - l31 * m13) - u * u);
+  const Scalar inv_d2 = Scalar(1) / d2;
+  const Scalar x2 = (y2 - u * x3) * inv_d2;
   const Scalar x1 = r1 * k.inv_A1 - l21 * x2 - l31 * x3;
   // Back to the joints: qdd = T phidd.
   return JointVector<Scalar, 3>(x1, x2 - x1, x3 - x2);
