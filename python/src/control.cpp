@@ -73,6 +73,18 @@ struct ControlRun {
   const std::vector<std::string>* columns = &kColumns;
 };
 
+/// ValueError unless `plant` is "rk4" or "cvode" (and cvode is built in).
+void check_plant(const std::string& plant) {
+#if !EXOLEG_WITH_CVODE
+  if (plant == "cvode") {
+    throw nb::value_error("plant: 'cvode': this exoleg is built without SUNDIALS");
+  }
+#endif
+  if (plant != "cvode" && plant != "rk4") {
+    throw nb::value_error(("plant: '" + plant + "' is not one of rk4, cvode").c_str());
+  }
+}
+
 /// A subject of the believed leg's options: the real leg of the session (plant_height,
 /// plant_mass), ValueError naming the plant_ argument.
 LegModeld leg_of(const Model& like, const Subject<double>& s) {
@@ -132,14 +144,7 @@ ControlRun run_control(const Model& m, const std::string& controller,
     throw nb::value_error(e.what());
   }
   if (Error e = control::validate(o, src.reference)) raise_value_error(e);
-#if !EXOLEG_WITH_CVODE
-  if (plant == "cvode") {
-    throw nb::value_error("plant: 'cvode': this exoleg is built without SUNDIALS");
-  }
-#endif
-  if (plant != "cvode" && plant != "rk4") {
-    throw nb::value_error(("plant: '" + plant + "' is not one of rk4, cvode").c_str());
-  }
+  check_plant(plant);
   ControlRun run;
   run.reference = src.description;
   run.csv = io::session_csv_header(false);
@@ -184,14 +189,7 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
                         const std::string& reference, double rate, double t_end,
                         std::optional<double> plant_height, std::optional<double> plant_mass,
                         int substeps, const std::string& plant) {
-#if !EXOLEG_WITH_CVODE
-  if (plant == "cvode") {
-    throw nb::value_error("plant: 'cvode': this exoleg is built without SUNDIALS");
-  }
-#endif
-  if (plant != "cvode" && plant != "rk4") {
-    throw nb::value_error(("plant: '" + plant + "' is not one of rk4, cvode").c_str());
-  }
+  check_plant(plant);
   const std::optional<control::ControllerKind> kind = control::controller_kind(controller);
   if (!kind) {
     throw nb::value_error(("controller: '" + controller +

@@ -97,6 +97,15 @@ std::string plant_failure(const CvodePlantOf<N>& p) {
 }
 #endif
 
+/// RunFailure (exit 3) naming the sample and why, when the session's plant failed.
+template <class Summary, class Plant>
+void throw_if_plant_failed(const Summary& s, const Plant& plant) {
+  if (!s.plant_failed) return;
+  char when[64];
+  std::snprintf(when, sizeof when, " on the sample at t = %g s", s.plant_failure_time);
+  throw RunFailure("the plant failed" + std::string(when) + ": " + plant_failure(plant));
+}
+
 /// The CSV rows on their way out: collected in `text` and handed to `sink` (the --output
 /// file's temporary file, or stdout) whenever about 1 MB has gathered, so that memory stays
 /// flat however long the session (docs/control.md); no sink: the rows are dropped (--json
@@ -240,11 +249,7 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
     const Result<control::SessionSummaryOf<3>> r =
         control::simulate_session(legs, src.reference, o, plant, row);
     if (!r.ok()) throw UsageError(describe(r.error()));
-    if (r.value().plant_failed) {
-      char when[64];
-      std::snprintf(when, sizeof when, " on the sample at t = %g s", r.value().plant_failure_time);
-      throw RunFailure("the plant failed" + std::string(when) + ": " + plant_failure(plant));
-    }
+    throw_if_plant_failed(r.value(), plant);
     return r.value();
   };
 #if EXOLEG_CLI_WITH_CVODE
@@ -373,11 +378,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
         control::simulate_session(legs, src.reference, o, plant, row);
     // validate() passed above: what fails here is the LQR design
     if (!s.ok()) throw RunFailure("LQR design failed: " + to_string(s.error()));
-    if (s.value().plant_failed) {
-      char when[64];
-      std::snprintf(when, sizeof when, " on the sample at t = %g s", s.value().plant_failure_time);
-      throw RunFailure("the plant failed" + std::string(when) + ": " + plant_failure(plant));
-    }
+    throw_if_plant_failed(s.value(), plant);
     return s.value();
   };
 #if EXOLEG_CLI_WITH_CVODE
