@@ -7,7 +7,8 @@
 // that names the line of the offending sample (t not increasing, sampling not uniform) or the
 // quantity (samples, motion, regressor); accepted -> every value finite, t strictly increasing
 // and uniform within 1 %, the angles moving by at least kMinMotion, and an identification that
-// is finite or an error worded as above.
+// is finite or an error worded as above. The same text is read as a 2-link log (theta1, theta2,
+// tau1, tau2) and as a 3-link one (`exoleg identify --links 3`: theta1..3, tau1..3).
 #include <cmath>
 #include <string>
 
@@ -21,24 +22,26 @@ bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
 
-}  // namespace
-
-EXOLEG_FUZZ_TARGET(ident_log) {
+/// The contract for a log of N joints.
+template <int N>
+void check_log(const std::string& text) {
   namespace id = exoleg::ident;
-  exoleg::fuzz::Input in(data, size);
-  const std::string text = in.rest();
-  exoleg::cli::LogFile f;
+  exoleg::cli::JointLogFile<N> f;
   try {
-    f = exoleg::cli::parse_log(text, "log.csv");
+    if constexpr (N == 2) {
+      f = exoleg::cli::parse_log(text, "log.csv");
+    } else {
+      f = exoleg::cli::parse_log3(text, "log.csv");
+    }
   } catch (const exoleg::cli::UsageError& e) {
     const std::string m = e.what();
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: "), m);
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: log.csv:") || contains(m, "has no column '") ||
                           contains(m, "is empty") || contains(m, " rows"),
                       m);
-    return 0;
+    return;
   }
-  const id::SessionLog& log = f.log;
+  const id::JointLog<N>& log = f.log;
   const std::size_t n = log.t.size();
   EXOLEG_FUZZ_CHECK(f.line.size() == n && log.q.size() == n && log.tau.size() == n &&
                         (log.qd.empty() || log.qd.size() == n),
@@ -50,7 +53,7 @@ EXOLEG_FUZZ_TARGET(ident_log) {
     EXOLEG_FUZZ_CHECK(f.line[i] >= 2 && (i == 0 || f.line[i] > f.line[i - 1]), text);
   }
   if (const exoleg::Error e = id::validate(log)) {
-    const std::string m = exoleg::cli::describe_log_error(e, f, "log.csv");
+    const std::string m = exoleg::cli::describe_log_error(e, f.line, "log.csv");
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: "), m);
     const std::string field = e.field == nullptr ? "" : e.field;
     if (e.code == exoleg::Errc::bad_row) {  // t not increasing, or dt (sampling) not uniform
@@ -63,11 +66,11 @@ EXOLEG_FUZZ_TARGET(ident_log) {
     } else {
       EXOLEG_FUZZ_CHECK(field == "samples" || field == "motion", m);
     }
-    return 0;
+    return;
   }
   EXOLEG_FUZZ_CHECK(static_cast<long>(n) >= id::kMinSamples + 2 * id::kFilterOrder, text);
   const double dt = (log.t[n - 1] - log.t[0]) / static_cast<double>(n - 1);
-  Eigen::Vector2d lo = log.q[0], hi = log.q[0];
+  Eigen::Matrix<double, N, 1> lo = log.q[0], hi = log.q[0];
   for (std::size_t i = 1; i < n; ++i) {
     EXOLEG_FUZZ_CHECK(log.t[i] > log.t[i - 1], text);
     EXOLEG_FUZZ_CHECK(std::abs(log.t[i] - log.t[i - 1] - dt) <= id::kSamplingTolerance * dt, text);
@@ -78,15 +81,24 @@ EXOLEG_FUZZ_TARGET(ident_log) {
   const double fs = id::sampling_rate(log);
   EXOLEG_FUZZ_CHECK(std::isfinite(fs) && fs > 0, text);
   // The identification itself (no prior): finite, or an error worded for the user.
-  const auto r = id::identify_log<7>(log);
+  const auto r = id::identify_log<id::kBaseParametersOf<N>>(log);
   if (!r.ok()) {
-    const std::string m = exoleg::cli::describe_log_error(r.error(), f, "log.csv");
+    const std::string m = exoleg::cli::describe_log_error(r.error(), f.line, "log.csv");
     EXOLEG_FUZZ_CHECK(starts_with(m, "--input: "), m);
-    return 0;
+    return;
   }
   const auto& est = r.value().estimate;
   EXOLEG_FUZZ_CHECK(est.theta.allFinite() && est.std_errors.allFinite(), text);
   EXOLEG_FUZZ_CHECK(est.condition_number >= 1 && est.condition_number <= id::kMaxConditionNumber,
                     text);
+}
+
+}  // namespace
+
+EXOLEG_FUZZ_TARGET(ident_log) {
+  exoleg::fuzz::Input in(data, size);
+  const std::string text = in.rest();
+  check_log<2>(text);
+  check_log<3>(text);
   return 0;
 }

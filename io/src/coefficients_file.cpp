@@ -36,6 +36,11 @@ CoefficientsFile parse_coefficients_file(const std::string& text, const std::str
                      ": no \"parameters\" object (expected the output of exoleg "
                      "identify --json)");
   }
+  if (j.contains("links") && !(j["links"].is_number_integer() && j["links"].get<long>() == 2)) {
+    throw InputError(where +
+                     ": \"links\" is not 2: the file is another leg's identification (a 3-link "
+                     "leg's is exoleg identify --links 3 --json); allowed: 2, or no \"links\"");
+  }
   const nlohmann::json& p = j["parameters"];
   double v[7] = {};
   for (int i = 0; i < 7; ++i) {

@@ -12,27 +12,43 @@
 
 namespace exoleg::io {
 
-LogFile parse_log(const std::string& content, const std::string& path,
-                  const std::string& option) {
+namespace {
+
+/// The columns t, theta1..thetaN, tau1..tauN, omega1..omegaN of a log of N joints.
+template <int N>
+JointLogFile<N> parse_joint_log(const std::string& content, const std::string& path,
+                                const std::string& option) {
   CsvReader csv(content, path, option);
   if (!csv.read_header()) throw InputError(option + ": '" + path + "' is empty");
   const std::vector<std::string>& header = csv.header();
-  const char* required[] = {"t", "theta1", "theta2", "tau1", "tau2"};
-  long c[5];
-  for (int i = 0; i < 5; ++i) {
+  std::vector<std::string> required{"t"};
+  std::string listing = "t";
+  std::string optional;
+  for (const char* name : {"theta", "tau"}) {
+    for (int j = 1; j <= N; ++j) {
+      required.push_back(name + std::to_string(j));
+      listing += ", " + required.back();
+    }
+  }
+  for (int j = 1; j <= N; ++j) optional += (j > 1 ? ", omega" : "omega") + std::to_string(j);
+  long c[1 + 2 * N];
+  for (std::size_t i = 0; i < required.size(); ++i) {
     c[i] = csv.column(required[i]);
     if (c[i] < 0) {
       throw InputError(option + ": '" + path + "' has no column '" + required[i] +
-                       "' (the header must name t, theta1, theta2, tau1, tau2; omega1, omega2 "
-                       "optional)");
+                       "' (the header must name " + listing + "; " + optional + " optional)");
     }
   }
-  const long w1 = csv.column("omega1"), w2 = csv.column("omega2");
-  const bool has_qd = w1 >= 0 && w2 >= 0;
-  long need = *std::max_element(c, c + 5);
-  if (has_qd) need = std::max(need, std::max(w1, w2));
-  LogFile file;
-  ident::SessionLog& log = file.log;
+  long w[N];
+  bool has_qd = true;
+  for (int j = 0; j < N; ++j) {
+    w[j] = csv.column("omega" + std::to_string(j + 1));
+    has_qd = has_qd && w[j] >= 0;
+  }
+  long need = *std::max_element(c, c + 1 + 2 * N);
+  if (has_qd) need = std::max(need, *std::max_element(w, w + N));
+  JointLogFile<N> file;
+  ident::JointLog<N>& log = file.log;
   while (csv.next_row()) {
     if (log.t.size() >= kMaxLogRows) {
       throw InputError(option + ": '" + path + "' has more than " + std::to_string(kMaxLogRows) +
@@ -46,12 +62,30 @@ LogFile parse_log(const std::string& content, const std::string& path,
       return parse_number(f[i], where + header[i]);
     };
     log.t.push_back(num(c[0]));
-    log.q.emplace_back(num(c[1]), num(c[2]));
-    log.tau.emplace_back(num(c[3]), num(c[4]));
-    if (has_qd) log.qd.emplace_back(num(w1), num(w2));
+    JointVector<double, N> q, tau, qd;
+    for (int j = 0; j < N; ++j) q(j) = num(c[1 + j]);
+    for (int j = 0; j < N; ++j) tau(j) = num(c[1 + N + j]);
+    log.q.push_back(q);
+    log.tau.push_back(tau);
+    if (has_qd) {
+      for (int j = 0; j < N; ++j) qd(j) = num(w[j]);
+      log.qd.push_back(qd);
+    }
     file.line.push_back(csv.line());
   }
   return file;
+}
+
+}  // namespace
+
+LogFile parse_log(const std::string& content, const std::string& path,
+                  const std::string& option) {
+  return parse_joint_log<2>(content, path, option);
+}
+
+LogFile3 parse_log3(const std::string& content, const std::string& path,
+                    const std::string& option) {
+  return parse_joint_log<3>(content, path, option);
 }
 
 LogFile read_session_log(const std::string& path, const std::string& option) {

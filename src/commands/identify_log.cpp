@@ -10,14 +10,15 @@
 
 namespace exoleg::cli {
 
-std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path) {
+std::string describe_log_error(const Error& e, const std::vector<long>& lines,
+                               const std::string& path) {
   const std::string field = e.field == nullptr ? "" : e.field;
   // A bad row's index is its sample; blank lines are skipped, so its line is looked up. The
   // message begins as the CSV reader's do: "--input: FILE:LINE: ".
   const auto at_line = [&] {
     const auto i = static_cast<std::size_t>(e.index >= 0 ? e.index : 0);
     return where_in_file("--input", path,
-                         i < file.line.size() ? file.line[i] : static_cast<long>(i) + 2);
+                         i < lines.size() ? lines[i] : static_cast<long>(i) + 2);
   };
   char buf[256];
   if (field == "samples" && (e.code == Errc::out_of_range || e.code == Errc::decimated)) {

@@ -16,9 +16,10 @@ namespace exoleg::cli {
 // unqualified (common/cli.hpp).
 
 /// A library Error about the log (ident::validate, ident::identify_log) as one line starting
-/// with "--input: " (or "--cutoff: " for the cut-off), naming the line of `file` where there is
-/// one as the CSV reader does ("--input: PATH:N: t must increase"; a bad_row Error's index is
-/// the sample's).
-std::string describe_log_error(const Error& e, const LogFile& file, const std::string& path);
+/// with "--input: " (or "--cutoff: " for the cut-off), naming the line of the file where there
+/// is one as the CSV reader does ("--input: PATH:N: t must increase"; a bad_row Error's index
+/// is the sample's, `lines` the file's line of each sample: LogFile's or LogFile3's `line`).
+std::string describe_log_error(const Error& e, const std::vector<long>& lines,
+                               const std::string& path);
 
 }  // namespace exoleg::cli

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "exoleg/exoleg.hpp"
+#include "exoleg/ident/regressor.hpp"
 #include "support/cli_runner.hpp"
 
 namespace {
@@ -45,11 +46,12 @@ TEST_CASE("exoleg identify: excite, a controlled session on another leg, identif
   REQUIRE(r.status == 0);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key :
-       {"parameters", "std_errors", "condition_number", "samples", "rms_residual", "prior",
-        "subject"}) {
+       {"links", "parameters", "std_errors", "condition_number", "samples", "rms_residual",
+        "prior", "subject"}) {
     CHECK(j.contains(key));
   }
-  CHECK(j.size() == 7);
+  CHECK(j.size() == 8);
+  CHECK(j["links"] == 2);
   const exoleg::DynamicsCoefficients<double> truth =
       exoleg::coefficients(exoleg::make_leg_model(exoleg::Subject<double>{1.90, 90.0}, [] {
         exoleg::ModelOptions<double> o;
@@ -135,4 +137,78 @@ TEST_CASE("exoleg identify: bad logs exit 2 with one line", "[cli][identify]") {
   CHECK(dir.status == 2);
   CHECK(dir.err.find("not a regular file") != std::string::npos);
   std::remove(path.c_str());
+}
+
+TEST_CASE("exoleg identify --links 3: a gait session on another leg gives that leg's parameters",
+          "[cli][identify]") {
+  const std::string log = tmp("gait3.csv"), png = tmp("fit3.png");
+  // The plant: a 1.90 m, 90 kg leg with other friction, believed to be 1.75 m, 70 kg, walked
+  // through ten strides of the gait reference by PD + gravity.
+  const Run c = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                         "--torque-limit", "300,200,100", "--controller", "pd-gravity",
+                         "--reference", "gait:period=1.1", "--plant-height", "1.90",
+                         "--plant-mass", "90", "--friction", "0.5,0.4,0.2", "--t-end", "11",
+                         "--output", log});
+  REQUIRE(c.status == 0);
+  const Run r = run_cli({"identify", "--links", "3", "--input", log, "--height", "1.75", "--mass",
+                         "70", "--json", "--plot", png});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["links"] == 3);
+  CHECK(j["rms_residual"].size() == 3);
+  CHECK(j["parameters"].size() == 12);
+  CHECK(j["prior"].size() == 12);
+  exoleg::ThreeLinkOptions<double> o;
+  o.friction = Eigen::Vector3d(0.5, 0.4, 0.2);
+  const exoleg::ThreeLinkCoefficients<double> truth =
+      exoleg::coefficients(exoleg::make_leg_chain3_unchecked(exoleg::Subject<double>{1.90, 90}, o));
+  const exoleg::ident::ParameterVector<double, 12> want =
+      exoleg::ident::parameter_vector<double>(truth);
+  exoleg::ident::ParameterVector<double, 12> got;
+  for (int i = 0; i < 12; ++i) {
+    const char* name = exoleg::ident::kParameterNames3[i];
+    got(i) = j["parameters"][name].get<double>();
+    INFO(name << " " << got(i) << " truth " << want(i));
+    // Inertias and gravity terms within 1 %; the friction, which the held torque of each tick
+    // and the plant's substeps blur, within 15 %.
+    CHECK(std::abs(got(i) - want(i)) < (i < 9 ? 0.01 : 0.15) * std::abs(want(i)));
+    CHECK(j["std_errors"][name].get<double>() > 0);
+  }
+  // The identified leg's mass matrix and gravity torques across a stride's poses: the plant's
+  // within 1 % of their largest norm over those poses.
+  const exoleg::ThreeLinkCoefficients<double> est = exoleg::ident::three_link_coefficients(got);
+  double dm = 0, dg = 0, m_scale = 0, g_scale = 0;
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(-1.2, -0.9, 0.2), Eigen::Vector3d(-2.2, 0, -0.3),
+                                  Eigen::Vector3d(-1.6, -1.1, 0.4)}) {
+    const Eigen::Matrix3d M = exoleg::mass_matrix(truth, q);
+    const Eigen::Vector3d G = exoleg::gravity(truth, q);
+    dm = std::max(dm, (exoleg::mass_matrix(est, q) - M).norm());
+    dg = std::max(dg, (exoleg::gravity(est, q) - G).norm());
+    m_scale = std::max(m_scale, M.norm());
+    g_scale = std::max(g_scale, G.norm());
+  }
+  CHECK(dm < 0.01 * m_scale);
+  CHECK(dg < 0.01 * g_scale);
+  CHECK(exoleg::test::read_file(png).substr(1, 3) == "PNG");
+  // The table names the three joints' residuals and the 3-link parameters.
+  const Run table = run_cli({"identify", "--links", "3", "--input", log, "--coulomb"});
+  REQUIRE(table.status == 0);
+  CHECK(table.out.find("hip") != std::string::npos);
+  CHECK(table.out.find("h23") != std::string::npos);
+  CHECK(table.out.find("fc3") != std::string::npos);
+  // A 2-link log has no theta3: named, with the columns a 3-link log needs.
+  const Run two = run_cli({"identify", "--links", "3", "--input", log + ".missing"});
+  CHECK(two.status == 2);
+  std::string only2 = "t,theta1,theta2,tau1,tau2\n0,1,2,3,4\n";
+  std::ofstream(log) << only2;
+  const Run bad = run_cli({"identify", "--links", "3", "--input", log});
+  CHECK(bad.status == 2);
+  CHECK(bad.out.empty());
+  CHECK(bad.err.find("has no column 'theta3' (the header must name t, theta1, theta2, theta3, "
+                     "tau1, tau2, tau3; omega1, omega2, omega3 optional)") != std::string::npos);
+  const Run links = run_cli({"identify", "--links", "4", "--input", log});
+  CHECK(links.status == 2);
+  CHECK(links.err.find("--links") != std::string::npos);
+  for (const std::string& f : {log, png}) std::remove(f.c_str());
 }

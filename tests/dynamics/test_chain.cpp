@@ -50,23 +50,15 @@ LegChain<S, 3> oracle_chain() {
   return c.template cast<S>();
 }
 
-/// A random 3-link leg of a subject in the human range with random hardware and friction.
+/// A random 3-link leg (test::Sampler::chain3).
 template <class S>
 LegChain<S, 3> random_chain3(test::Sampler<S>& rnd) {
-  ThreeLinkOptions<double> o;
-  o.exo_mass_thigh = rnd.uniform_double(0, 3);
-  o.exo_mass_shank = rnd.uniform_double(0, 2);
-  o.exo_mass_foot = rnd.uniform_double(0, 2);
-  for (int i = 0; i < 3; ++i) o.friction(i) = rnd.uniform_double(0, 1);
-  const Subject<double> s{rnd.uniform_double(0.5, 2.5), rnd.uniform_double(5, 300)};
-  const Result<LegChain<double, 3>> c = try_make_leg_chain3(s, o);
-  REQUIRE(c.ok());
-  return c.value().template cast<S>();
+  return rnd.chain3();
 }
 
 template <class S>
 JointVector<S, 3> random3(test::Sampler<S>& rnd, double lo, double hi) {
-  return JointVector<S, 3>(rnd.uniform(lo, hi), rnd.uniform(lo, hi), rnd.uniform(lo, hi));
+  return rnd.vector3(lo, hi);
 }
 
 }  // namespace

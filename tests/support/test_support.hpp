@@ -58,6 +58,21 @@ struct Sampler {
     const double mass = uniform_double(5, 300);
     return make_leg_model<double>(Subject<double>{height, mass}, o).template cast<Scalar>();
   }
+  /// A random 3-link leg of a subject in the human range with random hardware and friction.
+  LegChain<Scalar, 3> chain3() {
+    ThreeLinkOptions<double> o;
+    o.exo_mass_thigh = uniform_double(0, 3);
+    o.exo_mass_shank = uniform_double(0, 2);
+    o.exo_mass_foot = uniform_double(0, 2);
+    for (int i = 0; i < 3; ++i) o.friction(i) = uniform_double(0, 1);
+    const Subject<double> s{uniform_double(0.5, 2.5), uniform_double(5, 300)};
+    // In range by construction (validate(ThreeLinkOptions) and validate(Subject) accept it).
+    return make_leg_chain3_unchecked(s, o).template cast<Scalar>();
+  }
+  /// Three values uniform in [lo, hi).
+  JointVector<Scalar, 3> vector3(double lo, double hi) {
+    return JointVector<Scalar, 3>(uniform(lo, hi), uniform(lo, hi), uniform(lo, hi));
+  }
 };
 
 /// The set-up the property tests over random subjects share: `check(m, rnd)` for `count` models

@@ -1,6 +1,7 @@
 // exoleg: batch least squares for the base parameters, with a Gaussian prior.
 //
-// The samples enter through their normal equations, accumulated per joint k (knee, ankle):
+// The samples enter through their normal equations, accumulated per joint k (knee, ankle; hip,
+// knee, ankle for the 3-link regressor's P = 12 or 15):
 //   A_k = sum Y_k' Y_k,  b_k = sum Y_k' tau_k,  c_k = sum tau_k^2
 // (Y_k the k-th row of the regressor, regressor.hpp), so the accumulator is fixed size and
 // allocation-free whatever the log's length. The estimate is the maximum a posteriori one of
@@ -36,16 +37,25 @@ inline constexpr double kUnexcitedColumn = 1e-6;
 /// The normal equations of a log, per joint; add() one sample at a time.
 template <class Scalar, int P = kBaseParameters>
 struct NormalEquations {
+  static constexpr int N = kJointsOfParameters<P>;  ///< joints (regressor rows)
   using Matrix = Eigen::Matrix<Scalar, P, P>;
   using Vector = ParameterVector<Scalar, P>;
-  Matrix A[2] = {Matrix::Zero(), Matrix::Zero()};  ///< sum Y_k' Y_k per joint
-  Vector b[2] = {Vector::Zero(), Vector::Zero()};  ///< sum Y_k' tau_k [N m ...]
-  Scalar c[2] = {Scalar(0), Scalar(0)};            ///< sum tau_k^2 [N^2 m^2]
-  long samples = 0;                                ///< number of samples (each two equations)
+  Matrix A[N];  ///< sum Y_k' Y_k per joint
+  Vector b[N];  ///< sum Y_k' tau_k [N m ...]
+  Scalar c[N];  ///< sum tau_k^2 [N^2 m^2]
+  long samples = 0;  ///< number of samples (each N equations)
+
+  NormalEquations() noexcept {
+    for (int k = 0; k < N; ++k) {
+      A[k].setZero();
+      b[k].setZero();
+      c[k] = Scalar(0);
+    }
+  }
 
   /// Adds one sample: regressor Y (regressor.hpp) and measured torque tau [N m].
-  void add(const Regressor<Scalar, P>& Y, const Vector2<Scalar>& tau) noexcept {
-    for (int k = 0; k < 2; ++k) {
+  void add(const Regressor<Scalar, P>& Y, const JointVector<Scalar, N>& tau) noexcept {
+    for (int k = 0; k < N; ++k) {
       const Eigen::Matrix<Scalar, 1, P> y = Y.row(k);
       A[k].noalias() += y.transpose() * y;
       b[k].noalias() += y.transpose() * tau(k);
@@ -69,21 +79,36 @@ struct Prior {
   ParameterVector<Scalar, P> std_dev = ParameterVector<Scalar, P>::Zero();
 };
 
-/// The prior of `exoleg identify --prior-weight W`: the anthropometric model's parameters with
-/// standard deviation |theta0_j| / sqrt(W) (W = 1 / r^2 for a relative uncertainty r; the
-/// default 10 is r = 32 %, the tens of percent of anthropometric tables), the Coulomb terms
-/// 0 +- 1 N m / sqrt(W). W = 0: no prior.
+/// The prior of `exoleg identify --prior-weight W` about the model's parameter vector `mean`
+/// (Coulomb terms zero): standard deviation |theta0_j| / sqrt(W) (W = 1 / r^2 for a relative
+/// uncertainty r; the default 10 is r = 32 %, the tens of percent of anthropometric tables),
+/// the Coulomb terms 0 +- 1 N m / sqrt(W). W = 0: no prior.
+template <class Scalar, int P>
+Prior<Scalar, P> relative_prior_of(const ParameterVector<Scalar, P>& mean,
+                                   const Scalar& weight) noexcept {
+  using std::abs;
+  using std::sqrt;
+  constexpr int base = kBaseParametersOf<kJointsOfParameters<P>>;
+  Prior<Scalar, P> p;
+  p.mean = mean;
+  if (!(weight > Scalar(0))) return p;
+  const Scalar r = Scalar(1) / sqrt(weight);
+  for (int j = 0; j < P; ++j) p.std_dev(j) = (j < base ? abs(p.mean(j)) : Scalar(1)) * r;
+  return p;
+}
+
+/// relative_prior_of the 2-link model's base parameters.
 template <class Scalar, int P = kBaseParameters>
 Prior<Scalar, P> relative_prior(const BaseParameters<Scalar>& model,
                                 const Scalar& weight) noexcept {
-  using std::abs;
-  using std::sqrt;
-  Prior<Scalar, P> p;
-  p.mean = parameter_vector<Scalar, P>(model);
-  if (!(weight > Scalar(0))) return p;
-  const Scalar r = Scalar(1) / sqrt(weight);
-  for (int j = 0; j < P; ++j) p.std_dev(j) = (j < kBaseParameters ? abs(p.mean(j)) : Scalar(1)) * r;
-  return p;
+  return relative_prior_of<Scalar, P>(parameter_vector<Scalar, P>(model), weight);
+}
+
+/// relative_prior_of the 3-link model's closed-form constants.
+template <class Scalar, int P = kBaseParameters3>
+Prior<Scalar, P> relative_prior(const ThreeLinkCoefficients<Scalar>& model,
+                                const Scalar& weight) noexcept {
+  return relative_prior_of<Scalar, P>(parameter_vector<Scalar, P>(model), weight);
 }
 
 /// The result of a batch identification.
@@ -93,7 +118,8 @@ struct Estimate {
   ParameterVector<Scalar, P> std_errors;                   ///< sqrt(diag(covariance))
   Eigen::Matrix<Scalar, P, P> covariance;                  ///< of the estimate
   Scalar condition_number = Scalar(0);                     ///< of the column-scaled data regressor
-  Vector2<Scalar> rms_residual = Vector2<Scalar>::Zero();  ///< per joint [N m]
+  JointVector<Scalar, kJointsOfParameters<P>> rms_residual =
+      JointVector<Scalar, kJointsOfParameters<P>>::Zero();  ///< per joint [N m]
   long samples = 0;
 };
 
@@ -107,7 +133,9 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   using std::sqrt;
   using Matrix = Eigen::Matrix<Scalar, P, P>;
   using Vector = ParameterVector<Scalar, P>;
-  const Matrix A = ne.A[0] + ne.A[1];
+  constexpr int N = kJointsOfParameters<P>;
+  Matrix A = ne.A[0];
+  for (int k = 1; k < N; ++k) A += ne.A[k];
   Vector precision = Vector::Zero();  // S^-2 of the prior
   if (prior != nullptr) {
     for (int j = 0; j < P; ++j) {
@@ -137,16 +165,20 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
     e.condition_number =
         lo > Scalar(0) ? Scalar(sqrt(hi / lo)) : std::numeric_limits<Scalar>::infinity();
   }
-  const long equations = 2 * ne.samples;
-  auto solve_weighted = [&](const Scalar& w0, const Scalar& w1, Vector& theta,
-                            Matrix& cov) noexcept -> bool {
-    Matrix N = w0 * ne.A[0] + w1 * ne.A[1];
-    Vector rhs = w0 * ne.b[0] + w1 * ne.b[1];
+  const long equations = N * ne.samples;
+  // w: each joint's weight 1 / sigma_k^2.
+  auto solve_weighted = [&](const Scalar* w, Vector& theta, Matrix& cov) noexcept -> bool {
+    Matrix W = Matrix::Zero();
+    Vector rhs = Vector::Zero();
+    for (int k = 0; k < N; ++k) {
+      W += w[k] * ne.A[k];
+      rhs += w[k] * ne.b[k];
+    }
     if (prior != nullptr) {
-      N.diagonal() += precision;
+      W.diagonal() += precision;
       rhs += precision.cwiseProduct(prior->mean);
     }
-    const Matrix Ns = scale.asDiagonal() * N * scale.asDiagonal();
+    const Matrix Ns = scale.asDiagonal() * W * scale.asDiagonal();
     Eigen::LDLT<Matrix> ldlt(Ns);
     if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
     const Scalar dmin = ldlt.vectorD().minCoeff();
@@ -158,9 +190,10 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   };
   // Pass 1: each joint's variance from the prior model's residuals (or 1 without a prior), so
   // that the prior weighs about right; pass 2 and 3: the variances from the previous residuals.
-  Scalar var[2] = {Scalar(1), Scalar(1)};
+  Scalar var[N];
+  for (int k = 0; k < N; ++k) var[k] = Scalar(1);
   if (prior != nullptr && ne.samples > 0) {
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < N; ++k) {
       const Scalar v = ne.residual_sum(k, prior->mean) / Scalar(ne.samples);
       var[k] = v > Scalar(0) ? v : Scalar(1);
     }
@@ -169,15 +202,17 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   Matrix cov;
   const Scalar dof = Scalar(equations) - Scalar(P);
   for (int pass = 0; pass < 3; ++pass) {
-    if (!solve_weighted(Scalar(1) / var[0], Scalar(1) / var[1], theta, cov)) {
+    Scalar weight[N];
+    for (int k = 0; k < N; ++k) weight[k] = Scalar(1) / var[k];
+    if (!solve_weighted(weight, theta, cov)) {
       // value: the condition number; a parameter is neither excited nor in the prior.
       return exoleg::detail::computation_error("regressor", Errc::singular,
                                                static_cast<double>(e.condition_number));
     }
     if (pass == 2) break;
-    for (int k = 0; k < 2; ++k) {
-      // Degrees of freedom shared by the two joints in proportion (P parameters in all).
-      const Scalar d = dof > Scalar(0) ? dof / Scalar(2) : Scalar(1);
+    for (int k = 0; k < N; ++k) {
+      // Degrees of freedom shared by the joints in proportion (P parameters in all).
+      const Scalar d = dof > Scalar(0) ? dof / Scalar(N) : Scalar(1);
       const Scalar v = ne.residual_sum(k, theta) / d;
       // Floor: 1e-12 of the torque's mean square (noise-free data would give weights of 1/0).
       const Scalar floor =
@@ -188,7 +223,7 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   e.theta = theta;
   e.covariance = cov;
   e.std_errors = cov.diagonal().cwiseMax(Scalar(0)).cwiseSqrt();
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < N; ++k) {
     e.rms_residual(k) =
         ne.samples > 0 ? Scalar(sqrt(ne.residual_sum(k, theta) / Scalar(ne.samples))) : Scalar(0);
   }

@@ -40,14 +40,19 @@
 
 namespace exoleg::ident {
 
-/// A logged session: t [s] (increasing, uniformly sampled), q [rad], tau [N m], and qd [rad/s]
-/// (empty when the log has no velocities).
-struct SessionLog {
+/// A logged session of N joints: t [s] (increasing, uniformly sampled), q [rad], tau [N m], and
+/// qd [rad/s] (empty when the log has no velocities).
+template <int N>
+struct JointLog {
   std::vector<double> t;
-  std::vector<Vector2<double>> q;
-  std::vector<Vector2<double>> tau;
-  std::vector<Vector2<double>> qd;
+  std::vector<JointVector<double, N>> q;
+  std::vector<JointVector<double, N>> tau;
+  std::vector<JointVector<double, N>> qd;
 };
+/// The 2-link (knee, ankle) session log.
+using SessionLog = JointLog<2>;
+/// The 3-link (hip, knee, ankle) session log.
+using SessionLog3 = JointLog<3>;
 
 /// Order of the Butterworth low-pass (run twice: forward and backward).
 inline constexpr int kFilterOrder = 4;
@@ -79,8 +84,8 @@ inline int decimation(double fc, double fs) noexcept {
 /// Zero-phase 4th-order Butterworth low-pass of x (cut-off fc [Hz], rate fs [Hz], fc < fs / 2):
 /// two biquads (pole pairs at Q = 1 / (2 cos(pi/8)) and 1 / (2 cos(3 pi/8))) forward, then
 /// backward; each pass starts in the steady state of its first sample.
-inline std::vector<Vector2<double>> filtfilt(const std::vector<Vector2<double>>& x, double fc,
-                                             double fs) {
+template <class V>
+std::vector<V> filtfilt(const std::vector<V>& x, double fc, double fs) {
   const double K = std::tan(kPi * fc / fs);
   struct Biquad {
     double b0, b1, b2, a1, a2;
@@ -92,15 +97,15 @@ inline std::vector<Vector2<double>> filtfilt(const std::vector<Vector2<double>>&
     const double b0 = K * K * norm;
     sections[s] = Biquad{b0, 2 * b0, b0, 2 * (K * K - 1) * norm, (1 - K / Q[s] + K * K) * norm};
   }
-  std::vector<Vector2<double>> y = x;
+  std::vector<V> y = x;
   auto pass = [&](auto begin, auto end) {
     for (const Biquad& f : sections) {
       // Direct form II transposed, in the steady state of the first input.
-      Vector2<double> z2 = (f.b2 - f.a2) * *begin;
-      Vector2<double> z1 = (1 - f.b0) * *begin;
+      V z2 = (f.b2 - f.a2) * *begin;
+      V z1 = (1 - f.b0) * *begin;
       for (auto it = begin; it != end; ++it) {
-        const Vector2<double> in = *it;
-        const Vector2<double> out = f.b0 * in + z1;
+        const V in = *it;
+        const V out = f.b0 * in + z1;
         z1 = f.b1 * in - f.a1 * out + z2;
         z2 = f.b2 * in - f.a2 * out;
         *it = out;
@@ -113,16 +118,20 @@ inline std::vector<Vector2<double>> filtfilt(const std::vector<Vector2<double>>&
   return y;
 }
 
-/// The filtered samples of a log: what the regressor needs, for samples m .. n-1-m.
-struct FilteredLog {
+/// The filtered samples of a log of N joints: what the regressor needs, for samples
+/// m .. n-1-m.
+template <int N>
+struct FilteredJointLog {
   std::vector<double> t;
-  std::vector<Vector2<double>> q, qd, qdd;
-  std::vector<Vector2<double>> tau;      ///< the measured torque, smoothed as the angles are
-  std::vector<Vector2<double>> tau_raw;  ///< the measured torque as logged
+  std::vector<JointVector<double, N>> q, qd, qdd;
+  std::vector<JointVector<double, N>> tau;  ///< the measured torque, smoothed as the angles are
+  std::vector<JointVector<double, N>> tau_raw;  ///< the measured torque as logged
   double cutoff_hz = 0;                  ///< [Hz]
   int filter_length = 0;                 ///< L: samples dropped at each end
   int stride = 1;                        ///< the equations use every stride-th sample (decimation)
 };
+/// The filtered 2-link log.
+using FilteredLog = FilteredJointLog<2>;
 
 /// Checks a log: sizes, finiteness, increasing and uniform time, enough samples, motion.
 /// Errors: out_of_range "q", "qd" or "tau" (value: its length, allowed: t's length) when the
@@ -131,7 +140,8 @@ struct FilteredLog {
 /// "qd" or "tau"), "t" not after the previous time (value t [s], min the previous t), "dt" the
 /// sampling interval t[i] - t[i-1] outside 1 % of the mean (value and [min, max] [s]);
 /// out_of_range "motion" (value: the largest angle range [rad], min kMinMotion).
-inline Error validate(const SessionLog& log) noexcept {
+template <int N>
+Error validate(const JointLog<N>& log) noexcept {
   const std::size_t n = log.t.size();
   const auto nd = static_cast<double>(n);
   const std::pair<const char*, std::size_t> columns[] = {
@@ -155,11 +165,11 @@ inline Error validate(const SessionLog& log) noexcept {
       return at(Error{Errc::bad_row, name, v, -kInf, kInf, ""}, row, IndexKind::row);
     };
     if (!std::isfinite(log.t[i])) return nonfinite("t", log.t[i]);
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < N; ++j) {
       if (!std::isfinite(log.q[i](j))) return nonfinite("q", log.q[i](j));
       if (!log.qd.empty() && !std::isfinite(log.qd[i](j))) return nonfinite("qd", log.qd[i](j));
     }
-    for (int j = 0; j < 2; ++j) {
+    for (int j = 0; j < N; ++j) {
       if (!std::isfinite(log.tau[i](j))) return nonfinite("tau", log.tau[i](j));
     }
     if (i > 0 && !(log.t[i] > log.t[i - 1])) {
@@ -175,8 +185,8 @@ inline Error validate(const SessionLog& log) noexcept {
                 static_cast<long>(i), IndexKind::row);
     }
   }
-  Vector2<double> lo = log.q[0], hi = log.q[0];
-  for (const Vector2<double>& q : log.q) {
+  JointVector<double, N> lo = log.q[0], hi = log.q[0];
+  for (const JointVector<double, N>& q : log.q) {
     lo = lo.cwiseMin(q);
     hi = hi.cwiseMax(q);
   }
@@ -187,7 +197,8 @@ inline Error validate(const SessionLog& log) noexcept {
 }
 
 /// Mean sampling rate of a (valid) log [Hz].
-inline double sampling_rate(const SessionLog& log) noexcept {
+template <int N>
+double sampling_rate(const JointLog<N>& log) noexcept {
   return static_cast<double>(log.t.size() - 1) / (log.t.back() - log.t.front());
 }
 
@@ -195,20 +206,22 @@ inline double sampling_rate(const SessionLog& log) noexcept {
 /// torques through filtfilt(), then central differences D (qd = D q_f, qdd = D^2 q_f; or
 /// qd = v_f, qdd = D v_f), whose own relative error (w dt)^2 / 12 is below 1e-4 for
 /// w dt < 0.03. Keeps the samples L .. n - 1 - L (L = filter_length).
-inline FilteredLog filter_log(const SessionLog& log, double fc) {
+template <int N>
+FilteredJointLog<N> filter_log(const JointLog<N>& log, double fc) {
   const double fs = sampling_rate(log);
   const double dt = 1 / fs;
   const bool has_qd = !log.qd.empty();
-  FilteredLog f;
+  FilteredJointLog<N> f;
   f.cutoff_hz = fc;
   f.filter_length = filter_length(fc, fs);
   f.stride = decimation(fc, fs);
   const std::size_t n = log.t.size();
   const std::size_t L = static_cast<std::size_t>(f.filter_length);
   if (n <= 2 * L + 2) return f;
-  const std::vector<Vector2<double>> qf = filtfilt(log.q, fc, fs);
-  const std::vector<Vector2<double>> vf = has_qd ? filtfilt(log.qd, fc, fs) : qf;
-  const std::vector<Vector2<double>> tf = filtfilt(log.tau, fc, fs);
+  using V = JointVector<double, N>;
+  const std::vector<V> qf = filtfilt(log.q, fc, fs);
+  const std::vector<V> vf = has_qd ? filtfilt(log.qd, fc, fs) : qf;
+  const std::vector<V> tf = filtfilt(log.tau, fc, fs);
   const std::size_t count = n - 2 * L;
   f.t.reserve(count);
   f.q.reserve(count);
@@ -234,11 +247,14 @@ inline FilteredLog filter_log(const SessionLog& log, double fc) {
 
 /// The normal equations of the decimated filtered samples i (every stride-th) with keep(i).
 template <int P, class Keep>
-NormalEquations<double, P> normal_equations(const FilteredLog& f, Keep&& keep,
+NormalEquations<double, P> normal_equations(const FilteredJointLog<kJointsOfParameters<P>>& f,
+                                            Keep&& keep,
                                             double velocity_scale = kCoulombVelocityScale) {
   NormalEquations<double, P> ne;
   for (std::size_t i = 0; i < f.t.size(); i += static_cast<std::size_t>(f.stride)) {
-    if (keep(i)) ne.add(regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale), f.tau[i]);
+    if (keep(i)) {
+      ne.add(joint_regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale), f.tau[i]);
+    }
   }
   return ne;
 }
@@ -246,13 +262,15 @@ NormalEquations<double, P> normal_equations(const FilteredLog& f, Keep&& keep,
 /// The sum of squared prediction errors of the logged (unfiltered) torques by theta over the
 /// samples with keep(i) [N^2 m^2].
 template <int P, class Keep>
-double prediction_error(const FilteredLog& f, const ParameterVector<double, P>& theta, Keep&& keep,
+double prediction_error(const FilteredJointLog<kJointsOfParameters<P>>& f,
+                        const ParameterVector<double, P>& theta, Keep&& keep,
                         double velocity_scale = kCoulombVelocityScale) {
   double s = 0;
   for (std::size_t i = 0; i < f.t.size(); ++i) {
     if (!keep(i)) continue;
-    const Vector2<double> r =
-        f.tau_raw[i] - regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale) * theta;
+    const JointVector<double, kJointsOfParameters<P>> r =
+        f.tau_raw[i] -
+        joint_regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale) * theta;
     s += r.squaredNorm();
   }
   return s;
@@ -261,8 +279,8 @@ double prediction_error(const FilteredLog& f, const ParameterVector<double, P>& 
 /// The two-fold cross-validated prediction error of cut-off fc [Hz] (blocks of one second),
 /// or +infinity when a fold cannot be fitted.
 template <int P>
-double cross_validated_error(const SessionLog& log, double fc) {
-  const FilteredLog f = filter_log(log, fc);
+double cross_validated_error(const JointLog<kJointsOfParameters<P>>& log, double fc) {
+  const FilteredJointLog<kJointsOfParameters<P>> f = filter_log(log, fc);
   if (static_cast<long>(f.t.size()) < kMinSamples) return std::numeric_limits<double>::infinity();
   const double t0 = f.t.front();
   const double block = std::min(1.0, (f.t.back() - t0) / 8);
@@ -280,7 +298,7 @@ double cross_validated_error(const SessionLog& log, double fc) {
 
 /// The cut-off [Hz] the cross-validation picks for a (valid) log (see the file's comment).
 template <int P>
-double choose_cutoff(const SessionLog& log) {
+double choose_cutoff(const JointLog<kJointsOfParameters<P>>& log) {
   const double fs = sampling_rate(log);
   std::vector<std::pair<double, double>> errors;  // (cut-off, error), highest cut-off first
   double best = std::numeric_limits<double>::infinity();
@@ -302,7 +320,7 @@ double choose_cutoff(const SessionLog& log) {
 template <int P>
 struct LogIdentification {
   Estimate<double, P> estimate;
-  FilteredLog filtered;  ///< the samples used (for predictions and figures)
+  FilteredJointLog<kJointsOfParameters<P>> filtered;  ///< the samples used (predictions, figures)
 };
 
 /// The options of identify_log().
@@ -313,14 +331,15 @@ struct LogIdentificationOptions {
   double velocity_scale = kCoulombVelocityScale;  ///< of the Coulomb sign [rad/s]
 };
 
-/// Identifies the base parameters (P = 7) or with Coulomb friction (P = 9) from a log.
+/// Identifies the base parameters (P = 7; 12 for three links) or with Coulomb friction (P = 9;
+/// 15) from a log.
 /// Errors: those of validate(log); "cutoff" (out of range: value the cut-off, max fs / 4);
 /// out_of_range "samples" when the filter leaves too few, decimated "samples" (value: the
 /// decimated samples, min: those needed) when decimation leaves too few; "regressor"
 /// (singular: the condition number) when the system cannot be solved or, without a prior, its
 /// condition number is above kMaxConditionNumber.
 template <int P>
-Result<LogIdentification<P>> identify_log(const SessionLog& log,
+Result<LogIdentification<P>> identify_log(const JointLog<kJointsOfParameters<P>>& log,
                                           const LogIdentificationOptions<P>& o = {}) {
   if (Error e = validate(log)) return e;
   const double fs = sampling_rate(log);
