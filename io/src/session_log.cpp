@@ -31,7 +31,8 @@ JointLogFile<N> parse_joint_log(const std::string& content, const std::string& p
     }
   }
   for (int j = 1; j <= N; ++j) optional += (j > 1 ? ", omega" : "omega") + std::to_string(j);
-  long c[1 + 2 * N];
+  constexpr std::size_t kColumns = static_cast<std::size_t>(1 + 2 * N);
+  long c[kColumns];
   for (std::size_t i = 0; i < required.size(); ++i) {
     c[i] = csv.column(required[i]);
     if (c[i] < 0) {
@@ -39,13 +40,13 @@ JointLogFile<N> parse_joint_log(const std::string& content, const std::string& p
                        "' (the header must name " + listing + "; " + optional + " optional)");
     }
   }
-  long w[N];
+  long w[static_cast<std::size_t>(N)];
   bool has_qd = true;
   for (int j = 0; j < N; ++j) {
     w[j] = csv.column("omega" + std::to_string(j + 1));
     has_qd = has_qd && w[j] >= 0;
   }
-  long need = *std::max_element(c, c + 1 + 2 * N);
+  long need = *std::max_element(c, c + kColumns);
   if (has_qd) need = std::max(need, *std::max_element(w, w + N));
   JointLogFile<N> file;
   ident::JointLog<N>& log = file.log;

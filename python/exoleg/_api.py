@@ -826,14 +826,18 @@ def excite(
 class Identification:
     """What identify() found (C++ ``ident::Identification``): ``parameters`` and
     ``std_errors`` (dicts k1, k4, k5 [kg m^2], g1, g2 [N m], b1, b2 [N m s/rad], with Coulomb
-    friction fc1, fc2 [N m]), ``prior`` (the prior's mean, a dict; None without a prior),
-    ``condition_number``, ``samples``, ``rms_residual`` (knee, ankle) [N m], ``cutoff`` [Hz]
-    (the low-pass filter's), ``theta`` (the estimate as an array), ``t``, ``tau`` (the
-    filtered samples and their measured torques) and ``predicted(parameters)``."""
+    friction fc1, fc2 [N m]; for links=3 K1, K2, K3, h2, h3, h23 [kg m^2], g1, g2, g3 [N m],
+    b1, b2, b3 [N m s/rad], fc1, fc2, fc3 [N m]), ``prior`` (the prior's mean, a dict; None
+    without a prior), ``links``, ``condition_number``, ``samples``, ``rms_residual`` (knee,
+    ankle; hip, knee, ankle) [N m], ``cutoff`` [Hz] (the low-pass filter's), ``theta`` (the
+    estimate as an array), ``t``, ``tau`` (the filtered samples and their measured torques)
+    and ``predicted(parameters)``."""
 
     def __init__(self, result: Any) -> None:
         self._result = result
-        names = _core.parameter_names[: len(result.theta)]
+        self.links: int = int(result.rms_residual.shape[0])
+        all_names = _core.parameter_names3 if self.links == 3 else _core.parameter_names
+        names = all_names[: len(result.theta)]
         self.theta: np.ndarray = result.theta
         self.parameters: Dict[str, float] = dict(zip(names, map(float, result.theta)))
         self.std_errors: Dict[str, float] = dict(zip(names, map(float, result.std_errors)))
@@ -848,8 +852,8 @@ class Identification:
         self.tau: np.ndarray = result.tau
 
     def predicted(self, parameters: Optional[ArrayLike] = None) -> np.ndarray:
-        """The torques [N m] (n, 2) the regressor predicts at ``t`` with `parameters` (default
-        the estimate ``theta``)."""
+        """The torques [N m] (n, links) the regressor predicts at ``t`` with `parameters`
+        (default the estimate ``theta``)."""
         p = self.theta if parameters is None else np.asarray(parameters, dtype=np.float64)
         return self._result.predicted(p)
 
@@ -857,16 +861,26 @@ class Identification:
         return f"Identification({self.samples} samples, parameters={self.parameters})"
 
 
-#: The columns identify() reads from a log (omega1, omega2 used when both are given).
-_LOG_COLUMNS = ("t", "theta1", "omega1", "theta2", "omega2", "tau1", "tau2")
+def _log_columns(links: int) -> Tuple[str, ...]:
+    """The columns identify() reads from a log of `links` joints (the omegas used when all are
+    given)."""
+    joints = range(1, links + 1)
+    return ("t",) + tuple(f"{c}{j}" for c in ("theta", "omega", "tau") for j in joints)
 
 
-def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """t (n,), q (n, 2), tau (n, 2), qd (n, 2) or (0, 2) of a log given as a Simulation, a
-    ControlSession or a dict of columns (equal-length 1-D arrays of numbers)."""
+def _log_arrays(
+    log: Any, links: int = 2
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """t (n,), q (n, links), tau (n, links), qd (n, links) or (0, links) of a log given as a
+    Simulation, a ControlSession or a dict of columns (equal-length 1-D arrays of numbers)."""
     if isinstance(log, Simulation):
         x = log.x
-        return log.t, x[:, [0, 2]], log.tau, x[:, [1, 3]]
+        if x.shape[1] != 2 * links:
+            raise ValueError(
+                f"log: a simulation of the {x.shape[1] // 2}-link leg; identify(links={links}) "
+                f"needs the {links}-link leg's"
+            )
+        return log.t, x[:, 0::2], log.tau, x[:, 1::2]
     if isinstance(log, ControlSession):
         columns = {name: getattr(log, name) for name in log.columns}
     elif isinstance(log, Mapping):
@@ -877,7 +891,7 @@ def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
             f"got {type(log).__name__}"
         )
     arrays = {}
-    for name in _LOG_COLUMNS:
+    for name in _log_columns(links):
         if name not in columns:
             continue
         try:
@@ -887,11 +901,14 @@ def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
         if a.ndim != 1:
             raise ValueError(f"log[{name!r}]: expected a 1-D array, got shape {a.shape}")
         arrays[name] = a
-    for name in ("t", "theta1", "theta2", "tau1", "tau2"):
+    joints = range(1, links + 1)
+    needed = ["t"] + [f"theta{j}" for j in joints] + [f"tau{j}" for j in joints]
+    for name in needed:
         if name not in arrays:
+            omegas = ", ".join(f"omega{j}" for j in joints)
             raise ValueError(
-                f"log: no column {name!r}; needed: t, theta1, theta2, tau1, tau2 [s, rad, N m] "
-                "(omega1, omega2 [rad/s] optional)"
+                f"log: no column {name!r}; needed: {', '.join(needed)} [s, rad, N m] "
+                f"({omegas} [rad/s] optional)"
             )
     first = next(iter(arrays))
     for name, a in arrays.items():
@@ -905,13 +922,13 @@ def _log_arrays(log: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
             i = int(bad[0])
             raise ValueError(f"log[{name!r}][{i}] = {float(a[i])!r} is not a finite number")
     n = arrays["t"].shape[0]
-    q = np.column_stack([arrays["theta1"], arrays["theta2"]])
-    tau = np.column_stack([arrays["tau1"], arrays["tau2"]])
-    if "omega1" in arrays and "omega2" in arrays:
-        qd = np.column_stack([arrays["omega1"], arrays["omega2"]])
+    q = np.column_stack([arrays[f"theta{j}"] for j in joints])
+    tau = np.column_stack([arrays[f"tau{j}"] for j in joints])
+    if all(f"omega{j}" in arrays for j in joints):
+        qd = np.column_stack([arrays[f"omega{j}"] for j in joints])
     else:
-        qd = np.zeros((0, 2))
-    return arrays["t"], q.reshape(n, 2), tau.reshape(n, 2), qd
+        qd = np.zeros((0, links))
+    return arrays["t"], q.reshape(n, links), tau.reshape(n, links), qd
 
 
 def identify(
@@ -922,6 +939,7 @@ def identify(
     coulomb: bool = False,
     cutoff: Optional[float] = None,
     plot: Optional[Union[str, os.PathLike]] = None,
+    links: int = 2,
 ) -> Identification:
     """The leg's base parameters from a logged session, as ``exoleg identify``
     (docs/identification.md; C++ ``ident::identify``): zero-phase low-pass filtering (cut-off
@@ -935,18 +953,24 @@ def identify(
             t, theta1, theta2, tau1, tau2 [s, rad, N m], omega1, omega2 [rad/s] optional; read
             by the io target's log reader), a Simulation or ControlSession, or a dict of
             equal-length 1-D arrays with those keys (no file is written).
-        coulomb: also identify Coulomb friction fc1, fc2 [N m].
+        coulomb: also identify Coulomb friction fc1, fc2 [N m] (fc3 with links=3).
         plot: write a PNG of measured vs predicted torques there (matplotlib).
+        links: 2 (knee, ankle) or 3 (hip, knee, ankle: the log has theta3, tau3 and optionally
+            omega3; the 12 base parameters of docs/identification.md, "Three links"; the prior
+            the 3-link leg of `height`, `mass`), as ``exoleg identify --links``.
 
     Returns an Identification. ValueError for a bad log (naming it ``log``) or argument.
     """
     if (height is None) != (mass is None):
         raise ValueError("height and mass: give both (for the prior) or neither")
+    if isinstance(links, bool) or links not in (2, 3):
+        raise ValueError(f"links = {links!r}: allowed 2 (knee, ankle) or 3 (hip, knee, ankle)")
     if isinstance(log, (str, os.PathLike)):
-        t, q, tau, qd = _core.read_session_log(os.fspath(log), "log")
+        read = _core.read_session_log3 if links == 3 else _core.read_session_log
+        t, q, tau, qd = read(os.fspath(log), "log")
     else:
-        t, q, tau, qd = _log_arrays(log)
-    r = _core.identify(
+        t, q, tau, qd = _log_arrays(log, links)
+    r = (_core.identify3 if links == 3 else _core.identify)(
         np.ascontiguousarray(t, dtype=np.float64),
         np.ascontiguousarray(q, dtype=np.float64),
         np.ascontiguousarray(tau, dtype=np.float64),

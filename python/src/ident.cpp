@@ -67,34 +67,41 @@ Array joint(const std::vector<V>& v, Eigen::Index j) {
   return a;
 }
 
-/// A session's samples as the library's SessionLog: t (n,) [s], q (n, 2) [rad], tau (n, 2)
-/// [N m], qd (n, 2) [rad/s] or an empty (0, 2) array (then differentiated from q).
-ident::SessionLog session_log(const Column& t, const Rows& q, const Rows& tau, const Rows& qd) {
+/// A session's samples as the library's log of N joints: t (n,) [s], q (n, N) [rad], tau (n, N)
+/// [N m], qd (n, N) [rad/s] or an empty (0, N) array (then differentiated from q).
+template <int N>
+ident::JointLog<N> session_log(const Column& t, const Rows& q, const Rows& tau, const Rows& qd) {
   const std::size_t n = t.shape(0);
+  const auto joints = static_cast<std::size_t>(N);
   if (q.shape(0) != n || tau.shape(0) != n || (qd.shape(0) != 0 && qd.shape(0) != n) ||
-      q.shape(1) != 2 || tau.shape(1) != 2 || qd.shape(1) != 2) {
+      q.shape(1) != joints || tau.shape(1) != joints || qd.shape(1) != joints) {
     throw nb::value_error("internal: log columns of unequal lengths");
   }
-  ident::SessionLog log;
+  auto row = [&](const Rows& a, std::size_t i) {
+    JointVector<double, N> v;
+    for (std::size_t j = 0; j < joints; ++j) v(static_cast<Eigen::Index>(j)) = a.data()[joints * i + j];
+    return v;
+  };
+  ident::JointLog<N> log;
   log.t.assign(t.data(), t.data() + n);
   log.q.resize(n);
   log.tau.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    log.q[i] = Vector2<double>(q.data()[2 * i], q.data()[2 * i + 1]);
-    log.tau[i] = Vector2<double>(tau.data()[2 * i], tau.data()[2 * i + 1]);
+    log.q[i] = row(q, i);
+    log.tau[i] = row(tau, i);
   }
   if (qd.shape(0) == n) {
     log.qd.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      log.qd[i] = Vector2<double>(qd.data()[2 * i], qd.data()[2 * i + 1]);
-    }
+    for (std::size_t i = 0; i < n; ++i) log.qd[i] = row(qd, i);
   }
   return log;
 }
 
-ident::Identification identify(const Column& t, const Rows& q, const Rows& tau, const Rows& qd,
-                               bool has_prior, double height, double mass, double prior_weight,
-                               bool coulomb, double cutoff) {
+/// ident::identify of a log of N joints (the prior: the N-link leg of height, mass).
+template <int N>
+ident::JointIdentification<N> identify(const Column& t, const Rows& q, const Rows& tau,
+                                       const Rows& qd, bool has_prior, double height, double mass,
+                                       double prior_weight, bool coulomb, double cutoff) {
   ident::IdentifyOptions o;
   o.has_prior = has_prior;
   o.prior_subject = Subject<double>{height, mass};
@@ -102,14 +109,52 @@ ident::Identification identify(const Column& t, const Rows& q, const Rows& tau, 
   o.coulomb = coulomb;
   o.cutoff_hz = cutoff;
   if (Error e = ident::validate(o)) raise_value_error(e);
-  const ident::SessionLog log = session_log(t, q, tau, qd);
-  Result<ident::Identification> r = Error{};
+  const ident::JointLog<N> log = session_log<N>(t, q, tau, qd);
+  Result<ident::JointIdentification<N>> r = Error{};
   {
     nb::gil_scoped_release release;
     r = ident::identify(log, o);
   }
   if (!r.ok()) raise_value_error(r.error(), "log");
   return r.value();
+}
+
+/// Rows of N-vectors as an (n, N) array.
+template <int N>
+Array joint_rows(const std::vector<JointVector<double, N>>& v) {
+  double* out = nullptr;
+  const auto joints = static_cast<std::size_t>(N);
+  Array a = new_array({v.size(), joints}, out);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    for (std::size_t j = 0; j < joints; ++j) {
+      out[joints * k + j] = v[k](static_cast<Eigen::Index>(j));
+    }
+  }
+  return a;
+}
+
+/// Binds JointIdentification<N> as `name`.
+template <int N>
+void bind_identification(nb::module_& mod, const char* name, const char* residual_doc) {
+  using I = ident::JointIdentification<N>;
+  nb::class_<I>(mod, name, "The base parameters of a log (ident/identify.hpp)")
+      .def_ro("theta", &I::theta, "the estimate, in `parameter_names`' order")
+      .def_ro("std_errors", &I::std_errors)
+      .def_ro("prior_mean", &I::prior_mean, "empty without a prior")
+      .def_ro("condition_number", &I::condition_number)
+      .def_ro("samples", &I::samples)
+      .def_ro("rms_residual", &I::rms_residual, residual_doc)
+      .def_prop_ro("cutoff", [](const I& i) { return i.filtered.cutoff_hz; }, "[Hz]")
+      .def_prop_ro("t", [](const I& i) { return column(i.filtered.t); }, kNew,
+                   "the filtered samples' times [s]")
+      .def_prop_ro("tau", [](const I& i) { return joint_rows<N>(i.filtered.tau_raw); }, kNew,
+                   "the measured torques at those times [N m] (n, joints)")
+      .def("predicted", [](const I& i, const Eigen::VectorXd& p) {
+        if (p.size() != i.parameters()) throw nb::value_error("parameters: wrong length");
+        std::vector<JointVector<double, N>> y(i.filtered.t.size());
+        for (std::size_t k = 0; k < y.size(); ++k) y[k] = i.predicted(k, p);
+        return joint_rows<N>(y);
+      }, nb::arg("parameters"), "the torques [N m] (n, joints) the regressor predicts with them");
 }
 
 /// Writes the excitation's `mirror:` CSV (io's excitation_csv, as `exoleg excite --output`).
@@ -145,44 +190,21 @@ void bind_ident(nb::module_& mod) {
           nb::arg("argument"), "Writes the trajectory as `exoleg excite --output` does");
   mod.def("excitation_rate", [] { return ident::kExcitationRate; });
 
-  using I = ident::Identification;
-  nb::class_<I>(mod, "Identification", "The base parameters of a log (ident/identify.hpp)")
-      .def_ro("theta", &I::theta, "the estimate, in `parameter_names`' order")
-      .def_ro("std_errors", &I::std_errors)
-      .def_ro("prior_mean", &I::prior_mean, "empty without a prior")
-      .def_ro("condition_number", &I::condition_number)
-      .def_ro("samples", &I::samples)
-      .def_ro("rms_residual", &I::rms_residual, "knee, ankle [N m]")
-      .def_prop_ro("cutoff", [](const I& i) { return i.filtered.cutoff_hz; }, "[Hz]")
-      .def_prop_ro("t", [](const I& i) { return column(i.filtered.t); }, kNew,
-                   "the filtered samples' times [s]")
-      .def_prop_ro("tau", [](const I& i) {
-        double* out = nullptr;
-        Array a = new_array({i.filtered.t.size(), 2}, out);
-        for (std::size_t k = 0; k < i.filtered.t.size(); ++k) {
-          out[2 * k] = i.filtered.tau_raw[k](0);
-          out[2 * k + 1] = i.filtered.tau_raw[k](1);
-        }
-        return a;
-      }, kNew, "the measured torques at those times [N m] (n, 2)")
-      .def("predicted", [](const I& i, const Eigen::VectorXd& p) {
-        if (p.size() != i.parameters()) throw nb::value_error("parameters: wrong length");
-        double* out = nullptr;
-        Array a = new_array({i.filtered.t.size(), 2}, out);
-        for (std::size_t k = 0; k < i.filtered.t.size(); ++k) {
-          const Vector2<double> y = i.predicted(k, p);
-          out[2 * k] = y(0);
-          out[2 * k + 1] = y(1);
-        }
-        return a;
-      }, nb::arg("parameters"), "the torques [N m] (n, 2) the regressor predicts with them");
-  mod.def("identify", &identify, nb::arg("t"), nb::arg("q"), nb::arg("tau"), nb::arg("qd"),
-          nb::arg("has_prior"), nb::arg("height"), nb::arg("mass"), nb::arg("prior_weight"),
-          nb::arg("coulomb"), nb::arg("cutoff"),
-          "ident::identify of a session's samples; ValueError for a rejected log or option");
+  bind_identification<2>(mod, "Identification", "knee, ankle [N m]");
+  bind_identification<3>(mod, "Identification3", "hip, knee, ankle [N m]");
+  const auto def_identify = [&mod](const char* name, auto f) {
+    mod.def(name, f, nb::arg("t"), nb::arg("q"), nb::arg("tau"), nb::arg("qd"),
+            nb::arg("has_prior"), nb::arg("height"), nb::arg("mass"), nb::arg("prior_weight"),
+            nb::arg("coulomb"), nb::arg("cutoff"),
+            "ident::identify of a session's samples; ValueError for a rejected log or option");
+  };
+  def_identify("identify", &identify<2>);
+  def_identify("identify3", &identify<3>);
   std::vector<std::string> names(ident::kParameterNames,
                                  ident::kParameterNames + ident::kCoulombParameters);
   mod.attr("parameter_names") = names;
+  mod.attr("parameter_names3") = std::vector<std::string>(
+      ident::kParameterNames3, ident::kParameterNames3 + ident::kCoulombParameters3);
 }
 
 }  // namespace exoleg::python

@@ -15,6 +15,7 @@
 
 #include "io/animation_run.hpp"
 #include "io/atomic_file.hpp"
+#include "io/bounded_read.hpp"
 #include "io/csv.hpp"
 #include "io/error.hpp"
 #include "io/session_log.hpp"
@@ -51,30 +52,41 @@ void write_text(const std::string& path, const std::string& text, const std::str
   });
 }
 
-/// A session log read by the io target's log reader: t (n,), q (n, 2), tau (n, 2), qd (n, 2)
-/// or (0, 2).
+/// A session log of N joints read by the io target's log reader: t (n,), q (n, N), tau (n, N),
+/// qd (n, N) or (0, N).
+template <int N>
 std::tuple<Array, Array, Array, Array> read_session_log(const std::string& path,
                                                         const std::string& argument) {
-  const io::LogFile file = io_call([&] { return io::read_session_log(path, argument); });
-  const ident::SessionLog& log = file.log;
+  const io::JointLogFile<N> file = io_call([&] {
+    const std::string text = io::read_text_file(path, argument);
+    if constexpr (N == 2) {
+      return io::parse_log(text, path, argument);
+    } else {
+      return io::parse_log3(text, path, argument);
+    }
+  });
+  const ident::JointLog<N>& log = file.log;
   const std::size_t n = log.t.size();
+  const auto joints = static_cast<std::size_t>(N);
   double* t = nullptr;
   double* q = nullptr;
   double* tau = nullptr;
   double* qd = nullptr;
   const std::size_t m = log.qd.size();
-  std::tuple<Array, Array, Array, Array> out{new_array({n}, t), new_array({n, 2}, q),
-                                             new_array({n, 2}, tau), new_array({m, 2}, qd)};
+  std::tuple<Array, Array, Array, Array> out{new_array({n}, t), new_array({n, joints}, q),
+                                             new_array({n, joints}, tau),
+                                             new_array({m, joints}, qd)};
   for (std::size_t i = 0; i < n; ++i) {
     t[i] = log.t[i];
-    for (Eigen::Index j = 0; j < 2; ++j) {
-      q[2 * i + static_cast<std::size_t>(j)] = log.q[i](j);
-      tau[2 * i + static_cast<std::size_t>(j)] = log.tau[i](j);
+    for (std::size_t j = 0; j < joints; ++j) {
+      q[joints * i + j] = log.q[i](static_cast<Eigen::Index>(j));
+      tau[joints * i + j] = log.tau[i](static_cast<Eigen::Index>(j));
     }
   }
   for (std::size_t i = 0; i < m; ++i) {
-    qd[2 * i] = log.qd[i](0);
-    qd[2 * i + 1] = log.qd[i](1);
+    for (std::size_t j = 0; j < joints; ++j) {
+      qd[joints * i + j] = log.qd[i](static_cast<Eigen::Index>(j));
+    }
   }
   return out;
 }
@@ -111,9 +123,12 @@ void bind_io(nb::module_& mod) {
           "Writes bytes at path by the CLI's rules (io/atomic_file.hpp); ValueError for a path "
           "that may not be written (naming `argument`), RuntimeError when the system fails");
   mod.def("write_file", &write_text, nb::arg("path"), nb::arg("text"), nb::arg("argument"));
-  mod.def("read_session_log", &read_session_log, nb::arg("path"), nb::arg("argument"),
+  mod.def("read_session_log", &read_session_log<2>, nb::arg("path"), nb::arg("argument"),
           "The log CSV at path (io's log reader): t [s], q [rad], tau [N m], qd [rad/s] or "
           "an empty (0, 2) array; ValueError naming `argument`, the line and the column");
+  mod.def("read_session_log3", &read_session_log<3>, nb::arg("path"), nb::arg("argument"),
+          "read_session_log of a 3-link log (theta1..3, tau1..3; omega1..3 optional): arrays "
+          "(n, 3)");
   mod.def("read_animation_run", &read_animation_run, nb::arg("path"), nb::arg("argument"),
           nb::arg("joints") = 2,
           "The run's CSV at path as `exoleg animate` reads it, for a leg of `joints` joints (2 "

@@ -228,3 +228,60 @@ def test_bad_logs_are_named(tmp_path, cli):
     still = dict(good, theta1=np.full(n, -1.5), theta2=np.full(n, 1.5))
     with pytest.raises(ValueError, match=r"^log: motion = 0 rad is out of range"):
         exoleg.identify(still)
+
+
+NAMES3 = ("K1", "K2", "K3", "h2", "h3", "h23", "g1", "g2", "g3", "b1", "b2", "b3")
+
+
+def closed_form_parameters3(leg: exoleg.LegModel) -> dict:
+    """K1, K2, K3, h3 [kg m^2] and g1, g2, g3 [N m] of a 3-link leg, read off its mass matrix
+    and gravity torques at poses where the cosines vanish (docs/identification.md, "Three
+    links": M33 = K3, M22 = K2 + 2 h3 c3, M11 = K1 + 2 h2 c2 + 2 h3 c3 + 2 h23 c23)."""
+    m_q3 = exoleg.mass_matrix(leg, [0.0, 0.0, math.pi / 2])  # c3 = 0
+    m_0 = exoleg.mass_matrix(leg, [0.0, 0.0, 0.0])
+    h3 = (m_0[1, 1] - m_q3[1, 1]) / 2
+    m_q2 = exoleg.mass_matrix(leg, [0.0, math.pi / 2, 0.0])  # c2 = c23 = 0, c3 = 1
+    g = exoleg.gravity(leg, [0.0, 0.0, 0.0])  # every link horizontal
+    return dict(K1=m_q2[0, 0] - 2 * h3, K2=m_q3[1, 1], K3=m_0[2, 2], h3=h3, g1=g[0] - g[1],
+                g2=g[1] - g[2], g3=g[2])
+
+
+def test_identify_three_links_recovers_the_plant_of_a_gait_session(tmp_path, cli):
+    leg = exoleg.LegModel(height=1.75, mass=70.0, links=3, torque_limit=(300, 200, 100))
+    s = exoleg.control(leg, "pd-gravity", "gait:period=1.1", t_end=11.0, plant_height=1.90,
+                       plant_mass=90.0)
+    path = tmp_path / "gait3.csv"
+    s.to_csv(path)
+    j = exoleg.identify(path, height=1.75, mass=70.0, links=3)
+    assert j.links == 3
+    assert tuple(j.parameters) == NAMES3 and tuple(j.prior) == NAMES3
+    assert j.rms_residual.shape == (3,)
+    # One implementation: the CLI's numbers on the same file.
+    want = cli.json("identify", "--links", "3", "--input", str(path), "--height", "1.75",
+                    "--mass", "70")
+    assert j.parameters == want["parameters"] and j.std_errors == want["std_errors"]
+    assert j.rms_residual.tolist() == want["rms_residual"]
+    # The plant's parameters, read off its mass matrix and gravity (not the identification's
+    # formulas): within 1 %.
+    truth = closed_form_parameters3(exoleg.LegModel(height=1.90, mass=90.0, links=3))
+    for name, value in truth.items():
+        assert abs(j.parameters[name] - value) < 0.01 * abs(value), (name, j.parameters[name])
+    # The session itself and its columns: close to the file's rounded text.
+    for other in (exoleg.identify(s, height=1.75, mass=70.0, links=3),
+                  exoleg.identify({c: getattr(s, c) for c in s.columns}, links=3)):
+        for name in truth:
+            assert other.parameters[name] == pytest.approx(j.parameters[name], rel=1e-3)
+    assert j.predicted().shape == j.tau.shape == (len(j.t), 3)
+    fit = np.sqrt(np.mean((j.predicted() - j.tau) ** 2))
+    prior = np.sqrt(np.mean((j.predicted([j.prior[n] for n in NAMES3]) - j.tau) ** 2))
+    assert fit < 0.2 * prior, (fit, prior)
+    coulomb = exoleg.identify(path, links=3, coulomb=True)
+    assert tuple(coulomb.parameters) == NAMES3 + ("fc1", "fc2", "fc3")
+    png = tmp_path / "fit3.png"
+    exoleg.identify(path, links=3, plot=png)
+    assert png.read_bytes()[1:4] == b"PNG"
+    with pytest.raises(ValueError, match="no column 'theta3'"):
+        exoleg.identify({"t": s.t, "theta1": s.theta1, "theta2": s.theta2, "tau1": s.tau1,
+                         "tau2": s.tau2}, links=3)
+    with pytest.raises(ValueError, match="links = 4"):
+        exoleg.identify(path, links=4)

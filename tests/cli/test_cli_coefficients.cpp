@@ -129,6 +129,11 @@ TEST_CASE("exoleg eval --coefficients: bad files and conflicting options exit 2 
   expect_bad("{\"parameters\": {" + ok + ", \"b2\": null}}", "\"b2\" must be a finite number");
   expect_bad("{\"samples\": 3}", "no \"parameters\"");
   expect_bad("{\"parameters\": ", "not valid JSON");
+  // A 3-link identification (identify --links 3 --json) is not a 2-link leg's.
+  expect_bad("{\"links\": 3, \"parameters\": {" + ok + ", \"b2\": 0.3}}",
+             "\"links\" is not 2: the file is another leg's identification");
+  expect_bad("{\"links\": \"2\", \"parameters\": {" + ok + ", \"b2\": 0.3}}",
+             "allowed: 2, or no \"links\"");
   // k4 above sqrt(k5 (k1 - k5)) = 0.15: M not positive definite for every theta2.
   expect_bad(R"({"parameters": {"k1": 0.6, "k4": 0.5, "k5": 0.04, "g1": 15, "g2": 2.3,
              "b1": 0.3, "b2": 0.3}})",

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "exoleg/core/error.hpp"
@@ -40,9 +41,10 @@ struct NormalEquations {
   static constexpr int N = kJointsOfParameters<P>;  ///< joints (regressor rows)
   using Matrix = Eigen::Matrix<Scalar, P, P>;
   using Vector = ParameterVector<Scalar, P>;
-  Matrix A[N];  ///< sum Y_k' Y_k per joint
-  Vector b[N];  ///< sum Y_k' tau_k [N m ...]
-  Scalar c[N];  ///< sum tau_k^2 [N^2 m^2]
+  static constexpr std::size_t kRows = static_cast<std::size_t>(N);
+  Matrix A[kRows];  ///< sum Y_k' Y_k per joint
+  Vector b[kRows];  ///< sum Y_k' tau_k [N m ...]
+  Scalar c[kRows];  ///< sum tau_k^2 [N^2 m^2]
   long samples = 0;  ///< number of samples (each N equations)
 
   NormalEquations() noexcept {
@@ -190,7 +192,8 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   };
   // Pass 1: each joint's variance from the prior model's residuals (or 1 without a prior), so
   // that the prior weighs about right; pass 2 and 3: the variances from the previous residuals.
-  Scalar var[N];
+  constexpr std::size_t kRows = static_cast<std::size_t>(N);
+  Scalar var[kRows];
   for (int k = 0; k < N; ++k) var[k] = Scalar(1);
   if (prior != nullptr && ne.samples > 0) {
     for (int k = 0; k < N; ++k) {
@@ -202,7 +205,7 @@ Result<Estimate<Scalar, P>> solve(const NormalEquations<Scalar, P>& ne,
   Matrix cov;
   const Scalar dof = Scalar(equations) - Scalar(P);
   for (int pass = 0; pass < 3; ++pass) {
-    Scalar weight[N];
+    Scalar weight[kRows];
     for (int k = 0; k < N; ++k) weight[k] = Scalar(1) / var[k];
     if (!solve_weighted(weight, theta, cov)) {
       // value: the condition number; a parameter is neither excited nor in the prior.
