@@ -1,17 +1,50 @@
 // Harness: every --reference specification (io/session_reference.hpp:
-// parse_reference: sine, minjerk, mirror:FILE with its keys). Input: the specification, a NUL,
+// parse_reference: sine, minjerk, mirror:FILE with its keys; and the same input as a 3-link
+// leg's, parse_reference3: gait, mirror:FILE of three joints). Input: the specification, a NUL,
 // then the text of the mirror's file (read from memory: no file system). Contract: accepted ->
-// a source that gives finite angles (and, for sine and minjerk, finite rates) at every time of
-// a session, 0 to 3600 s; rejected -> io::InputError starting with "--reference".
+// a source that gives finite angles (and, for sine, minjerk and gait, finite rates) at every
+// time of a session, 0 to 3600 s; rejected -> io::InputError starting with "--reference".
 #include <cmath>
 
 #include "io/session_reference.hpp"
 #include "harness.hpp"
 
+namespace {
+
+/// The contract for the 3-link leg's reference of the same input.
+void check_reference3(const std::string& spec, const std::string& csv) {
+  exoleg::io::ReferenceSource3 src;
+  try {
+    src = exoleg::io::parse_reference3(
+        spec, [&csv](const std::string& file) { return exoleg::io::parse_recording3(csv, file); });
+  } catch (const exoleg::io::InputError& e) {
+    EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference", 0) == 0, e.what());
+    return;
+  }
+  const exoleg::control::SessionReference3& ref = src.reference;
+  const bool mirrored = ref.kind == exoleg::control::ReferenceKind::mirror;
+  EXOLEG_FUZZ_CHECK(mirrored == !ref.recording.t.empty(), spec);
+  if (mirrored) {
+    EXOLEG_FUZZ_CHECK(std::isfinite(ref.mirror.cutoff) && ref.mirror.cutoff > 0, spec);
+    EXOLEG_FUZZ_CHECK(ref.mirror.scale.allFinite(), spec);
+    EXOLEG_FUZZ_CHECK(!exoleg::control::validate(ref.recording), spec);
+  }
+  for (const double t : {0.0, 1e-3, 0.5, 1.0, 3.999, 10.0, 123.456, 3600.0}) {
+    EXOLEG_FUZZ_CHECK(ref.angles_at(t).allFinite(), spec);
+    if (!mirrored) {
+      const exoleg::control::Reference<double, 3> r = ref.sample(t);
+      EXOLEG_FUZZ_CHECK(r.q.allFinite() && r.qd.allFinite() && r.qdd.allFinite(), spec);
+    }
+  }
+}
+
+}  // namespace
+
 EXOLEG_FUZZ_TARGET(reference) {
   exoleg::fuzz::Input in(data, size);
   const std::string spec = in.until('\0');
   const std::string csv = in.rest();
+  check_reference3(spec, csv);
   exoleg::io::ReferenceSource src;
   try {
     src = exoleg::io::parse_reference(

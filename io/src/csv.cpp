@@ -50,16 +50,28 @@ void write_trajectory_csv(std::ostream& out, const Trajectory<double, 3>& tr) {
 std::string trajectory_csv(const Trajectory<double>& tr) { return csv_of(tr); }
 std::string trajectory_csv(const Trajectory<double, 3>& tr) { return csv_of(tr); }
 
-std::string excitation_csv(const ident::ExcitationSamples& s) {
-  std::string csv = "t,theta1,theta2\n";
-  csv.reserve(csv.size() + 40 * s.t.size());
-  char buf[128];
+namespace {
+template <int N>
+std::string excitation_csv_of(const ident::JointExcitationSamples<N>& s) {
+  std::string csv = N == 2 ? "t,theta1,theta2\n" : "t,theta1,theta2,theta3\n";
+  csv.reserve(csv.size() + 20 * (N + 1) * s.t.size());
+  char buf[64];
   for (std::size_t i = 0; i < s.t.size(); ++i) {
-    const int n =
-        std::snprintf(buf, sizeof buf, "%.6g,%.10g,%.10g\n", s.t[i], s.q[i](0), s.q[i](1));
+    int n = std::snprintf(buf, sizeof buf, "%.6g", s.t[i]);
     csv.append(buf, static_cast<std::size_t>(n));
+    for (int j = 0; j < N; ++j) {
+      n = std::snprintf(buf, sizeof buf, ",%.10g", s.q[i](j));
+      csv.append(buf, static_cast<std::size_t>(n));
+    }
+    csv += '\n';
   }
   return csv;
+}
+}  // namespace
+
+std::string excitation_csv(const ident::ExcitationSamples& s) { return excitation_csv_of(s); }
+std::string excitation_csv(const ident::JointExcitationSamples<3>& s) {
+  return excitation_csv_of(s);
 }
 
 std::string session_csv_header(bool with_patient) {

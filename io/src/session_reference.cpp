@@ -112,6 +112,48 @@ Recording read_recording(const std::string& path, const std::string& option) {
   return parse_recording(read_text_file(path, option + " mirror"), path, option);
 }
 
+Recording3 parse_recording3(const std::string& text, const std::string& path,
+                            const std::string& option) {
+  CsvReader csv(text, path, option + " mirror");
+  if (!csv.read_header()) throw InputError(option + " mirror: '" + path + "' is empty");
+  const long ct = csv.column("t");
+  long c[3] = {csv.column("theta1"), csv.column("theta2"), csv.column("theta3")};
+  bool clinical = false;
+  if (c[0] < 0 || c[1] < 0 || c[2] < 0) {
+    c[0] = csv.column("hip_flexion_deg");
+    c[1] = csv.column("knee_flexion_deg");
+    c[2] = csv.column("ankle_dorsiflexion_deg");
+    clinical = true;
+  }
+  if (ct < 0 || c[0] < 0 || c[1] < 0 || c[2] < 0) {
+    throw InputError(option + " mirror: '" + path +
+                     "' needs a header with columns t,theta1,theta2,theta3 or "
+                     "t,hip_flexion_deg,knee_flexion_deg,ankle_dorsiflexion_deg (--links 3)");
+  }
+  Recording3 r;
+  const std::size_t need =
+      static_cast<std::size_t>(std::max(ct, std::max(c[0], std::max(c[1], c[2]))));
+  while (csv.next_row()) {
+    const std::vector<std::string>& f = csv.fields();
+    if (f.size() <= need) csv.fail("too few columns");
+    auto num = [&](long col) {
+      const auto i = static_cast<std::size_t>(col);
+      return parse_number(f[i], csv.where() + "column " + csv.header()[i]);
+    };
+    const double t = num(ct);
+    Eigen::Vector3d q(num(c[0]), num(c[1]), num(c[2]));
+    if (!r.t.empty() && !(t > r.t.back())) csv.fail("t must increase");
+    if (clinical) {
+      q = from_clinical(
+          ClinicalAngles3<double>{deg_to_rad(q(0)), deg_to_rad(q(1)), deg_to_rad(q(2))});
+    }
+    r.t.push_back(t);
+    r.q.push_back(q);
+  }
+  if (r.t.size() < 2) throw InputError(option + " mirror: '" + path + "' has fewer than 2 rows");
+  return r;
+}
+
 ReferenceSource parse_reference(const std::string& spec_in, const std::string& option) {
   return parse_reference(
       spec_in, [&option](const std::string& file) { return read_recording(file, option); },
@@ -163,21 +205,41 @@ ReferenceSource parse_reference(const std::string& spec_in, const RecordingReade
 }
 
 ReferenceSource3 parse_reference3(const std::string& spec_in, const std::string& option) {
+  return parse_reference3(
+      spec_in,
+      [&option](const std::string& file) {
+        return parse_recording3(read_text_file(file, option + " mirror"), file, option);
+      },
+      option);
+}
+
+ReferenceSource3 parse_reference3(const std::string& spec_in, const RecordingReader3& read,
+                                  const std::string& option) {
   const std::string spec = spec_in.empty() ? "gait" : spec_in;
   const std::size_t colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
-  if (kind != "gait") {
-    throw InputError(option + ": unknown kind '" + kind +
-                     "' with --links 3 (gait[:period=S]; sine, minjerk and mirror are the "
-                     "2-link leg's)");
-  }
-  const Params p = parse_params(rest, kind, {"period"}, nullptr, option);
-  const double period = param(p, "period", control::kGaitDefaultPeriod, control::kGaitMinPeriod,
-                              control::kGaitMaxPeriod, kind, option);
   ReferenceSource3 src;
   src.description = spec;
-  src.reference = control::gait_reference(period);
+  if (kind == "gait") {
+    const Params p = parse_params(rest, kind, {"period"}, nullptr, option);
+    const double period = param(p, "period", control::kGaitDefaultPeriod, control::kGaitMinPeriod,
+                                control::kGaitMaxPeriod, kind, option);
+    src.reference = control::gait_reference(period);
+  } else if (kind == "mirror") {
+    std::string file;
+    const Params p = parse_params(rest, kind, {"cutoff", "hip-scale", "knee-scale", "ankle-scale"},
+                                  &file, option);
+    const double cutoff = param(p, "cutoff", 2, 0.01, 1000, kind, option);
+    const Eigen::Vector3d scale(param(p, "hip-scale", 1, 0, 10, kind, option),
+                                param(p, "knee-scale", 1, 0, 10, kind, option),
+                                param(p, "ankle-scale", 1, 0, 10, kind, option));
+    src.reference = control::mirror_reference3(read(file), cutoff, scale);
+  } else {
+    throw InputError(option + ": unknown kind '" + kind +
+                     "' with --links 3 (gait[:period=S] or mirror:FILE.csv; sine and minjerk "
+                     "are the 2-link leg's)");
+  }
   return src;
 }
 

@@ -91,17 +91,10 @@ def _or(value: Any, default: Any) -> Any:
     return default if value is None else value
 
 
-def _check_leg(leg: Any, two_links_only: Optional[str] = None) -> None:
-    """TypeError unless leg is a LegModel; with ``two_links_only`` (the function's name), a
-    ValueError for a 3-link leg: that function has the 2-link leg only so far."""
+def _check_leg(leg: Any) -> None:
+    """TypeError unless leg is a LegModel."""
     if not isinstance(leg, LegModel):
         raise TypeError(f"leg: expected an exoleg.LegModel, got {type(leg).__name__}")
-    if two_links_only is not None and leg.links != 2:
-        raise ValueError(
-            f"leg: {two_links_only}() takes the 2-link leg (links=2) so far; the 3-link leg "
-            "(links=3) has params(), the dynamics functions, simulate() and "
-            "export_urdf/export_mjcf"
-        )
 
 
 class LegModel:
@@ -757,10 +750,10 @@ def control(
 
 class Excitation:
     """An excitation trajectory of excite() (C++ ``ident::design_excitation``): ``t`` (n,)
-    [s], ``theta1``, ``theta2`` (n,) [rad] (200 samples per second: the rows of the
-    ``mirror:`` reference CSV that ``exoleg excite`` writes), ``condition_number`` (of the
-    column-scaled regressor over one period), ``harmonics``, ``base_frequency`` [Hz],
-    ``summary`` (the line ``exoleg excite`` prints), ``to_csv(path)``."""
+    [s], ``theta1``, ``theta2`` (and for a 3-link leg ``theta3``) (n,) [rad] (200 samples per
+    second: the rows of the ``mirror:`` reference CSV that ``exoleg excite`` writes),
+    ``condition_number`` (of the column-scaled regressor over one period), ``harmonics``,
+    ``base_frequency`` [Hz], ``summary`` (the line ``exoleg excite`` prints), ``to_csv(path)``."""
 
     def __init__(self, design: Any, output: Optional[str] = None) -> None:
         self._design = design
@@ -771,6 +764,9 @@ class Excitation:
         self.harmonics: int = design.harmonics
         self.base_frequency: float = design.base_frequency
         self.columns: Tuple[str, ...] = ("t", "theta1", "theta2")
+        if hasattr(design, "theta3"):
+            self.theta3: np.ndarray = design.theta3
+            self.columns += ("theta3",)
         self.summary = (
             f"excitation: {self.harmonics} harmonics of {self.base_frequency:.3g} Hz, "
             f"condition number {self.condition_number:.4g}"
@@ -808,8 +804,13 @@ def excite(
     (by inverse dynamics of `leg`), for `duration` [s] (1 to 3600, default 20). The design
     checks the limits at 100 points per period; between them a value may exceed its bound
     slightly (docs/python.md). With `output`, the CSV is also written there (atomically).
+    A 3-link leg (links=3) gets the hip's series too, inside the default range of motion with
+    the hip's (AAOS), below 80 % of each of its three torque limits, minimising the condition
+    number of the 12-parameter regressor (docs/identification.md, "Three links"), as
+    ``exoleg excite --links 3``; its CSV is the ``mirror:`` reference of
+    ``control(leg3, ..., reference="mirror:PATH")``.
     ValueError for bad input, RuntimeError when no trajectory inside the limits is found."""
-    _check_leg(leg, "excite")
+    _check_leg(leg)
     design = _core.excite(
         leg._model,
         _number("duration", _or(duration, 20.0)),

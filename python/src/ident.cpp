@@ -19,37 +19,53 @@
 namespace exoleg::python {
 namespace {
 
-/// A designed excitation sampled at kExcitationRate.
-struct Excitation {
-  ident::ExcitationDesign design;
-  ident::ExcitationSamples samples;
+/// A designed excitation of N joints sampled at kExcitationRate.
+template <int N>
+struct ExcitationOf {
+  ident::JointExcitationDesign<N> design;
+  ident::JointExcitationSamples<N> samples;
   int harmonics = 0;
   double base_frequency = 0;
 };
+using Excitation = ExcitationOf<2>;
+using Excitation3 = ExcitationOf<3>;
 
-Excitation excite(const Model& m, double duration, int harmonics, double base_frequency,
-                  unsigned seed) {
-  ident::ExcitationOptions o;
+/// ident::design_excitation for the leg `leg` (LegModel or LegChain<3>) and its torque limit.
+template <int N, class Leg>
+ExcitationOf<N> excite_leg(const Leg& leg, double duration, int harmonics, double base_frequency,
+                           unsigned seed) {
+  ident::JointExcitationOptions<N> o;
   o.harmonics = harmonics;
   o.base_frequency = base_frequency;
-  o.max_torque = m.leg.torque_limit;
+  o.max_torque = leg.torque_limit;
   o.seed = seed;
   if (Error e = detail::check_range("duration", duration, 1.0, 3600.0, "s")) raise_value_error(e);
   if (Error e = ident::validate(o)) raise_value_error(e);
-  Excitation x;
+  ExcitationOf<N> x;
   x.harmonics = harmonics;
   x.base_frequency = base_frequency;
   {
     nb::gil_scoped_release release;
-    x.design = ident::design_excitation(m.k, o);
+    x.design = ident::design_excitation<N>(coefficients(leg), o);
   }
   if (x.design.violation > 0) {
     throw std::runtime_error(
         "no trajectory inside the limits was found (largest violation " +
-        std::to_string(x.design.violation) + "); try fewer harmonics or another seed");
+        std::to_string(x.design.violation) + "); try fewer harmonics or another seed" +
+        (N == 3 ? ", or a torque_limit that lets the hip carry the leg" : ""));
   }
   x.samples = ident::try_sample_excitation(x.design.trajectory, duration).value();
   return x;
+}
+
+Excitation excite(const Model& m, double duration, int harmonics, double base_frequency,
+                  unsigned seed) {
+  return excite_leg<2>(m.leg, duration, harmonics, base_frequency, seed);
+}
+
+Excitation3 excite3(const Model3& m, double duration, int harmonics, double base_frequency,
+                    unsigned seed) {
+  return excite_leg<3>(m.leg, duration, harmonics, base_frequency, seed);
 }
 
 Array column(const std::vector<double>& v) {
@@ -158,7 +174,8 @@ void bind_identification(nb::module_& mod, const char* name, const char* residua
 }
 
 /// Writes the excitation's `mirror:` CSV (io's excitation_csv, as `exoleg excite --output`).
-void write_excitation_csv(const std::string& path, const Excitation& x,
+template <int N>
+void write_excitation_csv(const std::string& path, const ExcitationOf<N>& x,
                           const std::string& argument) {
   try {
     io::write_file_atomically(path, io::excitation_csv(x.samples), argument);
@@ -167,27 +184,38 @@ void write_excitation_csv(const std::string& path, const Excitation& x,
   }
 }
 
+/// Binds ExcitationOf<N> as `name`: t, theta1 ... thetaN, the design's numbers.
+template <int N>
+void bind_excitation(nb::module_& mod, const char* name) {
+  using X = ExcitationOf<N>;
+  auto c = nb::class_<X>(mod, name, "An excitation trajectory (ident/excitation.hpp)");
+  c.def_prop_ro("t", [](const X& x) { return column(x.samples.t); }, kNew, "[s]");
+  for (int j = 0; j < N; ++j) {
+    static const char* const names[3] = {"theta1", "theta2", "theta3"};
+    c.def_prop_ro(names[j], [j](const X& x) { return joint(x.samples.q, j); }, kNew, "[rad]");
+  }
+  c.def_prop_ro("condition_number", [](const X& x) { return x.design.condition_number; },
+                "of the column-scaled regressor over one period")
+      .def_ro("harmonics", &X::harmonics)
+      .def_ro("base_frequency", &X::base_frequency, "[Hz]")
+      .def("__len__", [](const X& x) { return x.samples.t.size(); });
+}
+
 }  // namespace
 
 void bind_ident(nb::module_& mod) {
-  nb::class_<Excitation>(mod, "Excitation", "An excitation trajectory (ident/excitation.hpp)")
-      .def_prop_ro(
-          "t", [](const Excitation& x) { return column(x.samples.t); }, kNew, "[s]")
-      .def_prop_ro(
-          "theta1", [](const Excitation& x) { return joint(x.samples.q, 0); }, kNew, "[rad]")
-      .def_prop_ro(
-          "theta2", [](const Excitation& x) { return joint(x.samples.q, 1); }, kNew, "[rad]")
-      .def_prop_ro("condition_number",
-                   [](const Excitation& x) { return x.design.condition_number; },
-                   "of the column-scaled regressor over one period")
-      .def_ro("harmonics", &Excitation::harmonics)
-      .def_ro("base_frequency", &Excitation::base_frequency, "[Hz]")
-      .def("__len__", [](const Excitation& x) { return x.samples.t.size(); });
+  bind_excitation<2>(mod, "Excitation");
+  bind_excitation<3>(mod, "Excitation3");
   mod.def("excite", &excite, nb::arg("model"), nb::arg("duration"), nb::arg("harmonics"),
           nb::arg("base_frequency"), nb::arg("seed"),
           "ident::design_excitation for the model's leg and torque limit, sampled at 200 Hz");
-  mod.def("write_excitation_csv", &write_excitation_csv, nb::arg("path"), nb::arg("excitation"),
-          nb::arg("argument"), "Writes the trajectory as `exoleg excite --output` does");
+  mod.def("excite", &excite3, nb::arg("model"), nb::arg("duration"), nb::arg("harmonics"),
+          nb::arg("base_frequency"), nb::arg("seed"));
+  mod.def("write_excitation_csv", &write_excitation_csv<2>, nb::arg("path"),
+          nb::arg("excitation"), nb::arg("argument"),
+          "Writes the trajectory as `exoleg excite --output` does");
+  mod.def("write_excitation_csv", &write_excitation_csv<3>, nb::arg("path"),
+          nb::arg("excitation"), nb::arg("argument"));
   mod.def("excitation_rate", [] { return ident::kExcitationRate; });
 
   bind_identification<2>(mod, "Identification", "knee, ankle [N m]");

@@ -285,3 +285,24 @@ def test_identify_three_links_recovers_the_plant_of_a_gait_session(tmp_path, cli
                          "tau2": s.tau2}, links=3)
     with pytest.raises(ValueError, match="links = 4"):
         exoleg.identify(path, links=4)
+
+
+def test_excite_three_links_then_control_on_its_mirror_then_identify(tmp_path, cli):
+    leg = exoleg.LegModel(height=1.75, mass=70.0, links=3, torque_limit=(200, 150, 100))
+    path = tmp_path / "traj3.csv"
+    ex = exoleg.excite(leg, duration=20, harmonics=3, output=path)
+    assert ex.columns == ("t", "theta1", "theta2", "theta3") and len(ex) == 4001
+    # The CLI's file, byte for byte (one implementation).
+    expected = cli.run("excite", *leg.cli_args, "--duration", "20", "--harmonics", "3",
+                       "--output", "-").stdout
+    assert path.read_text() == expected
+    assert ex.summary.startswith("excitation: 3 harmonics of 0.2 Hz, condition number")
+    s = exoleg.control(leg, "pd-gravity", f"mirror:{path},cutoff=20", t_end=20.0,
+                       plant_height=1.90, plant_mass=90.0)
+    assert s.summary.fault == "none"
+    j = exoleg.identify(s, height=1.75, mass=70.0, links=3)
+    truth = closed_form_parameters3(exoleg.LegModel(height=1.90, mass=90.0, links=3))
+    for name, value in truth.items():
+        assert abs(j.parameters[name] - value) < 0.01 * abs(value), (name, j.parameters[name])
+    for name in ("b1", "b2", "b3"):  # the default friction, 0.3 N m s/rad per joint
+        assert abs(j.parameters[name] - 0.3) < 0.015, (name, j.parameters[name])

@@ -37,7 +37,10 @@ constexpr const char* kReferenceHelp =
     "      columns t and theta1,theta2 [s, rad] (or knee_flexion_deg,ankle_dorsiflexion_deg);\n"
     "      linear interpolation, low-pass cutoff [Hz], scale about knee 90 / ankle 0 deg\n"
     "  gait[:period=1.1]  (with --links 3: hip, knee and ankle, the default there)\n"
-    "      normal walking (Schwartz et al. 2008, data/gait/), stride time period [s]";
+    "      normal walking (Schwartz et al. 2008, data/gait/), stride time period [s]\n"
+    "  with --links 3 also mirror:FILE.csv[,cutoff=2,hip-scale=1,knee-scale=1,ankle-scale=1]\n"
+    "      columns t and theta1,theta2,theta3 [s, rad] (or hip_flexion_deg,knee_flexion_deg,\n"
+    "      ankle_dorsiflexion_deg), e.g. exoleg excite --links 3; scale about standing rest";
 namespace {
 
 /// A number as text that parse_number reads back as the same double.
@@ -204,7 +207,7 @@ struct SessionOutput {
 
 /// control --links 3: the hip, knee and ankle leg (control::simulate_session of SessionLegs3)
 /// on the RK4 plant, with gravity compensation, PD + gravity or computed torque, following
-/// gait[:period=S]; the 2-link leg's extras are refused, each by name.
+/// gait[:period=S] or mirror:FILE; the 2-link leg's extras are refused, each by name.
 void run_control3(const ControlArgs& a, std::ostream& out) {
   const std::pair<bool, const char*> two_link_only[] = {
       {a.patient_given, "--patient"},         {!a.initial.empty(), "--initial"},

@@ -212,3 +212,56 @@ TEST_CASE("exoleg identify --links 3: a gait session on another leg gives that l
   CHECK(links.err.find("--links") != std::string::npos);
   for (const std::string& f : {log, png}) std::remove(f.c_str());
 }
+
+TEST_CASE("exoleg excite --links 3, control --links 3 on the mirrored trajectory, identify",
+          "[cli][identify]") {
+  const std::string traj = tmp("traj3.csv"), log = tmp("session3.csv");
+  const Run e = run_cli({"excite", "--links", "3", "--height", "1.75", "--mass", "70",
+                         "--torque-limit", "200,150,100", "--duration", "20", "--harmonics", "3",
+                         "--output", traj});
+  REQUIRE(e.status == 0);
+  CHECK(e.out.find("condition number") != std::string::npos);
+  CHECK(exoleg::test::read_file(traj).rfind("t,theta1,theta2,theta3\n", 0) == 0);
+  // The plant: a 1.90 m, 90 kg leg with other friction, believed to be 1.75 m, 70 kg.
+  const Run c = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                         "--torque-limit", "200,150,100", "--controller", "pd-gravity",
+                         "--reference", "mirror:" + traj + ",cutoff=20", "--plant-height", "1.90",
+                         "--plant-mass", "90", "--friction", "0.5,0.4,0.2", "--t-end", "20",
+                         "--output", log});
+  INFO(c.err);
+  REQUIRE(c.status == 0);
+  CHECK(c.err.find("faults: none") != std::string::npos);
+  CHECK(c.err.find("clipped reference ticks 0") != std::string::npos);
+  const Run r = run_cli({"identify", "--links", "3", "--input", log, "--height", "1.75", "--mass",
+                         "70", "--json"});
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  exoleg::ThreeLinkOptions<double> o;
+  o.friction = Eigen::Vector3d(0.5, 0.4, 0.2);
+  const exoleg::ident::ParameterVector<double, 12> want = exoleg::ident::parameter_vector<double>(
+      exoleg::coefficients(exoleg::make_leg_chain3_unchecked(exoleg::Subject<double>{1.90, 90}, o)));
+  for (int i = 0; i < 12; ++i) {
+    const char* name = exoleg::ident::kParameterNames3[i];
+    const double got = j["parameters"][name].get<double>();
+    INFO(name << " " << got << " truth " << want(i));
+    // The designed excitation identifies the inertias and gravity terms within 1 % (the
+    // largest 0.4 %, h3), the friction within 5 %.
+    CHECK(std::abs(got - want(i)) < (i < 9 ? 0.01 : 0.05) * std::abs(want(i)));
+  }
+  // The mirror's file is the 3-link one: a 2-link trajectory is refused naming its columns.
+  const Run two = run_cli({"excite", "--height", "1.75", "--mass", "70", "--duration", "5",
+                           "--harmonics", "2", "--output", traj});
+  REQUIRE(two.status == 0);
+  const Run bad = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                           "--controller", "pd-gravity", "--reference", "mirror:" + traj,
+                           "--t-end", "1"});
+  CHECK(bad.status == 2);
+  CHECK(bad.out.empty());
+  CHECK(bad.err.find("needs a header with columns t,theta1,theta2,theta3") != std::string::npos);
+  const Run key = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                           "--controller", "pd-gravity", "--reference",
+                           "mirror:" + traj + ",knee-scale=20", "--t-end", "1"});
+  CHECK(key.status == 2);
+  CHECK(key.err.find("knee-scale = 20 is out of range") != std::string::npos);
+  for (const std::string& f : {traj, log}) std::remove(f.c_str());
+}

@@ -198,3 +198,36 @@ TEST_CASE("A slave leg under computed torque follows the mirrored master", "[ref
   }
   CHECK(worst <= deg_to_rad(0.5));
 }
+
+TEST_CASE("A 3-joint mirror filters, scales about the standing rest and limits", "[reference]") {
+  MirrorOptions<double, 3> o;
+  o.cutoff = 5;
+  o.scale = Eigen::Vector3d(0.5, 1.0, 2.0);
+  // The pivot is the standing rest: hip, knee and ankle neutral.
+  CHECK(to_clinical(o.pivot).hip_flexion == Approx(0).margin(1e-15));
+  CHECK(to_clinical(o.pivot).knee_flexion == 0.0);
+  CHECK(to_clinical(o.pivot).ankle_dorsiflexion == Approx(0).margin(1e-15));
+  MirrorReference<double, 3> mirror(o);
+  const double dt = 0.001;
+  // A master held at one pose: the filter settles there (exactly, an exponential approach),
+  // and the output is that pose scaled about the pivot.
+  const Eigen::Vector3d pose = from_clinical(ClinicalAngles3<double>{
+      deg_to_rad(20.0), deg_to_rad(30.0), deg_to_rad(5.0)});
+  LimitedReference<double, 3> r;
+  for (int k = 0; k < 4000; ++k) r = mirror.update(pose, dt);
+  const Eigen::Vector3d want = o.pivot + o.scale.cwiseProduct(pose - o.pivot);
+  CHECK((r.ref.q - want).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(r.ref.qd.cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(r.clipped == 0);
+  // A master beyond the hip's range is clipped into it and reported.
+  const Eigen::Vector3d far = from_clinical(ClinicalAngles3<double>{
+      deg_to_rad(-80.0), deg_to_rad(30.0), deg_to_rad(5.0)});
+  MirrorReference<double, 3> fresh(MirrorOptions<double, 3>{});
+  for (int k = 0; k < 4000; ++k) r = fresh.update(far, dt);
+  CHECK(r.ref.q(0) == o.limits.range.lower(0));
+  CHECK((r.clipped & range_clip_bit<3>(0)) != 0);
+  // A non-finite master passes through for the supervisor to fault on.
+  const LimitedReference<double, 3> bad =
+      fresh.update(Eigen::Vector3d(std::nan(""), 0, 0), dt);
+  CHECK(std::isnan(bad.ref.q(0)));
+}

@@ -11,6 +11,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "exoleg/exoleg.hpp"
+#include "exoleg/ident/excitation.hpp"
 #include "exoleg/ident/identify.hpp"
 #include "support/test_support.hpp"
 
@@ -246,4 +247,52 @@ TEST_CASE("A 3-link log with a bad sample is rejected naming the sample and the 
   const Result<ident::Identification3> rs = ident::identify(still, ident::IdentifyOptions{});
   REQUIRE(!rs.ok());
   CHECK(std::string(rs.error().field) == "motion");
+}
+
+TEST_CASE("A 3-link excitation design stays inside its limits and excites the 12 parameters",
+          "[ident][three_link][excitation]") {
+  LegChain<double, 3> leg = make_leg_chain3_unchecked(Subject<double>{1.75, 70},
+                                                      ThreeLinkOptions<double>{});
+  leg.torque_limit = Eigen::Vector3d(200, 150, 100);
+  const ThreeLinkCoefficients<double> k = coefficients(leg);
+  ident::JointExcitationOptions<3> o;
+  o.harmonics = 3;
+  o.max_torque = leg.torque_limit;
+  o.random_starts = 60;
+  o.iterations = 1500;
+  const ident::JointExcitationDesign<3> d = ident::design_excitation<3>(k, o);
+  CHECK(d.violation == 0);
+  CHECK(d.condition_number < 20);
+  // Deterministic for a seed.
+  const ident::JointExcitationDesign<3> again = ident::design_excitation<3>(k, o);
+  CHECK(again.trajectory.offset == d.trajectory.offset);
+  CHECK(again.condition_number == d.condition_number);
+  // Checked independently of the design's own 100 points a period: at 2000 points, with the
+  // range of motion, the speed limit and the inverse dynamics of the generic chain
+  // (Newton-Euler), each within a small overshoot between the design's points.
+  const double period = 1 / o.base_frequency;
+  Eigen::Vector3d q, qd, qdd;
+  double range_excess = -1, speed = 0;
+  Eigen::Vector3d peak = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 2000; ++i) {
+    d.trajectory.evaluate(period * i / 2000, q, qd, qdd);
+    range_excess = std::max(range_excess, (q - o.range.upper).maxCoeff() + o.range_margin);
+    range_excess = std::max(range_excess, (o.range.lower - q).maxCoeff() + o.range_margin);
+    speed = std::max(speed, (qd.array() / o.max_velocity.array()).abs().maxCoeff());
+    peak = peak.cwiseMax(inverse_dynamics(leg, q, qd, qdd).cwiseAbs());
+  }
+  CHECK(range_excess < deg_to_rad(0.1));
+  CHECK(speed < 1.01);
+  for (int j = 0; j < 3; ++j) CHECK(peak(j) < 0.81 * o.max_torque(j));
+  // Every joint moves: each spans at least 10 degrees.
+  const Result<ident::JointExcitationSamples<3>> s =
+      ident::try_sample_excitation(d.trajectory, 5.0);
+  REQUIRE(s.ok());
+  REQUIRE(s.value().t.size() == 1001);
+  Eigen::Vector3d lo = s.value().q[0], hi = lo;
+  for (const Eigen::Vector3d& x : s.value().q) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  for (int j = 0; j < 3; ++j) CHECK(hi(j) - lo(j) > deg_to_rad(10.0));
 }

@@ -306,36 +306,50 @@ class ReferenceLimiter {
   bool has_previous_ = false;
 };
 
-/// Options of master-slave mirroring.
-template <class Scalar>
+/// The pivot of a mirror's scaling [rad]: the seated rest of the 2-link leg (knee 90 deg
+/// flexion, ankle neutral); the standing rest of the 3-link leg (hip, knee, ankle neutral).
+template <class Scalar, int N>
+JointVector<Scalar, N> default_mirror_pivot() noexcept {
+  const Scalar half_pi = Scalar(kPi / 2.0);
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(-half_pi, half_pi);
+  } else {
+    return JointVector<Scalar, N>(-half_pi, Scalar(0), half_pi);
+  }
+}
+
+/// Options of master-slave mirroring of N joints.
+template <class Scalar, int N = 2>
 struct MirrorOptions {
   /// First-order low-pass cut-off on the master's angles [Hz] (default 2 Hz: passes voluntary
   /// leg motion, removes sensor noise and tremor).
   Scalar cutoff = Scalar(2);
   /// Scale of the master's motion about `pivot`, per joint (1 = same amplitude).
-  Vector2<Scalar> scale = Vector2<Scalar>::Ones();
-  /// Pivot of the scaling [rad] (default: the seated rest, knee 90 deg flexion, ankle neutral).
-  Vector2<Scalar> pivot = Vector2<Scalar>(-Scalar(kPi / 2.0), Scalar(kPi / 2.0));
+  JointVector<Scalar, N> scale = JointVector<Scalar, N>::Ones();
+  /// Pivot of the scaling [rad] (default_mirror_pivot: the seated rest for two joints, the
+  /// standing rest for three).
+  JointVector<Scalar, N> pivot = default_mirror_pivot<Scalar, N>();
   /// Range and rate limits applied to every output.
-  ReferenceLimits<Scalar> limits{};
+  ReferenceLimits<Scalar, N> limits{};
 };
 
 /// Master-slave mirroring: the reference for the impaired leg is the healthy (master) leg's
 /// measured angles, low-pass filtered (exact discretization of y' = wc (u - y),
 /// y <- y + (1 - exp(-wc dt)) (u - y)), scaled about a pivot and then rate- and
 /// range-limited. The reference velocity is the filter's derivative wc (u - y) (scaled).
-template <class Scalar>
+template <class Scalar, int N = 2>
 class MirrorReference {
  public:
-  explicit MirrorReference(const MirrorOptions<Scalar>& o = MirrorOptions<Scalar>{}) noexcept
+  explicit MirrorReference(const MirrorOptions<Scalar, N>& o = MirrorOptions<Scalar, N>{}) noexcept
       : options_(o), limiter_(o.limits) {}
 
-  /// One sample of the master's angles [theta1, theta2] [rad] after dt [s] -> the limited
+  /// One sample of the master's angles [theta1, ..., thetaN] [rad] after dt [s] -> the limited
   /// reference. A non-finite sample is passed on as non-finite (the supervisor faults).
-  LimitedReference<Scalar> update(const Vector2<Scalar>& master_q, const Scalar& dt) noexcept {
+  LimitedReference<Scalar, N> update(const JointVector<Scalar, N>& master_q,
+                                     const Scalar& dt) noexcept {
     using std::exp;
     if (!all_finite(master_q)) {
-      LimitedReference<Scalar> bad;
+      LimitedReference<Scalar, N> bad;
       bad.ref.q = master_q;
       return bad;
     }
@@ -344,10 +358,10 @@ class MirrorReference {
       filtered_ = master_q;
       initialized_ = true;
     }
-    const Vector2<Scalar> rate = wc * (master_q - filtered_);
+    const JointVector<Scalar, N> rate = wc * (master_q - filtered_);
     const Scalar alpha = Scalar(1) - exp(-wc * dt);
     filtered_ += alpha * (master_q - filtered_);
-    Reference<Scalar> r;
+    Reference<Scalar, N> r;
     r.q = options_.pivot + options_.scale.cwiseProduct(filtered_ - options_.pivot);
     r.qd = options_.scale.cwiseProduct(rate);
     return limiter_.limit(r, dt);
@@ -357,12 +371,12 @@ class MirrorReference {
     initialized_ = false;
     limiter_.reset();
   }
-  [[nodiscard]] const MirrorOptions<Scalar>& options() const noexcept { return options_; }
+  [[nodiscard]] const MirrorOptions<Scalar, N>& options() const noexcept { return options_; }
 
  private:
-  MirrorOptions<Scalar> options_;
-  ReferenceLimiter<Scalar> limiter_;
-  Vector2<Scalar> filtered_ = Vector2<Scalar>::Zero();
+  MirrorOptions<Scalar, N> options_;
+  ReferenceLimiter<Scalar, N> limiter_;
+  JointVector<Scalar, N> filtered_ = JointVector<Scalar, N>::Zero();
   bool initialized_ = false;
 };
 

@@ -84,14 +84,16 @@ constexpr bool is_cooperative(ControllerKind k) noexcept {
          k == ControllerKind::assist_as_needed;
 }
 
-/// A recorded master motion (mirroring): samples t [s] (strictly increasing, at least 2) and
-/// model angles q [rad], linearly interpolated and held before the first and after the last.
-struct RecordedMotion {
-  std::vector<double> t;           ///< [s]
-  std::vector<Vector2<double>> q;  ///< [theta1, theta2] [rad]
+/// A recorded master motion of N joints (mirroring): samples t [s] (strictly increasing, at
+/// least 2) and model angles q [rad], linearly interpolated and held before the first and after
+/// the last.
+template <int N>
+struct RecordedMotionOf {
+  std::vector<double> t;                  ///< [s]
+  std::vector<JointVector<double, N>> q;  ///< [theta1, ..., thetaN] [rad]
 
   /// The angles at `time` [s] [rad]. Requires at least one sample.
-  [[nodiscard]] Vector2<double> at(double time) const noexcept {
+  [[nodiscard]] JointVector<double, N> at(double time) const noexcept {
     if (time <= t.front()) return q.front();
     if (time >= t.back()) return q.back();
     const auto it = std::upper_bound(t.begin(), t.end(), time);
@@ -100,6 +102,10 @@ struct RecordedMotion {
     return (1 - a) * q[i - 1] + a * q[i];
   }
 };
+/// The 2-link leg's recorded master motion (knee, ankle).
+using RecordedMotion = RecordedMotionOf<2>;
+/// The 3-link leg's (hip, knee, ankle).
+using RecordedMotion3 = RecordedMotionOf<3>;
 
 /// What a session's reference is (gait: the 3-link leg's, SessionReference3).
 enum class ReferenceKind : std::uint8_t { sine, minimum_jerk, mirror, gait };
@@ -126,19 +132,25 @@ struct SessionReference {
 };
 
 /// The reference of a 3-link session (hip, knee, ankle), in model angles: normal gait
-/// (GaitReference, reference.hpp; periodic with the stride time) or a minimum-jerk move.
+/// (GaitReference, reference.hpp; periodic with the stride time), a minimum-jerk move, or a
+/// recorded master leg mirrored (an `exoleg excite --links 3` trajectory, a motion capture).
 struct SessionReference3 {
   ReferenceKind kind = ReferenceKind::gait;
   GaitReference<double> gait{};             ///< kind gait
   MinimumJerk<double, 3> minimum_jerk{};    ///< kind minimum_jerk
   double period = kGaitDefaultPeriod;       ///< [s] of the gait (its strides); 0 otherwise
+  RecordedMotion3 recording;                ///< kind mirror: the master leg
+  MirrorOptions<double, 3> mirror{};        ///< kind mirror (its `limits` are the session's)
 
-  /// The raw reference at t [s].
+  /// The raw reference at t [s] of the gait or a minimum-jerk move (not of the mirror, whose
+  /// output depends on its filter's state).
   [[nodiscard]] Reference<double, 3> sample(double t) const noexcept {
     return kind == ReferenceKind::gait ? gait.sample(t) : minimum_jerk.sample(t);
   }
-  /// The raw angles at t [s] [rad].
-  [[nodiscard]] JointVector<double, 3> angles_at(double t) const noexcept { return sample(t).q; }
+  /// The raw angles at t [s] [rad]: the recording's, or sample(t).q.
+  [[nodiscard]] JointVector<double, 3> angles_at(double t) const noexcept {
+    return kind == ReferenceKind::mirror ? recording.at(t) : sample(t).q;
+  }
 };
 
 /// Normal walking with the stride time `period` [s] (GaitReference: Schwartz et al. 2008,
@@ -199,10 +211,25 @@ inline SessionReference mirror_reference(RecordedMotion recording, double cutoff
   return r;
 }
 
+/// Master-slave mirroring of a recorded 3-link leg: low-pass `cutoff` [Hz], scale per joint
+/// (hip, knee, ankle) [-] about the standing rest (MirrorReference, reference.hpp).
+inline SessionReference3 mirror_reference3(RecordedMotion3 recording, double cutoff = 2,
+                                           const JointVector<double, 3>& scale =
+                                               JointVector<double, 3>::Ones()) {
+  SessionReference3 r;
+  r.kind = ReferenceKind::mirror;
+  r.period = 0;
+  r.recording = std::move(recording);
+  r.mirror.cutoff = cutoff;
+  r.mirror.scale = scale;
+  return r;
+}
+
 /// A recording fit for mirror_reference(): at least 2 samples, as many angles as times, every
 /// number finite, t strictly increasing. Fields: "recording" (value: the samples of t, max:
 /// those of q), "recording_t" and "recording_q" (value: the index of the first bad sample).
-inline Error validate(const RecordedMotion& m) noexcept {
+template <int N>
+Error validate(const RecordedMotionOf<N>& m) noexcept {
   if (m.t.size() < 2 || m.q.size() != m.t.size()) {
     return Error{Errc::out_of_range, "recording", static_cast<double>(m.t.size()), 2.0,
                  static_cast<double>(m.q.size()), "samples"};
@@ -446,8 +473,8 @@ void add_row(const SessionRowOf<N>& row, long k, long per, bool settled,
 
 /// The session with one controller on one plant (validated options), for N joints: `src` is
 /// the SessionReference (2 joints: a sine, a minimum-jerk move or a mirror, with the patient
-/// of `legs` when the options have one) or the SessionReference3 (3 joints: gait or a
-/// minimum-jerk move; no mirror, no patient).
+/// of `legs` when the options have one) or the SessionReference3 (3 joints: gait, a
+/// minimum-jerk move or a mirror; no patient).
 template <int N, class Controller, class Legs, class Source, class Plant, class RowSink>
 void run_session_with(const Controller& controller, const Legs& legs, const Source& src,
                       const SessionOptions& o, const ReferenceLimits<double, N>& ref_limits,
@@ -458,29 +485,21 @@ void run_session_with(const Controller& controller, const Legs& legs, const Sour
   const double dt = o.dt();
   const long ticks = o.ticks();
   ControlSession<double, Controller, N> session(controller, ref_limits, safety);
-  // The mirror (2 joints only) filters the recorded master leg.
-  constexpr bool kCanMirror = N == 2;
+  // The mirror filters the recorded master leg.
   const bool mirrored = src.kind == ReferenceKind::mirror;
-  MirrorOptions<double> mo;
-  if constexpr (kCanMirror) mo = src.mirror;
-  mo.limits = ReferenceLimits<double>{};
-  if constexpr (kCanMirror) mo.limits = ref_limits;
-  MirrorReference<double> mirror(mo);
+  MirrorOptions<double, N> mo = src.mirror;
+  mo.limits = ref_limits;
+  MirrorReference<double, N> mirror(mo);
   auto raw = [&](double t, const StateN&) -> Reference<double, N> {
-    if constexpr (kCanMirror) {
-      if (mirrored) return mirror.update(src.recording.at(t), dt).ref;
-    }
+    if (mirrored) return mirror.update(src.recording.at(t), dt).ref;
     return src.sample(t);
   };
   // Start at rest on the limited reference of t = 0 unless an initial state is given (the
   // reference's velocity with it: a moving reference starts on its motion).
   ReferenceLimiter<double, N> first(ref_limits);
-  const Reference<double, N> r0 = [&] {
-    if constexpr (kCanMirror) {
-      if (mirrored) return set_point(first.limit(set_point(src.recording.at(0)), dt).ref.q);
-    }
-    return first.limit(src.sample(0), dt).ref;
-  }();
+  const Reference<double, N> r0 =
+      mirrored ? set_point(first.limit(set_point(src.recording.at(0)), dt).ref.q)
+               : first.limit(src.sample(0), dt).ref;
   StateN x0 = r0.state();
   if constexpr (N == 2) {
     if (o.initial) x0 = *o.initial;
@@ -654,6 +673,9 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
       !(reference.period >= kGaitMinPeriod && reference.period <= kGaitMaxPeriod)) {
     return Error{Errc::out_of_range, "period", reference.period, kGaitMinPeriod, kGaitMaxPeriod,
                  "s"};
+  }
+  if (reference.kind == ReferenceKind::mirror) {
+    if (Error e = validate(reference.recording)) return e;
   }
   SafetyLimits<double, 3> safety;
   safety.range = joint_limits(options.hip_rom, options.rom);

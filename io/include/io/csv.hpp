@@ -30,6 +30,8 @@ std::string trajectory_csv(const Trajectory<double, 3>& tr);
 /// The `mirror:` reference CSV of an excitation (`exoleg excite`): the header t,theta1,theta2
 /// and one row per sample, t [s] to 6 significant digits, the angles [rad] to 10.
 std::string excitation_csv(const ident::ExcitationSamples& s);
+/// The 3-link excitation's `mirror:` CSV (`exoleg excite --links 3`): t,theta1,theta2,theta3.
+std::string excitation_csv(const ident::JointExcitationSamples<3>& s);
 
 /// The header line of a session's CSV (`exoleg control`, Python's ControlSession.to_csv):
 /// t,theta1,omega1,theta2,omega2,ref_theta1,ref_theta2,tau1,tau2,clipped,fault, then

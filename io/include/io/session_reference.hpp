@@ -33,10 +33,26 @@ struct ReferenceSource3 {
 };
 
 /// Parses the reference of a 3-link session: gait[:period=S] (the default; period in
-/// [kGaitMinPeriod, kGaitMaxPeriod] s, default kGaitDefaultPeriod). Throws InputError naming
-/// `option`, the kind and the key.
+/// [kGaitMinPeriod, kGaitMaxPeriod] s, default kGaitDefaultPeriod) or
+/// mirror:FILE.csv[,cutoff=2,hip-scale=1,knee-scale=1,ankle-scale=1] (parse_recording3; the
+/// scales about the standing rest). Throws InputError naming `option`, the kind and the key.
 ReferenceSource3 parse_reference3(const std::string& spec,
                                   const std::string& option = "--reference");
+
+/// A recorded 3-link master trajectory (the library's type).
+using Recording3 = control::RecordedMotion3;
+/// Reads the recording of a 3-link `mirror:FILE`: the file, or (fuzzing, tests) text in memory.
+using RecordingReader3 = std::function<Recording3(const std::string& file)>;
+/// parse_reference3 with the mirror's file read by `read`.
+ReferenceSource3 parse_reference3(const std::string& spec, const RecordingReader3& read,
+                                  const std::string& option = "--reference");
+
+/// The 3-link mirror's CSV: a header naming t and theta1,theta2,theta3 [s, rad] or
+/// hip_flexion_deg,knee_flexion_deg,ankle_dorsiflexion_deg (clinical.hpp's angles); at least 2
+/// rows, t strictly increasing, every number finite. Throws InputError ("--reference mirror:
+/// ...").
+Recording3 parse_recording3(const std::string& text, const std::string& path,
+                            const std::string& option = "--reference");
 
 /// Reads the recording of `mirror:FILE`: read_recording, or (fuzzing, tests) text in memory.
 using RecordingReader = std::function<Recording(const std::string& file)>;
