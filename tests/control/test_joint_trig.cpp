@@ -175,7 +175,7 @@ TEMPLATE_TEST_CASE("3-joint controllers given the closed form's trigonometry com
   PdGravity<S, 3> pd_a(leg, gains), pd_b(leg, gains);
   ComputedTorque<S, 3> ct_a(leg), ct_b(leg);
   test::Sampler<S> s;
-  auto sample3 = [&s](double scale) {
+  auto sample3 = [&s](double scale) -> JointVector<S, 3> {  // a value: not an expression
     const Vector2<S> a = s.speeds();
     const Vector2<S> b = s.speeds();
     return JointVector<S, 3>(a(0), a(1), b(0)) * static_cast<S>(scale);
