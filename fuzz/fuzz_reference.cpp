@@ -11,17 +11,18 @@
 
 namespace {
 
-/// The contract for the 3-link leg's reference of the same input.
-void check_reference3(const std::string& spec, const std::string& csv) {
-  exoleg::io::ReferenceSource3 src;
+/// The contract of one parser on the input: parse(spec) gives a ReferenceSource (2 links) or a
+/// ReferenceSource3 (3 links), reading the mirror's recording from the input's CSV.
+template <class Source, class Parse>
+void check_reference(const std::string& spec, Parse&& parse) {
+  Source src;
   try {
-    src = exoleg::io::parse_reference3(
-        spec, [&csv](const std::string& file) { return exoleg::io::parse_recording3(csv, file); });
+    src = parse(spec);
   } catch (const exoleg::io::InputError& e) {
     EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference", 0) == 0, e.what());
     return;
   }
-  const exoleg::control::SessionReference3& ref = src.reference;
+  const auto& ref = src.reference;
   const bool mirrored = ref.kind == exoleg::control::ReferenceKind::mirror;
   EXOLEG_FUZZ_CHECK(mirrored == !ref.recording.t.empty(), spec);
   if (mirrored) {
@@ -32,7 +33,7 @@ void check_reference3(const std::string& spec, const std::string& csv) {
   for (const double t : {0.0, 1e-3, 0.5, 1.0, 3.999, 10.0, 123.456, 3600.0}) {
     EXOLEG_FUZZ_CHECK(ref.angles_at(t).allFinite(), spec);
     if (!mirrored) {
-      const exoleg::control::Reference<double, 3> r = ref.sample(t);
+      const auto r = ref.sample(t);
       EXOLEG_FUZZ_CHECK(r.q.allFinite() && r.qd.allFinite() && r.qdd.allFinite(), spec);
     }
   }
@@ -41,32 +42,17 @@ void check_reference3(const std::string& spec, const std::string& csv) {
 }  // namespace
 
 EXOLEG_FUZZ_TARGET(reference) {
+  namespace io = exoleg::io;
   exoleg::fuzz::Input in(data, size);
   const std::string spec = in.until('\0');
   const std::string csv = in.rest();
-  check_reference3(spec, csv);
-  exoleg::io::ReferenceSource src;
-  try {
-    src = exoleg::io::parse_reference(
-        spec, [&csv](const std::string& file) { return exoleg::io::parse_recording(csv, file); });
-  } catch (const exoleg::io::InputError& e) {
-    EXOLEG_FUZZ_CHECK(std::string(e.what()).rfind("--reference", 0) == 0, e.what());
-    return 0;
-  }
-  const exoleg::control::SessionReference& ref = src.reference;
-  const bool mirrored = ref.kind == exoleg::control::ReferenceKind::mirror;
-  EXOLEG_FUZZ_CHECK(mirrored == !ref.recording.t.empty(), spec);
-  if (mirrored) {
-    EXOLEG_FUZZ_CHECK(std::isfinite(ref.mirror.cutoff) && ref.mirror.cutoff > 0, spec);
-    EXOLEG_FUZZ_CHECK(ref.mirror.scale.allFinite(), spec);
-    EXOLEG_FUZZ_CHECK(!exoleg::control::validate(ref.recording), spec);
-  }
-  for (const double t : {0.0, 1e-3, 0.5, 1.0, 3.999, 10.0, 123.456, 3600.0}) {
-    EXOLEG_FUZZ_CHECK(ref.angles_at(t).allFinite(), spec);
-    if (!mirrored) {
-      const exoleg::control::Reference<double> r = ref.sample(t);
-      EXOLEG_FUZZ_CHECK(r.q.allFinite() && r.qd.allFinite() && r.qdd.allFinite(), spec);
-    }
-  }
+  check_reference<io::ReferenceSource>(spec, [&csv](const std::string& s) {
+    return io::parse_reference(
+        s, [&csv](const std::string& file) { return io::parse_recording(csv, file); });
+  });
+  check_reference<io::ReferenceSource3>(spec, [&csv](const std::string& s) {
+    return io::parse_reference3(
+        s, [&csv](const std::string& file) { return io::parse_recording3(csv, file); });
+  });
   return 0;
 }

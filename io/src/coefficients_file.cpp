@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/error.hpp"
+#include "exoleg/dynamics/realization.hpp"
 #include "exoleg/ident/regressor.hpp"
 #include "io/bounded_read.hpp"
 
@@ -24,10 +25,9 @@ double finite_member(const nlohmann::json& object, const char* key, const std::s
   return x.get<double>();
 }
 
-}  // namespace
-
-CoefficientsFile parse_coefficients_file(const std::string& text, const std::string& where) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+/// The JSON object of a coefficients file, with its "parameters" object; InputError otherwise.
+nlohmann::json parse_object(const std::string& text, const std::string& where) {
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) {
     throw InputError(where + ": not valid JSON (expected the output of exoleg identify --json)");
   }
@@ -36,6 +36,55 @@ CoefficientsFile parse_coefficients_file(const std::string& text, const std::str
                      ": no \"parameters\" object (expected the output of exoleg "
                      "identify --json)");
   }
+  return j;
+}
+
+/// The file's "subject", if present: an object of a finite "height" and "mass" that pass
+/// validate(Subject).
+std::optional<Subject<double>> subject_of(const nlohmann::json& j, const std::string& where) {
+  if (!j.contains("subject")) return std::nullopt;
+  const nlohmann::json& s = j["subject"];
+  if (!s.is_object()) {
+    throw InputError(where + ": \"subject\" must be an object {\"height\", \"mass\"}");
+  }
+  const Subject<double> subject{finite_member(s, "height", where, "subject", "height, mass"),
+                                finite_member(s, "mass", where, "subject", "height, mass")};
+  if (const Error e = validate(subject)) {
+    throw InputError(where + ": \"subject\"." + to_string(e));
+  }
+  return subject;
+}
+
+}  // namespace
+
+CoefficientsFile3 parse_coefficients_file3(const std::string& text, const std::string& where) {
+  const nlohmann::json j = parse_object(text, where);
+  if (!j.contains("links") || !(j["links"].is_number_integer() && j["links"].get<long>() == 3)) {
+    throw InputError(where +
+                     ": not a 3-link leg's identification (\"links\": 3, the output of exoleg "
+                     "identify --links 3 --json)");
+  }
+  const nlohmann::json& p = j["parameters"];
+  double v[ident::kBaseParameters3] = {};
+  for (int i = 0; i < ident::kBaseParameters3; ++i) {
+    v[i] = finite_member(p, ident::kParameterNames3[i], where, "parameters",
+                         "K1, K2, K3, h2, h3, h23, g1, g2, g3, b1, b2, b3");
+  }
+  const ThreeLinkCoefficients<double> k = ident::three_link_coefficients(
+      ident::ParameterVector<double, ident::kBaseParameters3>(
+          Eigen::Map<const ident::ParameterVector<double, ident::kBaseParameters3>>(v)));
+  if (const Error e = validate_parameters(k)) {
+    throw InputError(where + ": \"parameters\"." + to_string(e));
+  }
+  return CoefficientsFile3{k, subject_of(j, where)};
+}
+
+CoefficientsFile3 read_coefficients_file3(const std::string& path, const std::string& option) {
+  return parse_coefficients_file3(read_text_file(path, option), option + " " + path);
+}
+
+CoefficientsFile parse_coefficients_file(const std::string& text, const std::string& where) {
+  const nlohmann::json j = parse_object(text, where);
   if (j.contains("links") && !(j["links"].is_number_integer() && j["links"].get<long>() == 2)) {
     throw InputError(where +
                      ": \"links\" is not 2: the file is another leg's identification (a 3-link "
@@ -50,20 +99,7 @@ CoefficientsFile parse_coefficients_file(const std::string& text, const std::str
   const BaseParameters<double> b{v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
   const Result<DynamicsCoefficients<double>> k = try_make_coefficients(b);
   if (!k.ok()) throw InputError(where + ": " + to_string(k.error()));
-  CoefficientsFile file{k.value(), std::nullopt};
-  if (j.contains("subject")) {
-    const nlohmann::json& s = j["subject"];
-    if (!s.is_object()) {
-      throw InputError(where + ": \"subject\" must be an object {\"height\", \"mass\"}");
-    }
-    const Subject<double> subject{finite_member(s, "height", where, "subject", "height, mass"),
-                                  finite_member(s, "mass", where, "subject", "height, mass")};
-    if (const Error e = validate(subject)) {
-      throw InputError(where + ": \"subject\"." + to_string(e));
-    }
-    file.subject = subject;
-  }
-  return file;
+  return CoefficientsFile{k.value(), subject_of(j, where)};
 }
 
 CoefficientsFile read_coefficients_file(const std::string& path, const std::string& option) {

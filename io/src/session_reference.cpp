@@ -1,6 +1,7 @@
 #include "io/session_reference.hpp"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <sstream>
 
@@ -70,69 +71,33 @@ double param(const Params& p, const std::string& key, double fallback, double mi
 
 }  // namespace
 
-Recording parse_recording(const std::string& text, const std::string& path,
-                          const std::string& option) {
+namespace {
+
+/// The recording of a mirror's CSV of N joints: the columns t and `model` [s, rad], or t and
+/// `clinical` [s, deg] converted by `to_model`; `needs` words the header the message asks for.
+template <int N, class ToModel>
+control::RecordedMotionOf<N> parse_recording_of(const std::string& text, const std::string& path,
+                                               const std::string& option,
+                                               const std::array<const char*, N>& model,
+                                               const std::array<const char*, N>& clinical,
+                                               ToModel&& to_model, const char* needs) {
   CsvReader csv(text, path, option + " mirror");
   if (!csv.read_header()) throw InputError(option + " mirror: '" + path + "' is empty");
   const long ct = csv.column("t");
-  long c1 = csv.column("theta1");
-  long c2 = csv.column("theta2");
-  bool clinical = false;
-  if (c1 < 0 || c2 < 0) {
-    c1 = csv.column("knee_flexion_deg");
-    c2 = csv.column("ankle_dorsiflexion_deg");
-    clinical = true;
+  std::array<long, N> c{};
+  bool is_clinical = false;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::array<const char*, N>& names = pass == 0 ? model : clinical;
+    for (std::size_t j = 0; j < c.size(); ++j) c[j] = csv.column(names[j]);
+    is_clinical = pass == 1;
+    if (*std::min_element(c.begin(), c.end()) >= 0) break;
   }
-  if (ct < 0 || c1 < 0 || c2 < 0) {
-    throw InputError(option + " mirror: '" + path +
-                     "' needs a header with columns t,theta1,theta2 or "
-                     "t,knee_flexion_deg,ankle_dorsiflexion_deg");
+  if (ct < 0 || *std::min_element(c.begin(), c.end()) < 0) {
+    throw InputError(option + " mirror: '" + path + "' needs a header with columns " + needs);
   }
-  Recording r;
-  const std::size_t need = static_cast<std::size_t>(std::max(ct, std::max(c1, c2)));
-  while (csv.next_row()) {
-    const std::vector<std::string>& f = csv.fields();
-    if (f.size() <= need) csv.fail("too few columns");
-    auto num = [&](long c) {
-      const auto i = static_cast<std::size_t>(c);
-      return parse_number(f[i], csv.where() + "column " + csv.header()[i]);
-    };
-    const double t = num(ct);
-    const double a = num(c1);
-    const double b = num(c2);
-    if (!r.t.empty() && !(t > r.t.back())) csv.fail("t must increase");
-    r.t.push_back(t);
-    r.q.push_back(clinical ? control::seated_angles_deg(a, b) : Eigen::Vector2d(a, b));
-  }
-  if (r.t.size() < 2) throw InputError(option + " mirror: '" + path + "' has fewer than 2 rows");
-  return r;
-}
-
-Recording read_recording(const std::string& path, const std::string& option) {
-  return parse_recording(read_text_file(path, option + " mirror"), path, option);
-}
-
-Recording3 parse_recording3(const std::string& text, const std::string& path,
-                            const std::string& option) {
-  CsvReader csv(text, path, option + " mirror");
-  if (!csv.read_header()) throw InputError(option + " mirror: '" + path + "' is empty");
-  const long ct = csv.column("t");
-  long c[3] = {csv.column("theta1"), csv.column("theta2"), csv.column("theta3")};
-  bool clinical = false;
-  if (c[0] < 0 || c[1] < 0 || c[2] < 0) {
-    c[0] = csv.column("hip_flexion_deg");
-    c[1] = csv.column("knee_flexion_deg");
-    c[2] = csv.column("ankle_dorsiflexion_deg");
-    clinical = true;
-  }
-  if (ct < 0 || c[0] < 0 || c[1] < 0 || c[2] < 0) {
-    throw InputError(option + " mirror: '" + path +
-                     "' needs a header with columns t,theta1,theta2,theta3 or "
-                     "t,hip_flexion_deg,knee_flexion_deg,ankle_dorsiflexion_deg (--links 3)");
-  }
-  Recording3 r;
-  const std::size_t need =
-      static_cast<std::size_t>(std::max(ct, std::max(c[0], std::max(c[1], c[2]))));
+  control::RecordedMotionOf<N> r;
+  const std::size_t need = static_cast<std::size_t>(std::max(ct, *std::max_element(c.begin(),
+                                                                                   c.end())));
   while (csv.next_row()) {
     const std::vector<std::string>& f = csv.fields();
     if (f.size() <= need) csv.fail("too few columns");
@@ -141,17 +106,41 @@ Recording3 parse_recording3(const std::string& text, const std::string& path,
       return parse_number(f[i], csv.where() + "column " + csv.header()[i]);
     };
     const double t = num(ct);
-    Eigen::Vector3d q(num(c[0]), num(c[1]), num(c[2]));
+    JointVector<double, N> q;
+    for (std::size_t j = 0; j < c.size(); ++j) q(static_cast<Eigen::Index>(j)) = num(c[j]);
     if (!r.t.empty() && !(t > r.t.back())) csv.fail("t must increase");
-    if (clinical) {
-      q = from_clinical(
-          ClinicalAngles3<double>{deg_to_rad(q(0)), deg_to_rad(q(1)), deg_to_rad(q(2))});
-    }
     r.t.push_back(t);
-    r.q.push_back(q);
+    r.q.push_back(is_clinical ? to_model(q) : q);
   }
   if (r.t.size() < 2) throw InputError(option + " mirror: '" + path + "' has fewer than 2 rows");
   return r;
+}
+
+}  // namespace
+
+Recording parse_recording(const std::string& text, const std::string& path,
+                          const std::string& option) {
+  return parse_recording_of<2>(
+      text, path, option, {"theta1", "theta2"}, {"knee_flexion_deg", "ankle_dorsiflexion_deg"},
+      [](const Eigen::Vector2d& deg) { return control::seated_angles_deg(deg(0), deg(1)); },
+      "t,theta1,theta2 or t,knee_flexion_deg,ankle_dorsiflexion_deg");
+}
+
+Recording read_recording(const std::string& path, const std::string& option) {
+  return parse_recording(read_text_file(path, option + " mirror"), path, option);
+}
+
+Recording3 parse_recording3(const std::string& text, const std::string& path,
+                            const std::string& option) {
+  return parse_recording_of<3>(
+      text, path, option, {"theta1", "theta2", "theta3"},
+      {"hip_flexion_deg", "knee_flexion_deg", "ankle_dorsiflexion_deg"},
+      [](const Eigen::Vector3d& deg) {
+        return from_clinical(ClinicalAngles3<double>{deg_to_rad(deg(0)), deg_to_rad(deg(1)),
+                                                     deg_to_rad(deg(2))});
+      },
+      "t,theta1,theta2,theta3 or t,hip_flexion_deg,knee_flexion_deg,ankle_dorsiflexion_deg "
+      "(--links 3)");
 }
 
 ReferenceSource parse_reference(const std::string& spec_in, const std::string& option) {

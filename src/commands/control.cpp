@@ -224,6 +224,15 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
   legs.believed = a.model.chain3();
   legs.real = legs.believed;
   ModelArgs real_args = a.model;
+  if (a.model.has_coefficients()) {
+    // As for two links: the real leg is anthropometric (of the prior's subject, or of
+    // --plant-height/--plant-mass); the identified leg is the controller's belief.
+    const Subject<double> prior = a.model.subject();
+    real_args.coefficients_file.clear();
+    real_args.height = number_text(prior.height);
+    real_args.mass = number_text(prior.mass);
+    legs.real = real_args.chain3();
+  }
   if (plant_subject(a, real_args)) legs.real = real_args.chain3();
   control::SessionOptions o;
   o.controller = control::controller_kind(a.controller).value();  // CLI::IsMember checked it

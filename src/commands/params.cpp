@@ -72,7 +72,8 @@ LinkSegment<double> thigh_link(const Anthropometry<double>& a, const LegChain<do
                              a.thigh.radius_proximal, a.thigh.radius_distal};
 }
 
-void print_table3(std::ostream& out, const Anthropometry<double>& a, const LegChain<double, 3>& c) {
+void print_table3(std::ostream& out, const Anthropometry<double>& a, const LegChain<double, 3>& c,
+                  double thigh_hardware) {
   const LinkSegment<double> th = thigh_link(a, c);
   out << std::fixed;
   out << "Subject: height " << std::setprecision(3) << a.subject.height << " m, mass "
@@ -94,7 +95,7 @@ void print_table3(std::ostream& out, const Anthropometry<double>& a, const LegCh
   row("inertia (eq. 5) [kg m^2]", &LinkSegment<double>::inertia, 5);
   row("radius proximal [m]", &LinkSegment<double>::radius_proximal, 4);
   row("radius distal [m]", &LinkSegment<double>::radius_distal, 4);
-  out << "\nHardware: thigh +" << std::setprecision(3) << th.mass - th.segment_mass
+  out << "\nHardware: thigh +" << std::setprecision(3) << thigh_hardware
       << " kg, shank +" << a.hardware.shank_mass << " kg, foot +" << a.hardware.foot_mass
       << " kg\n";
   out << "Friction b1, b2, b3: " << c.friction(0) << ", " << c.friction(1) << ", "
@@ -108,9 +109,23 @@ void run3(const ModelArgs& args, bool json, std::ostream& out) {
   const LegChain<double, 3> c = args.chain3();
   const ThreeLinkOptions<double> o = args.options3();
   const ExoHardware<double> hardware{o.exo_mass_shank, o.exo_mass_foot};
-  const Anthropometry<double> a = anthropometry_unchecked(args.subject(), hardware);
+  Anthropometry<double> a = anthropometry_unchecked(args.subject(), hardware);
+  // The links the dynamics use are the chain's (with --coefficients the realized ones: lengths,
+  // masses, centres of mass, inertias); segment masses, radii and density stay Table 1's.
+  for (const auto& [segment, link] : {std::pair{&a.shank, &c.links[1]}, {&a.foot, &c.links[2]}}) {
+    segment->length = link->length;
+    segment->mass = link->mass;
+    segment->com = link->com;
+    segment->inertia = link->inertia;
+  }
   if (!json) {
-    print_table3(out, a, c);
+    if (args.has_coefficients()) {
+      out << "Identified parameters " << args.coefficients_file
+          << " realized on the subject's foot length and, where they serve, its masses (else "
+             "the nearest masses that do): the thigh and shank lengths and the links' centres of "
+             "mass and inertias below are solved from them (docs/identification.md)\n";
+    }
+    print_table3(out, a, c, o.exo_mass_thigh);
     return;
   }
   const nlohmann::json j = {{"links", 3},

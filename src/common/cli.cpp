@@ -12,6 +12,21 @@
 
 namespace exoleg::cli {
 
+namespace {
+/// The UsageError of a --coefficients FILE that no `leg` of the prior's subject realizes: the
+/// library's Error `e` with its field replaced by `formula` (when there is one).
+[[noreturn]] void throw_unrealized(const std::string& file, const Subject<double>& s,
+                                   const char* leg, const char* what, Error e,
+                                   const char* formula) {
+  std::ostringstream text;
+  text << "--coefficients " << file << ": no " << leg << " with the foot length of the prior ("
+       << s.height << " m, " << s.mass << " kg) has these " << what << ": ";
+  if (formula != nullptr) e.field = formula;
+  text << to_string(e);
+  throw UsageError(text.str());
+}
+}  // namespace
+
 void ModelArgs::add_to(CLI::App& sub) {
   sub.add_option("--height", height,
                  "Body height H [m], 0.5 to 2.5 (with --coefficients: of the prior)");
@@ -51,9 +66,10 @@ void ModelArgs::add_links_to(CLI::App& sub) {
                  "--torque-limit then take three values, hip,knee,ankle; docs/model.md)")
       ->check(CLI::IsMember({2, 3}))
       ->capture_default_str();
-  sub.add_option("--exo-mass-thigh", exo_mass_thigh,
-                 "With --links 3: exoskeleton hardware on the thigh [kg] (default 0.70: the knee "
-                 "motor with its gear and the structure)");
+  auto* thigh = sub.add_option("--exo-mass-thigh", exo_mass_thigh,
+                               "With --links 3: exoskeleton hardware on the thigh [kg] (default "
+                               "0.70: the knee motor with its gear and the structure)");
+  if (CLI::Option* c = sub.get_option_no_throw("--coefficients")) thigh->excludes(c);
 }
 
 ThreeLinkOptions<double> ModelArgs::options3() const {
@@ -73,12 +89,19 @@ ThreeLinkOptions<double> ModelArgs::options3() const {
 }
 
 LegChain<double, 3> ModelArgs::chain3() const {
-  if (has_coefficients()) {
-    throw UsageError("--coefficients holds the coefficients of a 2-link leg: not with --links 3");
-  }
+  const Subject<double> s = subject();
   const ThreeLinkOptions<double> o = options3();
-  const Result<LegChain<double, 3>> c = try_make_leg_chain3(subject(), o);
-  if (!c.ok()) throw UsageError(describe(c.error()));
+  const Result<LegChain<double, 3>> prior = try_make_leg_chain3(s, o);
+  if (!prior.ok()) throw UsageError(describe(prior.error()));
+  if (!has_coefficients()) return prior.value();
+  const Result<LegChain<double, 3>> c =
+      try_realize3(read_coefficients_file3(coefficients_file).coefficients, prior.value());
+  // The prior and theta are valid here: the field is g3, h23 or a solved quantity, named with
+  // its formula (realization3_formula).
+  if (!c.ok()) {
+    throw_unrealized(coefficients_file, s, "3-link leg", "parameters", c.error(),
+                     realization3_formula(c.error().field));
+  }
   return c.value();
 }
 
@@ -175,8 +198,10 @@ std::string ModelArgs::describe(const Error& e) const {
 
 Subject<double> ModelArgs::subject() const {
   if (has_coefficients() && height.empty() && mass.empty()) {
-    const CoefficientsFile f = read_coefficients_file(coefficients_file);
-    if (f.subject) return *f.subject;
+    const std::optional<Subject<double>> file_subject =
+        three_links() ? read_coefficients_file3(coefficients_file).subject
+                      : read_coefficients_file(coefficients_file).subject;
+    if (file_subject) return *file_subject;
     throw UsageError("--coefficients " + coefficients_file +
                      ": the coefficients do not determine the segment masses and lengths; give "
                      "--height and --mass (the prior the identified leg is realized on), or "
@@ -240,17 +265,11 @@ LegModeld ModelArgs::model() const {
   if (!prior.ok()) throw UsageError(describe(prior.error()));
   if (!has_coefficients()) return prior.value();
   const Result<LegModeld> m = try_realize(base_parameters(coefficients()), prior.value());
+  // The prior and theta are valid here: the field is g, g2 or a solved quantity, named with its
+  // formula (one line of the library's, realization_formula).
   if (!m.ok()) {
-    std::ostringstream text;
-    text << "--coefficients " << coefficients_file
-         << ": no leg with the foot length of the prior (" << s.height << " m, " << s.mass
-         << " kg) has these coefficients: ";
-    // The prior and theta are valid here: the field is g, g2 or a solved quantity, named with
-    // its formula (one line of the library's, realization_formula).
-    Error named = m.error();
-    if (const char* formula = realization_formula(named.field)) named.field = formula;
-    text << to_string(named);
-    throw UsageError(text.str());
+    throw_unrealized(coefficients_file, s, "leg", "coefficients", m.error(),
+                     realization_formula(m.error().field));
   }
   return m.value();
 }

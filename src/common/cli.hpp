@@ -84,8 +84,9 @@ struct ModelArgs {
   /// True for `--links 3`.
   [[nodiscard]] bool three_links() const { return links == 3; }
   /// The validated 3-link leg (model/chain.hpp) of --height, --mass and the overrides, with
-  /// three values for --friction (b1,b2,b3) and --torque-limit (hip,knee,ankle); throws
-  /// UsageError (also for --coefficients, which holds a 2-link leg).
+  /// three values for --friction (b1,b2,b3) and --torque-limit (hip,knee,ankle); with
+  /// --coefficients (a file of `identify --links 3 --json`) the identified leg realized on that
+  /// leg (try_realize3: its masses, foot length, gravity, torque limits); throws UsageError.
   [[nodiscard]] LegChain<double, 3> chain3() const;
   /// The validated options of the 3-link leg (chain3's); throws UsageError.
   [[nodiscard]] ThreeLinkOptions<double> options3() const;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "exoleg/dynamics/chain.hpp"
 #include "exoleg/dynamics/coefficients.hpp"
 #include "exoleg/model/anthropometry.hpp"
 #include "io/error.hpp"
@@ -29,5 +30,23 @@ CoefficientsFile parse_coefficients_file(const std::string& text, const std::str
 /// `where` = `option` + " " + `path`; throws InputError.
 CoefficientsFile read_coefficients_file(const std::string& path,
                                         const std::string& option = "--coefficients");
+
+/// What a 3-link coefficients file holds (`exoleg identify --links 3 --json`): the identified
+/// leg's 12 parameters (as the closed form's constants) and, when identify was given --height
+/// and --mass, the subject of its prior.
+struct CoefficientsFile3 {
+  /// of "parameters" (K1, K2, K3, h2, h3, h23, g1, g2, g3, b1, b2, b3)
+  ThreeLinkCoefficients<double> coefficients;
+  std::optional<Subject<double>> subject;  ///< of "subject" {"height" [m], "mass" [kg]}
+};
+
+/// The 3-link parser: "links" must be 3; "parameters" K1 ... b3 finite numbers that pass
+/// validate_parameters (dynamics/realization.hpp); "subject" as for two links. Throws
+/// InputError (one line naming `where` and the key) otherwise.
+CoefficientsFile3 parse_coefficients_file3(const std::string& text, const std::string& where);
+
+/// parse_coefficients_file3 of the JSON in `path` (read bounded), `where` = option + " " + path.
+CoefficientsFile3 read_coefficients_file3(const std::string& path,
+                                          const std::string& option = "--coefficients");
 
 }  // namespace exoleg::io
