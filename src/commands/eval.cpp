@@ -2,6 +2,7 @@
 #include <iomanip>
 #include <memory>
 #include <ostream>
+#include <string>
 
 #include "common/cli.hpp"
 #include "io/json.hpp"
@@ -84,10 +85,6 @@ void add_eval_command(CLI::App& app, Action& action) {
   auto json = std::make_shared<bool>(false);
   args->add_to(*sub);
   args->add_links_to(*sub);
-  // eval needs only the coefficients: a prior given beside them would be silently unused.
-  sub->get_option("--coefficients")
-      ->excludes(sub->get_option("--height"))
-      ->excludes(sub->get_option("--mass"));
   sub->add_option("--state", *state,
                   "theta1,omega1,theta2,omega2 [rad, rad/s, rad, rad/s], e.g. -1.5708,0,0,0 "
                   "(with --links 3: theta1,omega1,theta2,omega2,theta3,omega3)")
@@ -98,6 +95,14 @@ void add_eval_command(CLI::App& app, Action& action) {
   sub->add_flag("--json", *json, "One JSON object on stdout (SI units)");
   sub->callback([&action, args, state, torque, json] {
     action = [args, state, torque, json](std::ostream& out) {
+      // The 2-link eval needs only the coefficients: a prior given beside them would be
+      // silently unused. The 3-link leg is realized on one (the file's "subject" or these).
+      if (!args->three_links() && args->has_coefficients() &&
+          (!args->height.empty() || !args->mass.empty())) {
+        throw UsageError(std::string(args->height.empty() ? "--mass" : "--height") +
+                         " excludes --coefficients (eval of a 2-link leg uses the coefficients "
+                         "alone)");
+      }
       if (args->three_links()) {
         run3(*args, *state, *torque, *json, out);
         return;

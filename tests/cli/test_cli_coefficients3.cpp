@@ -86,6 +86,24 @@ TEST_CASE("exoleg --links 3 --coefficients: the identified 3-link leg in eval, p
     }
     CHECK(std::abs(G[r] - Gk(static_cast<Eigen::Index>(r))) < 1e-3 * Gk.norm());
   }
+  // A file without a "subject" (identify without a prior) needs --height and --mass for the
+  // realization: eval --links 3 takes them beside --coefficients (the 2-link eval does not).
+  const Run bare = run_cli({"identify", "--links", "3", "--input", log, "--json"});
+  REQUIRE(bare.status == 0);
+  const std::string no_subject = tmp("bare.json");
+  std::ofstream(no_subject) << bare.out;
+  const Run needs = run_cli({"eval", "--links", "3", "--coefficients", no_subject, "--state",
+                             "-1.2,0.5,-0.8,1,1.6,-2"});
+  CHECK(needs.status == 2);
+  CHECK(needs.err.find("give --height and --mass") != std::string::npos);
+  const Run given = run_cli({"eval", "--links", "3", "--coefficients", no_subject, "--height",
+                             "1.75", "--mass", "70", "--state", "-1.2,0.5,-0.8,1,1.6,-2"});
+  CHECK(given.status == 0);
+  const Run two_link = run_cli({"eval", "--coefficients", coef, "--height", "1.75", "--state",
+                                "0,0,0,0"});
+  CHECK(two_link.status == 2);
+  CHECK(two_link.err.find("--height excludes --coefficients") != std::string::npos);
+  std::remove(no_subject.c_str());
   // params: the realized links, said to be so.
   const Run p = run_cli({"params", "--links", "3", "--coefficients", coef, "--json"});
   REQUIRE(p.status == 0);
