@@ -96,21 +96,29 @@ void append_csv_row(const control::SessionRow& row, bool with_patient, std::stri
   csv.push_back('\n');
 }
 
-std::string session_csv_header3() {
-  return "t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,"
-         "tau2,tau3,clipped,fault\n";
+std::string session_csv_header3(bool with_patient) {
+  std::string h =
+      "t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,"
+      "tau2,tau3,clipped,fault";
+  h += with_patient ? ",tau_patient1,tau_patient2,tau_patient3\n" : "\n";
+  return h;
 }
 
-void append_csv_row(const control::SessionRowOf<3>& row, std::string& csv) {
+void append_csv_row(const control::SessionRowOf<3>& row, std::string& csv, bool with_patient) {
   const JointState<double, 3>& x = row.x;
   const control::TickResult<double, 3>& r = row.tick;
   char line[512];
-  const int n = std::snprintf(
-      line, sizeof line,
-      "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", row.t, x(0),
-      x(1), x(2), x(3), x(4), x(5), r.ref.q(0), r.ref.q(1), r.ref.q(2), r.torque(0), r.torque(1),
-      r.torque(2), r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
+  int n = std::snprintf(
+      line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d",
+      row.t, x(0), x(1), x(2), x(3), x(4), x(5), r.ref.q(0), r.ref.q(1), r.ref.q(2), r.torque(0),
+      r.torque(1), r.torque(2), r.clipped != 0 ? 1 : 0, static_cast<int>(r.fault));
   csv.append(line, static_cast<std::size_t>(n));
+  if (with_patient) {
+    n = std::snprintf(line, sizeof line, ",%.9g,%.9g,%.9g", row.patient_torque(0),
+                      row.patient_torque(1), row.patient_torque(2));
+    csv.append(line, static_cast<std::size_t>(n));
+  }
+  csv.push_back('\n');
 }
 
 }  // namespace exoleg::io

@@ -75,19 +75,22 @@ namespace {
 
 /// The recording of a mirror's CSV of N joints: the columns t and `model` [s, rad], or t and
 /// `clinical` [s, deg] converted by `to_model`; `needs` words the header the message asks for.
+template <int N>
+using ColumnNames = std::array<const char*, static_cast<std::size_t>(N)>;
+
 template <int N, class ToModel>
 control::RecordedMotionOf<N> parse_recording_of(const std::string& text, const std::string& path,
                                                const std::string& option,
-                                               const std::array<const char*, N>& model,
-                                               const std::array<const char*, N>& clinical,
+                                               const ColumnNames<N>& model,
+                                               const ColumnNames<N>& clinical,
                                                ToModel&& to_model, const char* needs) {
   CsvReader csv(text, path, option + " mirror");
   if (!csv.read_header()) throw InputError(option + " mirror: '" + path + "' is empty");
   const long ct = csv.column("t");
-  std::array<long, N> c{};
+  std::array<long, static_cast<std::size_t>(N)> c{};
   bool is_clinical = false;
   for (int pass = 0; pass < 2; ++pass) {
-    const std::array<const char*, N>& names = pass == 0 ? model : clinical;
+    const ColumnNames<N>& names = pass == 0 ? model : clinical;
     for (std::size_t j = 0; j < c.size(); ++j) c[j] = csv.column(names[j]);
     is_clinical = pass == 1;
     if (*std::min_element(c.begin(), c.end()) >= 0) break;

@@ -196,19 +196,19 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
                            "' is not one of gravity, pd-gravity, computed-torque, lqr (3 links)")
                               .c_str());
   }
+  if (control::is_cooperative(*kind)) {
+    // The library and the CLI (exoleg control --links 3) have them; the binding not yet.
+    throw nb::value_error(("controller: '" + controller +
+                           "' with links=3 is the C++ library's and `exoleg control --links 3`'s "
+                           "so far; here: gravity, pd-gravity, computed-torque or lqr")
+                              .c_str());
+  }
   control::SessionOptions o;
   o.controller = *kind;
   o.rate = rate;
   o.t_end = t_end;
   o.substeps = substeps;
-  if (Error e = control::validate3(o)) {
-    if (e.code == Errc::unsupported) {
-      throw nb::value_error(("controller: '" + controller +
-                             "' with links=3: gravity, pd-gravity, computed-torque or lqr")
-                                .c_str());
-    }
-    raise_value_error(e);
-  }
+  if (Error e = control::validate3(o)) raise_value_error(e);
   control::SessionLegs3 legs{m.leg, m.leg};
   if (plant_height || plant_mass) {
     const Subject<double> real{plant_height.value_or(m.subject.height),

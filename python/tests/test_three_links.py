@@ -274,7 +274,7 @@ def test_control_refuses_the_two_link_options():
     with pytest.raises(ValueError, match="initial, rom: the 2-link leg's only"):
         exoleg.control(leg, "pd-gravity", initial=(0,) * 6, rom=(0, 135, 20, 50))
     with pytest.raises(
-        ValueError, match="with links=3: gravity, pd-gravity, computed-torque or lqr"
+        ValueError, match="so far; here: gravity, pd-gravity, computed-torque or lqr"
     ):
         exoleg.control(leg, "impedance", t_end=0.1)
     with pytest.raises(ValueError, match="gait: period = 0.1 is out of range"):

@@ -209,11 +209,9 @@ struct SessionOutput {
 /// on the RK4 plant, with gravity compensation, PD + gravity or computed torque, following
 /// gait[:period=S] or mirror:FILE; the 2-link leg's extras are refused, each by name.
 void run_control3(const ControlArgs& a, std::ostream& out) {
-  const std::pair<bool, const char*> two_link_only[] = {
-      {a.patient_given, "--patient"},         {!a.initial.empty(), "--initial"},
-      {!a.rom.empty(), "--rom"},              {!a.safe_damping.empty(), "--safe-damping"},
-      {!a.stiffness.empty(), "--stiffness"},  {!a.damping.empty(), "--damping"},
-      {!a.learning_gain.empty(), "--learning-gain"}};
+  const std::pair<bool, const char*> two_link_only[] = {{!a.initial.empty(), "--initial"},
+                                                       {!a.rom.empty(), "--rom"},
+                                                       {!a.safe_damping.empty(), "--safe-damping"}};
   for (const auto& [given, option] : two_link_only) {
     if (given) {
       throw UsageError(std::string(option) +
@@ -234,22 +232,65 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
     legs.real = real_args.chain3();
   }
   if (plant_subject(a, real_args)) legs.real = real_args.chain3();
+  // The patient's legs alone (no hardware, no friction): the believed subject's for the
+  // cooperative controllers, the real subject's for the simulated patient.
+  for (const auto& [leg, args] :
+       {std::pair{&legs.believed_patient, &a.model}, {&legs.real_patient, &real_args}}) {
+    ModelArgs anthropometric = *args;
+    anthropometric.coefficients_file.clear();
+    if (args->has_coefficients()) {
+      const Subject<double> prior = args->subject();
+      anthropometric.height = number_text(prior.height);
+      anthropometric.mass = number_text(prior.mass);
+    }
+    const Result<LegChain<double, 3>> p =
+        control::patient_leg_model(anthropometric.subject(), anthropometric.options3());
+    if (!p.ok()) throw UsageError(anthropometric.describe(p.error()));
+    *leg = p.value();
+  }
   control::SessionOptions o;
   o.controller = control::controller_kind(a.controller).value();  // CLI::IsMember checked it
   o.rate = a.rate;
   o.t_end = a.t_end;
   o.substeps = a.substeps;
+  const bool has_patient = a.patient_given;
+  if (has_patient) o.patient3 = patient3_of(parse_patient(a.patient, o.dt()));
+  if (!a.stiffness.empty()) {
+    o.gains3.stiffness = parse_fixed_vector<3>(a.stiffness, "--stiffness",
+                                               "K1,K2,K3 in N m/rad with --links 3");
+  }
+  if (!a.damping.empty()) {
+    o.gains3.damping = parse_fixed_vector<3>(a.damping, "--damping",
+                                             "D1,D2,D3 in N m s/rad with --links 3");
+  }
+  if (!a.learning_gain.empty()) {
+    o.assist_gain3 = parse_fixed_vector<3>(a.learning_gain, "--learning-gain",
+                                           "g1,g2,g3 in N m/rad with --links 3");
+  }
+  o.compensation = a.compensation == "gravity" ? control::Compensation::gravity_only
+                                                : control::Compensation::full;
+  o.assist.forgetting = a.forgetting;
+  o.assist.initial_support = a.initial_support;
   if (const Error e = control::validate3(o)) {
-    if (e.code == Errc::unsupported) {
-      throw UsageError("--controller " + a.controller +
-                       ": with --links 3, gravity, pd-gravity, computed-torque or lqr");
+    const std::string field = e.field == nullptr ? "" : e.field;
+    if (field == "passive") {
+      throw UsageError("--patient passive=on: the passive moments (Riener & Edrich) are the "
+                       "2-link leg's only so far (not with --links 3)");
+    }
+    if (field == "stiffness" || field == "damping" || field == "learning_gain") {
+      static const char* const kJointNames[3] = {"hip", "knee", "ankle"};
+      std::ostringstream m;
+      m << kGainOption.at(field) << " (" << kJointNames[e.index >= 0 && e.index < 3 ? e.index : 0]
+        << ") = " << e.value << " is out of range; allowed: [" << e.min << ", " << e.max << "] "
+        << e.unit;
+      throw UsageError(m.str());
     }
     check(o);
   }
   const ReferenceSource3 src = parse_reference3(a.reference);
-  SessionOutput output(a, out, session_csv_header3());
+  SessionOutput output(a, out, session_csv_header3(has_patient));
   auto row = [&](const control::SessionRowOf<3>& r) {
-    append_csv_row(r, output.csv.text);
+    append_csv_row(r, output.csv.text, has_patient);
     output.csv.row_done();
   };
   // The RK4 plant unless --plant cvode is given (the 2-link leg's default is CVODE).
@@ -280,7 +321,15 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
   }
   const std::string what = "controller " + a.controller + ", reference " + src.description +
                            ", 3 links (hip, knee, ankle)";
-  std::cerr << summary_text(s, what, a.rate, a.t_end, plant.str());
+  std::string text = summary_text(s, what, a.rate, a.t_end, plant.str());
+  const bool cooperative = has_patient || control::is_cooperative(o.controller);
+  if (cooperative) {
+    if (has_patient) {
+      text += "  " + patient_description(parse_patient(a.patient, o.dt())) + "\n";
+    }
+    text += cooperative_text<3>(s);
+  }
+  std::cerr << text;
   if (a.json) {
     nlohmann::json j = {{"links", 3},
                         {"controller", a.controller},
@@ -297,6 +346,10 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
                         {"saturated_ticks", s.saturated_ticks},
                         {"clipped_ticks", s.clipped_ticks},
                         {"fault", control::fault_name(s.fault)}};
+    if (cooperative) {
+      j["patient"] = has_patient;
+      j["measures"] = cooperative_json<3>(s);
+    }
     out << j.dump(2) << "\n";
   }
 }
@@ -413,7 +466,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
   std::string text = summary_text(s, what, a.rate, a.t_end, plant.str());
   if (has_patient || control::is_cooperative(o.controller)) {
     if (has_patient) text += "  " + patient_description(*o.patient) + "\n";
-    text += cooperative_text(s);
+    text += cooperative_text<2>(s);
   }
   std::cerr << text;
   if (a.json) {
@@ -427,7 +480,7 @@ void run_control(const ControlArgs& a, std::ostream& out) {
                         {"clipped_ticks", s.clipped_ticks},
                         {"fault", control::fault_name(s.fault)},
                         {"patient", has_patient},
-                        {"measures", cooperative_json(s)}};
+                        {"measures", cooperative_json<2>(s)}};
     out << j.dump(2) << "\n";
   }
 }

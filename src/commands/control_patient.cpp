@@ -122,44 +122,78 @@ std::string patient_description(const control::PatientOptions<double>& p) {
   return o.str();
 }
 
-std::string cooperative_text(const control::SessionSummary& r) {
-  const control::CooperativeMeasures<double>& m = r.measures;
+control::PatientOptions<double, 3> patient3_of(const control::PatientOptions<double>& p) {
+  control::PatientOptions<double, 3> q;  // the three joints' default stiffness and damping
+  q.effort = p.effort;
+  q.delay = p.delay;
+  q.spasticity = p.spasticity;
+  q.spastic_threshold = p.spastic_threshold;
+  q.passive = p.passive;
+  q.effort_after = p.effort_after;
+  q.effort_switch_time = p.effort_switch_time;
+  return q;
+}
+
+namespace {
+
+/// "knee 1.2 N m, ankle 0.3 N m" (or with the hip first) of the values v [unit].
+template <int N>
+std::string per_joint(const JointVector<double, N>& v, const char* unit) {
+  static const char* const names2[2] = {"knee", "ankle"};
+  static const char* const names3[3] = {"hip", "knee", "ankle"};
   std::ostringstream o;
   o << std::setprecision(4);
-  o << "  RMS exoskeleton torque: knee " << m.rms_exo()(0) << " N m, ankle " << m.rms_exo()(1)
-    << " N m; RMS patient torque: knee " << m.rms_patient()(0) << " N m, ankle "
-    << m.rms_patient()(1) << " N m\n";
+  for (int i = 0; i < N; ++i) {
+    o << (i > 0 ? ", " : "") << (N == 2 ? names2[i] : names3[i]) << " " << v(i) << " " << unit;
+  }
+  return o.str();
+}
+
+}  // namespace
+
+template <int N>
+std::string cooperative_text(const control::SessionSummaryOf<N>& r) {
+  const control::CooperativeMeasures<double, N>& m = r.measures;
+  std::ostringstream o;
+  o << std::setprecision(4);
+  o << "  RMS exoskeleton torque: " << per_joint<N>(m.rms_exo(), "N m")
+    << "; RMS patient torque: " << per_joint<N>(m.rms_patient(), "N m") << "\n";
   o << "  patient's share of the positive work: " << 100 * m.patient_work_share() << " % (patient "
     << m.patient_positive_work << " J, exoskeleton " << m.exo_positive_work << " J)\n";
   if (!r.repetitions.empty()) {
     const auto& a = r.repetitions.front();
     const auto& b = r.repetitions.back();
+    const int j = N == 2 ? 0 : 1;  // the knee
     o << "  repetitions of " << r.period << " s: " << r.repetitions.size()
-      << "; first / last: knee RMS error " << rad_to_deg(a.rms_error()(0)) << " / "
-      << rad_to_deg(b.rms_error()(0)) << " deg, RMS exoskeleton torque " << a.rms_exo()(0) << " / "
-      << b.rms_exo()(0) << " N m, RMS support " << a.rms_support()(0) << " / " << b.rms_support()(0)
-      << " N m\n";
+      << "; first / last: knee RMS error " << rad_to_deg(a.rms_error()(j)) << " / "
+      << rad_to_deg(b.rms_error()(j)) << " deg, RMS exoskeleton torque " << a.rms_exo()(j)
+      << " / " << b.rms_exo()(j) << " N m, RMS support " << a.rms_support()(j) << " / "
+      << b.rms_support()(j) << " N m\n";
   }
   return o.str();
 }
+template std::string cooperative_text<2>(const control::SessionSummaryOf<2>& r);
+template std::string cooperative_text<3>(const control::SessionSummaryOf<3>& r);
 
-nlohmann::json cooperative_json(const control::SessionSummary& r) {
-  auto measures = [](const control::CooperativeMeasures<double>& m) {
-    const Eigen::Vector2d e = m.rms_error();
-    return nlohmann::json{
-        {"rms_error", vector_json(e)},
-        {"rms_error_deg", vector_json(Eigen::Vector2d(rad_to_deg(e(0)), rad_to_deg(e(1))))},
-        {"rms_exo_torque", vector_json(m.rms_exo())},
-        {"rms_patient_torque", vector_json(m.rms_patient())},
-        {"rms_support", vector_json(m.rms_support())},
-        {"exo_positive_work", m.exo_positive_work},
-        {"patient_positive_work", m.patient_positive_work},
-        {"patient_work_share", m.patient_work_share()},
-        {"samples", m.samples}};
+template <int N>
+nlohmann::json cooperative_json(const control::SessionSummaryOf<N>& r) {
+  auto measures = [](const control::CooperativeMeasures<double, N>& m) {
+    const JointVector<double, N> e = m.rms_error();
+    JointVector<double, N> e_deg;
+    for (int i = 0; i < N; ++i) e_deg(i) = rad_to_deg(e(i));
+    return nlohmann::json{{"rms_error", vector_json(e)},
+                          {"rms_error_deg", vector_json(e_deg)},
+                          {"rms_exo_torque", vector_json(m.rms_exo())},
+                          {"rms_patient_torque", vector_json(m.rms_patient())},
+                          {"rms_support", vector_json(m.rms_support())},
+                          {"exo_positive_work", m.exo_positive_work},
+                          {"patient_positive_work", m.patient_positive_work},
+                          {"patient_work_share", m.patient_work_share()},
+                          {"samples", m.samples}};
   };
   nlohmann::json j = measures(r.measures);
   j["work_share_definition"] =
-      "patient positive work / (patient + exoskeleton positive work), both joints, W = tau . dq "
+      "patient positive work / (patient + exoskeleton positive work), every joint, W = tau . dq "
       "per tick";
   nlohmann::json reps = nlohmann::json::array();
   for (const auto& m : r.repetitions) reps.push_back(measures(m));
@@ -167,5 +201,7 @@ nlohmann::json cooperative_json(const control::SessionSummary& r) {
   j["repetitions"] = reps;
   return j;
 }
+template nlohmann::json cooperative_json<2>(const control::SessionSummaryOf<2>& r);
+template nlohmann::json cooperative_json<3>(const control::SessionSummaryOf<3>& r);
 
 }  // namespace exoleg::cli

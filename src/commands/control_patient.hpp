@@ -21,11 +21,18 @@ control::PatientOptions<double> parse_patient(const std::string& spec, double dt
 /// One line describing the patient, for the summary.
 std::string patient_description(const control::PatientOptions<double>& p);
 
+/// The 3-link session's patient of a --patient specification (parse_patient): its effort,
+/// delay, spasticity, fatigue and passive flag, with the three joints' default stiffness and
+/// damping (patient.hpp).
+control::PatientOptions<double, 3> patient3_of(const control::PatientOptions<double>& p);
+
 /// The summary lines of a session's cooperative measures (RMS torques, work share, first and
-/// last repetition).
-std::string cooperative_text(const control::SessionSummary& r);
+/// last repetition), N = 2 or 3 joints.
+template <int N>
+std::string cooperative_text(const control::SessionSummaryOf<N>& r);
 
 /// A session's cooperative measures as JSON (SI units; errors also in degrees).
-nlohmann::json cooperative_json(const control::SessionSummary& r);
+template <int N>
+nlohmann::json cooperative_json(const control::SessionSummaryOf<N>& r);
 
 }  // namespace exoleg::cli

@@ -323,13 +323,24 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
       {{"linearize", "--links", "3", "--torque", "0,0"}, "--torque"},
       {{"linearize", "--links", "3", "--paper-style"}, "--paper-style"},
       {{"linearize", "--links", "3", "--equilibrium-for", "1,1"}, "--equilibrium-for"},
-      {{"control", "--links", "3", "--controller", "transparent"}, "--controller transparent"},
+      {{"control", "--links", "3", "--controller", "impedance", "--stiffness", "1,2"},
+       "--stiffness"},
+      {{"control", "--links", "3", "--controller", "impedance", "--damping", "1,-2,3"},
+       "--damping (knee)"},
+      {{"control", "--links", "3", "--controller", "assist-as-needed", "--learning-gain",
+        "1,2,3,4"},
+       "--learning-gain"},
+      {{"control", "--links", "3", "--controller", "transparent", "--rom", "0,135,20,50"},
+       "--rom"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--reference", "sine"},
        "--reference"},
       {{"control", "--links", "3", "--controller", "pd-gravity", "--reference",
         "gait:period=0.1"},
        "period"},
-      {{"control", "--links", "3", "--controller", "pd-gravity", "--patient", "effort=1"},
+      {{"control", "--links", "3", "--controller", "transparent", "--patient",
+        "effort=1,passive=on"},
+       "--patient passive=on"},
+      {{"control", "--links", "3", "--controller", "transparent", "--patient", "effort=3"},
        "--patient"},
       {{"equilibria", "--links", "3", "--torque", "0,0"}, "--torque"},
       {{"equilibria", "--links", "3", "--torque", "0,0,9"}, "--torque (ankle)"},
@@ -348,6 +359,55 @@ TEST_CASE("exoleg --links 3: every bad input exits 2 with one line naming the op
     CHECK(r.err.find('\n') == r.err.size() - 1);
     CHECK_THAT(r.err, Catch::Contains(option));
   }
+}
+
+TEST_CASE("exoleg control --links 3 with the cooperative controllers and a simulated patient",
+          "[cli]") {
+  auto run = [](const std::string& controller, const std::string& patient) {
+    std::vector<std::string> args = {"control",      "--links",     "3",
+                                     "--height",     "1.75",        "--mass",
+                                     "70",           "--torque-limit", "200,150,100",
+                                     "--controller", controller,    "--reference",
+                                     "gait",         "--t-end",     "5.5",
+                                     "--json"};
+    if (!patient.empty()) args.insert(args.end(), {"--patient", patient});
+    return run_cli(args);
+  };
+  // The library's session through the tool: its JSON has the cooperative measures, its CSV the
+  // patient's torques.
+  const auto t = run("transparent", "effort=1");
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  const json j = json::parse(t.out);
+  CHECK(j["patient"] == true);
+  CHECK(j["fault"] == "none");
+  const json& m = j["measures"];
+  REQUIRE(m["rms_patient_torque"].size() == 3);
+  CHECK(m["patient_work_share"].get<double>() > 0.6);
+  CHECK(m["repetitions"].size() == 6);  // five strides, and the row at t_end begins a sixth
+  CHECK_THAT(t.err, Catch::Contains("patient's share of the positive work"));
+  CHECK_THAT(t.err, Catch::Contains("RMS patient torque: hip"));
+  const auto csv = run_cli({"control", "--links", "3", "--height", "1.75", "--mass", "70",
+                            "--torque-limit", "200,150,100", "--controller", "impedance",
+                            "--patient", "effort=0.5", "--t-end", "0.2"});
+  REQUIRE(csv.status == 0);
+  CHECK(csv.out.substr(0, csv.out.find('\n')) ==
+        "t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,tau2,"
+        "tau3,clipped,fault,tau_patient1,tau_patient2,tau_patient3");
+  // Impedance carries a half-strength patient; transparent cannot (the leg leaves the range).
+  const auto imp = run("impedance", "effort=0.5");
+  REQUIRE(imp.status == 0);
+  CHECK(json::parse(imp.out)["fault"] == "none");
+  const auto weak = run("transparent", "effort=0.5");
+  REQUIRE(weak.status == 0);
+  CHECK(json::parse(weak.out)["fault"] != "none");
+  // Assist-as-needed learns a support over the strides (no patient: the exoskeleton alone).
+  const auto aan = run("assist-as-needed", "");
+  REQUIRE(aan.status == 0);
+  const json a = json::parse(aan.out);
+  CHECK(a["fault"] == "none");
+  CHECK(a["patient"] == false);
+  CHECK(a["measures"]["repetitions"].back()["rms_support"][0].get<double>() > 1.0);
 }
 
 #endif

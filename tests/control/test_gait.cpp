@@ -152,10 +152,26 @@ TEST_CASE("A 3-link session refuses the 2-link leg's extras, naming them", "[con
   auto none = [](const SessionRowOf<3>&) {};
   SessionOptions o;
   o.t_end = 0.01;
+  // The cooperative controllers need the patient's leg alone (SessionLegs3::believed_patient).
   o.controller = ControllerKind::transparent;
   CHECK(std::string(simulate_session(legs, gait_reference(), o, none).error().field) ==
-        "controller");
+        "length");
   o.controller = ControllerKind::pd_gravity;
+  // The 2-link patient (a 3-link session's is patient3) and the 2-link passive moments.
+  o.patient = PatientOptions<double>{};
+  CHECK(std::string(simulate_session(legs, gait_reference(), o, none).error().field) ==
+        "patient");
+  o.patient.reset();
+  o.patient3 = PatientOptions<double, 3>{};
+  o.patient3->passive = true;
+  CHECK(std::string(simulate_session(legs, gait_reference(), o, none).error().field) ==
+        "passive");
+  o.patient3.reset();
+  o.gains3.stiffness(0) = -1;
+  const Result<SessionSummaryOf<3>> k = simulate_session(legs, gait_reference(), o, none);
+  CHECK(std::string(k.error().field) == "stiffness");
+  CHECK(k.error().index == 0);
+  o.gains3 = ImpedanceGains<double, 3>{};
   o.safe_damping << 1, 1;
   CHECK(std::string(simulate_session(legs, gait_reference(), o, none).error().field) ==
         "safe_damping");

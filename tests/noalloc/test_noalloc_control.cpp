@@ -6,9 +6,11 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <new>
 
 #include "exoleg/control/control.hpp"
+#include "exoleg/control/patient.hpp"
 
 #include "support/counting_allocator.hpp"
 
@@ -86,6 +88,42 @@ TEMPLATE_TEST_CASE("The 3-link LQR design and tick do not allocate", "[noalloc][
       x(1) += S(0.001);
     }
     sink += design.value().P.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  const long after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(std::isfinite(static_cast<double>(sink)));
+}
+
+TEMPLATE_TEST_CASE("The 3-link cooperative controllers and patient do not allocate",
+                   "[noalloc][three_link]", float, double) {
+  using S = TestType;
+  const Subject<double> s{1.75, 70};
+  const LegChain<S, 3> m = try_make_leg_chain3(s).value().template cast<S>();
+  const LegChain<S, 3> p =
+      patient_leg_model(s, ThreeLinkOptions<double>{}).value().template cast<S>();
+  const GaitReference<S> gait{S(1.1)};
+  // The patient holds its delay line inside (kPatientDelayCapacity references): on the heap,
+  // once, before the loop, as the session builds it.
+  auto patient = std::make_unique<SimulatedPatient<S, 3>>(p, PatientOptions<S, 3>{}, S(0.001));
+  S sink = S(0);
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  {
+    Transparent<S, 3> t(m, p);
+    Impedance<S, 3> imp(m, p);
+    AssistAsNeeded<S, 3> aan(m, p, ImpedanceGains<S, 3>{}, AssistOptions<S, 3>{S(1.1)});
+    const Rk4Plant<S, 3> plant{m, 4};
+    JointState<S, 3> x = gait.sample(S(0)).state();
+    for (int k = 0; k < 300; ++k) {
+      const S time = S(k) * S(0.001);
+      const Reference<S, 3> r = gait.sample(time);
+      const JointVector<S, 3> tp = patient->torque(time, r, x);
+      const Command<S, 3> c = aan.update(x, r, S(0.001));
+      sink += t.update(x, r, S(0.001)).torque.sum() + imp.update(x, r, S(0.001)).torque.sum();
+      x = plant.advance(x, JointVector<S, 3>(c.torque + tp), time, S(0.001));
+    }
+    sink += x.sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
   const long after = g_allocations.load();

@@ -69,15 +69,16 @@ ClosedLoopRun<Scalar, S / 2> run_closed_loop(Session& session, const Plant& plan
     const Scalar t = Scalar(k) * dt;
     const Reference<Scalar, N> raw = reference(t, run.x);
     if constexpr (kHasPatient) {
-      const Vector2<Scalar> tp = patient.torque(t, raw, run.x);
-      const TickResult<Scalar> r = session.tick(run.x, raw, dt);
-      if constexpr (std::is_invocable_v<Observer&, const Scalar&, const State<Scalar>&,
-                                        const TickResult<Scalar>&, const Vector2<Scalar>&>) {
+      const JointVector<Scalar, N> tp = patient.torque(t, raw, run.x);
+      const TickResult<Scalar, N> r = session.tick(run.x, raw, dt);
+      if constexpr (std::is_invocable_v<Observer&, const Scalar&, const JointState<Scalar, N>&,
+                                        const TickResult<Scalar, N>&,
+                                        const JointVector<Scalar, N>&>) {
         observer(t, run.x, r, tp);
       } else {
         observer(t, run.x, r);
       }
-      run.x = plant.advance(run.x, Vector2<Scalar>(r.torque + tp), t, dt);
+      run.x = plant.advance(run.x, JointVector<Scalar, N>(r.torque + tp), t, dt);
     } else {
       const TickResult<Scalar, N> r = session.tick(run.x, raw, dt);
       observer(t, run.x, r);

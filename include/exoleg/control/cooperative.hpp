@@ -31,7 +31,10 @@
 //
 // Every controller keeps the control layer's interface (update(x, ref, dt), reset()) and
 // saturates to the model's torque limit, so ControlSession (reference limiter, safety
-// supervisor) and the firmware's MotorLoop take them. Fixed size, allocation-free, noexcept,
+// supervisor) and the firmware's MotorLoop take them. Each is templated on the joints N, 2 by
+// default (LegModel); N = 3 takes the hip-knee-ankle LegChain, whose closed form
+// (dynamics/chain.hpp: K1..K3, h2, h3, h23, g1..g3, b) is linear in its constants as well, so
+// that the exoskeleton's part is the same difference. Fixed size, allocation-free, noexcept,
 // free of double arithmetic.
 #pragma once
 
@@ -41,6 +44,8 @@
 
 #include "exoleg/control/types.hpp"
 #include "exoleg/core/constants.hpp"
+#include "exoleg/dynamics/chain.hpp"
+#include "exoleg/model/chain.hpp"
 #include "exoleg/model/leg_model.hpp"
 
 namespace exoleg::control {
@@ -54,6 +59,18 @@ Result<LegModel<Scalar>> patient_leg_model(const Subject<Scalar>& subject,
   options.friction_knee = Scalar(0);
   options.friction_ankle = Scalar(0);
   return try_make_leg_model(subject, options);
+}
+
+/// The 3-link patient's leg alone: the subject's thigh, shank and foot, no exoskeleton hardware
+/// on any of them, no joint friction (gravity and torque limits of `options` kept).
+template <class Scalar>
+Result<LegChain<Scalar, 3>> patient_leg_model(const Subject<Scalar>& subject,
+                                              ThreeLinkOptions<Scalar> options) noexcept {
+  options.exo_mass_thigh = Scalar(0);
+  options.exo_mass_shank = Scalar(0);
+  options.exo_mass_foot = Scalar(0);
+  options.friction.setZero();
+  return try_make_leg_chain3(subject, options);
 }
 
 /// What the transparent mode cancels.
@@ -81,33 +98,74 @@ DynamicsCoefficients<Scalar> exo_coefficients(const LegModel<Scalar>& with_exo,
                                       a.b1 - b.b1, a.b2 - b.b2};
 }
 
-/// Transparent mode: tau = M_exo qdd_hat + c_exo + G_exo + B qd.
+/// The exoskeleton's own 3-link constants: coefficients(with_exo) - coefficients(patient_leg)
+/// (K1..K3, h2, h3, h23, g1..g3, b, and the absolute-angle diagonal A1..A3; inv_A1 is 0: the
+/// difference is no leg, and only inverse_dynamics, which does not use it, takes it).
 template <class Scalar>
+ThreeLinkCoefficients<Scalar> exo_coefficients(const LegChain<Scalar, 3>& with_exo,
+                                               const LegChain<Scalar, 3>& patient_leg) noexcept {
+  const ThreeLinkCoefficients<Scalar> a = coefficients(with_exo);
+  const ThreeLinkCoefficients<Scalar> b = coefficients(patient_leg);
+  ThreeLinkCoefficients<Scalar> d{};
+  d.K1 = a.K1 - b.K1;
+  d.K2 = a.K2 - b.K2;
+  d.K3 = a.K3 - b.K3;
+  d.h2 = a.h2 - b.h2;
+  d.h3 = a.h3 - b.h3;
+  d.h23 = a.h23 - b.h23;
+  d.g1 = a.g1 - b.g1;
+  d.g2 = a.g2 - b.g2;
+  d.g3 = a.g3 - b.g3;
+  d.b = a.b - b.b;
+  d.A1 = a.A1 - b.A1;
+  d.A2 = a.A2 - b.A2;
+  d.A3 = a.A3 - b.A3;
+  d.inv_A1 = Scalar(0);
+  return d;
+}
+
+/// The exoskeleton's gravity alone: its constants with the inertial and friction terms zeroed
+/// (Compensation::gravity_only).
+template <class Scalar>
+void keep_gravity_only(DynamicsCoefficients<Scalar>& k) noexcept {
+  k.k1 = k.k2 = k.k3 = k.k4 = k.k5 = k.h = Scalar(0);
+  k.b1 = k.b2 = Scalar(0);
+}
+template <class Scalar>
+void keep_gravity_only(ThreeLinkCoefficients<Scalar>& k) noexcept {
+  k.K1 = k.K2 = k.K3 = k.h2 = k.h3 = k.h23 = k.A1 = k.A2 = k.A3 = Scalar(0);
+  k.b.setZero();
+}
+
+/// Transparent mode: tau = M_exo qdd_hat + c_exo + G_exo + B qd.
+template <class Scalar, int N = 2>
 class Transparent {
  public:
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
   /// \param[in] model the leg with the exoskeleton (its torque limit is used)
   /// \param[in] patient_leg the same subject's leg alone (patient_leg_model)
-  Transparent(const LegModel<Scalar>& model, const LegModel<Scalar>& patient_leg,
+  Transparent(const Model& model, const Model& patient_leg,
               const TransparentOptions<Scalar>& options = TransparentOptions<Scalar>{}) noexcept
       : limit_(model.torque_limit), exo_(exo_coefficients(model, patient_leg)), options_(options) {
-    if (options.compensation == Compensation::gravity_only) {
-      exo_.k1 = exo_.k2 = exo_.k3 = exo_.k4 = exo_.k5 = exo_.h = Scalar(0);
-      exo_.b1 = exo_.b2 = Scalar(0);
-    }
+    if (options.compensation == Compensation::gravity_only) keep_gravity_only(exo_);
   }
 
   /// The compensation torque before saturation [N m]; updates the acceleration estimate.
-  Vector2<Scalar> compensation(const State<Scalar>& x, const Scalar& dt) noexcept {
-    return compensation(x, joint_trig(angles(x)), dt);
+  VectorN compensation(const StateN& x, const Scalar& dt) noexcept {
+    return compensation(x, joint_trig_of<Scalar, N>(angles(x)), dt);
   }
   /// compensation() given the joint trigonometry trig of x's angles.
-  Vector2<Scalar> compensation(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                               const Scalar& dt) noexcept {
-    const Vector2<Scalar> qd = velocities(x);
+  VectorN compensation(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                       const Scalar& dt) noexcept {
+    const VectorN qd = velocities(x);
     if (have_prev_ && dt > Scalar(0)) {
       const Scalar wdt = Scalar(kTwoPi) * options_.accel_cutoff * dt;
       const Scalar alpha = options_.accel_cutoff > Scalar(0) ? wdt / (Scalar(1) + wdt) : Scalar(1);
-      const Vector2<Scalar> raw = (qd - qd_prev_) / dt;
+      const VectorN raw = (qd - qd_prev_) / dt;
       qdd_ += alpha * (raw - qdd_);
     }
     qd_prev_ = qd;
@@ -115,77 +173,101 @@ class Transparent {
     return inverse_dynamics(exo_, trig, qd, qdd_);
   }
 
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& /*ref*/,
-                         const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& /*ref*/,
+                            const Scalar& dt) noexcept {
     return saturate(compensation(x, dt), limit_);
   }
   /// update() given the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& /*ref*/, const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                            const Reference<Scalar, N>& /*ref*/, const Scalar& dt) noexcept {
     return saturate(compensation(x, trig, dt), limit_);
   }
   void reset() noexcept {
     have_prev_ = false;
     qdd_.setZero();
   }
-  [[nodiscard]] const Vector2<Scalar>& acceleration_estimate() const noexcept { return qdd_; }
-  [[nodiscard]] const DynamicsCoefficients<Scalar>& exo() const noexcept { return exo_; }
-  [[nodiscard]] const Vector2<Scalar>& torque_limit() const noexcept { return limit_; }
+  [[nodiscard]] const VectorN& acceleration_estimate() const noexcept { return qdd_; }
+  [[nodiscard]] const LegCoefficientsOf<Scalar, N>& exo() const noexcept { return exo_; }
+  [[nodiscard]] const VectorN& torque_limit() const noexcept { return limit_; }
 
  private:
-  Vector2<Scalar> limit_;
-  DynamicsCoefficients<Scalar> exo_;
+  VectorN limit_;
+  LegCoefficientsOf<Scalar, N> exo_;
   TransparentOptions<Scalar> options_;
   bool have_prev_ = false;
-  Vector2<Scalar> qd_prev_ = Vector2<Scalar>::Zero();
-  Vector2<Scalar> qdd_ = Vector2<Scalar>::Zero();  ///< filtered acceleration [rad/s^2]
+  VectorN qd_prev_ = VectorN::Zero();
+  VectorN qdd_ = VectorN::Zero();  ///< filtered acceleration [rad/s^2]
 };
 
+/// The default virtual stiffness [N m/rad] and damping [N m s/rad] of N joints: knee 100, 10
+/// and ankle 10, 0.6 for two; for three the hip's 200, 20 beside them (the hip moves the whole
+/// leg: twice the knee's).
+template <class Scalar, int N>
+JointVector<Scalar, N> default_impedance_stiffness() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(100), Scalar(10));
+  } else {
+    return JointVector<Scalar, N>(Scalar(200), Scalar(100), Scalar(10));
+  }
+}
+template <class Scalar, int N>
+JointVector<Scalar, N> default_impedance_damping() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(10), Scalar(0.6));
+  } else {
+    return JointVector<Scalar, N>(Scalar(20), Scalar(10), Scalar(0.6));
+  }
+}
+
 /// The virtual spring-damper of the impedance mode.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct ImpedanceGains {
-  Vector2<Scalar> stiffness = Vector2<Scalar>(Scalar(100), Scalar(10));  ///< K [N m/rad]
-  Vector2<Scalar> damping = Vector2<Scalar>(Scalar(10), Scalar(0.6));    ///< D [N m s/rad]
+  JointVector<Scalar, N> stiffness = default_impedance_stiffness<Scalar, N>();  ///< K [N m/rad]
+  JointVector<Scalar, N> damping = default_impedance_damping<Scalar, N>();  ///< D [N m s/rad]
 };
 
 /// Whether the sampled spring-damper is passive at period dt [s]: D_i > K_i dt / 2
 /// (Colgate & Schenkel 1997).
-template <class Scalar>
-bool impedance_passive(const ImpedanceGains<Scalar>& g, const Scalar& dt) noexcept {
-  for (int i = 0; i < 2; ++i) {
+template <class Scalar, int N>
+bool impedance_passive(const ImpedanceGains<Scalar, N>& g, const Scalar& dt) noexcept {
+  for (int i = 0; i < N; ++i) {
     if (!(g.damping(i) > g.stiffness(i) * dt / Scalar(2))) return false;
   }
   return true;
 }
 
 /// Impedance mode: transparent plus K (q_ref - q) + D (qd_ref - qd).
-template <class Scalar>
+template <class Scalar, int N = 2>
 class Impedance {
  public:
-  Impedance(const LegModel<Scalar>& model, const LegModel<Scalar>& patient_leg,
-            const ImpedanceGains<Scalar>& gains = ImpedanceGains<Scalar>{},
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
+  Impedance(const Model& model, const Model& patient_leg,
+            const ImpedanceGains<Scalar, N>& gains = ImpedanceGains<Scalar, N>{},
             const TransparentOptions<Scalar>& options = TransparentOptions<Scalar>{}) noexcept
       : transparent_(model, patient_leg, options), gains_(gains) {}
 
   /// Transparent compensation plus the spring-damper, before saturation [N m].
-  Vector2<Scalar> requested(const State<Scalar>& x, const Reference<Scalar>& ref,
-                            const Scalar& dt) noexcept {
-    return requested(x, joint_trig(angles(x)), ref, dt);
+  VectorN requested(const StateN& x, const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
+    return requested(x, joint_trig_of<Scalar, N>(angles(x)), ref, dt);
   }
   /// requested() given the joint trigonometry trig of x's angles.
-  Vector2<Scalar> requested(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                            const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+  VectorN requested(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                    const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
     spring_ = gains_.stiffness.cwiseProduct(ref.q - angles(x)) +
               gains_.damping.cwiseProduct(ref.qd - velocities(x));
     return transparent_.compensation(x, trig, dt) + spring_;
   }
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
-                         const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& ref,
+                            const Scalar& dt) noexcept {
     return saturate(requested(x, ref, dt), transparent_.torque_limit());
   }
   /// update() given the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                            const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
     return saturate(requested(x, trig, ref, dt), transparent_.torque_limit());
   }
   void reset() noexcept {
@@ -193,53 +275,74 @@ class Impedance {
     spring_.setZero();
   }
   /// The spring-damper's torque of the last update [N m].
-  [[nodiscard]] const Vector2<Scalar>& spring_torque() const noexcept { return spring_; }
-  [[nodiscard]] const ImpedanceGains<Scalar>& gains() const noexcept { return gains_; }
-  [[nodiscard]] const Transparent<Scalar>& transparent() const noexcept { return transparent_; }
+  [[nodiscard]] const VectorN& spring_torque() const noexcept { return spring_; }
+  [[nodiscard]] const ImpedanceGains<Scalar, N>& gains() const noexcept { return gains_; }
+  [[nodiscard]] const Transparent<Scalar, N>& transparent() const noexcept {
+    return transparent_;
+  }
 
  private:
-  Transparent<Scalar> transparent_;
-  ImpedanceGains<Scalar> gains_;
-  Vector2<Scalar> spring_ = Vector2<Scalar>::Zero();
+  Transparent<Scalar, N> transparent_;
+  ImpedanceGains<Scalar, N> gains_;
+  VectorN spring_ = VectorN::Zero();
 };
 
 /// Phase bins of the assist-as-needed support table (per repetition).
 inline constexpr std::size_t kAssistMaxBins = 256;
 
+/// The default learning gain g [N m/rad] of N joints: knee 60, ankle 6 for two (the 4 s
+/// cycles of docs/control.md); for three (hip, knee, ankle) 30, 15, 1.5: the two-joint values
+/// with the hip's twice the knee's, scaled by 1/4. At full scale the learning diverges within
+/// 20 strides of 1.1 s gait (a hip or knee fault latches); at 1/4 it held over 40 strides for
+/// patients of effort 0, 0.5 and 1 (docs/control.md, "Three links: cooperative control").
+template <class Scalar, int N>
+JointVector<Scalar, N> default_assist_gain() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(60), Scalar(6));
+  } else {
+    return JointVector<Scalar, N>(Scalar(30), Scalar(15), Scalar(1.5));
+  }
+}
+
 /// Options of the assist-as-needed mode.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct AssistOptions {
   Scalar period = Scalar(4);         ///< repetition period of the reference [s], > 0
   std::size_t bins = 200;            ///< phase bins per repetition, 1..kAssistMaxBins
   Scalar forgetting = Scalar(0.85);  ///< f in (0, 1)
-  Vector2<Scalar> gain = Vector2<Scalar>(Scalar(60), Scalar(6));  ///< g [N m/rad]
+  JointVector<Scalar, N> gain = default_assist_gain<Scalar, N>();  ///< g [N m/rad]
   Scalar initial_support = Scalar(1);  ///< fraction of ID_leg(ref) in the first repetition
 };
 
 /// Assist-as-needed: impedance plus the learned feed-forward support (Emken et al.).
-template <class Scalar>
+template <class Scalar, int N = 2>
 class AssistAsNeeded {
  public:
+  using Model = LegOf<Scalar, N>;
+  using StateN = JointState<Scalar, N>;
+  using VectorN = JointVector<Scalar, N>;
+  static constexpr int kJoints = N;
+
   AssistAsNeeded(
-      const LegModel<Scalar>& model, const LegModel<Scalar>& patient_leg,
-      const ImpedanceGains<Scalar>& gains = ImpedanceGains<Scalar>{},
-      const AssistOptions<Scalar>& options = AssistOptions<Scalar>{},
+      const Model& model, const Model& patient_leg,
+      const ImpedanceGains<Scalar, N>& gains = ImpedanceGains<Scalar, N>{},
+      const AssistOptions<Scalar, N>& options = AssistOptions<Scalar, N>{},
       const TransparentOptions<Scalar>& transparent = TransparentOptions<Scalar>{}) noexcept
       : impedance_(model, patient_leg, gains, transparent),
         leg_(coefficients(patient_leg)),
         options_(options) {
     if (options_.bins < 1) options_.bins = 1;
     if (options_.bins > kAssistMaxBins) options_.bins = kAssistMaxBins;
-    for (Vector2<Scalar>& u : table_) u.setZero();
+    for (VectorN& u : table_) u.setZero();
   }
 
-  Command<Scalar> update(const State<Scalar>& x, const Reference<Scalar>& ref,
-                         const Scalar& dt) noexcept {
-    return update(x, joint_trig(angles(x)), ref, dt);
+  Command<Scalar, N> update(const StateN& x, const Reference<Scalar, N>& ref,
+                            const Scalar& dt) noexcept {
+    return update(x, joint_trig_of<Scalar, N>(angles(x)), ref, dt);
   }
   /// update() given the joint trigonometry trig of x's angles.
-  Command<Scalar> update(const State<Scalar>& x, const JointTrig<Scalar>& trig,
-                         const Reference<Scalar>& ref, const Scalar& dt) noexcept {
+  Command<Scalar, N> update(const StateN& x, const JointTrigOf<Scalar, N>& trig,
+                            const Reference<Scalar, N>& ref, const Scalar& dt) noexcept {
     if (period_ticks_ == 0) {
       const Scalar p = options_.period / dt + Scalar(0.5);
       period_ticks_ = p >= Scalar(1) ? static_cast<std::uint32_t>(p) : 1U;
@@ -250,15 +353,16 @@ class AssistAsNeeded {
     if (tick_ > 0 && bin != bin_) close_bin();
     if (tick_ > 0 && phase == 0) ++repetition_;
     bin_ = bin;
-    support_ = repetition_ == 0 ? Vector2<Scalar>(options_.initial_support *
-                                                  inverse_dynamics(leg_, ref.q, ref.qd, ref.qdd))
-                                : table_[bin];
-    const Vector2<Scalar> e = ref.q - angles(x);
+    support_ = repetition_ == 0
+                   ? VectorN(options_.initial_support * inverse_dynamics(leg_, ref.q, ref.qd,
+                                                                         ref.qdd))
+                   : table_[bin];
+    const VectorN e = ref.q - angles(x);
     error_sum_ += e;
     support_sum_ += support_;
     ++count_;
     ++tick_;
-    return saturate(Vector2<Scalar>(impedance_.requested(x, trig, ref, dt) + support_),
+    return saturate(VectorN(impedance_.requested(x, trig, ref, dt) + support_),
                     impedance_.transparent().torque_limit());
   }
 
@@ -272,15 +376,15 @@ class AssistAsNeeded {
     error_sum_.setZero();
     support_sum_.setZero();
     support_.setZero();
-    for (Vector2<Scalar>& u : table_) u.setZero();
+    for (VectorN& u : table_) u.setZero();
   }
 
   /// The feed-forward support of the last update [N m].
-  [[nodiscard]] const Vector2<Scalar>& support() const noexcept { return support_; }
+  [[nodiscard]] const VectorN& support() const noexcept { return support_; }
   /// Repetitions completed before the last update (0 in the first).
   [[nodiscard]] long repetition() const noexcept { return repetition_; }
-  [[nodiscard]] const AssistOptions<Scalar>& options() const noexcept { return options_; }
-  [[nodiscard]] const Impedance<Scalar>& impedance() const noexcept { return impedance_; }
+  [[nodiscard]] const AssistOptions<Scalar, N>& options() const noexcept { return options_; }
+  [[nodiscard]] const Impedance<Scalar, N>& impedance() const noexcept { return impedance_; }
 
  private:
   /// u_{i+1}(b) = f u_i(b) + g e_i(b), with the bin's mean support and error.
@@ -295,18 +399,19 @@ class AssistAsNeeded {
     support_sum_.setZero();
   }
 
-  Impedance<Scalar> impedance_;
-  DynamicsCoefficients<Scalar> leg_;  ///< the patient's leg alone, for the first repetition
-  AssistOptions<Scalar> options_;
-  std::array<Vector2<Scalar>, kAssistMaxBins> table_{};
+  Impedance<Scalar, N> impedance_;
+  /// the patient's leg alone, for the first repetition
+  LegCoefficientsOf<Scalar, N> leg_;
+  AssistOptions<Scalar, N> options_;
+  std::array<VectorN, kAssistMaxBins> table_{};
   std::uint32_t tick_ = 0;
   std::uint32_t period_ticks_ = 0;
   long repetition_ = 0;
   std::size_t bin_ = 0;
   long count_ = 0;
-  Vector2<Scalar> error_sum_ = Vector2<Scalar>::Zero();
-  Vector2<Scalar> support_sum_ = Vector2<Scalar>::Zero();
-  Vector2<Scalar> support_ = Vector2<Scalar>::Zero();
+  VectorN error_sum_ = VectorN::Zero();
+  VectorN support_sum_ = VectorN::Zero();
+  VectorN support_ = VectorN::Zero();
 };
 
 }  // namespace exoleg::control

@@ -52,6 +52,11 @@
 //   and by virtual work tau1 = M_knee dpK/dtheta1 = -M_knee, tau2 = M_ankle dpA/dtheta2 =
 //   -M_ankle (the angles' derivatives are -1 in radians per radian).
 //
+// Templated on the joints N, 2 by default: for the 3-link leg (hip, knee, ankle) the same
+// patient with ID_leg of the patient's 3-link leg alone (patient_leg_model of ThreeLinkOptions)
+// and three joints of stiffness, damping and spasticity; the passive moments are the 2-link
+// leg's only (validate3 of the session refuses them for three links).
+//
 // Fixed size after construction, allocation-free and noexcept per tick, float or double.
 #pragma once
 
@@ -67,14 +72,35 @@
 
 namespace exoleg::control {
 
-/// The simulated patient's parameters.
-template <class Scalar>
+/// The default intrinsic stiffness Kp [N m/rad] and damping Dp [N m s/rad] of the patient's N
+/// joints: knee 10, 0.5 and ankle 5, 0.1 (the header comment); for three joints the hip's 20,
+/// 1 beside them (twice the knee's: the hip's relaxed stiffness is the larger, Kearney and
+/// Hunter 1990).
+template <class Scalar, int N>
+JointVector<Scalar, N> default_patient_stiffness() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(10), Scalar(5));
+  } else {
+    return JointVector<Scalar, N>(Scalar(20), Scalar(10), Scalar(5));
+  }
+}
+template <class Scalar, int N>
+JointVector<Scalar, N> default_patient_damping() noexcept {
+  if constexpr (N == 2) {
+    return JointVector<Scalar, N>(Scalar(0.5), Scalar(0.1));
+  } else {
+    return JointVector<Scalar, N>(Scalar(1), Scalar(0.5), Scalar(0.1));
+  }
+}
+
+/// The simulated patient's parameters (N joints).
+template <class Scalar, int N = 2>
 struct PatientOptions {
   Scalar effort = Scalar(1);  ///< F: fraction of the leg's inverse dynamics [-], [0, 2]
   Scalar delay = Scalar(0);   ///< S: delay of the intended torque [s] (patient_delay_fits)
   /// Kp, Dp: intrinsic stiffness [N m/rad] and damping [N m s/rad] about the intended motion
-  Vector2<Scalar> stiffness = Vector2<Scalar>(Scalar(10), Scalar(5));
-  Vector2<Scalar> damping = Vector2<Scalar>(Scalar(0.5), Scalar(0.1));
+  JointVector<Scalar, N> stiffness = default_patient_stiffness<Scalar, N>();
+  JointVector<Scalar, N> damping = default_patient_damping<Scalar, N>();
   Scalar spasticity = Scalar(0);           ///< K: resistance above the threshold [N m s/rad], >= 0
   Scalar spastic_threshold = Scalar(0.5);  ///< v_th: threshold speed [rad/s], >= 0
   bool passive = false;                    ///< add Riener & Edrich's passive moments
@@ -104,8 +130,8 @@ inline constexpr double kPatientMaxSwitchTime = 3600;
 /// "effort_switch_time" [s] in [0, kPatientMaxSwitchTime] or negative (never);
 /// "patient_stiffness" [N m/rad] and "patient_damping" [N m s/rad] in [0, 10000];
 /// "hip_flexion" [rad] in [0, pi].
-template <class Scalar>
-Error validate(const PatientOptions<Scalar>& p, const Scalar& dt) noexcept {
+template <class Scalar, int N>
+Error validate(const PatientOptions<Scalar, N>& p, const Scalar& dt) noexcept {
   using exoleg::detail::check_range;
   if (Error e = check_range("effort", p.effort, 0.0, 2.0, "")) return e;
   const double max_delay = static_cast<double>(kPatientDelayCapacity - 2) * static_cast<double>(dt);
@@ -121,7 +147,7 @@ Error validate(const PatientOptions<Scalar>& p, const Scalar& dt) noexcept {
       return e;
     }
   }
-  for (int i = 0; i < 2; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (Error e = check_range("patient_stiffness", p.stiffness(i), 0.0, 10000.0, "N m/rad")) {
       return e;
     }
@@ -156,26 +182,27 @@ Vector2<Scalar> passive_moments(const Vector2<Scalar>& q, const Posture<Scalar>&
 
 /// Threshold-linear spastic resistance [N m] at joint velocities qd [rad/s]:
 /// -K sign(qd_i) max(|qd_i| - v_th, 0).
-template <class Scalar>
-Vector2<Scalar> spastic_torque(const Vector2<Scalar>& qd, const Scalar& k,
-                               const Scalar& threshold) noexcept {
-  Vector2<Scalar> t = Vector2<Scalar>::Zero();
-  for (int i = 0; i < 2; ++i) {
+template <class Scalar, int N>
+JointVector<Scalar, N> spastic_torque(const JointVector<Scalar, N>& qd, const Scalar& k,
+                                      const Scalar& threshold) noexcept {
+  JointVector<Scalar, N> t = JointVector<Scalar, N>::Zero();
+  for (int i = 0; i < N; ++i) {
     const Scalar over = (qd(i) < Scalar(0) ? -qd(i) : qd(i)) - threshold;
     if (over > Scalar(0)) t(i) = qd(i) > Scalar(0) ? -k * over : k * over;
   }
   return t;
 }
 
-/// The simulated patient. Construct once (sizes the delay line), then call `torque` once per
-/// controller tick with the raw (intended) reference and the measured state.
-template <class Scalar>
+/// The simulated patient of N joints. Construct once (sizes the delay line), then call `torque`
+/// once per controller tick with the raw (intended) reference and the measured state.
+template <class Scalar, int N = 2>
 class SimulatedPatient {
  public:
+  using VectorN = JointVector<Scalar, N>;
   /// \param[in] leg the patient's leg alone (patient_leg_model) \param[in] options parameters
   /// \param[in] dt tick period [s] (> 0) \param[in] posture the thigh, for the passive model
   /// A delay that does not fit (patient_delay_fits) is cut to the capacity.
-  SimulatedPatient(const LegModel<Scalar>& leg, const PatientOptions<Scalar>& options,
+  SimulatedPatient(const LegOf<Scalar, N>& leg, const PatientOptions<Scalar, N>& options,
                    const Scalar& dt, const Posture<Scalar>& posture = Posture<Scalar>{}) noexcept
       : coef_(coefficients(leg)), options_(options), posture_(posture) {
     std::size_t d = 0;
@@ -194,10 +221,11 @@ class SimulatedPatient {
     return after ? options_.effort_after : options_.effort;
   }
 
-  /// The patient's torque [tau1, tau2] [N m] at tick time t [s], intending the raw reference
-  /// `intended` (the therapy motion), with the leg at measured state x. Call once per tick.
-  Vector2<Scalar> torque(const Scalar& t, const Reference<Scalar>& intended,
-                         const State<Scalar>& x) noexcept {
+  /// The patient's torque [tau1, ..., tauN] [N m] at tick time t [s], intending the raw
+  /// reference `intended` (the therapy motion), with the leg at measured state x. Call once per
+  /// tick.
+  VectorN torque(const Scalar& t, const Reference<Scalar, N>& intended,
+                 const JointState<Scalar, N>& x) noexcept {
     // The delay line of the intention: before it fills, the patient holds the first one.
     const std::size_t n = size_;
     if (filled_ == 0) {
@@ -205,18 +233,20 @@ class SimulatedPatient {
     }
     ring_[head_] = intended;
     const std::size_t oldest = (head_ + 1) % n;
-    const Reference<Scalar> r = ring_[oldest];
+    const Reference<Scalar, N> r = ring_[oldest];
     head_ = oldest;
     if (filled_ < n) ++filled_;
-    const Vector2<Scalar> active =
-        inverse_dynamics(coef_, r.q, r.qd, r.qdd) +
-        options_.stiffness.cwiseProduct(Vector2<Scalar>(r.q - angles(x))) +
-        options_.damping.cwiseProduct(Vector2<Scalar>(r.qd - velocities(x)));
-    Vector2<Scalar> tau = effort_at(t) * active;
+    const VectorN active = inverse_dynamics(coef_, r.q, r.qd, r.qdd) +
+                           options_.stiffness.cwiseProduct(VectorN(r.q - angles(x))) +
+                           options_.damping.cwiseProduct(VectorN(r.qd - velocities(x)));
+    VectorN tau = effort_at(t) * active;
     if (options_.spasticity > Scalar(0)) {
-      tau += spastic_torque(velocities(x), options_.spasticity, options_.spastic_threshold);
+      tau += spastic_torque<Scalar, N>(velocities(x), options_.spasticity,
+                                       options_.spastic_threshold);
     }
-    if (options_.passive) tau += passive_moments(angles(x), posture_, options_.hip_flexion);
+    if constexpr (N == 2) {
+      if (options_.passive) tau += passive_moments(angles(x), posture_, options_.hip_flexion);
+    }
     return tau;
   }
 
@@ -226,18 +256,18 @@ class SimulatedPatient {
     head_ = 0;
   }
   [[nodiscard]] std::size_t delay_ticks() const noexcept { return delay_ticks_; }
-  [[nodiscard]] const PatientOptions<Scalar>& options() const noexcept { return options_; }
-  [[nodiscard]] const DynamicsCoefficients<Scalar>& coefficients_of_leg() const noexcept {
+  [[nodiscard]] const PatientOptions<Scalar, N>& options() const noexcept { return options_; }
+  [[nodiscard]] const LegCoefficientsOf<Scalar, N>& coefficients_of_leg() const noexcept {
     return coef_;
   }
 
  private:
-  DynamicsCoefficients<Scalar> coef_;
-  PatientOptions<Scalar> options_;
+  LegCoefficientsOf<Scalar, N> coef_;
+  PatientOptions<Scalar, N> options_;
   Posture<Scalar> posture_;
   std::size_t delay_ticks_ = 0;
   std::size_t size_ = 1;  ///< entries of ring_ in use: delay_ticks_ + 1
-  std::array<Reference<Scalar>, kPatientDelayCapacity> ring_{};
+  std::array<Reference<Scalar, N>, kPatientDelayCapacity> ring_{};
   std::size_t head_ = 0;
   std::size_t filled_ = 0;
 };
@@ -248,25 +278,25 @@ class SimulatedPatient {
 /// patient's share of the work is of the *positive* work, summed over both joints:
 ///   share = W+_patient / (W+_patient + W+_exo),  W+ = sum over ticks and joints of max(W, 0),
 /// so that energy a joint gives back (negative work, e.g. lowering the leg) counts for no one.
-template <class Scalar>
+template <class Scalar, int N = 2>
 struct CooperativeMeasures {
-  Vector2<Scalar> sum_sq_error = Vector2<Scalar>::Zero();    ///< [rad^2]
-  Vector2<Scalar> sum_sq_exo = Vector2<Scalar>::Zero();      ///< [N^2 m^2]
-  Vector2<Scalar> sum_sq_patient = Vector2<Scalar>::Zero();  ///< [N^2 m^2]
-  Vector2<Scalar> sum_sq_support = Vector2<Scalar>::Zero();  ///< assist-as-needed [N^2 m^2]
+  using VectorN = JointVector<Scalar, N>;
+  VectorN sum_sq_error = VectorN::Zero();    ///< [rad^2]
+  VectorN sum_sq_exo = VectorN::Zero();      ///< [N^2 m^2]
+  VectorN sum_sq_patient = VectorN::Zero();  ///< [N^2 m^2]
+  VectorN sum_sq_support = VectorN::Zero();  ///< assist-as-needed [N^2 m^2]
   long samples = 0;
   Scalar exo_positive_work = Scalar(0);      ///< [J]
   Scalar patient_positive_work = Scalar(0);  ///< [J]
 
   /// Adds a tick: measured state x, reference angles ref_q [rad], the torques applied over the
   /// tick [N m] (exoskeleton, patient), and the assist-as-needed support [N m] (zero if none).
-  void add(const State<Scalar>& x, const Vector2<Scalar>& ref_q, const Vector2<Scalar>& tau_exo,
-           const Vector2<Scalar>& tau_patient,
-           const Vector2<Scalar>& support = Vector2<Scalar>::Zero()) noexcept {
-    const Vector2<Scalar> q = angles(x);
+  void add(const JointState<Scalar, N>& x, const VectorN& ref_q, const VectorN& tau_exo,
+           const VectorN& tau_patient, const VectorN& support = VectorN::Zero()) noexcept {
+    const VectorN q = angles(x);
     if (have_prev_) {
-      const Vector2<Scalar> dq = q - q_prev_;
-      for (int i = 0; i < 2; ++i) {
+      const VectorN dq = q - q_prev_;
+      for (int i = 0; i < N; ++i) {
         const Scalar we = exo_prev_(i) * dq(i);
         const Scalar wp = patient_prev_(i) * dq(i);
         if (we > Scalar(0)) exo_positive_work += we;
@@ -284,14 +314,14 @@ struct CooperativeMeasures {
     have_prev_ = true;
   }
 
-  [[nodiscard]] Vector2<Scalar> rms(const Vector2<Scalar>& sum_sq) const noexcept {
+  [[nodiscard]] VectorN rms(const VectorN& sum_sq) const noexcept {
     const Scalar n = Scalar(samples > 0 ? samples : 1);
     return (sum_sq / n).cwiseSqrt();
   }
-  [[nodiscard]] Vector2<Scalar> rms_error() const noexcept { return rms(sum_sq_error); }
-  [[nodiscard]] Vector2<Scalar> rms_exo() const noexcept { return rms(sum_sq_exo); }
-  [[nodiscard]] Vector2<Scalar> rms_patient() const noexcept { return rms(sum_sq_patient); }
-  [[nodiscard]] Vector2<Scalar> rms_support() const noexcept { return rms(sum_sq_support); }
+  [[nodiscard]] VectorN rms_error() const noexcept { return rms(sum_sq_error); }
+  [[nodiscard]] VectorN rms_exo() const noexcept { return rms(sum_sq_exo); }
+  [[nodiscard]] VectorN rms_patient() const noexcept { return rms(sum_sq_patient); }
+  [[nodiscard]] VectorN rms_support() const noexcept { return rms(sum_sq_support); }
   /// The patient's share of the positive work in [0, 1]; 0 when no one did positive work.
   [[nodiscard]] Scalar patient_work_share() const noexcept {
     const Scalar total = exo_positive_work + patient_positive_work;
@@ -300,9 +330,9 @@ struct CooperativeMeasures {
 
  private:
   bool have_prev_ = false;
-  Vector2<Scalar> q_prev_ = Vector2<Scalar>::Zero();
-  Vector2<Scalar> exo_prev_ = Vector2<Scalar>::Zero();
-  Vector2<Scalar> patient_prev_ = Vector2<Scalar>::Zero();
+  VectorN q_prev_ = VectorN::Zero();
+  VectorN exo_prev_ = VectorN::Zero();
+  VectorN patient_prev_ = VectorN::Zero();
 };
 
 }  // namespace exoleg::control

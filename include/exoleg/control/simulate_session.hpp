@@ -265,6 +265,14 @@ struct SessionOptions {
   /// Impedance and assist-as-needed virtual stiffness [N m/rad] in [0, 10000] and damping
   /// [N m s/rad] in [0, 1000]
   ImpedanceGains<double> gains{};
+  /// The same of a 3-link session (hip, knee, ankle), in the same ranges
+  ImpedanceGains<double, 3> gains3{};
+  /// Assist-as-needed learning gain of a 3-link session [N m/rad] in [0, 10000] (the rest of
+  /// its options are `assist`'s)
+  JointVector<double, 3> assist_gain3 = default_assist_gain<double, 3>();
+  /// The simulated patient of a 3-link session (validate(PatientOptions, dt); no passive
+  /// moments); none: the exoskeleton alone
+  std::optional<PatientOptions<double, 3>> patient3;
   /// What the cooperative controllers cancel of the exoskeleton (TransparentOptions)
   Compensation compensation = Compensation::full;
   /// Assist-as-needed: forgetting in [1e-6, 0.999999], gain [N m/rad] in [0, 10000],
@@ -336,10 +344,14 @@ inline Error validate(const SessionOptions& o, const SessionReference& r) noexce
   return Error{};
 }
 
-/// The legs of a 3-link session (model/chain.hpp): the controller's belief and the plant.
+/// The legs of a 3-link session (model/chain.hpp): the controller's belief and the plant, and
+/// the patient's legs alone (patient_leg_model of ThreeLinkOptions) for the cooperative
+/// controllers (believed) and the simulated patient (real), as SessionLegs has them.
 struct SessionLegs3 {
   LegChain<double, 3> believed;  ///< the controller's model (with the exoskeleton)
   LegChain<double, 3> real;      ///< the leg that moves (with the exoskeleton)
+  LegChain<double, 3> believed_patient{};  ///< the believed subject's leg alone
+  LegChain<double, 3> real_patient{};      ///< the real subject's leg alone
 };
 
 /// The legs of a session.
@@ -390,10 +402,10 @@ struct SessionSummaryOf {
   /// The supervisor's limits (torque limit, safe damping, range) the session ran with
   SafetyLimits<double, N> safety{};
   /// The cooperative measures of the whole session (patient torque zero without a patient)
-  CooperativeMeasures<double> measures{};
+  CooperativeMeasures<double, N> measures{};
   /// The measures per repetition of `period` (assist-as-needed or a patient, with a periodic
   /// reference; empty otherwise)
-  std::vector<CooperativeMeasures<double>> repetitions;
+  std::vector<CooperativeMeasures<double, N>> repetitions;
   double period = 0;  ///< the reference's period [s] (0: not periodic)
 
   /// RMS tracking error per joint [rad] over the rows before the fault.
@@ -433,11 +445,22 @@ namespace detail {
 
 /// The assist-as-needed support of the last tick [N m] (zero for the other controllers).
 template <class Controller>
-Vector2<double> support_of(const Controller&) noexcept {
-  return Vector2<double>::Zero();
+JointVector<double, Controller::kJoints> support_of(const Controller&) noexcept {
+  return JointVector<double, Controller::kJoints>::Zero();
 }
-inline Vector2<double> support_of(const AssistAsNeeded<double>& c) noexcept {
+template <int N>
+JointVector<double, N> support_of(const AssistAsNeeded<double, N>& c) noexcept {
   return c.support();
+}
+
+/// The simulated patient's options of a session of N joints (`patient` or `patient3`).
+template <int N>
+const std::optional<PatientOptions<double, N>>& session_patient(const SessionOptions& o) noexcept {
+  if constexpr (N == 2) {
+    return o.patient;
+  } else {
+    return o.patient3;
+  }
 }
 
 /// Adds a row to the summary; `settled` says whether the row is past the first period.
@@ -461,20 +484,18 @@ void add_row(const SessionRowOf<N>& row, long k, long per, bool settled,
   s.sum_sq_torque += r.torque.cwiseAbs2();
   s.clipped_ticks += r.clipped != 0 ? 1 : 0;
   s.saturated_ticks += r.command.is_saturated() ? 1 : 0;
-  if constexpr (N == 2) {
-    s.measures.add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
-    if (per > 0) {
-      if (k % per == 0) s.repetitions.emplace_back();
-      s.repetitions.back().add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
-    }
+  s.measures.add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
+  if (per > 0) {
+    if (k % per == 0) s.repetitions.emplace_back();
+    s.repetitions.back().add(row.x, r.ref.q, r.torque, row.patient_torque, row.support);
   }
   ++s.rows;
 }
 
 /// The session with one controller on one plant (validated options), for N joints: `src` is
-/// the SessionReference (2 joints: a sine, a minimum-jerk move or a mirror, with the patient
-/// of `legs` when the options have one) or the SessionReference3 (3 joints: gait, a
-/// minimum-jerk move or a mirror; no patient).
+/// the SessionReference (2 joints: a sine, a minimum-jerk move or a mirror) or the
+/// SessionReference3 (3 joints: gait, a minimum-jerk move or a mirror), with the patient of
+/// `legs` when the options have one (session_patient).
 template <int N, class Controller, class Legs, class Source, class Plant, class RowSink>
 void run_session_with(const Controller& controller, const Legs& legs, const Source& src,
                       const SessionOptions& o, const ReferenceLimits<double, N>& ref_limits,
@@ -504,7 +525,8 @@ void run_session_with(const Controller& controller, const Legs& legs, const Sour
   if constexpr (N == 2) {
     if (o.initial) x0 = *o.initial;
   }
-  const bool with_patient = N == 2 && o.patient.has_value();
+  const std::optional<PatientOptions<double, N>>& patient_options = session_patient<N>(o);
+  const bool with_patient = patient_options.has_value();
   const bool repeats =
       s.period > 0 && (with_patient || o.controller == ControllerKind::assist_as_needed);
   const long per = repeats ? std::max<long>(1, std::lround(s.period / dt)) : 0;
@@ -518,7 +540,7 @@ void run_session_with(const Controller& controller, const Legs& legs, const Sour
     row.x = x;
     row.tick = r;
     row.patient_torque = tp;
-    if constexpr (N == 2) row.support = support_of(session.controller());
+    row.support = support_of(session.controller());
     add_row(row, k, per, k >= settle, s);
     ++k;
     sink(static_cast<const SessionRowOf<N>&>(row));
@@ -526,22 +548,20 @@ void run_session_with(const Controller& controller, const Legs& legs, const Sour
   ClosedLoopRun<double, N> run;
   VectorN last_tp = VectorN::Zero();
   const double t_last = static_cast<double>(ticks) * dt;
-  if constexpr (N == 2) {
-    if (with_patient) {
-      // On the heap: the delay line holds kPatientDelayCapacity references.
-      auto patient =
-          std::make_unique<SimulatedPatient<double>>(legs.real_patient, *o.patient, dt);
-      run = run_closed_loop(session, plant, x0, raw, dt, ticks, observe, *patient);
-      if (!run.finite) {
-        s.plant_failed = true;
-        s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
-        return;
-      }
-      const Reference<double> last = raw(t_last, run.x);
-      last_tp = patient->torque(t_last, last, run.x);
-      observe(t_last, run.x, session.tick(run.x, last, dt), last_tp);
+  if (with_patient) {
+    // On the heap: the delay line holds kPatientDelayCapacity references.
+    auto patient =
+        std::make_unique<SimulatedPatient<double, N>>(legs.real_patient, *patient_options, dt);
+    run = run_closed_loop(session, plant, x0, raw, dt, ticks, observe, *patient);
+    if (!run.finite) {
+      s.plant_failed = true;
+      s.plant_failure_time = static_cast<double>(run.ticks) * dt - dt;
       return;
     }
+    const Reference<double, N> last = raw(t_last, run.x);
+    last_tp = patient->torque(t_last, last, run.x);
+    observe(t_last, run.x, session.tick(run.x, last, dt), last_tp);
+    return;
   }
   run = run_closed_loop(session, plant, x0, raw, dt, ticks,
                         [&](double t, const StateN& x, const TickResult<double, N>& r) {
@@ -637,26 +657,39 @@ Result<SessionSummary> simulate_session(const SessionLegs& legs,
                           std::forward<RowSink>(sink));
 }
 
-/// The options a 3-link session takes: validate(options), and none of the 2-link leg's
-/// extras. Errc::unsupported for the controllers other than gravity, pd_gravity,
-/// computed_torque and lqr (field "controller"), and for a patient, an initial state or a safe damping
-/// (fields "patient", "initial", "safe_damping": 2-link only so far).
+/// The options a 3-link session takes: validate(options), the hip's range of motion, the 3-link
+/// gains (fields "stiffness", "damping", "learning_gain", index the joint) and patient
+/// (validate(PatientOptions, dt); its passive moments are the 2-link leg's: Errc::unsupported
+/// "passive"), and none of the 2-link leg's extras: Errc::unsupported for the 2-link patient
+/// (field "patient": a 3-link session's is `patient3`), an initial state or a safe damping
+/// (fields "initial", "safe_damping": 2-link only so far).
 inline Error validate3(const SessionOptions& o) noexcept {
+  using exoleg::detail::check_range;
   if (Error e = validate(o)) return e;
   if (Error e = validate(o.hip_rom)) return e;
-  if (o.controller != ControllerKind::gravity && o.controller != ControllerKind::pd_gravity &&
-      o.controller != ControllerKind::computed_torque && o.controller != ControllerKind::lqr) {
-    return Error{Errc::unsupported, "controller", 0.0, 0.0, 0.0, ""};
-  }
   if (o.patient) return Error{Errc::unsupported, "patient", 0.0, 0.0, 0.0, ""};
   if (o.initial) return Error{Errc::unsupported, "initial", 0.0, 0.0, 0.0, ""};
   if (!o.safe_damping.isZero()) return Error{Errc::unsupported, "safe_damping", 0.0, 0.0, 0.0, ""};
+  for (int i = 0; i < 3; ++i) {
+    Error e = check_range("stiffness", o.gains3.stiffness(i), 0.0, 10000.0, "N m/rad");
+    if (!e) e = check_range("damping", o.gains3.damping(i), 0.0, 1000.0, "N m s/rad");
+    if (!e) e = check_range("learning_gain", o.assist_gain3(i), 0.0, 10000.0, "N m/rad");
+    if (e) return at(e, i, IndexKind::element);
+  }
+  if (o.patient3) {
+    if (Error e = validate(*o.patient3, o.dt())) return e;
+    if (o.patient3->passive) return Error{Errc::unsupported, "passive", 0.0, 0.0, 0.0, ""};
+  }
   return Error{};
 }
 
 /// A simulated session of the 3-link leg (hip, knee, ankle): options.controller (gravity,
-/// pd_gravity, computed_torque, lqr about the mean reference posture; validate3) built on legs.believed with the default gains of
-/// three joints, sampled at options.rate, behind the reference limiter and the supervisor of
+/// pd_gravity, computed_torque, lqr about the mean reference posture, and the cooperative
+/// transparent, impedance (options.gains3) and assist_as_needed (options.assist_gain3, a
+/// periodic reference); validate3) built on legs.believed (the cooperative ones also on
+/// legs.believed_patient) with the default gains of three joints, with the simulated patient
+/// options.patient3 (leg legs.real_patient) when given, sampled at options.rate, behind the
+/// reference limiter and the supervisor of
 /// three joints, on `plant` (Rk4Plant<double, 3> of legs.real). The range of motion is
 /// joint_limits(options.hip_rom, options.rom) (AAOS by default); the reference's speed is
 /// limited at the supervisor's speed limits (SafetyLimits<double, 3>: 360 deg/s hip, 600 deg/s
@@ -669,6 +702,15 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
   if (Error e = validate3(options)) return e;
   if (Error e = validate(legs.believed)) return e;
   if (Error e = validate(legs.real)) return e;
+  const bool cooperative = options.controller == ControllerKind::transparent ||
+                           options.controller == ControllerKind::impedance ||
+                           options.controller == ControllerKind::assist_as_needed;
+  if (cooperative) {
+    if (Error e = validate(legs.believed_patient)) return e;
+  }
+  if (options.patient3) {
+    if (Error e = validate(legs.real_patient)) return e;
+  }
   if (reference.kind == ReferenceKind::gait &&
       !(reference.period >= kGaitMinPeriod && reference.period <= kGaitMaxPeriod)) {
     return Error{Errc::out_of_range, "period", reference.period, kGaitMinPeriod, kGaitMaxPeriod,
@@ -676,6 +718,9 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
   }
   if (reference.kind == ReferenceKind::mirror) {
     if (Error e = validate(reference.recording)) return e;
+  }
+  if (options.controller == ControllerKind::assist_as_needed && !(reference.period > 0)) {
+    return Error{Errc::out_of_range, "reference_period", reference.period, 0.0, 3600.0, "s"};
   }
   SafetyLimits<double, 3> safety;
   safety.range = joint_limits(options.hip_rom, options.rom);
@@ -693,10 +738,29 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
                                 sink, s);
   };
   const LegChain<double, 3>& m = legs.believed;
+  TransparentOptions<double> topt;
+  topt.compensation = options.compensation;
   switch (options.controller) {
     case ControllerKind::gravity: run(GravityCompensation<double, 3>(m), untracked); break;
     case ControllerKind::pd_gravity: run(PdGravity<double, 3>(m), safety); break;
     case ControllerKind::computed_torque: run(ComputedTorque<double, 3>(m), safety); break;
+    case ControllerKind::transparent:
+      run(Transparent<double, 3>(m, legs.believed_patient, topt), untracked);
+      break;
+    case ControllerKind::impedance:
+      run(Impedance<double, 3>(m, legs.believed_patient, options.gains3, topt), safety);
+      break;
+    case ControllerKind::assist_as_needed: {
+      AssistOptions<double, 3> aopt;
+      aopt.period = reference.period;
+      aopt.bins = options.assist.bins;
+      aopt.forgetting = options.assist.forgetting;
+      aopt.initial_support = options.assist.initial_support;
+      aopt.gain = options.assist_gain3;
+      run(AssistAsNeeded<double, 3>(m, legs.believed_patient, options.gains3, aopt, topt),
+          safety);
+      break;
+    }
     case ControllerKind::lqr: {
       const Result<LqrDesign<double, 3>> d = design_lqr(
           m, mean_reference(reference, safety.range, options.t_end, options.ticks()));
@@ -704,7 +768,6 @@ Result<SessionSummaryOf<3>> simulate_session(const SessionLegs3& legs,
       run(Lqr<double, 3>(m, d.value().K), safety);
       break;
     }
-    default: break;  // refused by validate3
   }
   return s;
 }

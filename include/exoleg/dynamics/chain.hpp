@@ -588,6 +588,17 @@ using LegCoefficientsOf = typename LegTypes<Scalar, N>::Coefficients;
 template <class Scalar, int N>
 using JointTrigOf = typename LegTypes<Scalar, N>::Trig;
 
+/// The trigonometry of angles q [rad] that the closed form of N joints evaluates once per
+/// state (joint_trig for 2, three_link_trig for 3), for code templated on the joints.
+template <class Scalar, int N>
+JointTrigOf<Scalar, N> joint_trig_of(const JointVector<Scalar, N>& q) noexcept {
+  if constexpr (N == 2) {
+    return joint_trig(q);
+  } else {
+    return detail::three_link_trig(q);
+  }
+}
+
 /// Kinetic energy T = 1/2 qd' M(q) qd [J]; q [rad], qd [rad/s].
 template <class Scalar, int N>
 Scalar kinetic_energy(const LegChain<Scalar, N>& c, const JointVector<Scalar, N>& q,

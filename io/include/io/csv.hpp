@@ -44,11 +44,12 @@ void append_csv_row(const control::SessionRow& row, bool with_patient, std::stri
 
 /// The header line of a 3-link session's CSV (`exoleg control --links 3`):
 /// t,theta1,omega1,theta2,omega2,theta3,omega3,ref_theta1,ref_theta2,ref_theta3,tau1,tau2,tau3,
-/// clipped,fault and the newline.
-std::string session_csv_header3();
+/// clipped,fault (with a patient also tau_patient1,tau_patient2,tau_patient3) and the newline.
+std::string session_csv_header3(bool with_patient = false);
 
 /// Appends the CSV row of one tick of a 3-link session (session_csv_header3's columns; the
 /// formats of append_csv_row).
-void append_csv_row(const control::SessionRowOf<3>& row, std::string& csv);
+void append_csv_row(const control::SessionRowOf<3>& row, std::string& csv,
+                    bool with_patient = false);
 
 }  // namespace exoleg::io
