@@ -699,9 +699,10 @@ def control(
     (knee flexion min, max, dorsiflexion max, plantarflexion max); safe_damping [N m s/rad].
     The session runs in C++ without the GIL.
 
-    With a 3-link leg (links=3): controller "gravity", "pd-gravity", "computed-torque" or "lqr",
-    reference "gait[:period=S]" (normal walking, the default; docs/control.md, "Three links:
-    gait"), the RK4 plant by default (plant="cvode": CVODE restarted every sample, as
+    With a 3-link leg (links=3): controller "gravity", "pd-gravity", "computed-torque", "lqr" or
+    a cooperative one (their default gains of three joints; docs/control.md, "Three links:
+    cooperative control"), reference "gait[:period=S]" (normal walking, the default;
+    docs/control.md, "Three links: gait") or "mirror:FILE.csv", the RK4 plant by default (plant="cvode": CVODE restarted every sample, as
     ``exoleg control --links 3 --plant cvode``); initial, rom and safe_damping are the 2-link
     leg's (ValueError). Its columns are those of ``exoleg control --links 3``, and the summary has
     3-vectors (``rms_tracking_error_settled``: after the first stride; ``rms_torque``)."""

@@ -45,7 +45,7 @@ struct Summary {
   long clipped_ticks = 0;
   std::string fault;        ///< the latched fault's name ("none")
   double fault_time = 0;    ///< [s]
-  std::optional<double> patient_work_share;  ///< the 2-link leg's cooperative measure
+  std::optional<double> patient_work_share;  ///< the cooperative measure (0 without a patient)
 };
 
 template <int N>
@@ -60,7 +60,7 @@ Summary summary_of(const control::SessionSummaryOf<N>& s) {
   p.clipped_ticks = s.clipped_ticks;
   p.fault = control::fault_name(s.fault);
   p.fault_time = s.fault_time;
-  if constexpr (N == 2) p.patient_work_share = s.measures.patient_work_share();
+  p.patient_work_share = s.measures.patient_work_share();
   return p;
 }
 
@@ -193,14 +193,8 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
   const std::optional<control::ControllerKind> kind = control::controller_kind(controller);
   if (!kind) {
     throw nb::value_error(("controller: '" + controller +
-                           "' is not one of gravity, pd-gravity, computed-torque, lqr (3 links)")
-                              .c_str());
-  }
-  if (control::is_cooperative(*kind)) {
-    // The library and the CLI (exoleg control --links 3) have them; the binding not yet.
-    throw nb::value_error(("controller: '" + controller +
-                           "' with links=3 is the C++ library's and `exoleg control --links 3`'s "
-                           "so far; here: gravity, pd-gravity, computed-torque or lqr")
+                           "' is not one of gravity, pd-gravity, computed-torque, lqr, "
+                           "transparent, impedance, assist-as-needed (3 links)")
                               .c_str());
   }
   control::SessionOptions o;
@@ -222,6 +216,16 @@ ControlRun run_control3(const Model3& m, const std::string& controller,
       raise_value_error(named);
     }
     legs.real = leg.value();
+  }
+  // The patient's legs alone (no hardware, no friction), for the cooperative controllers: of
+  // the model's subject (the controller's belief) and of the real one.
+  const Subject<double> real_subject{plant_height.value_or(m.subject.height),
+                                     plant_mass.value_or(m.subject.mass)};
+  for (const auto& [leg, subject] : {std::pair{&legs.believed_patient, m.subject},
+                                     std::pair{&legs.real_patient, real_subject}}) {
+    const Result<LegChain<double, 3>> p = control::patient_leg_model(subject, m.options);
+    if (!p.ok()) raise_value_error(p.error());
+    *leg = p.value();
   }
   io::ReferenceSource3 src;
   try {
@@ -285,7 +289,8 @@ void bind_control(nb::module_& mod) {
       .def_ro("clipped_ticks", &S::clipped_ticks)
       .def_ro("fault", &S::fault, "the latched fault's name (\"none\" when none latched)")
       .def_ro("fault_time", &S::fault_time, "[s] of the first faulted row")
-      .def_ro("patient_work_share", &S::patient_work_share, "None for the 3-link leg");
+      .def_ro("patient_work_share", &S::patient_work_share,
+              "the patient's share of the positive work (0 without a patient)");
 
   nb::class_<ControlRun>(mod, "ControlRun", "One session's rows and summary")
       .def_ro("summary", &ControlRun::summary)

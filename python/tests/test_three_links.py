@@ -229,7 +229,7 @@ def test_control_follows_gait_and_writes_the_cli_csv(cli, tmp_path):
     assert len(run.t) == 1101
     s = run.summary
     assert s.fault == "none"
-    assert s.patient_work_share is None
+    assert s.patient_work_share == 0.0  # no patient in the leg
     assert np.all(np.degrees(s.rms_tracking_error_settled) < 2.0)
     # The hip carries the whole leg.
     assert s.peak_torque[0] > s.peak_torque[1] > s.peak_torque[2]
@@ -273,10 +273,8 @@ def test_control_refuses_the_two_link_options():
     leg = leg3()
     with pytest.raises(ValueError, match="initial, rom: the 2-link leg's only"):
         exoleg.control(leg, "pd-gravity", initial=(0,) * 6, rom=(0, 135, 20, 50))
-    with pytest.raises(
-        ValueError, match="so far; here: gravity, pd-gravity, computed-torque or lqr"
-    ):
-        exoleg.control(leg, "impedance", t_end=0.1)
+    with pytest.raises(ValueError, match="is not one of gravity, pd-gravity"):
+        exoleg.control(leg, "stiff", t_end=0.1)
     with pytest.raises(ValueError, match="gait: period = 0.1 is out of range"):
         exoleg.control(leg, "pd-gravity", "gait:period=0.1", t_end=0.1)
 
@@ -288,3 +286,16 @@ def test_pickles_as_itself():
     assert back.cli_args == leg.cli_args
     q = np.array([-1.0, 0.5, 1.2])
     np.testing.assert_array_equal(exoleg.mass_matrix(back, q), exoleg.mass_matrix(leg, q))
+
+
+@pytest.mark.parametrize("controller", ["transparent", "impedance", "assist-as-needed"])
+def test_cooperative_control_writes_the_cli_csv(cli, tmp_path, controller):
+    leg = leg3(torque_limit=(200, 150, 100))
+    run = exoleg.control(leg, controller, "gait", t_end=2.2, rate=500)
+    path = tmp_path / "coop.csv"
+    run.to_csv(path)
+    expected = cli.run("control", *leg.cli_args, "--controller", controller, "--reference",
+                       "gait", "--t-end", "2.2", "--rate", "500").stdout
+    assert path.read_text() == expected
+    # The exoskeleton alone (no patient in the leg): it does all the positive work.
+    assert run.summary.patient_work_share == 0.0
