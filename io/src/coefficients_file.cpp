@@ -65,14 +65,12 @@ CoefficientsFile3 parse_coefficients_file3(const std::string& text, const std::s
                      "identify --links 3 --json)");
   }
   const nlohmann::json& p = j["parameters"];
-  double v[ident::kBaseParameters3] = {};
+  ident::ParameterVector<double, ident::kBaseParameters3> theta;
   for (int i = 0; i < ident::kBaseParameters3; ++i) {
-    v[i] = finite_member(p, ident::kParameterNames3[i], where, "parameters",
-                         "K1, K2, K3, h2, h3, h23, g1, g2, g3, b1, b2, b3");
+    theta(i) = finite_member(p, ident::kParameterNames3[i], where, "parameters",
+                             "K1, K2, K3, h2, h3, h23, g1, g2, g3, b1, b2, b3");
   }
-  const ThreeLinkCoefficients<double> k = ident::three_link_coefficients(
-      ident::ParameterVector<double, ident::kBaseParameters3>(
-          Eigen::Map<const ident::ParameterVector<double, ident::kBaseParameters3>>(v)));
+  const ThreeLinkCoefficients<double> k = ident::three_link_coefficients(theta);
   if (const Error e = validate_parameters(k)) {
     throw InputError(where + ": \"parameters\"." + to_string(e));
   }

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -254,7 +255,11 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
   o.t_end = a.t_end;
   o.substeps = a.substeps;
   const bool has_patient = a.patient_given;
-  if (has_patient) o.patient3 = patient3_of(parse_patient(a.patient, o.dt()));
+  std::optional<control::PatientOptions<double>> patient;  // as given (the summary's line)
+  if (has_patient) {
+    patient = parse_patient(a.patient, o.dt());
+    o.patient3 = patient3_of(*patient);
+  }
   if (!a.stiffness.empty()) {
     o.gains3.stiffness = parse_fixed_vector<3>(a.stiffness, "--stiffness",
                                                "K1,K2,K3 in N m/rad with --links 3");
@@ -325,7 +330,7 @@ void run_control3(const ControlArgs& a, std::ostream& out) {
   const bool cooperative = has_patient || control::is_cooperative(o.controller);
   if (cooperative) {
     if (has_patient) {
-      text += "  " + patient_description(parse_patient(a.patient, o.dt())) + "\n";
+      text += "  " + patient_description(*patient) + "\n";
     }
     text += cooperative_text<3>(s);
   }

@@ -82,19 +82,11 @@ class GravityCompensation {
 /// links").
 template <class Scalar, int N>
 JointVector<Scalar, N> default_pd_kp() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(100), Scalar(10));
-  } else {
-    return JointVector<Scalar, N>(Scalar(1500), Scalar(800), Scalar(200));
-  }
+  return joint_defaults<Scalar, N>({100, 10}, {1500, 800, 200});
 }
 template <class Scalar, int N>
 JointVector<Scalar, N> default_pd_kd() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(12), Scalar(0.8));
-  } else {
-    return JointVector<Scalar, N>(Scalar(60), Scalar(25), Scalar(4));
-  }
+  return joint_defaults<Scalar, N>({12, 0.8}, {60, 25, 4});
 }
 
 /// Gains of the PD + gravity controller. Defaults tuned for an adult leg (shank inertia about

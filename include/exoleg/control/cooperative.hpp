@@ -204,19 +204,11 @@ class Transparent {
 /// leg: twice the knee's).
 template <class Scalar, int N>
 JointVector<Scalar, N> default_impedance_stiffness() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(100), Scalar(10));
-  } else {
-    return JointVector<Scalar, N>(Scalar(200), Scalar(100), Scalar(10));
-  }
+  return joint_defaults<Scalar, N>({100, 10}, {200, 100, 10});
 }
 template <class Scalar, int N>
 JointVector<Scalar, N> default_impedance_damping() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(10), Scalar(0.6));
-  } else {
-    return JointVector<Scalar, N>(Scalar(20), Scalar(10), Scalar(0.6));
-  }
+  return joint_defaults<Scalar, N>({10, 0.6}, {20, 10, 0.6});
 }
 
 /// The virtual spring-damper of the impedance mode.
@@ -297,11 +289,7 @@ inline constexpr std::size_t kAssistMaxBins = 256;
 /// patients of effort 0, 0.5 and 1 (docs/control.md, "Three links: cooperative control").
 template <class Scalar, int N>
 JointVector<Scalar, N> default_assist_gain() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(60), Scalar(6));
-  } else {
-    return JointVector<Scalar, N>(Scalar(30), Scalar(15), Scalar(1.5));
-  }
+  return joint_defaults<Scalar, N>({60, 6}, {30, 15, 1.5});
 }
 
 /// Options of the assist-as-needed mode.

@@ -78,19 +78,11 @@ namespace exoleg::control {
 /// Hunter 1990).
 template <class Scalar, int N>
 JointVector<Scalar, N> default_patient_stiffness() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(10), Scalar(5));
-  } else {
-    return JointVector<Scalar, N>(Scalar(20), Scalar(10), Scalar(5));
-  }
+  return joint_defaults<Scalar, N>({10, 5}, {20, 10, 5});
 }
 template <class Scalar, int N>
 JointVector<Scalar, N> default_patient_damping() noexcept {
-  if constexpr (N == 2) {
-    return JointVector<Scalar, N>(Scalar(0.5), Scalar(0.1));
-  } else {
-    return JointVector<Scalar, N>(Scalar(1), Scalar(0.5), Scalar(0.1));
-  }
+  return joint_defaults<Scalar, N>({0.5, 0.1}, {1, 0.5, 0.1});
 }
 
 /// The simulated patient's parameters (N joints).

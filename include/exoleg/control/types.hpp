@@ -6,6 +6,8 @@
 // of double arithmetic: the firmware runs this in float on the motor controller every tick.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
@@ -13,6 +15,20 @@
 #include "exoleg/dynamics/dynamics.hpp"
 
 namespace exoleg::control {
+
+/// A default per joint: `two` for the 2-link leg (knee, ankle), `three` for the 3-link leg
+/// (hip, knee, ankle), as a vector of N joints (the gains' and the patient's defaults).
+template <class Scalar, int N>
+JointVector<Scalar, N> joint_defaults(const std::array<double, 2>& two,
+                                      const std::array<double, 3>& three) noexcept {
+  static_assert(N == 2 || N == 3, "two or three joints");
+  JointVector<Scalar, N> v;
+  for (int i = 0; i < N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    v(i) = static_cast<Scalar>(N == 2 ? two[k] : three[k]);
+  }
+  return v;
+}
 
 /// A joint-space reference at one instant, in model angles (docs/model.md).
 template <class Scalar, int N = 2>

@@ -71,11 +71,6 @@ inline constexpr int kJointsOfParameters = (P == kBaseParameters || P == kCoulom
 template <int N>
 inline constexpr int kBaseParametersOf = N == 2 ? kBaseParameters : kBaseParameters3;
 
-/// The parameter names of a regressor with P columns (kParameterNames or kParameterNames3).
-template <int P>
-inline constexpr const char* const* kParameterNamesOf =
-    kJointsOfParameters<P> == 2 ? kParameterNames : kParameterNames3;
-
 /// Default velocity scale of the smooth Coulomb sign [rad/s]: |sgn(w)| > 0.98 for |w| > 5 v_s.
 inline constexpr double kCoulombVelocityScale = 0.01;
 
