@@ -40,6 +40,10 @@ target_include_directories(
                    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_compile_features(exoleg INTERFACE cxx_std_17)
 target_link_libraries(exoleg INTERFACE Eigen3::Eigen)
+# The batches' wide vectors (core/lanes.hpp) live only inside functions compiled for their ISA;
+# GCC still notes, at the end of a translation unit, that such a vector passed by value would
+# have another ABI without AVX. The note is about calls that never happen (dynamics/batch.hpp).
+target_compile_options(exoleg INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 
 include(cmake/components.cmake OPTIONAL)
 

@@ -91,6 +91,12 @@ target_compile_definitions(
 set_source_files_properties(dynamics/test_fast_trig.cpp dynamics/test_kernel_trig.cpp
                             sim/test_kernel_rk4.cpp
                             PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
+# The batches (dynamics/batch.hpp, sim/batch_step.hpp) run their AVX2 and AVX-512 code only
+# when optimized (an unoptimized build takes the baseline's): their tests are built with -O2
+# whatever the build type, so that every ISA the machine has is the one tested.
+set_source_files_properties(dynamics/test_dynamics_batch.cpp sim/test_batch_step.cpp
+                            noalloc/test_noalloc_batch.cpp
+                            PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
 
 # core/: exoleg::sincos against correctly rounded references (10^7 arguments per scalar): built
 # with optimisation whatever the build type, so the group takes seconds, not minutes.

@@ -53,6 +53,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -69,6 +70,14 @@
 #else
 #define EXOLEG_SINCOS_INLINE inline
 #define EXOLEG_SINCOS_COLD
+#endif
+
+#if defined(__GNUC__)
+// The lane templates below also serve vectors wider than the baseline's registers (the batches
+// of core/lanes.hpp), always inlined into functions compiled for their ISA: GCC's note that
+// such a vector passed by value has another ABI without AVX is about calls that never happen.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
 namespace exoleg {
@@ -158,24 +167,47 @@ EXOLEG_SINCOS_INLINE bool any_abs_below(double a, double m, std::uint64_t /*abs_
   return std::fabs(a) < m;
 }
 
+#if defined(__GNUC__)
+/// Whether T is a GCC/Clang vector type (`vector_size`): neither arithmetic nor a class.
+template <class T>
+inline constexpr bool kIsLaneVector = !std::is_arithmetic_v<T> && !std::is_class_v<T>;
+
+// The lane operations of place_quadrant for a vector of lanes (flags 0 or 1 in each lane of
+// the unsigned vector U of the same width): V2d below, and the batches' wider vectors
+// (core/lanes.hpp).
+template <class U, class V, std::enable_if_t<kIsLaneVector<V>, int> = 0>
+EXOLEG_SINCOS_INLINE V select_lane(const U& flag, const V& a, const V& b) noexcept {
+  const U m = U{} - flag;
+  return bits_as<V>((bits_as<U>(a) & ~m) | (bits_as<U>(b) & m));
+}
+template <class U, class V, std::enable_if_t<kIsLaneVector<V>, int> = 0>
+EXOLEG_SINCOS_INLINE V negate_lane(const U& flag, const V& v) noexcept {
+  return bits_as<V>(bits_as<U>(v) ^ (flag << 63));
+}
+#endif
+
 #if defined(__SSE2__) && defined(__GNUC__)
 typedef double V2d __attribute__((vector_size(16)));
 typedef unsigned long long V2u __attribute__((vector_size(16)));
 
-// The lane operations of place_quadrant for V2d (flags 0 or 1 in each lane of a V2u).
-EXOLEG_SINCOS_INLINE V2d select_lane(const V2u& flag, const V2d& a, const V2d& b) noexcept {
-  const V2u m = V2u{0, 0} - flag;
-  return bits_as<V2d>((bits_as<V2u>(a) & ~m) | (bits_as<V2u>(b) & m));
-}
-EXOLEG_SINCOS_INLINE V2d negate_lane(const V2u& flag, const V2d& v) noexcept {
-  return bits_as<V2d>(bits_as<V2u>(v) ^ (flag << 63));
-}
 /// Whether |a| < m in either lane: |a| by the sign mask, one compare, one movmskpd.
 EXOLEG_SINCOS_INLINE bool any_abs_below(const V2d& a, const V2d& m, const V2u& abs_mask) noexcept {
   const V2d abs_a = bits_as<V2d>(bits_as<V2u>(a) & abs_mask);
   return _mm_movemask_pd(_mm_cmplt_pd(bits_as<__m128d>(abs_a), bits_as<__m128d>(m))) != 0;
 }
+#endif
 
+#if defined(__GNUC__)
+/// Whether |a| < m in some lane of a wider vector (core/lanes.hpp): |a| by the sign mask, one
+/// compare, the lanes' masks or-ed together.
+template <class V, class U, std::enable_if_t<kIsLaneVector<V> && sizeof(V) != 16, int> = 0>
+EXOLEG_SINCOS_INLINE bool any_abs_below(const V& a, const V& m, const U& abs_mask) noexcept {
+  const V abs_a = bits_as<V>(bits_as<U>(a) & abs_mask);
+  const U below = bits_as<U>(abs_a < m);  // all ones where true
+  unsigned long long any = 0;
+  for (std::size_t i = 0; i < sizeof(U) / sizeof(unsigned long long); ++i) any |= below[i];
+  return any != 0;
+}
 #endif
 
 /// The one quadrant placement: sin x and cos x from sr = sin r, cr = cos r of r = x - k pi/2
@@ -208,15 +240,21 @@ EXOLEG_SINCOS_COLD inline void sincos_special(double x, double& s, double& c) no
   }
 }
 
+/// `e` in each of the lanes I of the vector L.
+template <class L, class E, std::size_t... I>
+constexpr L splat_lanes(E e, std::index_sequence<I...> /*lanes*/) noexcept {
+  return L{((void)I, e)...};
+}
+
 /// A number in every lane of L: the number itself for a scalar (a real one or a class such as
-/// Eigen's AutoDiffScalar), both lanes for a two-lane vector (V2d below).
+/// Eigen's AutoDiffScalar), every lane of a vector (V2d, core/lanes.hpp).
 template <class L, class T>
 constexpr L splat(T v) noexcept {
   if constexpr (std::is_arithmetic_v<L> || std::is_class_v<L>) {
     return static_cast<L>(v);
   } else {
     using E = std::remove_cv_t<std::remove_reference_t<decltype(std::declval<L>()[0])>>;
-    return L{static_cast<E>(v), static_cast<E>(v)};
+    return splat_lanes<L>(static_cast<E>(v), std::make_index_sequence<sizeof(L) / sizeof(E)>{});
   }
 }
 
@@ -454,3 +492,7 @@ inline void sincos2(const Scalar& x0, const Scalar& x1, Scalar& s0, Scalar& c0, 
 }
 
 }  // namespace exoleg
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif

@@ -1,0 +1,434 @@
+// exoleg: the dynamics of many states, or of many legs, at once: the lanes of SIMD registers
+// hold one state (and its leg) each, and the ISA is chosen at run time (core/isa.hpp).
+//
+//   forward_dynamics_batch(k, n, q, qd, tau, qdd)     qdd_i = M^-1 (tau - c - G - B qd)
+//   inverse_dynamics_batch(k, n, q, qd, qdd, tau)     tau_i = M qdd + c + G + B qd
+//   total_energy_batch(k, n, q, qd, energy)           E_i = T + V
+//   (sim/batch_step.hpp: rk4_step_batch, the RK4 step of each row, on the same machinery)
+//
+// `k` is one leg's coefficients (every row that leg: a sweep over states) or a pointer to n of
+// them (row i the leg k[i]: a population, each lane its own subject). The arrays are rows of
+// interleaved numbers (array of structures, the layout of std::vector<Vector2<Scalar>>, of
+// NumPy's (n, 2) and of a log): q, qd, tau, qdd hold 2 numbers a row [rad], [rad/s], [N m],
+// [rad/s^2], x and x_next 4 ([t1, w1, t2, w2] [rad, rad/s]), u 2 [N m], energy 1 [J]; an
+// output may be the array of an input (each block of rows is read before it is written). The
+// kernels load a block of W rows, turn it into W lanes by shuffles in registers (W = 2, 4, 8
+// doubles: simd_lanes(simd_isa())), evaluate, and store it back; the last n mod W rows go
+// through a padded block. Measured against the same kernel reading a structure of arrays (one
+// array a number, no shuffles; docs/benchmarks.md, "Batches"): the rows cost 2-10 % more, so
+// the one layout is the users' own.
+//
+// The equations are the library's own, not a copy: each block evaluates DynamicsKernel's
+// forward dynamics (dynamics/kernel.hpp: dynamics.hpp's mass_matrix_cos, bias_torque and
+// Cramer's rule), dynamics.hpp's inverse_dynamics and total_energy and kernel_rk4.hpp's RK4 step
+// with the scalar Lanes<W> (core/lanes.hpp), whose sincos is core/sincos.hpp's double kernel
+// lane by lane. Accuracy against the scalar double functions: every output within 2 ulp of
+// theirs or 1e-15 of its scale (the fused multiply-adds of AVX2 and AVX-512 round differently;
+// tests/dynamics/test_batch.cpp checks every ISA the machine runs, each forced). float rows are
+// evaluated in double lanes and rounded once at the store: within half an ulp of the double
+// result, i.e. closer to the exact value than the scalar float functions (tested against them
+// at their own accuracy).
+//
+// The ISA's code: each entry point (detail::run_avx2 ...) carries its target attribute and
+// flattens what it calls, and the block bodies are always inlined into it (EXOLEG_BLOCK_INLINE),
+// so that an optimized build has the whole evaluation in that ISA's instructions. What an entry
+// point still calls out of line is compiled for the baseline, and agrees with it on the ABI
+// only for references and for structures returned in memory, so the calls take and return
+// Lanes that way (never a Lanes by value: a vector's return register depends on the ISA;
+// total_energy_into). An unoptimized build (-O0: nothing inlined but always_inline, and GCC 12
+// miscompiles the wide entry points there: a segfault, tested) runs every batch on the
+// baseline's entry point; the tests of the wide paths are compiled with optimization.
+//
+// Allocation-free and noexcept (tests/dynamics/test_batch.cpp counts allocations). Rows of any
+// values are evaluated as the scalar functions evaluate them (NaN in, NaN out); validating
+// inputs is the caller's (the Python layer checks finiteness before the call).
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+#include <type_traits>
+#include <utility>
+
+#include "exoleg/core/isa.hpp"
+#include "exoleg/core/lanes.hpp"
+#include "exoleg/dynamics/dynamics.hpp"
+#include "exoleg/dynamics/kernel.hpp"
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+/// A batch's block body (a lambda) inlined into its ISA's entry point before anything else:
+/// GCC's flatten alone leaves a lambda it meets through a template call out of line (and
+/// everything inside it then compiled for the baseline, twice the instructions).
+#define EXOLEG_BLOCK_INLINE __attribute__((always_inline))
+
+namespace exoleg {
+namespace detail {
+
+/// The rows' coefficients: one leg for all (PerLeg false) or one a row.
+template <class Scalar, bool PerLeg>
+struct BatchLegs {
+  const DynamicsCoefficients<Scalar>* k;
+
+  /// The coefficients of rows [i0, i0 + W) in lanes (row i0 + count - 1 in the lanes past
+  /// `count`, a padded block's).
+  template <int W>
+  EXOLEG_SINCOS_INLINE DynamicsCoefficients<Lanes<W>> lanes(std::size_t i0,
+                                                            std::size_t count) const noexcept {
+    using L = Lanes<W>;
+    if constexpr (!PerLeg) {
+      const DynamicsCoefficients<Scalar>& c = *k;
+      return DynamicsCoefficients<L>{
+          L(double(c.k1)), L(double(c.k2)), L(double(c.k3)), L(double(c.k4)), L(double(c.k5)),
+          L(double(c.h)),  L(double(c.g1)), L(double(c.g2)), L(double(c.b1)), L(double(c.b2))};
+    } else {
+      DynamicsCoefficients<L> out;
+      for (int j = 0; j < W; ++j) {
+        const std::size_t r =
+            static_cast<std::size_t>(j) < count ? i0 + static_cast<std::size_t>(j) : i0 + count - 1;
+        const DynamicsCoefficients<Scalar>& c = k[r];
+        out.k1.v[j] = double(c.k1);
+        out.k2.v[j] = double(c.k2);
+        out.k3.v[j] = double(c.k3);
+        out.k4.v[j] = double(c.k4);
+        out.k5.v[j] = double(c.k5);
+        out.h.v[j] = double(c.h);
+        out.g1.v[j] = double(c.g1);
+        out.g2.v[j] = double(c.g2);
+        out.b1.v[j] = double(c.b1);
+        out.b2.v[j] = double(c.b2);
+      }
+      return out;
+    }
+  }
+};
+
+/// Lanes i of the even (odd) entries of a ++ b: deinterleaves two vectors of pairs.
+template <class V, std::size_t... I>
+EXOLEG_SINCOS_INLINE V even_of(const V& a, const V& b,
+                               std::index_sequence<I...> /*lanes*/) noexcept {
+  return __builtin_shufflevector(a, b, (2 * I)...);
+}
+template <class V, std::size_t... I>
+EXOLEG_SINCOS_INLINE V odd_of(const V& a, const V& b,
+                              std::index_sequence<I...> /*lanes*/) noexcept {
+  return __builtin_shufflevector(a, b, (2 * I + 1)...);
+}
+/// The first (second) half of the interleaving a0 b0 a1 b1 ... of two vectors of W lanes.
+template <class V, std::size_t W, std::size_t... I>
+EXOLEG_SINCOS_INLINE V interleave_lo(const V& a, const V& b, std::index_sequence<I...>) noexcept {
+  return __builtin_shufflevector(a, b, ((I % 2) * W + I / 2)...);
+}
+template <class V, std::size_t W, std::size_t... I>
+EXOLEG_SINCOS_INLINE V interleave_hi(const V& a, const V& b, std::index_sequence<I...>) noexcept {
+  return __builtin_shufflevector(a, b, ((I % 2) * W + W / 2 + I / 2)...);
+}
+
+/// The S numbers of each of W rows (row-major, S = 1, 2 or 4) as S vectors of lanes: S
+/// contiguous loads, then shuffles (double); element by element with a conversion (float).
+template <int W, int S, class Scalar>
+EXOLEG_SINCOS_INLINE void load_rows(const Scalar* p,
+                                    Lanes<W> (&out)[static_cast<std::size_t>(S)]) noexcept {
+  using V = typename Lanes<W>::V;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    V v[static_cast<std::size_t>(S)];
+    // One unaligned load a vector (a single memcpy of the S vectors becomes 16-byte copies
+    // through the stack, whose wide reloads then miss the store forwarding).
+    for (int j = 0; j < S; ++j) std::memcpy(&v[j], p + j * W, sizeof(V));
+    constexpr auto lanes = std::make_index_sequence<static_cast<std::size_t>(W)>{};
+    if constexpr (S == 1) {
+      out[0].v = v[0];
+    } else if constexpr (S == 2) {
+      out[0].v = even_of(v[0], v[1], lanes);
+      out[1].v = odd_of(v[0], v[1], lanes);
+    } else {
+      static_assert(S == 4, "rows of 1, 2 or 4 numbers");
+      const V e01 = even_of(v[0], v[1], lanes);
+      const V o01 = odd_of(v[0], v[1], lanes);
+      const V e23 = even_of(v[2], v[3], lanes);
+      const V o23 = odd_of(v[2], v[3], lanes);
+      out[0].v = even_of(e01, e23, lanes);
+      out[2].v = odd_of(e01, e23, lanes);
+      out[1].v = even_of(o01, o23, lanes);
+      out[3].v = odd_of(o01, o23, lanes);
+    }
+  } else {
+    for (int c = 0; c < S; ++c) {
+      for (int i = 0; i < W; ++i) out[c].v[i] = static_cast<double>(p[i * S + c]);
+    }
+  }
+}
+
+/// The inverse of load_rows: S vectors of W lanes into W rows of S numbers (float: each lane
+/// rounded once).
+template <int W, int S, class Scalar>
+EXOLEG_SINCOS_INLINE void store_rows(const Lanes<W> (&in)[static_cast<std::size_t>(S)],
+                                     Scalar* p) noexcept {
+  using V = typename Lanes<W>::V;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    constexpr auto lanes = std::make_index_sequence<static_cast<std::size_t>(W)>{};
+    constexpr std::size_t kW = static_cast<std::size_t>(W);
+    V v[static_cast<std::size_t>(S)];
+    if constexpr (S == 1) {
+      v[0] = in[0].v;
+    } else if constexpr (S == 2) {
+      v[0] = interleave_lo<V, kW>(in[0].v, in[1].v, lanes);
+      v[1] = interleave_hi<V, kW>(in[0].v, in[1].v, lanes);
+    } else {
+      static_assert(S == 4, "rows of 1, 2 or 4 numbers");
+      // The inverse of load_rows' two levels: (c0, c2) -> e01, e23; (c1, c3) -> o01, o23.
+      const V e01 = interleave_lo<V, kW>(in[0].v, in[2].v, lanes);
+      const V e23 = interleave_hi<V, kW>(in[0].v, in[2].v, lanes);
+      const V o01 = interleave_lo<V, kW>(in[1].v, in[3].v, lanes);
+      const V o23 = interleave_hi<V, kW>(in[1].v, in[3].v, lanes);
+      v[0] = interleave_lo<V, kW>(e01, o01, lanes);
+      v[1] = interleave_hi<V, kW>(e01, o01, lanes);
+      v[2] = interleave_lo<V, kW>(e23, o23, lanes);
+      v[3] = interleave_hi<V, kW>(e23, o23, lanes);
+    }
+    for (int j = 0; j < S; ++j) std::memcpy(p + j * W, &v[j], sizeof(V));
+  } else {
+    for (int c = 0; c < S; ++c) {
+      for (int i = 0; i < W; ++i) p[i * S + c] = static_cast<Scalar>(in[c].v[i]);
+    }
+  }
+}
+
+/// Rows [i0, i0 + count) of an array of S numbers a row into a padded block of W rows (the
+/// rows past `count` copies of the last).
+template <int W, int S, class Scalar>
+EXOLEG_SINCOS_INLINE void pad_rows(const Scalar* p, std::size_t count,
+                                   Scalar (&block)[static_cast<std::size_t>(W * S)]) noexcept {
+  constexpr std::size_t kS = static_cast<std::size_t>(S);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(W); ++i) {
+    const std::size_t r = i < count ? i : count - 1;
+    for (std::size_t c = 0; c < kS; ++c) block[i * kS + c] = p[r * kS + c];
+  }
+}
+
+/// The one loop of every batch: f(legs, i0, count, load, store) for each block of W rows,
+/// where load<S>(array) gives a block's lanes of an input of S numbers a row and
+/// store<S>(lanes, array) writes an output's. Full blocks read and write the arrays in place,
+/// the last one (n mod W rows) a padded copy.
+template <int W, class Scalar, class F>
+EXOLEG_SINCOS_INLINE void for_each_block(std::size_t n, F&& f) noexcept {
+  const std::size_t kW = static_cast<std::size_t>(W);
+  std::size_t i0 = 0;
+  for (; i0 + kW <= n; i0 += kW) {
+    f(i0, kW);
+  }
+  if (i0 < n) f(i0, n - i0);
+}
+
+/// A block's input of S numbers a row: its lanes (in place for a full block, through a padded
+/// copy for the last).
+template <int W, int S, class Scalar>
+EXOLEG_SINCOS_INLINE void load_block(const Scalar* a, std::size_t i0, std::size_t count,
+                                     Lanes<W> (&out)[static_cast<std::size_t>(S)]) noexcept {
+  const Scalar* p = a + i0 * static_cast<std::size_t>(S);
+  if (count == static_cast<std::size_t>(W)) {
+    load_rows<W, S>(p, out);
+  } else {
+    Scalar block[static_cast<std::size_t>(W * S)];
+    pad_rows<W, S>(p, count, block);
+    load_rows<W, S>(block, out);
+  }
+}
+/// A block's output of S numbers a row (the first `count` rows of the lanes).
+template <int W, int S, class Scalar>
+EXOLEG_SINCOS_INLINE void store_block(const Lanes<W> (&in)[static_cast<std::size_t>(S)], Scalar* a,
+                                      std::size_t i0, std::size_t count) noexcept {
+  Scalar* p = a + i0 * static_cast<std::size_t>(S);
+  if (count == static_cast<std::size_t>(W)) {
+    store_rows<W, S>(in, p);
+  } else {
+    Scalar block[static_cast<std::size_t>(W * S)];
+    store_rows<W, S>(in, block);
+    for (std::size_t i = 0; i < count * static_cast<std::size_t>(S); ++i) p[i] = block[i];
+  }
+}
+
+template <int W>
+EXOLEG_SINCOS_INLINE Vector2<Lanes<W>> vector_of(const Lanes<W> (&a)[2]) noexcept {
+  return Vector2<Lanes<W>>(a[0], a[1]);
+}
+
+/// The forward dynamics of rows (forward_dynamics_batch).
+template <class Scalar, bool PerLeg>
+struct ForwardDynamicsRows {
+  BatchLegs<Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* q;
+  const Scalar* qd;
+  const Scalar* tau;
+  Scalar* qdd;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[2], b[2], c[2];
+      load_block<W, 2>(q, i0, count, a);
+      load_block<W, 2>(qd, i0, count, b);
+      load_block<W, 2>(tau, i0, count, c);
+      const auto kernel =
+          PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
+      const Vector2<L> r = kernel.forward_dynamics(vector_of(a), vector_of(b), vector_of(c));
+      const L out[2] = {r(0), r(1)};
+      store_block<W, 2>(out, qdd, i0, count);
+    });
+  }
+};
+
+/// The inverse dynamics of rows (inverse_dynamics_batch).
+template <class Scalar, bool PerLeg>
+struct InverseDynamicsRows {
+  BatchLegs<Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* q;
+  const Scalar* qd;
+  const Scalar* qdd;
+  Scalar* tau;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    const DynamicsCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[2], b[2], c[2];
+      load_block<W, 2>(q, i0, count, a);
+      load_block<W, 2>(qd, i0, count, b);
+      load_block<W, 2>(qdd, i0, count, c);
+      const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
+      const auto trig = DynamicsKernel<L, LanesTrig>::joint_trig_of(
+          DynamicsKernel<L, LanesTrig>::trig_of(a[0], a[1]));
+      const Vector2<L> r = exoleg::inverse_dynamics(k, trig, vector_of(b), vector_of(c));
+      const L out[2] = {r(0), r(1)};
+      store_block<W, 2>(out, tau, i0, count);
+    });
+  }
+};
+
+/// e = total_energy(k, q, qd) [J], returned through a reference: a Lanes returned by value
+/// has another ABI in the ISA's entry point than in a function compiled for the baseline, and
+/// an unoptimized build calls this out of line (see the file comment).
+template <class L>
+void total_energy_into(const DynamicsCoefficients<L>& k, const Vector2<L>& q, const Vector2<L>& qd,
+                       L& e) noexcept {
+  e = exoleg::total_energy(k, q, qd);
+}
+
+/// The total energy of rows (total_energy_batch).
+template <class Scalar, bool PerLeg>
+struct TotalEnergyRows {
+  BatchLegs<Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* q;
+  const Scalar* qd;
+  Scalar* energy;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    const DynamicsCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[2], b[2];
+      load_block<W, 2>(q, i0, count, a);
+      load_block<W, 2>(qd, i0, count, b);
+      const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
+      L out[1];
+      total_energy_into(k, vector_of(a), vector_of(b), out[0]);
+      store_block<W, 1>(out, energy, i0, count);
+    });
+  }
+};
+
+// The entry points of each ISA: the code of `op.run<W>()` compiled for it, every call below
+// inlined (flatten), so that the Lanes arithmetic becomes that ISA's instructions.
+template <class Op>
+EXOLEG_FLATTEN void run_baseline(const Op& op) noexcept {
+  op.template run<2>();
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+template <class Op>
+__attribute__((target("avx2,fma"), flatten)) void run_avx2(const Op& op) noexcept {
+  op.template run<4>();
+}
+template <class Op>
+__attribute__((target("avx512f,avx512dq,avx2,fma"), flatten)) void run_avx512(
+    const Op& op) noexcept {
+  op.template run<8>();
+}
+#endif
+
+/// Runs `op` on simd_isa()'s entry point; in an unoptimized build (no __OPTIMIZE__) on the
+/// baseline's, whatever simd_isa() says (see the file comment).
+template <class Op>
+void run_batch(const Op& op) noexcept {
+  if (op.n == 0) return;
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__OPTIMIZE__)
+  switch (simd_isa()) {
+    case SimdIsa::avx512:
+      run_avx512(op);
+      return;
+    case SimdIsa::avx2:
+      run_avx2(op);
+      return;
+    case SimdIsa::baseline:
+      break;
+  }
+#endif
+  run_baseline(op);
+}
+
+}  // namespace detail
+
+/// qdd of n rows [rad/s^2] of one leg: qdd_i = M(q_i)^-1 (tau_i - c - G - B qd_i), rows of 2
+/// (q [rad], qd [rad/s], tau [N m]); see the file comment.
+template <class Scalar>
+void forward_dynamics_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
+  detail::run_batch(detail::ForwardDynamicsRows<Scalar, false>{{&k}, n, q, qd, tau, qdd});
+}
+/// forward_dynamics_batch with row i of leg k[i] (n coefficients: a population).
+template <class Scalar>
+void forward_dynamics_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
+  detail::run_batch(detail::ForwardDynamicsRows<Scalar, true>{{k}, n, q, qd, tau, qdd});
+}
+
+/// tau of n rows [N m] of one leg: tau_i = M(q_i) qdd_i + c + G + B qd_i (rows of 2: q [rad],
+/// qd [rad/s], qdd [rad/s^2]).
+template <class Scalar>
+void inverse_dynamics_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
+  detail::run_batch(detail::InverseDynamicsRows<Scalar, false>{{&k}, n, q, qd, qdd, tau});
+}
+/// inverse_dynamics_batch with row i of leg k[i].
+template <class Scalar>
+void inverse_dynamics_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
+  detail::run_batch(detail::InverseDynamicsRows<Scalar, true>{{k}, n, q, qd, qdd, tau});
+}
+
+/// T + V of n rows [J] of one leg (rows of 2: q [rad], qd [rad/s]; energy one a row).
+template <class Scalar>
+void total_energy_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                        const Scalar* qd, Scalar* energy) noexcept {
+  detail::run_batch(detail::TotalEnergyRows<Scalar, false>{{&k}, n, q, qd, energy});
+}
+/// total_energy_batch with row i of leg k[i].
+template <class Scalar>
+void total_energy_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                        const Scalar* qd, Scalar* energy) noexcept {
+  detail::run_batch(detail::TotalEnergyRows<Scalar, true>{{k}, n, q, qd, energy});
+}
+
+}  // namespace exoleg
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif

@@ -1,0 +1,77 @@
+// exoleg: one RK4 step of many states, or of many legs, at once: dynamics/batch.hpp's lanes
+// and run-time ISA (core/isa.hpp) for sim/kernel_rk4.hpp's step.
+//
+//   rk4_step_batch(k, n, x, u, h, x_next)   x_next_i = rk4_step(kernel of k, x_i, u_i, h)
+//
+// `k` one leg's coefficients or a pointer to n of them (row i the leg k[i]); x and x_next rows
+// of 4 ([t1, w1, t2, w2] [rad, rad/s]), u rows of 2 [N m] held over the step, h [s] (x_next may
+// be x). Each block evaluates kernel_rk4.hpp's step (the anchored stages: a block's later
+// stages rotate the step's trigonometry when every lane's shift is below kAnchorMaxShift, and
+// take the full sincos otherwise) with the scalar Lanes<W>; the accuracy, the layout and the
+// allocation-free contract are dynamics/batch.hpp's. Measured: docs/benchmarks.md, "Batches".
+#pragma once
+
+#include <cstddef>
+
+#include "exoleg/dynamics/batch.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+namespace exoleg {
+namespace detail {
+
+/// One RK4 step of each row (rk4_step_batch).
+template <class Scalar, bool PerLeg>
+struct Rk4StepRows {
+  BatchLegs<Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* x;
+  const Scalar* u;
+  double h;
+  Scalar* x_next;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
+    const L step(h);
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L s[4], c[2];
+      load_block<W, 4>(x, i0, count, s);
+      load_block<W, 2>(u, i0, count, c);
+      const auto kernel =
+          PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
+      const State<L> next =
+          exoleg::rk4_step(kernel, State<L>(s[0], s[1], s[2], s[3]), vector_of(c), step);
+      const L out[4] = {next(0), next(1), next(2), next(3)};
+      store_block<W, 4>(out, x_next, i0, count);
+    });
+  }
+};
+
+}  // namespace detail
+
+/// One RK4 step of h [s] of each of n rows of one leg: x_next_i = rk4_step(kernel, x_i, u_i, h)
+/// (sim/kernel_rk4.hpp, the anchored stages; x, x_next rows of 4 [rad, rad/s], u rows of 2
+/// [N m] held over the step).
+template <class Scalar>
+void rk4_step_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* x,
+                    const Scalar* u, Scalar h, Scalar* x_next) noexcept {
+  detail::run_batch(detail::Rk4StepRows<Scalar, false>{{&k}, n, x, u, double(h), x_next});
+}
+/// rk4_step_batch with row i of leg k[i].
+template <class Scalar>
+void rk4_step_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* x,
+                    const Scalar* u, Scalar h, Scalar* x_next) noexcept {
+  detail::run_batch(detail::Rk4StepRows<Scalar, true>{{k}, n, x, u, double(h), x_next});
+}
+
+}  // namespace exoleg
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif

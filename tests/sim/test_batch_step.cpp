@@ -1,0 +1,183 @@
+// The batched RK4 step (sim/batch_step.hpp) against the scalar kernel step (sim/kernel_rk4.hpp)
+// on every ISA this machine runs, each forced: one leg and a leg a row, every tail length, in
+// place, in double and float; and the physics of many steps: a frictionless, unforced leg keeps
+// its energy (RK4's error, not the batch's), and a batch of legs stepped together follows each
+// leg stepped alone.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "exoleg/core/isa.hpp"
+#include "exoleg/dynamics/batch.hpp"
+#include "exoleg/sim/batch_step.hpp"
+#include "exoleg/sim/kernel_rk4.hpp"
+#include "support/test_support.hpp"
+
+using namespace exoleg;
+using exoleg::test::Sampler;
+
+namespace {
+
+struct ForcedIsa {
+  explicit ForcedIsa(SimdIsa isa) { REQUIRE_FALSE(simd_force(isa)); }
+  ~ForcedIsa() { simd_unforce(); }
+  ForcedIsa(const ForcedIsa&) = delete;
+  ForcedIsa& operator=(const ForcedIsa&) = delete;
+};
+
+std::vector<SimdIsa> supported_isas() {
+  std::vector<SimdIsa> out;
+  for (SimdIsa isa : kSimdIsas) {
+    if (simd_supported(isa)) out.push_back(isa);
+  }
+  return out;
+}
+
+/// The scale of component j of a step from x: |x_j| + h |xdot_j|, with the acceleration's
+/// own scale |M^-1| (|tau| + |c| + |G| + |B qd|) for a velocity.
+double step_scale(const DynamicsCoefficients<double>& k, const State<double>& x,
+                  const Vector2<double>& u, double h, int j) {
+  if (j % 2 == 0) return std::fabs(x(j)) + h * std::fabs(x(j + 1)) + h * h;
+  const Vector2<double> q = angles(x), qd = velocities(x);
+  const double terms = u.cwiseAbs().sum() + coriolis(k, q, qd).cwiseAbs().sum() +
+                       gravity(k, q).cwiseAbs().sum() + friction(k, qd).cwiseAbs().sum();
+  return std::fabs(x(j)) + h * mass_matrix(k, q).inverse().cwiseAbs().sum() * terms;
+}
+
+struct StepRows {
+  std::vector<double> x, u;
+  std::vector<DynamicsCoefficients<double>> legs;
+  explicit StepRows(std::size_t n, unsigned seed) {
+    Sampler<double> s;
+    s.rng.seed(seed);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vector2<double> a = s.angles(), b = s.speeds(), c = s.torques();
+      x.insert(x.end(), {a(0), b(0), a(1), b(1)});
+      u.insert(u.end(), {c(0), c(1)});
+      legs.push_back(coefficients(s.model()));
+    }
+  }
+  [[nodiscard]] State<double> state(std::size_t i) const {
+    return {x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]};
+  }
+  [[nodiscard]] Vector2<double> input(std::size_t i) const { return {u[2 * i], u[2 * i + 1]}; }
+};
+
+}  // namespace
+
+TEST_CASE("The batched RK4 step is the kernel's step of each row", "[batch]") {
+  const double h = 1e-3;
+  const StepRows rows(1003, 5u);
+  for (SimdIsa isa : supported_isas()) {
+    ForcedIsa forced(isa);
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{7},
+                          std::size_t{9}, std::size_t{17}, std::size_t{1003}}) {
+      for (bool per_leg : {false, true}) {
+        INFO(to_string(isa) << ", n = " << n << (per_leg ? ", a leg a row" : ", one leg"));
+        std::vector<double> next(4 * n + 1, -7.0);
+        if (per_leg) {
+          rk4_step_batch(rows.legs.data(), n, rows.x.data(), rows.u.data(), h, next.data());
+        } else {
+          rk4_step_batch(rows.legs[0], n, rows.x.data(), rows.u.data(), h, next.data());
+        }
+        CHECK(next[4 * n] == -7.0);
+        int bad = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const DynamicsCoefficients<double>& k = per_leg ? rows.legs[i] : rows.legs[0];
+          const State<double> ref =
+              rk4_step(DynamicsKernel<double>::make(k), rows.state(i), rows.input(i), h);
+          for (int j = 0; j < 4; ++j) {
+            const double b = next[4 * i + static_cast<std::size_t>(j)];
+            bad += !(std::fabs(b - ref(j)) <=
+                     1e-15 * step_scale(k, rows.state(i), rows.input(i), h, j));
+          }
+        }
+        CHECK(bad == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("Batched RK4 steps in place and in float", "[batch]") {
+  const std::size_t n = 101;
+  const StepRows rows(n, 9u);
+  std::vector<float> xf(rows.x.begin(), rows.x.end()), uf(rows.u.begin(), rows.u.end());
+  const DynamicsCoefficients<float> kf = rows.legs[0].cast<float>();
+  for (SimdIsa isa : supported_isas()) {
+    ForcedIsa forced(isa);
+    INFO(to_string(isa));
+    std::vector<double> apart(4 * n), in_place = rows.x;
+    rk4_step_batch(rows.legs[0], n, rows.x.data(), rows.u.data(), 1e-3, apart.data());
+    rk4_step_batch(rows.legs[0], n, in_place.data(), rows.u.data(), 1e-3, in_place.data());
+    CHECK(apart == in_place);
+    std::vector<float> next(4 * n);
+    rk4_step_batch(kf, n, xf.data(), uf.data(), 1e-3f, next.data());
+    int bad = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      // The reference: the double step from the float inputs and coefficients, rounded.
+      const State<double> x =
+          State<float>(xf[4 * i], xf[4 * i + 1], xf[4 * i + 2], xf[4 * i + 3]).cast<double>();
+      const Vector2<double> u = Vector2<float>(uf[2 * i], uf[2 * i + 1]).cast<double>();
+      const DynamicsCoefficients<double> k = kf.cast<double>();
+      const double h = double(1e-3f);  // the float step, exactly
+      const State<double> ref = rk4_step(DynamicsKernel<double>::make(k), x, u, h);
+      for (int j = 0; j < 4; ++j) {
+        const double r = ref(j);
+        const double half_ulp =
+            0.5 *
+            double(std::nextafter(std::fabs(float(r)), std::numeric_limits<float>::infinity()) -
+                   std::fabs(float(r)));
+        bad += !(std::fabs(double(next[4 * i + static_cast<std::size_t>(j)]) - r) <=
+                 half_ulp * (1.0 + 1e-9) + 1e-15 * step_scale(k, x, u, h, j));
+      }
+    }
+    CHECK(bad == 0);
+  }
+}
+
+TEST_CASE("A batch of legs stepped together keeps each leg's energy and trajectory", "[batch]") {
+  // 13 frictionless, unforced legs (one block and a tail on every ISA), 2000 steps of 0.5 ms.
+  const std::size_t n = 13;
+  StepRows rows(n, 21u);
+  for (auto& k : rows.legs) k.b1 = k.b2 = 0.0;
+  std::fill(rows.u.begin(), rows.u.end(), 0.0);
+  for (std::size_t i = 0; i < n; ++i) rows.x[4 * i + 1] = rows.x[4 * i + 3] = 0.5;
+  for (SimdIsa isa : supported_isas()) {
+    ForcedIsa forced(isa);
+    INFO(to_string(isa));
+    std::vector<double> x = rows.x;
+    std::vector<double> e0(n), e1(n), q(2 * n), qd(2 * n);
+    auto split = [&]() {
+      for (std::size_t i = 0; i < n; ++i) {
+        q[2 * i] = x[4 * i];
+        q[2 * i + 1] = x[4 * i + 2];
+        qd[2 * i] = x[4 * i + 1];
+        qd[2 * i + 1] = x[4 * i + 3];
+      }
+    };
+    split();
+    total_energy_batch(rows.legs.data(), n, q.data(), qd.data(), e0.data());
+    for (int s = 0; s < 2000; ++s) {
+      rk4_step_batch(rows.legs.data(), n, x.data(), rows.u.data(), 5e-4, x.data());
+    }
+    split();
+    total_energy_batch(rows.legs.data(), n, q.data(), qd.data(), e1.data());
+    int drift = 0, apart = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const DynamicsCoefficients<double>& k = rows.legs[i];
+      drift += !(std::fabs(e1[i] - e0[i]) <= 1e-8 * (std::fabs(e0[i]) + k.g1 + k.g2));
+      State<double> alone = rows.state(i);
+      const DynamicsKernel<double> kernel = DynamicsKernel<double>::make(k);
+      for (int s = 0; s < 2000; ++s) alone = rk4_step(kernel, alone, Vector2<double>::Zero(), 5e-4);
+      for (int j = 0; j < 4; ++j) {
+        apart += !(std::fabs(x[4 * i + static_cast<std::size_t>(j)] - alone(j)) <=
+                   1e-9 * (1.0 + std::fabs(alone(j))));
+      }
+    }
+    CHECK(drift == 0);
+    CHECK(apart == 0);
+  }
+}
