@@ -11,7 +11,10 @@
 
 #include "bench_common.hpp"
 #include "bench_register.hpp"
+#include "exoleg/core/isa.hpp"
+#include "exoleg/dynamics/batch.hpp"
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/sim/batch_step.hpp"
 #include "exoleg/sim/kernel_rk4.hpp"
 
 namespace exoleg::bench {
@@ -198,6 +201,77 @@ void bm_rk4_step(benchmark::State& st) {
   }
 }
 
+// The batches (dynamics/batch.hpp, sim/batch_step.hpp) on the ISA the dispatcher chose: rows
+// of kBatchRows states, the 64 samples repeated (one leg: a sweep over states), or of
+// kBatchRows legs (a subject a row, heights 1.5-2.0 m and masses 50-110 kg: a population
+// stepped together). The time of one iteration is the whole batch; the report divides it by
+// the rows ("rows" counter) for the time per state or per leg-step.
+constexpr std::size_t kBatchRows = 4096;
+
+template <class Scalar>
+struct BatchRows {
+  std::vector<Scalar> q, qd, tau, x, out;
+  std::vector<DynamicsCoefficients<Scalar>> legs;
+  BatchRows() {
+    const std::vector<Sample>& s = samples();
+    for (std::size_t i = 0; i < kBatchRows; ++i) {
+      const Sample& r = s[i % s.size()];
+      q.insert(q.end(), {Scalar(r.q(0)), Scalar(r.q(1))});
+      qd.insert(qd.end(), {Scalar(r.qd(0)), Scalar(r.qd(1))});
+      tau.insert(tau.end(), {Scalar(r.tau(0)), Scalar(r.tau(1))});
+      x.insert(x.end(), {Scalar(r.q(0)), Scalar(r.qd(0)), Scalar(r.q(1)), Scalar(r.qd(1))});
+      const double f = double(i) / double(kBatchRows - 1);
+      legs.push_back(
+          coefficients(make_leg_model(Subject<double>{1.5 + 0.5 * f, 50.0 + 60.0 * (1.0 - f)}))
+              .template cast<Scalar>());
+    }
+    out.resize(4 * kBatchRows);
+  }
+};
+
+template <class Scalar>
+void bm_forward_dynamics_batch(benchmark::State& st) {
+  BatchRows<Scalar> b;
+  const DynamicsCoefficients<Scalar> k = coefficients(paper_model().cast<Scalar>());
+  for (auto _ : st) {
+    forward_dynamics_batch(k, kBatchRows, b.q.data(), b.qd.data(), b.tau.data(), b.out.data());
+    benchmark::DoNotOptimize(b.out.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["rows"] = double(kBatchRows);
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(kBatchRows));
+}
+
+template <class Scalar>
+void bm_rk4_step_batch(benchmark::State& st) {
+  BatchRows<Scalar> b;
+  for (auto _ : st) {
+    rk4_step_batch(b.legs.data(), kBatchRows, b.x.data(), b.tau.data(), Scalar(1e-3), b.out.data());
+    benchmark::DoNotOptimize(b.out.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["rows"] = double(kBatchRows);
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(kBatchRows));
+}
+
+// The same batches on each ISA the machine runs, forced (the dispatcher's choice is the one
+// without a suffix): what each ISA gives, for docs/benchmarks.md.
+template <class Scalar, bool Rk4>
+void bm_batch_on(benchmark::State& st, SimdIsa isa) {
+  if (simd_force(isa)) {
+    st.SkipWithError("ISA not supported by this CPU");
+    return;
+  }
+  if constexpr (Rk4) {
+    bm_rk4_step_batch<Scalar>(st);
+  } else {
+    bm_forward_dynamics_batch<Scalar>(st);
+  }
+  simd_unforce();
+}
+
 template <class Scalar>
 void bm_rk4_step_leg_model(benchmark::State& st) {
   run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
@@ -324,6 +398,20 @@ void register_core_benchmarks() {
   benchmark::RegisterBenchmark("exoleg/state_jacobians/float", bm_state_jacobians<float>);
   benchmark::RegisterBenchmark("exoleg/rk4_step/double", bm_rk4_step<double>);
   benchmark::RegisterBenchmark("exoleg/rk4_step/float", bm_rk4_step<float>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics_batch/double",
+                               bm_forward_dynamics_batch<double>);
+  benchmark::RegisterBenchmark("exoleg/forward_dynamics_batch/float",
+                               bm_forward_dynamics_batch<float>);
+  benchmark::RegisterBenchmark("exoleg/rk4_step_batch/double", bm_rk4_step_batch<double>);
+  benchmark::RegisterBenchmark("exoleg/rk4_step_batch/float", bm_rk4_step_batch<float>);
+  for (SimdIsa isa : kSimdIsas) {
+    if (!simd_supported(isa)) continue;
+    const std::string name = to_string(isa);
+    benchmark::RegisterBenchmark(("exoleg/forward_dynamics_batch_" + name + "/double").c_str(),
+                                 bm_batch_on<double, false>, isa);
+    benchmark::RegisterBenchmark(("exoleg/rk4_step_batch_" + name + "/double").c_str(),
+                                 bm_batch_on<double, true>, isa);
+  }
   benchmark::RegisterBenchmark("exoleg/forward_dynamics_leg_model/double",
                                bm_forward_dynamics_leg_model<double>);
   benchmark::RegisterBenchmark("exoleg/rk4_step_leg_model/double", bm_rk4_step_leg_model<double>);

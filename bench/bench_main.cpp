@@ -20,6 +20,7 @@
 #include "bench_common.hpp"
 #include "bench_control.hpp"
 #include "bench_register.hpp"
+#include "exoleg/core/isa.hpp"
 
 namespace {
 
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
 
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());
+  // The ISA the batches run on (core/isa.hpp), for the report's machine description.
+  benchmark::AddCustomContext("exoleg_simd_isa", exoleg::to_string(exoleg::simd_isa()));
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 2;
   exoleg::bench::run_checks();
   benchmark::RunSpecifiedBenchmarks();

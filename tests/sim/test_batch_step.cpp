@@ -70,7 +70,10 @@ struct StepRows {
 
 TEST_CASE("The batched RK4 step is the kernel's step of each row", "[batch]") {
   const double h = 1e-3;
-  const StepRows rows(1003, 5u);
+  StepRows rows(1003, 5u);
+  // Every fifth row spins its knee at 80 rad/s: its later stages shift the angle by more than
+  // kAnchorMaxShift, so its block takes the full sincos (and the scalar step for that row too).
+  for (std::size_t i = 0; i < 1003; i += 5) rows.x[4 * i + 1] = 80.0;
   for (SimdIsa isa : supported_isas()) {
     ForcedIsa forced(isa);
     for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{7},

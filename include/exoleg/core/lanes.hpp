@@ -120,15 +120,6 @@ struct Lanes {
     return *this;
   }
 
-  /// Whether a <= b in every lane (false where either is NaN): what the kernels' branches
-  /// ask of a block (sim/kernel_rk4.hpp's anchored stages when every lane's shift is small).
-  EXOLEG_SINCOS_INLINE friend bool operator<=(const Lanes& a, const Lanes& b) noexcept {
-    const U le = detail::bits_as<U>(a.v <= b.v);
-    unsigned long long all = ~0ULL;
-    for (int i = 0; i < W; ++i) all &= le[i];
-    return all != 0;
-  }
-
   /// sin x [1] of x [rad] in every lane (lanes_sincos).
   EXOLEG_SINCOS_INLINE friend Lanes sin(const Lanes& x) noexcept {
     Lanes s, c;
@@ -149,12 +140,18 @@ template <int W>
 EXOLEG_SINCOS_INLINE void lanes_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c) noexcept {
   using V = typename Lanes<W>::V;
   using U = typename Lanes<W>::U;
-  // Every lane in [2^-27, kSincosReduceMax] (false for NaN): |x| by the sign mask.
-  const V ax = detail::bits_as<V>(detail::bits_as<U>(x.v) & detail::splat<U>(~(1ULL << 63)));
-  const U inside = detail::bits_as<U>((ax >= detail::splat<V>(0x1p-27)) &
-                                      (ax <= detail::splat<V>(kSincosReduceMax)));
-  unsigned long long all = ~0ULL;
-  for (int i = 0; i < W; ++i) all &= inside[i];
+  // Every lane in [2^-27, kSincosReduceMax] (false for NaN), on the representation of |x|:
+  // t = bits(|x|) - bits(2^-27) wraps past 2^63 below the range and exceeds the span above it
+  // (NaN included), so a lane is outside when span - t borrows or t does (the top bit). Integer
+  // arithmetic, not vector comparisons (core/sincos.hpp, any_abs_below: GCC would compare lane
+  // by lane).
+  constexpr unsigned long long kLow = 0x3e40000000000000ULL;   // 2^-27
+  constexpr unsigned long long kHigh = 0x4130000000000000ULL;  // 2^20 = kSincosReduceMax
+  const U t = (detail::bits_as<U>(x.v) & detail::splat<U>(~(1ULL << 63))) - detail::splat<U>(kLow);
+  const U outside = (detail::splat<U>(kHigh - kLow) - t) | t;
+  unsigned long long any = 0;
+  for (int i = 0; i < W; ++i) any |= outside[i];
+  const unsigned long long all = ~any >> 63;
   if (__builtin_expect(all != 0, 1)) {
     detail::sincos_kernel(x.v, s.v, c.v, detail::kSincosConstants<V, U>);
     return;
@@ -165,6 +162,22 @@ EXOLEG_SINCOS_INLINE void lanes_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>&
     s.v[i] = si;
     c.v[i] = ci;
   }
+}
+
+/// Whether every lane of `a` is non-negative and at most b's (b >= 0 in every lane; false for
+/// a negative or NaN lane of a): sim/kernel_rk4.hpp's test of the anchored stages, whether a
+/// block's sums of squared shifts d1^2 + d2^2 are all within kAnchorMaxShift^2 (the scalar
+/// overload there is a <= b). For non-negative doubles a <= b is bits(a) <= bits(b): a lane
+/// fails when bits(b) - bits(a) borrows or a's sign bit is set (integer arithmetic, as
+/// lanes_sincos's range test).
+template <int W>
+EXOLEG_SINCOS_INLINE bool all_at_most(const Lanes<W>& a, const Lanes<W>& b) noexcept {
+  using U = typename Lanes<W>::U;
+  const U ua = detail::bits_as<U>(a.v);
+  const U fail = (detail::bits_as<U>(b.v) - ua) | ua;
+  unsigned long long any = 0;
+  for (int i = 0; i < W; ++i) any |= fail[i];
+  return (any >> 63) == 0;
 }
 
 /// The trigonometry policy of a kernel over Lanes (dynamics/kernel.hpp's DynamicsKernel<Lanes<W>,

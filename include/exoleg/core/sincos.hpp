@@ -198,15 +198,17 @@ EXOLEG_SINCOS_INLINE bool any_abs_below(const V2d& a, const V2d& m, const V2u& a
 #endif
 
 #if defined(__GNUC__)
-/// Whether |a| < m in some lane of a wider vector (core/lanes.hpp): |a| by the sign mask, one
-/// compare, the lanes' masks or-ed together.
+/// Whether |a| < m in some lane of a wider vector (core/lanes.hpp), for m > 0: on the lanes'
+/// representations, where |a| < m is the borrow of bits(|a|) - bits(m) (both below 2^63; a NaN
+/// lane is not below). Integer arithmetic, not a vector comparison: GCC lowers a comparison of
+/// the batches' wide vectors to one scalar comparison a lane before it inlines it into the
+/// function compiled for their ISA.
 template <class V, class U, std::enable_if_t<kIsLaneVector<V> && sizeof(V) != 16, int> = 0>
 EXOLEG_SINCOS_INLINE bool any_abs_below(const V& a, const V& m, const U& abs_mask) noexcept {
-  const V abs_a = bits_as<V>(bits_as<U>(a) & abs_mask);
-  const U below = bits_as<U>(abs_a < m);  // all ones where true
+  const U below = (bits_as<U>(a) & abs_mask) - bits_as<U>(m);
   unsigned long long any = 0;
   for (std::size_t i = 0; i < sizeof(U) / sizeof(unsigned long long); ++i) any |= below[i];
-  return any != 0;
+  return (any >> 63) != 0;
 }
 #endif
 

@@ -27,6 +27,14 @@ namespace exoleg {
 /// (so each |d| is at most this).
 inline constexpr double kAnchorMaxShift = 1.0 / 32.0;
 
+/// Whether a <= b: the anchored stages' test of a scalar step (a = d1^2 + d2^2 [rad^2],
+/// b = kAnchorMaxShift^2). A batch's Lanes have their own overload (core/lanes.hpp: every
+/// lane), found by argument-dependent lookup.
+template <class Scalar>
+bool all_at_most(const Scalar& a, const Scalar& b) noexcept {
+  return a <= b;
+}
+
 namespace detail {
 // The kernel's Scalar is deduced from the kernel alone (x, u and h are identity_t of
 // core/types.hpp), so that they convert as they did for a member function.
@@ -128,7 +136,7 @@ EXOLEG_FLATTEN State<Scalar> rk4_step(
       const Scalar z1 = d1 * d1;  // also the rotation's d^2
       const Scalar z2 = d2 * d2;
       // d1^2 + d2^2 <= kAnchorMaxShift^2, so |d1|, |d2| <= kAnchorMaxShift (false for NaN).
-      if (z1 + z2 <= Scalar(kAnchorMaxShift * kAnchorMaxShift)) {
+      if (all_at_most(Scalar(z1 + z2), Scalar(kAnchorMaxShift * kAnchorMaxShift))) {
         AngleTrig a;
         detail::rotate_both(base, d1, d2, z1, z2, a);
         return kernel.state_derivative(a, xs, us);
@@ -180,7 +188,7 @@ EXOLEG_FLATTEN JointState<Scalar, 3> rk4_step(
       const Scalar z1 = d1 * d1;
       const Scalar z2 = d2 * d2;
       const Scalar z3 = d3 * d3;
-      if (z1 + z2 + z3 <= Scalar(kAnchorMaxShift * kAnchorMaxShift)) {
+      if (all_at_most(Scalar(z1 + z2 + z3), Scalar(kAnchorMaxShift * kAnchorMaxShift))) {
         AngleTrig a;
         detail::rotate(base.s1, base.c1, d1, z1, a.s1, a.c1);
         detail::rotate(base.s2, base.c2, d2, z2, a.s2, a.c2);
