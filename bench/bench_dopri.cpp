@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -51,6 +52,10 @@ constexpr double kBatchTol = 3e-7;
 // within 1e-6 of the 1e-13 DOP853 run too (check_dopri).
 constexpr double kTaylorBatchTol = 3e-6;
 
+// The same batch with fixed-step RK4 in SIMD lanes (simulate_batch's RK4 path, a subject a
+// lane): the step that keeps every run within 1e-6 of the 1e-13 DOP853 run (check_dopri).
+constexpr double kRk4BatchStep = 1.0 / 128.0;
+
 std::vector<BatchCase<double>> batch_cases() {
   const int n = options().smoke ? 4 : 16;
   std::vector<BatchCase<double>> out;
@@ -70,8 +75,12 @@ std::vector<BatchCase<double>> batch_cases() {
 template <class Options = Dop853Options<double>>
 Options batch_options(double tol) {
   Options o;
-  o.rtol = tol;
-  o.atol = tol;
+  if constexpr (std::is_same_v<Options, Rk4Options<double>>) {
+    o.step = tol;  // RK4's accuracy knob is its step [s]
+  } else {
+    o.rtol = tol;
+    o.atol = tol;
+  }
   return o;
 }
 
@@ -92,6 +101,13 @@ void check_dopri() {
     if (!fast[i].ok() || !tight[i].ok()) check_failed("a batch run failed: " + fast[i].message);
     check_close("batch subject " + std::to_string(i) + " at tol 3e-7 vs 1e-13",
                 tight[i].final_state.data(), fast[i].final_state.data(), 4, 1e-6);
+  }
+  const auto rk4 = simulate_batch(cases, batch_options<Rk4Options<double>>(kRk4BatchStep));
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!rk4[i].ok()) check_failed("an RK4 lanes batch run failed: " + rk4[i].message);
+    check_close(
+        "RK4 lanes batch subject " + std::to_string(i) + " at h = 1/128 s vs DOP853 at 1e-13",
+        tight[i].final_state.data(), rk4[i].final_state.data(), 4, 1e-6);
   }
   const auto taylor = simulate_batch(cases, batch_options<TaylorOptions<double>>(kTaylorBatchTol));
   for (std::size_t i = 0; i < cases.size(); ++i) {
@@ -184,6 +200,12 @@ void register_dopri_benchmarks() {
     benchmark::RegisterBenchmark(
         ("batch/taylor_release/threads=" + std::to_string(threads)).c_str(),
         bm_batch<TaylorOptions<double>>, threads, kTaylorBatchTol)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(
+        ("batch/rk4_lanes_release/threads=" + std::to_string(threads)).c_str(),
+        bm_batch<Rk4Options<double>>, threads, kRk4BatchStep)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);

@@ -540,7 +540,8 @@ def dormand_prince_ratios(curves, bench, ratios, details):
     # (each checked within 1e-6 by the bench before timing) and thread count.
     runs = []
     for name, b in bench.items():
-        m = re.match(r"batch/(dop853_release|taylor_release)/threads=(\d+)$", name)
+        m = re.match(r"batch/(dop853_release|taylor_release|rk4_lanes_release)/threads=(\d+)$",
+                     name)
         if m and b.get("simulated_s") and b.get("cpu_median_s"):
             runs.append({"integrator": m.group(1), "threads": int(m.group(2)),
                          "simulated_s": b["simulated_s"],

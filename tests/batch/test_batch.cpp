@@ -285,3 +285,73 @@ TEST_CASE("3-link batches report bad cases in their slot and refuse taylor",
   CHECK(t[0].status == SimulationStatus::invalid_input);
   CHECK(t[0].message.find("integrator") != std::string::npos);
 }
+
+namespace {
+/// |a - b| <= tol (1 + |b|) for every entry of two summaries' numbers.
+bool close_summary(const BatchSummary<double>& a, const BatchSummary<double>& b, double tol) {
+  auto near = [tol](double x, double y) { return std::fabs(x - y) <= tol * (1.0 + std::fabs(y)); };
+  bool ok = a.status == b.status && a.message == b.message && a.stats.steps == b.stats.steps &&
+            a.stats.rhs_evals == b.stats.rhs_evals && a.t_reached == b.t_reached &&
+            near(a.peak_speed, b.peak_speed) && near(a.initial_energy, b.initial_energy) &&
+            near(a.final_energy, b.final_energy) &&
+            std::strcmp(a.stats.method, b.stats.method) == 0;
+  for (int j = 0; j < 2; ++j) {
+    ok = ok && near(a.theta_min(j), b.theta_min(j)) && near(a.theta_max(j), b.theta_max(j));
+  }
+  for (int i = 0; i < 4; ++i) ok = ok && near(a.final_state(i), b.final_state(i));
+  return ok;
+}
+}  // namespace
+
+TEST_CASE("RK4 batches run in SIMD lanes: each case as simulate() alone to rounding, any threads",
+          "[batch]") {
+  // 150 cases: groups of 64, 64 and 22 lanes.
+  const std::vector<BatchCase<double>> cases = population(150);
+  Rk4Options<double> o;
+  o.step = 2e-3;
+  const std::vector<BatchSummary<double>> one = simulate_batch(cases, o, 1);
+  const std::vector<BatchSummary<double>> three = simulate_batch(cases, o, 3);
+  int far = 0, differ = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Simulation<double> s = simulate(make_leg_model(cases[i].subject), cases[i].problem, o);
+    far += !close_summary(one[i], summarize(s), 1e-10);
+    differ += !identical(one[i], three[i]);
+  }
+  CHECK(far == 0);
+  CHECK(differ == 0);
+  CHECK(one[0].stats.steps == 1000);
+  CHECK(!identical(one[0], one[1]));
+}
+
+TEST_CASE("RK4 lanes keep bad cases, torque laws, other grids and failures in their own slot",
+          "[batch]") {
+  std::vector<BatchCase<double>> cases = population(12);
+  cases[1].subject.height = 3.5;  // rejected: invalid_input
+  cases[3].problem.torque.law = [](double t, const State<double>& x) {
+    return Vector2<double>(-2.0 * x(0) + 0.1 * t, -x(3));
+  };                              // a law: runs alone through simulate()
+  cases[5].problem.dt_out = 0.1;  // another grid: a group of its own
+  // The largest speeds a problem may start with, and a step of 0.05 s: RK4 diverges (the
+  // centrifugal terms grow with the speeds squared) and its state overflows.
+  cases[7].problem.initial_state = State<double>(0.0, 1e6, 0.0, -1e6);
+  Rk4Options<double> o;
+  o.step = 5e-2;
+  const std::vector<BatchSummary<double>> r = simulate_batch(cases, o, 2);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    INFO("case " << i);
+    const Result<LegModel<double>> m = try_make_leg_model(cases[i].subject);
+    if (!m.ok()) {
+      CHECK(r[i].status == SimulationStatus::invalid_input);
+      CHECK(r[i].message.find("height") != std::string::npos);
+      continue;
+    }
+    const BatchSummary<double> alone = summarize(simulate(m.value(), cases[i].problem, o));
+    if (i == 3 || i == 7) {
+      CHECK(identical(r[i], alone));  // through simulate() itself
+    } else {
+      CHECK(close_summary(r[i], alone, 1e-10));
+    }
+  }
+  CHECK(r[7].status == SimulationStatus::integrator_failure);
+  CHECK(r[0].ok());
+}

@@ -182,5 +182,15 @@ TEST_CASE("A batch of legs stepped together keeps each leg's energy and trajecto
     }
     CHECK(drift == 0);
     CHECK(apart == 0);
+    // The same 2000 steps in one call, each block in registers throughout.
+    std::vector<double> together(4 * n);
+    rk4_integrate_batch(rows.legs.data(), n, rows.x.data(), rows.u.data(), 5e-4, 2000L,
+                        together.data());
+    int off = 0;
+    for (std::size_t i = 0; i < 4 * n; ++i) off += !(std::fabs(together[i] - x[i]) <= 1e-12);
+    CHECK(off == 0);
+    std::vector<double> none(4 * n);
+    rk4_integrate_batch(rows.legs[0], n, rows.x.data(), rows.u.data(), 5e-4, 0L, none.data());
+    CHECK(none == rows.x);
   }
 }

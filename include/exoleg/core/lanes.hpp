@@ -2,7 +2,8 @@
 // the batched kernels (dynamics/batch.hpp, sim/batch_rk4.hpp) instantiate the library's own
 // formulas with, so that a batch evaluates the same equations as one call, lane by lane.
 //
-//   Lanes<W>  W = 2 (SSE2's xmm, NEON), 4 (AVX2's ymm) or 8 (AVX-512's zmm) doubles; +, -, *,
+//   Lanes<W>  W = 2 (SSE2's xmm, NEON), 4 (AVX2's ymm) or 8 (AVX-512's zmm) doubles, or 16 (two
+//             registers' worth: two blocks interleaved, rk4_integrate_batch); +, -, *,
 //             /, negation like a double; sin, cos and sincos by core/sincos.hpp's one double
 //             kernel (every lane in its Cody-Waite range: one vector evaluation; otherwise
 //             lane by lane through exoleg::sincos, the same bits)
@@ -61,6 +62,11 @@ struct LaneVectors<8> {
   typedef double V __attribute__((vector_size(64)));
   typedef unsigned long long U __attribute__((vector_size(64)));
 };
+template <>
+struct LaneVectors<16> {
+  typedef double V __attribute__((vector_size(128)));
+  typedef unsigned long long U __attribute__((vector_size(128)));
+};
 }  // namespace detail
 
 template <int W>
@@ -71,7 +77,7 @@ void lanes_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c) noexcept;
 /// W doubles handled as one scalar (see the file comment): a leg or a state per lane.
 template <int W>
 struct Lanes {
-  static_assert(W == 2 || W == 4 || W == 8, "Lanes holds 2, 4 or 8 doubles");
+  static_assert(W == 2 || W == 4 || W == 8 || W == 16, "Lanes holds 2, 4, 8 or 16 doubles");
   /// The lanes as a GCC/Clang vector.
   using V = typename detail::LaneVectors<W>::V;
   /// The unsigned 64-bit integer vector of the same width (the lanes' representations).

@@ -13,9 +13,14 @@
 //
 // With DOPRI5 and DOP853 the cases run two at a time in each thread, cases 2j and 2j + 1
 // together (simulate_pair, sim/lockstep.hpp: their steps side by side, so that the processor
-// overlaps two evaluations of the dynamics), and the threads share out the pairs; every other
-// integrator (RK4, Taylor, CVODE) runs one case at a time. Each summary is still the one its
-// case gives alone. Allocation: each case's model and simulation (desktop API).
+// overlaps two evaluations of the dynamics), and the threads share out the pairs. With RK4 (2
+// joints, double) the cases with constant torques run in groups of up to 64, every output
+// interval one rk4_integrate_batch over the group (sim/batch_step.hpp: a subject a SIMD lane, the
+// ISA chosen at run time), and the threads share out the groups; every other integrator (Taylor,
+// CVODE) and case runs one at a time. Each summary is still the one its case gives alone: bit for
+// bit, but for the RK4 lanes, which agree with simulate() to rounding (their step is the kernel's,
+// with fused multiply-adds on AVX2 and AVX-512). Allocation: each case's model and simulation,
+// a group's rows (desktop API).
 #pragma once
 
 #include <algorithm>
@@ -26,8 +31,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "exoleg/dynamics/batch.hpp"
 #include "exoleg/model/chain.hpp"
 #include "exoleg/model/leg_model.hpp"
+#include "exoleg/sim/batch_step.hpp"
 #include "exoleg/sim/dormand_prince.hpp"
 #include "exoleg/sim/lockstep.hpp"
 #include "exoleg/sim/simulate.hpp"
@@ -160,6 +167,141 @@ void batch_one(const BatchCase<Scalar, N>& c, const Options& options,
   }
 }
 
+/// The cases a lanes group of the RK4 batch holds at most (its rows are stepped together by
+/// rk4_step_batch: enough to fill the widest ISA's lanes many times over, few enough that a
+/// population splits into groups for every thread).
+inline constexpr std::size_t kRk4LanesGroup = 64;
+
+/// Whether case c runs in the lanes of the RK4 batch, and its coefficients: a valid leg and
+/// problem, valid RK4 options and constant torques (a torque law is a function of each case's
+/// own time and state: those cases run through simulate()).
+inline bool rk4_lanes_case(const BatchCase<double, 2>& c, const Rk4Options<double>& o,
+                           DynamicsCoefficients<double>& k) {
+  if (c.problem.torque.law) return false;
+  const Result<LegModel<double>> m = try_make_leg_model(c.subject, c.model_options);
+  if (!m.ok() || validate(c.problem) || validate(o, c.problem)) return false;
+  k = coefficients(m.value());
+  return true;
+}
+
+/// Whether two problems have the same output grid (the lanes of a group step together).
+inline bool same_output_grid(const SimulationProblem<double, 2>& a,
+                             const SimulationProblem<double, 2>& b) noexcept {
+  return a.t_end == b.t_end && a.dt_out == b.dt_out && a.output_times == b.output_times;
+}
+
+/// The cases idx of one lanes group (rk4_lanes_case, one output grid) simulated together with
+/// fixed-step RK4: every output interval split as simulate() splits it (rk4_substeps), its
+/// steps one rk4_integrate_batch over the group's rows (the kernel's anchored step of
+/// sim/kernel_rk4.hpp; the same equations as simulate()'s RK4, agreeing to rounding: tests/batch).
+/// Each summary is reduced as summarize() reduces a trajectory; a case whose state or energy stops
+/// being finite at an output is run again alone through simulate(), for its failure as simulate()
+/// reports it.
+inline void rk4_lanes_group(const std::vector<BatchCase<double, 2>>& cases,
+                            const std::vector<std::size_t>& idx,
+                            const std::vector<DynamicsCoefficients<double>>& coef,
+                            const Rk4Options<double>& o,
+                            std::vector<BatchSummary<double, 2>>& out) {
+  const std::size_t g = idx.size();
+  std::vector<double> x(4 * g), u(2 * g), q(2 * g), qd(2 * g), e(g);
+  std::vector<DynamicsCoefficients<double>> legs(g);
+  std::vector<char> failed(g, 0);
+  for (std::size_t j = 0; j < g; ++j) {
+    const SimulationProblem<double, 2>& p = cases[idx[j]].problem;
+    for (int c = 0; c < 4; ++c) x[4 * j + std::size_t(c)] = p.initial_state(c);
+    u[2 * j] = p.torque.constant(0);
+    u[2 * j + 1] = p.torque.constant(1);
+    legs[j] = coef[idx[j]];
+  }
+  const std::vector<double> times = output_grid(cases[idx[0]].problem);
+  double t = 0.0;
+  long steps = 0;
+  double last_step = 0.0;
+  bool first = true;
+  for (const double t_out : times) {
+    const double interval = t_out - t;
+    if (interval > 0.0) {
+      double h;
+      const long n = rk4_substeps(interval, o.step, h);
+      rk4_integrate_batch(legs.data(), g, x.data(), u.data(), h, n, x.data());
+      steps += n;
+      last_step = h;
+      t = t_out;
+    }
+    for (std::size_t j = 0; j < g; ++j) {
+      q[2 * j] = x[4 * j];
+      q[2 * j + 1] = x[4 * j + 2];
+      qd[2 * j] = x[4 * j + 1];
+      qd[2 * j + 1] = x[4 * j + 3];
+    }
+    total_energy_batch(legs.data(), g, q.data(), qd.data(), e.data());
+    for (std::size_t j = 0; j < g; ++j) {
+      if (failed[j]) continue;
+      const State<double> xs(x[4 * j], x[4 * j + 1], x[4 * j + 2], x[4 * j + 3]);
+      if (!all_finite(xs) || !std::isfinite(e[j])) {
+        failed[j] = 1;
+        continue;
+      }
+      BatchSummary<double, 2>& s = out[idx[j]];
+      if (first) {
+        s.theta_min = s.theta_max = angles(xs);
+        s.initial_energy = e[j];
+      }
+      s.theta_min = s.theta_min.cwiseMin(angles(xs));
+      s.theta_max = s.theta_max.cwiseMax(angles(xs));
+      s.peak_speed = std::max(s.peak_speed, velocities(xs).cwiseAbs().maxCoeff());
+      s.final_state = xs;
+      s.final_energy = e[j];
+    }
+    first = false;
+  }
+  for (std::size_t j = 0; j < g; ++j) {
+    BatchSummary<double, 2>& s = out[idx[j]];
+    if (failed[j]) {
+      s = BatchSummary<double, 2>{};
+      batch_one(cases[idx[j]], o, s);
+      continue;
+    }
+    s.status = SimulationStatus::complete;
+    s.t_reached = t;
+    s.stats.method = "rk4";
+    s.stats.steps = steps;
+    s.stats.rhs_evals = 4 * steps;
+    s.stats.last_step = last_step;
+    s.stats.t_reached = t;
+  }
+}
+
+/// simulate_batch's RK4 path for the 2-link leg in double: the cases that rk4_lanes_case takes
+/// in lanes groups (consecutive cases of one output grid, at most kRk4LanesGroup), every other
+/// case alone through simulate(); groups and single cases shared out over the threads.
+inline void rk4_lanes_batch(const std::vector<BatchCase<double, 2>>& cases,
+                            const Rk4Options<double>& o, unsigned threads,
+                            std::vector<BatchSummary<double, 2>>& out) {
+  std::vector<DynamicsCoefficients<double>> coef(cases.size());
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> alone;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!rk4_lanes_case(cases[i], o, coef[i])) {
+      alone.push_back(i);
+      continue;
+    }
+    if (groups.empty() || groups.back().size() == kRk4LanesGroup ||
+        !same_output_grid(cases[groups.back().front()].problem, cases[i].problem)) {
+      groups.emplace_back();
+    }
+    groups.back().push_back(i);
+  }
+  parallel_for(groups.size() + alone.size(), threads, [&](std::size_t w) {
+    if (w < groups.size()) {
+      rk4_lanes_group(cases, groups[w], coef, o, out);
+    } else {
+      const std::size_t i = alone[w - groups.size()];
+      batch_one(cases[i], o, out[i]);
+    }
+  });
+}
+
 }  // namespace detail
 
 /// Simulates every case with the integrator `options` selects (Rk4Options, Dopri5Options,
@@ -167,14 +309,19 @@ void batch_one(const BatchCase<Scalar, N>& c, const Options& options,
 /// `threads` threads (0: every core) and returns one summary per case, in order. A case whose
 /// subject or problem is invalid gets status invalid_input and the error in its message; the
 /// others still run. With DOPRI5 and DOP853 and 2 joints, cases 2j and 2j + 1 run together
-/// (simulate_pair). Results do not depend on `threads`, and each is the summary of simulate()
-/// for its case alone.
+/// (simulate_pair). With RK4 (double, 2 joints) the cases with constant torques run in lanes
+/// groups of up to kRk4LanesGroup (detail::rk4_lanes_batch: SIMD across the subjects, the ISA
+/// chosen at run time), their summaries within rounding of simulate()'s (the kernel's anchored
+/// step; tests/batch). Results do not depend on `threads`, and each is the summary of
+/// simulate() for its case alone (bit for bit, but for the RK4 lanes).
 template <class Scalar, int N, class Options>
 std::vector<BatchSummary<Scalar, N>> simulate_batch(const std::vector<BatchCase<Scalar, N>>& cases,
                                                     const Options& options,
                                                     unsigned threads = 0) {
   std::vector<BatchSummary<Scalar, N>> out(cases.size());
-  if constexpr (N == 2 && detail::kLockstepPairs<Options>) {
+  if constexpr (N == 2 && std::is_same_v<Options, Rk4Options<double>>) {
+    detail::rk4_lanes_batch(cases, options, threads, out);
+  } else if constexpr (N == 2 && detail::kLockstepPairs<Options>) {
     const std::size_t n = cases.size();
     parallel_for((n + 1) / 2, threads, [&cases, &options, &out, n](std::size_t j) {
       const std::size_t a = 2 * j;

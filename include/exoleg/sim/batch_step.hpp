@@ -2,6 +2,7 @@
 // and run-time ISA (core/isa.hpp) for sim/kernel_rk4.hpp's step.
 //
 //   rk4_step_batch(k, n, x, u, h, x_next)   x_next_i = rk4_step(kernel of k, x_i, u_i, h)
+//   rk4_integrate_batch(k, n, x, u, h, steps, x_next)   `steps` such steps, u held
 //
 // `k` one leg's coefficients or a pointer to n of them (row i the leg k[i]); x and x_next rows
 // of 4 ([t1, w1, t2, w2] [rad, rad/s]), u rows of 2 [N m] held over the step, h [s] (x_next may
@@ -34,8 +35,15 @@ struct Rk4StepRows {
   double h;
   Scalar* x_next;
 
-  template <int W>
+  /// W0: the ISA's doubles a register. A block's steps are one dependency chain (each step
+  /// needs the last), so a block of one register waits on its latency; on AVX2 and AVX-512 two
+  /// registers' worth of rows a block (W = 2 W0) gives the processor two independent chains to
+  /// overlap (measured, docs/benchmarks.md: 8.0 instead of 10.7-14.5 ns a leg-step on AVX-512,
+  /// 27 instead of 33-40 on AVX2; four registers spill, and so do two on the baseline's 16
+  /// xmm registers: 52 instead of 40 ns).
+  template <int W0>
   EXOLEG_SINCOS_INLINE void run() const noexcept {
+    constexpr int W = W0 == 2 ? 2 : 2 * W0;
     using L = Lanes<W>;
     const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
     const L step(h);
@@ -48,6 +56,45 @@ struct Rk4StepRows {
       const State<L> next =
           exoleg::rk4_step(kernel, State<L>(s[0], s[1], s[2], s[3]), vector_of(c), step);
       const L out[4] = {next(0), next(1), next(2), next(3)};
+      store_block<W, 4>(out, x_next, i0, count);
+    });
+  }
+};
+
+/// `steps` RK4 steps of each row (rk4_integrate_batch): a block's state, input and leg stay in
+/// registers over all its steps (loaded and stored once).
+template <class Scalar, bool PerLeg>
+struct Rk4IntegrateRows {
+  BatchLegs<Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* x;
+  const Scalar* u;
+  double h;
+  long steps;
+  Scalar* x_next;
+
+  /// W0: the ISA's doubles a register. A block's steps are one dependency chain (each step
+  /// needs the last), so a block of one register waits on its latency; on AVX2 and AVX-512 two
+  /// registers' worth of rows a block (W = 2 W0) gives the processor two independent chains to
+  /// overlap (measured, docs/benchmarks.md: 8.0 instead of 10.7-14.5 ns a leg-step on AVX-512,
+  /// 27 instead of 33-40 on AVX2; four registers spill, and so do two on the baseline's 16
+  /// xmm registers: 52 instead of 40 ns).
+  template <int W0>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    constexpr int W = W0 == 2 ? 2 : 2 * W0;
+    using L = Lanes<W>;
+    const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
+    const L step(h);
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L s[4], c[2];
+      load_block<W, 4>(x, i0, count, s);
+      load_block<W, 2>(u, i0, count, c);
+      const auto kernel =
+          PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
+      const Vector2<L> torque = vector_of(c);
+      State<L> state(s[0], s[1], s[2], s[3]);
+      for (long k = 0; k < steps; ++k) state = exoleg::rk4_step(kernel, state, torque, step);
+      const L out[4] = {state(0), state(1), state(2), state(3)};
       store_block<W, 4>(out, x_next, i0, count);
     });
   }
@@ -68,6 +115,23 @@ template <class Scalar>
 void rk4_step_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* x,
                     const Scalar* u, Scalar h, Scalar* x_next) noexcept {
   detail::run_batch(detail::Rk4StepRows<Scalar, true>{{k}, n, x, u, double(h), x_next});
+}
+
+/// `steps` RK4 steps of h [s] of each of n rows of one leg with u held (steps >= 0): the steps
+/// of `steps` calls of rk4_step_batch (equal to rounding: the compiler may fuse another
+/// multiply-add in either), with each block of rows kept in registers over its steps (a
+/// population's fixed-step simulation between two outputs: simulate_batch).
+template <class Scalar>
+void rk4_integrate_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* x,
+                         const Scalar* u, Scalar h, long steps, Scalar* x_next) noexcept {
+  detail::run_batch(
+      detail::Rk4IntegrateRows<Scalar, false>{{&k}, n, x, u, double(h), steps, x_next});
+}
+/// rk4_integrate_batch with row i of leg k[i].
+template <class Scalar>
+void rk4_integrate_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* x,
+                         const Scalar* u, Scalar h, long steps, Scalar* x_next) noexcept {
+  detail::run_batch(detail::Rk4IntegrateRows<Scalar, true>{{k}, n, x, u, double(h), steps, x_next});
 }
 
 }  // namespace exoleg

@@ -320,6 +320,19 @@ Error validate(const LinearDynamics<Scalar>& l) noexcept {
 
 namespace detail {
 
+/// The fewest equal RK4 steps of at most `step` [s] in an output interval [s] (at least one),
+/// and their size h [s]: the grid of every fixed-step RK4 run (simulate_rk4, and the lanes of
+/// simulate_batch, sim/batch.hpp).
+template <class Scalar>
+long rk4_substeps(const Scalar& interval, const Scalar& step, Scalar& h) noexcept {
+  const Scalar ratio = interval / step;
+  const Scalar slack = ratio * Scalar(16) * std::numeric_limits<Scalar>::epsilon();
+  long n = static_cast<long>(std::ceil(ratio - slack));
+  if (n < 1) n = 1;
+  h = interval / static_cast<Scalar>(n);
+  return n;
+}
+
 /// The RK4 loop both simulate() and simulate_linear() run: `derivative(x, tau)` is the plant's
 /// xdot; `model` validates the problem and gives the energy column.
 template <class Model, class Scalar, int N, class Derivative>
@@ -344,11 +357,8 @@ Simulation<Scalar, N> simulate_rk4(const Model& model, const Derivative& derivat
   for (const Scalar t_out : times) {
     const Scalar interval = t_out - t;
     if (interval > Scalar(0)) {
-      const Scalar ratio = interval / options.step;
-      const Scalar slack = ratio * Scalar(16) * std::numeric_limits<Scalar>::epsilon();
-      long n = static_cast<long>(std::ceil(ratio - slack));
-      if (n < 1) n = 1;
-      const Scalar h = interval / static_cast<Scalar>(n);
+      Scalar h;
+      const long n = rk4_substeps(interval, options.step, h);
       StateN next = x;
       for (long i = 0; i < n; ++i) {
         next = rk4_step(rhs, t + static_cast<Scalar>(i) * h, next, unused, h);
