@@ -12,7 +12,10 @@ if(NOT COMMAND exoleg_use_instances)
 endif()
 
 file(GLOB binding_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-nanobind_add_module(_core NB_STATIC ${binding_sources})
+# NOMINSIZE: -O2, not nanobind's default -Os, under which GCC leaves the batched dynamics
+# (dynamics/batch.hpp) five times slower (14 instead of 2.5 ns a state on AVX-512: measured,
+# docs/benchmarks.md, "Batches"); the size grows a little.
+nanobind_add_module(_core NB_STATIC NOMINSIZE ${binding_sources})
 target_link_libraries(_core PRIVATE exoleg::exoleg exoleg::io exoleg::warnings)
 if(TARGET exoleg::cvode)
   target_link_libraries(_core PRIVATE exoleg::cvode)

@@ -91,9 +91,9 @@ target_compile_definitions(
 set_source_files_properties(dynamics/test_fast_trig.cpp dynamics/test_kernel_trig.cpp
                             sim/test_kernel_rk4.cpp
                             PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
-# The batches (dynamics/batch.hpp, sim/batch_step.hpp) run their AVX2 and AVX-512 code only
-# when optimized (an unoptimized build takes the baseline's): their tests are built with -O2
-# whatever the build type, so that every ISA the machine has is the one tested.
+# The batches (dynamics/batch.hpp, sim/batch_step.hpp): their tests are built with -O2 whatever
+# the build type, so that the ISA code tested is the code users run (the batch group,
+# tests/batch, runs simulate_batch's RK4 lanes at the build's own -O0).
 set_source_files_properties(dynamics/test_dynamics_batch.cpp sim/test_batch_step.cpp
                             noalloc/test_noalloc_batch.cpp
                             PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)

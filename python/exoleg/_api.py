@@ -39,6 +39,7 @@ __all__ = [
     "potential_energy",
     "total_energy",
     "state_derivative",
+    "simd_isa",
     "simulate",
     "linearize",
     "equilibria",
@@ -256,13 +257,16 @@ def _rows(leg: LegModel, args: Sequence[Tuple[str, Any, int, str]]) -> Tuple[Tup
             raise ValueError(
                 f"{name}: expected an array of shape (..., {width}) [{unit}], got shape {a.shape}"
             )
-        bad = ~np.isfinite(a)
-        if bad.any():
-            index = tuple(int(i) for i in np.argwhere(bad)[0])
-            raise ValueError(
-                f"{name}{list(index)} = {float(a[index])!r} is not a finite number; "
-                f"allowed: any finite value [{unit}]"
-            )
+        # One sum first (finite unless an entry is NaN or infinite, or the sum overflows),
+        # the element-wise test only then: a million rows cost a pass, not three temporaries.
+        if not np.isfinite(np.sum(a)):
+            bad = ~np.isfinite(a)
+            if bad.any():
+                index = tuple(int(i) for i in np.argwhere(bad)[0])
+                raise ValueError(
+                    f"{name}{list(index)} = {float(a[index])!r} is not a finite number; "
+                    f"allowed: any finite value [{unit}]"
+                )
         arrays.append(a)
     try:
         batch = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
@@ -294,9 +298,20 @@ def _n(leg: LegModel) -> int:
     return int(leg.links)
 
 
+def simd_isa(name: Optional[str] = None) -> str:
+    """The SIMD instruction set the batched dynamics run on: "baseline" (SSE2), "avx2" or
+    "avx512", the widest this CPU has unless forced (C++ core/isa.hpp; the environment
+    variable EXOLEG_SIMD forces one at import). With a name, forces that ISA (ValueError if it
+    is unknown or this CPU cannot run it) and returns it."""
+    if name is not None and not isinstance(name, str):
+        raise ValueError(f"name: expected 'baseline', 'avx2' or 'avx512', got {name!r}")
+    return str(_core.simd_isa(name or ""))
+
+
 def forward_dynamics(leg: LegModel, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> np.ndarray:
     """Joint accelerations qdd = M(q)^-1 (tau - c(q, qd) - G(q) - B qd) [rad/s^2] (paper
-    eq. 26-27). q [rad], qd [rad/s], tau [N m]: (..., 2) arrays, broadcast -> (..., 2)."""
+    eq. 26-27). q [rad], qd [rad/s], tau [N m]: (..., 2) arrays, broadcast -> (..., 2). For the
+    2-link leg one call of the library's batch over all rows (SIMD lanes, simd_isa())."""
     batch, (a, b, c) = _rows(leg, [_q(leg, q), _qd(leg, qd), ("tau", tau, _width(leg), "N m")])
     return _core.forward_dynamics(leg._model, a, b, c).reshape(batch + (_n(leg),))
 

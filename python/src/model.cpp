@@ -13,6 +13,8 @@
 
 #include "binding.hpp"
 #include "exoleg/control/reference.hpp"
+#include "exoleg/core/isa.hpp"
+#include "exoleg/dynamics/batch.hpp"
 
 namespace exoleg::python {
 namespace {
@@ -105,18 +107,45 @@ Array vector_rows(const Rows& a, const Rows& b, const Rows& c, F f) {
   });
 }
 
+/// (n, 2) rows of a 2-link batch (dynamics/batch.hpp: the rows in SIMD lanes, the ISA chosen
+/// at run time), GIL released: one library call for the whole array.
+template <class Batch>
+Array batch_rows(const Rows& a, const Rows& b, const Rows& c, Batch batch) {
+  const std::size_t n = a.shape(0);
+  check_rows({&b, &c}, n);
+  double* out = nullptr;
+  Array result = new_array({n, 2}, out);
+  {
+    nb::gil_scoped_release release;
+    batch(n, a.data(), b.data(), c.data(), out);
+  }
+  return result;
+}
+
 template <class M>
 Array forward_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& tau) {
-  return vector_rows<kJoints<M>>(q, qd, tau, [&](const auto& a, const auto& b, const auto& c) {
-    return forward_dynamics(dynamics_of(m), a, b, c);
-  });
+  if constexpr (kJoints<M> == 2) {
+    return batch_rows(q, qd, tau,
+                      [&m](std::size_t n, const double* a, const double* b, const double* c,
+                           double* out) { forward_dynamics_batch(m.k, n, a, b, c, out); });
+  } else {
+    return vector_rows<kJoints<M>>(q, qd, tau, [&](const auto& a, const auto& b, const auto& c) {
+      return forward_dynamics(dynamics_of(m), a, b, c);
+    });
+  }
 }
 
 template <class M>
 Array inverse_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& qdd) {
-  return vector_rows<kJoints<M>>(q, qd, qdd, [&](const auto& a, const auto& b, const auto& c) {
-    return inverse_dynamics(dynamics_of(m), a, b, c);
-  });
+  if constexpr (kJoints<M> == 2) {
+    return batch_rows(q, qd, qdd,
+                      [&m](std::size_t n, const double* a, const double* b, const double* c,
+                           double* out) { inverse_dynamics_batch(m.k, n, a, b, c, out); });
+  } else {
+    return vector_rows<kJoints<M>>(q, qd, qdd, [&](const auto& a, const auto& b, const auto& c) {
+      return inverse_dynamics(dynamics_of(m), a, b, c);
+    });
+  }
 }
 
 template <class M>
@@ -160,6 +189,15 @@ Array energy_rows(const M& m, const Rows& q, const Rows& qd) {
   constexpr int N = kJoints<M>;
   const std::size_t n = q.shape(0);
   check_rows({&qd}, n);
+  if constexpr (Which == Energy::total && N == 2) {
+    double* out = nullptr;
+    Array result = new_array({n}, out);
+    {
+      nb::gil_scoped_release release;
+      total_energy_batch(m.k, n, q.data(), qd.data(), out);  // dynamics/batch.hpp
+    }
+    return result;
+  }
   return map_rows<1>({n}, n, [&](std::size_t i, double* o) {
     const Eigen::Matrix<double, N, 1> qi = row<N>(q, i);
     const Eigen::Matrix<double, N, 1> wi = row<N>(qd, i);
@@ -302,6 +340,24 @@ std::vector<Array> min_jerk(const std::array<double, 2>& from, const std::array<
     }
   }
   return out;
+}
+
+/// The ISA the batches run on ("baseline", "avx2", "avx512": core/isa.hpp), or, given a
+/// name, forces it (ValueError for an unknown name or one this CPU cannot run) and returns it.
+std::string simd_isa_binding(const std::string& name) {
+  if (!name.empty()) {
+    const Result<SimdIsa> isa = simd_isa_from_name(name);
+    if (!isa.ok()) {
+      throw nb::value_error(
+          ("isa = '" + name + "' is unknown; allowed: baseline, avx2, avx512").c_str());
+    }
+    if (simd_force(isa.value())) {
+      throw nb::value_error(("isa = '" + name + "' is not supported by this CPU; it runs up to " +
+                             to_string(simd_best()))
+                                .c_str());
+    }
+  }
+  return to_string(simd_isa());
 }
 
 /// The batched dynamics of model type M (n rows of N = kJoints<M> joints).
@@ -452,6 +508,8 @@ void bind_model(nb::module_& mod) {
 
   // The batched dynamics, for the 2-link model and the 3-link one (overloads on the model).
   bind_rows<Model>(mod);
+  mod.def("simd_isa", &simd_isa_binding, nb::arg("name") = "",
+          "The ISA of the batched dynamics (core/isa.hpp); a name forces it");
   bind_rows<Model3>(mod);
   mod.def("peak_torques", &peak_torques, nb::arg("like"), nb::arg("height"), nb::arg("mass"),
           nb::arg("q"), nb::arg("qd"), nb::arg("qdd"),

@@ -281,6 +281,39 @@ def test_broadcasting_shapes_and_values():
     assert exoleg.forward_dynamics(leg, big, big, [0, 0]).shape == (1_000_000, 2)
 
 
+def test_batches_agree_on_every_isa_the_cpu_runs():
+    """forward/inverse dynamics and the energy are one batch call (dynamics/batch.hpp); every
+    ISA this CPU runs gives the same numbers to rounding, and the torques come back."""
+    leg = exoleg.LegModel(height=1.70, mass=65.0)
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-3, 3, (10_001, 2))
+    qd = rng.uniform(-10, 10, (10_001, 2))
+    tau = rng.uniform(-15, 15, (10_001, 2))
+    default = exoleg.simd_isa()
+    assert default in ("baseline", "avx2", "avx512")
+    results = {}
+    try:
+        for isa in ("baseline", "avx2", "avx512"):
+            try:
+                assert exoleg.simd_isa(isa) == isa
+            except ValueError as e:
+                assert "not supported by this CPU" in str(e)
+                continue
+            qdd = exoleg.forward_dynamics(leg, q, qd, tau)
+            back = exoleg.inverse_dynamics(leg, q, qd, qdd)
+            np.testing.assert_allclose(back, tau, rtol=0, atol=1e-9)
+            results[isa] = (qdd, exoleg.total_energy(leg, q, qd))
+    finally:
+        exoleg.simd_isa(default)
+    base_qdd, base_e = results["baseline"]
+    for qdd, e in results.values():
+        np.testing.assert_allclose(qdd, base_qdd, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(e, base_e, rtol=1e-13, atol=1e-13)
+    with pytest.raises(ValueError, match="unknown; allowed: baseline, avx2, avx512"):
+        exoleg.simd_isa("avx3")
+    assert exoleg.simd_isa() == default
+
+
 def test_results_are_copies():
     leg = exoleg.LegModel(height=1.80, mass=80.0)
     q = np.zeros((3, 2))

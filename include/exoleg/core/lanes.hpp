@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "exoleg/core/sincos.hpp"
 
@@ -84,12 +85,30 @@ struct Lanes {
   using U = typename detail::LaneVectors<W>::U;
   static constexpr int kWidth = W;
 
-  V v;
+  /// The lanes, stored as an array: a structure of W doubles has the same ABI with and without
+  /// AVX (in memory, or two SSE halves for W = 2), so that a Lanes passed or returned by value
+  /// between the ISA's entry point and a function compiled for the baseline (Eigen's scalar
+  /// functors where the optimizer does not inline them: -O0, -Os) means the same bits on both
+  /// sides. A vector member would not: its register depends on the ISA (a segfault in Python's
+  /// -Os extension, before). The arithmetic works on vec(), which an inlined caller keeps in
+  /// registers.
+  alignas(8 * W) double v[static_cast<std::size_t>(W)];
 
   Lanes() noexcept = default;
   /// `x` in every lane (implicit: the formulas write Scalar(2), Scalar(0.5), and 2 * x).
-  EXOLEG_SINCOS_INLINE constexpr Lanes(double x) noexcept : v(detail::splat<V>(x)) {}
-  EXOLEG_SINCOS_INLINE constexpr explicit Lanes(const V& x) noexcept : v(x) {}
+  EXOLEG_SINCOS_INLINE constexpr Lanes(double x) noexcept : v{} {
+    for (int i = 0; i < W; ++i) v[i] = x;
+  }
+  EXOLEG_SINCOS_INLINE explicit Lanes(const V& x) noexcept { set(x); }
+
+  /// The lanes as a vector.
+  [[nodiscard]] EXOLEG_SINCOS_INLINE V vec() const noexcept {
+    V r;
+    std::memcpy(&r, v, sizeof r);
+    return r;
+  }
+  /// Sets the lanes from a vector.
+  EXOLEG_SINCOS_INLINE void set(const V& x) noexcept { std::memcpy(v, &x, sizeof x); }
 
   /// Lane i [0, W).
   [[nodiscard]] EXOLEG_SINCOS_INLINE double operator[](std::size_t i) const noexcept {
@@ -97,32 +116,32 @@ struct Lanes {
   }
 
   EXOLEG_SINCOS_INLINE friend Lanes operator+(const Lanes& a, const Lanes& b) noexcept {
-    return Lanes(a.v + b.v);
+    return Lanes(a.vec() + b.vec());
   }
   EXOLEG_SINCOS_INLINE friend Lanes operator-(const Lanes& a, const Lanes& b) noexcept {
-    return Lanes(a.v - b.v);
+    return Lanes(a.vec() - b.vec());
   }
   EXOLEG_SINCOS_INLINE friend Lanes operator*(const Lanes& a, const Lanes& b) noexcept {
-    return Lanes(a.v * b.v);
+    return Lanes(a.vec() * b.vec());
   }
   EXOLEG_SINCOS_INLINE friend Lanes operator/(const Lanes& a, const Lanes& b) noexcept {
-    return Lanes(a.v / b.v);
+    return Lanes(a.vec() / b.vec());
   }
-  EXOLEG_SINCOS_INLINE friend Lanes operator-(const Lanes& a) noexcept { return Lanes(-a.v); }
+  EXOLEG_SINCOS_INLINE friend Lanes operator-(const Lanes& a) noexcept { return Lanes(-a.vec()); }
   EXOLEG_SINCOS_INLINE Lanes& operator+=(const Lanes& b) noexcept {
-    v += b.v;
+    set(vec() + b.vec());
     return *this;
   }
   EXOLEG_SINCOS_INLINE Lanes& operator-=(const Lanes& b) noexcept {
-    v -= b.v;
+    set(vec() - b.vec());
     return *this;
   }
   EXOLEG_SINCOS_INLINE Lanes& operator*=(const Lanes& b) noexcept {
-    v *= b.v;
+    set(vec() * b.vec());
     return *this;
   }
   EXOLEG_SINCOS_INLINE Lanes& operator/=(const Lanes& b) noexcept {
-    v /= b.v;
+    set(vec() / b.vec());
     return *this;
   }
 
@@ -159,7 +178,10 @@ EXOLEG_SINCOS_INLINE void lanes_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>&
   for (int i = 0; i < W; ++i) any |= outside[i];
   const unsigned long long all = ~any >> 63;
   if (__builtin_expect(all != 0, 1)) {
-    detail::sincos_kernel(x.v, s.v, c.v, detail::kSincosConstants<V, U>);
+    V sv, cv;
+    detail::sincos_kernel(x.vec(), sv, cv, detail::kSincosConstants<V, U>);
+    s.set(sv);
+    c.set(cv);
     return;
   }
   for (int i = 0; i < W; ++i) {

@@ -244,14 +244,14 @@ EXOLEG_SINCOS_COLD inline void sincos_special(double x, double& s, double& c) no
 
 /// `e` in each of the lanes I of the vector L.
 template <class L, class E, std::size_t... I>
-constexpr L splat_lanes(E e, std::index_sequence<I...> /*lanes*/) noexcept {
+EXOLEG_SINCOS_INLINE constexpr L splat_lanes(E e, std::index_sequence<I...> /*lanes*/) noexcept {
   return L{((void)I, e)...};
 }
 
 /// A number in every lane of L: the number itself for a scalar (a real one or a class such as
 /// Eigen's AutoDiffScalar), every lane of a vector (V2d, core/lanes.hpp).
 template <class L, class T>
-constexpr L splat(T v) noexcept {
+EXOLEG_SINCOS_INLINE constexpr L splat(T v) noexcept {
   if constexpr (std::is_arithmetic_v<L> || std::is_class_v<L>) {
     return static_cast<L>(v);
   } else {

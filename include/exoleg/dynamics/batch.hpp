@@ -32,12 +32,11 @@
 // The ISA's code: each entry point (detail::run_avx2 ...) carries its target attribute and
 // flattens what it calls, and the block bodies are always inlined into it (EXOLEG_BLOCK_INLINE),
 // so that an optimized build has the whole evaluation in that ISA's instructions. What an entry
-// point still calls out of line is compiled for the baseline, and agrees with it on the ABI
-// only for references and for structures returned in memory, so the calls take and return
-// Lanes that way (never a Lanes by value: a vector's return register depends on the ISA;
-// total_energy_into). An unoptimized build (-O0: nothing inlined but always_inline, and GCC 12
-// miscompiles the wide entry points there: a segfault, tested) runs every batch on the
-// baseline's entry point; the tests of the wide paths are compiled with optimization.
+// point still calls out of line (an unoptimized or size-optimized build: -O0, or -Os in
+// Python's extension) is compiled for the baseline; it agrees with the entry point on the
+// ABI because a Lanes is an array of doubles, whose ABI is the same for every ISA
+// (core/lanes.hpp), so it computes the same numbers, only slower. tests/dynamics runs the
+// batches at -O2, tests/batch (simulate_batch's RK4 lanes) at the build's -O0.
 //
 // Allocation-free and noexcept (tests/dynamics/test_batch.cpp counts allocations). Rows of any
 // values are evaluated as the scalar functions evaluate them (NaN in, NaN out); validating
@@ -139,20 +138,20 @@ EXOLEG_SINCOS_INLINE void load_rows(const Scalar* p,
     for (int j = 0; j < S; ++j) std::memcpy(&v[j], p + j * W, sizeof(V));
     constexpr auto lanes = std::make_index_sequence<static_cast<std::size_t>(W)>{};
     if constexpr (S == 1) {
-      out[0].v = v[0];
+      out[0].set(v[0]);
     } else if constexpr (S == 2) {
-      out[0].v = even_of(v[0], v[1], lanes);
-      out[1].v = odd_of(v[0], v[1], lanes);
+      out[0].set(even_of(v[0], v[1], lanes));
+      out[1].set(odd_of(v[0], v[1], lanes));
     } else {
       static_assert(S == 4, "rows of 1, 2 or 4 numbers");
       const V e01 = even_of(v[0], v[1], lanes);
       const V o01 = odd_of(v[0], v[1], lanes);
       const V e23 = even_of(v[2], v[3], lanes);
       const V o23 = odd_of(v[2], v[3], lanes);
-      out[0].v = even_of(e01, e23, lanes);
-      out[2].v = odd_of(e01, e23, lanes);
-      out[1].v = even_of(o01, o23, lanes);
-      out[3].v = odd_of(o01, o23, lanes);
+      out[0].set(even_of(e01, e23, lanes));
+      out[2].set(odd_of(e01, e23, lanes));
+      out[1].set(even_of(o01, o23, lanes));
+      out[3].set(odd_of(o01, o23, lanes));
     }
   } else {
     for (int c = 0; c < S; ++c) {
@@ -172,17 +171,17 @@ EXOLEG_SINCOS_INLINE void store_rows(const Lanes<W> (&in)[static_cast<std::size_
     constexpr std::size_t kW = static_cast<std::size_t>(W);
     V v[static_cast<std::size_t>(S)];
     if constexpr (S == 1) {
-      v[0] = in[0].v;
+      v[0] = in[0].vec();
     } else if constexpr (S == 2) {
-      v[0] = interleave_lo<V, kW>(in[0].v, in[1].v, lanes);
-      v[1] = interleave_hi<V, kW>(in[0].v, in[1].v, lanes);
+      v[0] = interleave_lo<V, kW>(in[0].vec(), in[1].vec(), lanes);
+      v[1] = interleave_hi<V, kW>(in[0].vec(), in[1].vec(), lanes);
     } else {
       static_assert(S == 4, "rows of 1, 2 or 4 numbers");
       // The inverse of load_rows' two levels: (c0, c2) -> e01, e23; (c1, c3) -> o01, o23.
-      const V e01 = interleave_lo<V, kW>(in[0].v, in[2].v, lanes);
-      const V e23 = interleave_hi<V, kW>(in[0].v, in[2].v, lanes);
-      const V o01 = interleave_lo<V, kW>(in[1].v, in[3].v, lanes);
-      const V o23 = interleave_hi<V, kW>(in[1].v, in[3].v, lanes);
+      const V e01 = interleave_lo<V, kW>(in[0].vec(), in[2].vec(), lanes);
+      const V e23 = interleave_hi<V, kW>(in[0].vec(), in[2].vec(), lanes);
+      const V o01 = interleave_lo<V, kW>(in[1].vec(), in[3].vec(), lanes);
+      const V o23 = interleave_hi<V, kW>(in[1].vec(), in[3].vec(), lanes);
       v[0] = interleave_lo<V, kW>(e01, o01, lanes);
       v[1] = interleave_hi<V, kW>(e01, o01, lanes);
       v[2] = interleave_lo<V, kW>(e23, o23, lanes);
@@ -312,15 +311,6 @@ struct InverseDynamicsRows {
   }
 };
 
-/// e = total_energy(k, q, qd) [J], returned through a reference: a Lanes returned by value
-/// has another ABI in the ISA's entry point than in a function compiled for the baseline, and
-/// an unoptimized build calls this out of line (see the file comment).
-template <class L>
-void total_energy_into(const DynamicsCoefficients<L>& k, const Vector2<L>& q, const Vector2<L>& qd,
-                       L& e) noexcept {
-  e = exoleg::total_energy(k, q, qd);
-}
-
 /// The total energy of rows (total_energy_batch).
 template <class Scalar, bool PerLeg>
 struct TotalEnergyRows {
@@ -339,8 +329,7 @@ struct TotalEnergyRows {
       load_block<W, 2>(q, i0, count, a);
       load_block<W, 2>(qd, i0, count, b);
       const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
-      L out[1];
-      total_energy_into(k, vector_of(a), vector_of(b), out[0]);
+      const L out[1] = {exoleg::total_energy(k, vector_of(a), vector_of(b))};
       store_block<W, 1>(out, energy, i0, count);
     });
   }
@@ -364,12 +353,11 @@ __attribute__((target("avx512f,avx512dq,avx2,fma"), flatten)) void run_avx512(
 }
 #endif
 
-/// Runs `op` on simd_isa()'s entry point; in an unoptimized build (no __OPTIMIZE__) on the
-/// baseline's, whatever simd_isa() says (see the file comment).
+/// Runs `op` on simd_isa()'s entry point.
 template <class Op>
 void run_batch(const Op& op) noexcept {
   if (op.n == 0) return;
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__OPTIMIZE__)
+#if defined(__x86_64__) && defined(__GNUC__)
   switch (simd_isa()) {
     case SimdIsa::avx512:
       run_avx512(op);
