@@ -30,7 +30,10 @@ TARGETS = {
     "best_vs_scipy_at_1e-8": 100.0,
     "dopri5_vs_odeint_dopri5_worst": 1.0,
     "dop853_vs_scipy_dop853_at_1e-10": 200.0,
-    "batch_subject_seconds_per_core_second": 100000.0,
+    "batch_subject_seconds_per_core_second": 1000000.0,
+    "forward_dynamics_batch_vs_pinocchio_aba": 100.0,
+    "rk4_step_batch_vs_mujoco_step": 150.0,
+    "python_forward_dynamics_vs_numpy": 10.0,
 }
 TARGET_TEXT = {
     "forward_dynamics_vs_pinocchio_aba": "forward dynamics >= 40x faster than Pinocchio aba",
@@ -51,8 +54,15 @@ TARGET_TEXT = {
     "dop853_vs_scipy_dop853_at_1e-10":
         "exoleg dop853 >= 200x faster than scipy DOP853 at the accuracy scipy reaches at tol 1e-10",
     "batch_subject_seconds_per_core_second":
-        "batch (the faster of DOP853 and Taylor, every run within 1e-6): >= 100 000 simulated "
-        "seconds per CPU second",
+        "batch (the fastest of DOP853, Taylor and RK4 in SIMD lanes, every run within 1e-6 of "
+        "DOP853 at 1e-13): >= 1 000 000 simulated seconds per CPU second",
+    "forward_dynamics_batch_vs_pinocchio_aba":
+        "forward dynamics per state over 4096 states of one leg in one batch (the ISA the "
+        "dispatcher chose) >= 100x faster than Pinocchio aba",
+    "rk4_step_batch_vs_mujoco_step":
+        "one RK4 step per leg, 4096 legs stepped together, >= 150x faster than MuJoCo mj_step",
+    "python_forward_dynamics_vs_numpy":
+        "exoleg.forward_dynamics on 10^6 states >= 10x faster than the same closed form in NumPy",
 }
 
 
@@ -85,7 +95,7 @@ def collect_benchmarks(gbench):
         cpu = sorted(to_seconds(r["cpu_time"], r["time_unit"]) for r in reps)
         counters = {k: v for k, v in reps[0].items()
                     if k in ("error", "steps", "subjects", "threads", "items_per_second",
-                             "rhs_evals", "jac_evals", "simulated_s")}
+                             "rhs_evals", "jac_evals", "simulated_s", "rows")}
         out[name.replace("/real_time", "").replace("/process_time", "")] = {
             "time_kind": kind, "median_s": statistics.median(t), "min_s": t[0], "max_s": t[-1],
             "q1_s": q[0], "q3_s": q[2], "wall_median_s": statistics.median(wall),
@@ -220,6 +230,9 @@ def main(argv):
     scipy = load(os.path.join(run_dir, "scipy.json"))
     meta = load(os.path.join(run_dir, "meta.json"), {})
     bench = collect_benchmarks(gbench)
+    # The ISA the dispatcher chose for the batches (exoleg_bench's context, core/isa.hpp).
+    if isinstance(meta.get("machine"), dict):
+        meta["machine"]["simd_isa"] = gbench.get("context", {}).get("exoleg_simd_isa")
     curves = wp_curves(bench, scipy)
     profile = callgrind_summary(run_dir)
 
@@ -240,6 +253,23 @@ def main(argv):
     ratios["rk4_step_vs_mujoco_step"] = mj / rk if mj and rk else None
     mjf = median(bench, "mujoco/mj_forward/double")
     details["forward_dynamics_vs_mujoco_mj_forward"] = mjf / fd if mjf and fd else None
+    # The batches: the time of one call over its rows, per row (the "rows" counter).
+    def per_row(name):
+        t = median(bench, name)
+        rows = bench.get(name, {}).get("rows")
+        return t / rows if t and rows else None
+    fdb = per_row("exoleg/forward_dynamics_batch/double")
+    ratios["forward_dynamics_batch_vs_pinocchio_aba"] = min(aba) / fdb if aba and fdb else None
+    rkb = per_row("exoleg/rk4_step_batch/double")
+    ratios["rk4_step_batch_vs_mujoco_step"] = mj / rkb if mj and rkb else None
+    details["batch_per_isa_ns"] = {
+        name.split("/")[1]: per_row(name) * 1e9 for name in sorted(bench)
+        if re.match(r"exoleg/(forward_dynamics|rk4_step)_batch_[a-z0-9]+/double$", name)
+        and per_row(name)}
+    pyn = load(os.path.join(run_dir, "python_numpy.json"))
+    ratios["python_forward_dynamics_vs_numpy"] = (
+        pyn["python_forward_dynamics_vs_numpy"] if pyn else None)
+    details["python_forward_dynamics_vs_numpy"] = pyn
     ork = median(bench, "odeint/rk4_step/double")
     details["rk4_step_vs_odeint_rk4_step"] = ork / rk if ork and rk else None
 
@@ -346,7 +376,9 @@ def analysis(r):
     says limits it."""
     out = []
     for key in ("best_vs_scipy_at_1e-8", "dopri5_vs_odeint_dopri5_worst",
-                "dop853_vs_scipy_dop853_at_1e-10", "batch_subject_seconds_per_core_second"):
+                "dop853_vs_scipy_dop853_at_1e-10", "batch_subject_seconds_per_core_second",
+                "forward_dynamics_batch_vs_pinocchio_aba", "rk4_step_batch_vs_mujoco_step",
+                "python_forward_dynamics_vs_numpy"):
         x = r["targets"].get(key)
         if x and x["measured"] is not None:
             state = ("met" if x["met"] else f"missed, a factor {x['target'] / x['measured']:.2f} "
