@@ -107,14 +107,14 @@ Array vector_rows(const Rows& a, const Rows& b, const Rows& c, F f) {
   });
 }
 
-/// (n, 2) rows of a 2-link batch (dynamics/batch.hpp: the rows in SIMD lanes, the ISA chosen
-/// at run time), GIL released: one library call for the whole array.
-template <class Batch>
+/// (n, N) rows of a batch (dynamics/batch.hpp: the rows in SIMD lanes, the ISA chosen at run
+/// time), GIL released: one library call for the whole array.
+template <int N, class Batch>
 Array batch_rows(const Rows& a, const Rows& b, const Rows& c, Batch batch) {
   const std::size_t n = a.shape(0);
   check_rows({&b, &c}, n);
   double* out = nullptr;
-  Array result = new_array({n, 2}, out);
+  Array result = new_array({n, static_cast<std::size_t>(N)}, out);
   {
     nb::gil_scoped_release release;
     batch(n, a.data(), b.data(), c.data(), out);
@@ -122,30 +122,29 @@ Array batch_rows(const Rows& a, const Rows& b, const Rows& c, Batch batch) {
   return result;
 }
 
+/// The coefficients a batch takes: the 2-link model's, or the 3-link closed form's
+/// (dynamics/chain.hpp, computed from the chain).
+const DynamicsCoefficients<double>& batch_coefficients(const Model& m) { return m.k; }
+ThreeLinkCoefficients<double> batch_coefficients(const Model3& m) { return coefficients(m.leg); }
+
 template <class M>
 Array forward_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& tau) {
-  if constexpr (kJoints<M> == 2) {
-    return batch_rows(q, qd, tau,
-                      [&m](std::size_t n, const double* a, const double* b, const double* c,
-                           double* out) { forward_dynamics_batch(m.k, n, a, b, c, out); });
-  } else {
-    return vector_rows<kJoints<M>>(q, qd, tau, [&](const auto& a, const auto& b, const auto& c) {
-      return forward_dynamics(dynamics_of(m), a, b, c);
-    });
-  }
+  const auto k = batch_coefficients(m);
+  return batch_rows<kJoints<M>>(
+      q, qd, tau,
+      [&k](std::size_t n, const double* a, const double* b, const double* c, double* out) {
+        forward_dynamics_batch(k, n, a, b, c, out);
+      });
 }
 
 template <class M>
 Array inverse_dynamics_rows(const M& m, const Rows& q, const Rows& qd, const Rows& qdd) {
-  if constexpr (kJoints<M> == 2) {
-    return batch_rows(q, qd, qdd,
-                      [&m](std::size_t n, const double* a, const double* b, const double* c,
-                           double* out) { inverse_dynamics_batch(m.k, n, a, b, c, out); });
-  } else {
-    return vector_rows<kJoints<M>>(q, qd, qdd, [&](const auto& a, const auto& b, const auto& c) {
-      return inverse_dynamics(dynamics_of(m), a, b, c);
-    });
-  }
+  const auto k = batch_coefficients(m);
+  return batch_rows<kJoints<M>>(
+      q, qd, qdd,
+      [&k](std::size_t n, const double* a, const double* b, const double* c, double* out) {
+        inverse_dynamics_batch(k, n, a, b, c, out);
+      });
 }
 
 template <class M>

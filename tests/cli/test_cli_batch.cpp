@@ -138,6 +138,27 @@ TEST_CASE("exoleg batch: one row per subject, identical for 1 and 3 threads", "[
   for (std::size_t j = 0; j < 4; ++j) {
     CHECK(std::stod(row[9 + j]) == Approx(std::stod(last[1 + j])).margin(1e-12));
   }
+  // RK4: the subjects in SIMD lanes (simulate_batch's RK4 path), the same rows for any
+  // --threads, and each row exoleg simulate --integrator rk4's last sample to rounding.
+  std::vector<std::string> rk1 = one;
+  rk1.insert(rk1.end(), {"--integrator", "rk4", "--rk4-step", "0.0078125"});
+  std::vector<std::string> rk3 = three;
+  rk3.insert(rk3.end(), {"--integrator", "rk4", "--rk4-step", "0.0078125"});
+  const CliResult k1 = run_cli(rk1);
+  const CliResult k3 = run_cli(rk3);
+  REQUIRE(k1.status == 0);
+  CHECK(k1.out == k3.out);
+  const CliResult ks = run_cli({"simulate", "--height", "1.6", "--mass", "55", "--state",
+                                "-0.5,0,0,0", "--torque", "0,0.2", "--t-end", "2", "--dt-out", "2",
+                                "--integrator", "rk4", "--rk4-step", "0.0078125"});
+  REQUIRE(ks.status == 0);
+  const std::vector<std::string> krow = split(lines(k1.out)[2]);
+  const std::vector<std::string> klast = split(lines(ks.out).back());
+  for (std::size_t j = 0; j < 4; ++j) {
+    CHECK(std::stod(krow[9 + j]) == Approx(std::stod(klast[1 + j])).margin(1e-9));
+    // ... and within RK4's error of DOP853's motion.
+    CHECK(std::stod(krow[9 + j]) == Approx(std::stod(drow[9 + j])).margin(1e-5));
+  }
   std::remove(file.c_str());
 }
 

@@ -267,3 +267,56 @@ TEST_CASE("Batches take their output in an input's array, and any angle", "[batc
     CHECK(nan_mismatch == 0);
   }
 }
+
+TEST_CASE("The 3-link batches agree with the closed form of dynamics/chain.hpp", "[batch]") {
+  Sampler<double> s;
+  s.rng.seed(13u);
+  const std::size_t n = 203;
+  std::vector<double> q, qd, tau;
+  std::vector<ThreeLinkCoefficients<double>> legs;
+  for (std::size_t i = 0; i < n; ++i) {
+    const JointVector<double, 3> a = s.vector3(-kPi, kPi), b = s.vector3(-10, 10),
+                                 c = s.vector3(-15, 15);
+    q.insert(q.end(), {a(0), a(1), a(2)});
+    qd.insert(qd.end(), {b(0), b(1), b(2)});
+    tau.insert(tau.end(), {c(0), c(1), c(2)});
+    legs.push_back(coefficients(s.chain3()));
+  }
+  auto row = [](const std::vector<double>& v, std::size_t i) {
+    return JointVector<double, 3>(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  };
+  for (SimdIsa isa : supported_isas()) {
+    ForcedIsa forced(isa);
+    for (bool per_leg : {false, true}) {
+      INFO(to_string(isa) << (per_leg ? ", a leg a row" : ", one leg"));
+      std::vector<double> qdd(3 * n), back(3 * n);
+      if (per_leg) {
+        forward_dynamics_batch(legs.data(), n, q.data(), qd.data(), tau.data(), qdd.data());
+        inverse_dynamics_batch(legs.data(), n, q.data(), qd.data(), qdd.data(), back.data());
+      } else {
+        forward_dynamics_batch(legs[0], n, q.data(), qd.data(), tau.data(), qdd.data());
+        inverse_dynamics_batch(legs[0], n, q.data(), qd.data(), qdd.data(), back.data());
+      }
+      int bad_fd = 0, bad_id = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const ThreeLinkCoefficients<double>& k = per_leg ? legs[i] : legs[0];
+        const JointVector<double, 3> ref = forward_dynamics(k, row(q, i), row(qd, i), row(tau, i));
+        const JointVector<double, 3> t_ref =
+            inverse_dynamics(k, row(q, i), row(qd, i), row(qdd, i));
+        // The scales: |qdd| and |tau| of the row with the terms' size (the friction, the
+        // torques and the bias all enter; 1 keeps a tiny row's tolerance absolute).
+        const double fs = 1.0 + ref.cwiseAbs().maxCoeff() + row(tau, i).cwiseAbs().maxCoeff();
+        const double ts = 1.0 + t_ref.cwiseAbs().maxCoeff() + row(tau, i).cwiseAbs().maxCoeff();
+        for (Eigen::Index j = 0; j < 3; ++j) {
+          const std::size_t r = 3 * i + static_cast<std::size_t>(j);
+          bad_fd += !(std::fabs(qdd[r] - ref(j)) <= 1e-12 * fs);
+          bad_id += !(std::fabs(back[r] - t_ref(j)) <= 1e-12 * ts);
+          // Physics: the torques come back from the batch's accelerations.
+          bad_id += !(std::fabs(back[r] - tau[r]) <= 1e-9 * ts);
+        }
+      }
+      CHECK(bad_fd == 0);
+      CHECK(bad_id == 0);
+    }
+  }
+}

@@ -4,6 +4,8 @@
 //   forward_dynamics_batch(k, n, q, qd, tau, qdd)     qdd_i = M^-1 (tau - c - G - B qd)
 //   inverse_dynamics_batch(k, n, q, qd, qdd, tau)     tau_i = M qdd + c + G + B qd
 //   total_energy_batch(k, n, q, qd, energy)           E_i = T + V
+//   forward/inverse_dynamics_batch(k3, ...)           the 3-link leg's (ThreeLinkCoefficients,
+//                                                     dynamics/chain.hpp), rows of 3
 //   (sim/batch_step.hpp: rk4_step_batch, the RK4 step of each row, on the same machinery)
 //
 // `k` is one leg's coefficients (every row that leg: a sweep over states) or a pointer to n of
@@ -66,41 +68,61 @@
 namespace exoleg {
 namespace detail {
 
-/// The rows' coefficients: one leg for all (PerLeg false) or one a row.
-template <class Scalar, bool PerLeg>
+/// f(a.c, b.c) for each coefficient c of a leg (the 2-link's and the 3-link's): how the
+/// batches gather legs into lanes.
+template <class A, class B, class F>
+EXOLEG_SINCOS_INLINE void for_each_coefficient(DynamicsCoefficients<A>& a,
+                                               const DynamicsCoefficients<B>& b, F&& f) noexcept {
+  f(a.k1, b.k1);
+  f(a.k2, b.k2);
+  f(a.k3, b.k3);
+  f(a.k4, b.k4);
+  f(a.k5, b.k5);
+  f(a.h, b.h);
+  f(a.g1, b.g1);
+  f(a.g2, b.g2);
+  f(a.b1, b.b1);
+  f(a.b2, b.b2);
+}
+template <class A, class B, class F>
+EXOLEG_SINCOS_INLINE void for_each_coefficient(ThreeLinkCoefficients<A>& a,
+                                               const ThreeLinkCoefficients<B>& b, F&& f) noexcept {
+  f(a.K1, b.K1);
+  f(a.K2, b.K2);
+  f(a.K3, b.K3);
+  f(a.h2, b.h2);
+  f(a.h3, b.h3);
+  f(a.h23, b.h23);
+  f(a.g1, b.g1);
+  f(a.g2, b.g2);
+  f(a.g3, b.g3);
+  for (Eigen::Index j = 0; j < 3; ++j) f(a.b(j), b.b(j));
+  f(a.A1, b.A1);
+  f(a.A2, b.A2);
+  f(a.A3, b.A3);
+  f(a.inv_A1, b.inv_A1);
+}
+
+/// The rows' coefficients (Coef: DynamicsCoefficients or ThreeLinkCoefficients): one leg for
+/// all (PerLeg false) or one a row.
+template <template <class> class Coef, class Scalar, bool PerLeg>
 struct BatchLegs {
-  const DynamicsCoefficients<Scalar>* k;
+  const Coef<Scalar>* k;
 
   /// The coefficients of rows [i0, i0 + W) in lanes (row i0 + count - 1 in the lanes past
-  /// `count`, a padded block's).
+  /// `count`, a padded block's; one leg: the same in every lane).
   template <int W>
-  EXOLEG_SINCOS_INLINE DynamicsCoefficients<Lanes<W>> lanes(std::size_t i0,
-                                                            std::size_t count) const noexcept {
+  EXOLEG_SINCOS_INLINE Coef<Lanes<W>> lanes(std::size_t i0, std::size_t count) const noexcept {
     using L = Lanes<W>;
-    if constexpr (!PerLeg) {
-      const DynamicsCoefficients<Scalar>& c = *k;
-      return DynamicsCoefficients<L>{
-          L(double(c.k1)), L(double(c.k2)), L(double(c.k3)), L(double(c.k4)), L(double(c.k5)),
-          L(double(c.h)),  L(double(c.g1)), L(double(c.g2)), L(double(c.b1)), L(double(c.b2))};
-    } else {
-      DynamicsCoefficients<L> out;
-      for (int j = 0; j < W; ++j) {
-        const std::size_t r =
-            static_cast<std::size_t>(j) < count ? i0 + static_cast<std::size_t>(j) : i0 + count - 1;
-        const DynamicsCoefficients<Scalar>& c = k[r];
-        out.k1.v[j] = double(c.k1);
-        out.k2.v[j] = double(c.k2);
-        out.k3.v[j] = double(c.k3);
-        out.k4.v[j] = double(c.k4);
-        out.k5.v[j] = double(c.k5);
-        out.h.v[j] = double(c.h);
-        out.g1.v[j] = double(c.g1);
-        out.g2.v[j] = double(c.g2);
-        out.b1.v[j] = double(c.b1);
-        out.b2.v[j] = double(c.b2);
-      }
-      return out;
+    Coef<L> out{};
+    for (int j = 0; j < W; ++j) {
+      const std::size_t r =
+          static_cast<std::size_t>(j) < count ? i0 + static_cast<std::size_t>(j) : i0 + count - 1;
+      const Coef<Scalar>& c = PerLeg ? k[r] : *k;
+      for_each_coefficient(
+          out, c, [j](L& o, const Scalar& x) noexcept { o.v[j] = static_cast<double>(x); });
     }
+    return out;
   }
 };
 
@@ -125,13 +147,14 @@ EXOLEG_SINCOS_INLINE V interleave_hi(const V& a, const V& b, std::index_sequence
   return __builtin_shufflevector(a, b, ((I % 2) * W + W / 2 + I / 2)...);
 }
 
-/// The S numbers of each of W rows (row-major, S = 1, 2 or 4) as S vectors of lanes: S
-/// contiguous loads, then shuffles (double); element by element with a conversion (float).
+/// The S numbers of each of W rows (row-major, S = 1, 2, 3 or 4) as S vectors of lanes: S
+/// contiguous loads, then shuffles (double, S = 1, 2, 4); element by element (float, with a
+/// conversion, and the 3-link leg's rows of 3).
 template <int W, int S, class Scalar>
 EXOLEG_SINCOS_INLINE void load_rows(const Scalar* p,
                                     Lanes<W> (&out)[static_cast<std::size_t>(S)]) noexcept {
   using V = typename Lanes<W>::V;
-  if constexpr (std::is_same_v<Scalar, double>) {
+  if constexpr (std::is_same_v<Scalar, double> && S != 3) {
     V v[static_cast<std::size_t>(S)];
     // One unaligned load a vector (a single memcpy of the S vectors becomes 16-byte copies
     // through the stack, whose wide reloads then miss the store forwarding).
@@ -166,7 +189,7 @@ template <int W, int S, class Scalar>
 EXOLEG_SINCOS_INLINE void store_rows(const Lanes<W> (&in)[static_cast<std::size_t>(S)],
                                      Scalar* p) noexcept {
   using V = typename Lanes<W>::V;
-  if constexpr (std::is_same_v<Scalar, double>) {
+  if constexpr (std::is_same_v<Scalar, double> && S != 3) {
     constexpr auto lanes = std::make_index_sequence<static_cast<std::size_t>(W)>{};
     constexpr std::size_t kW = static_cast<std::size_t>(W);
     V v[static_cast<std::size_t>(S)];
@@ -257,7 +280,7 @@ EXOLEG_SINCOS_INLINE Vector2<Lanes<W>> vector_of(const Lanes<W> (&a)[2]) noexcep
 /// The forward dynamics of rows (forward_dynamics_batch).
 template <class Scalar, bool PerLeg>
 struct ForwardDynamicsRows {
-  BatchLegs<Scalar, PerLeg> legs;
+  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* q;
   const Scalar* qd;
@@ -285,7 +308,7 @@ struct ForwardDynamicsRows {
 /// The inverse dynamics of rows (inverse_dynamics_batch).
 template <class Scalar, bool PerLeg>
 struct InverseDynamicsRows {
-  BatchLegs<Scalar, PerLeg> legs;
+  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* q;
   const Scalar* qd;
@@ -314,7 +337,7 @@ struct InverseDynamicsRows {
 /// The total energy of rows (total_energy_batch).
 template <class Scalar, bool PerLeg>
 struct TotalEnergyRows {
-  BatchLegs<Scalar, PerLeg> legs;
+  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* q;
   const Scalar* qd;
@@ -331,6 +354,70 @@ struct TotalEnergyRows {
       const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
       const L out[1] = {exoleg::total_energy(k, vector_of(a), vector_of(b))};
       store_block<W, 1>(out, energy, i0, count);
+    });
+  }
+};
+
+template <int W>
+EXOLEG_SINCOS_INLINE JointVector<Lanes<W>, 3> vector3_of(const Lanes<W> (&a)[3]) noexcept {
+  return JointVector<Lanes<W>, 3>(a[0], a[1], a[2]);
+}
+
+/// The 3-link leg's forward dynamics of rows (forward_dynamics_batch on
+/// ThreeLinkCoefficients): ThreeLinkKernel's closed form (dynamics/chain.hpp) in lanes.
+template <class Scalar, bool PerLeg>
+struct ForwardDynamics3Rows {
+  BatchLegs<ThreeLinkCoefficients, Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* q;
+  const Scalar* qd;
+  const Scalar* tau;
+  Scalar* qdd;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    using Kernel = ThreeLinkKernel<L, LanesTrig>;
+    const Kernel one_leg = Kernel::make(legs.template lanes<W>(0, 1));
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[3], b[3], c[3];
+      load_block<W, 3>(q, i0, count, a);
+      load_block<W, 3>(qd, i0, count, b);
+      load_block<W, 3>(tau, i0, count, c);
+      const Kernel kernel = PerLeg ? Kernel::make(legs.template lanes<W>(i0, count)) : one_leg;
+      const JointVector<L, 3> r =
+          kernel.forward_dynamics(Kernel::trig_of(vector3_of(a)), vector3_of(b), vector3_of(c));
+      const L out[3] = {r(0), r(1), r(2)};
+      store_block<W, 3>(out, qdd, i0, count);
+    });
+  }
+};
+
+/// The 3-link leg's inverse dynamics of rows (dynamics/chain.hpp's closed form in lanes).
+template <class Scalar, bool PerLeg>
+struct InverseDynamics3Rows {
+  BatchLegs<ThreeLinkCoefficients, Scalar, PerLeg> legs;
+  std::size_t n;
+  const Scalar* q;
+  const Scalar* qd;
+  const Scalar* qdd;
+  Scalar* tau;
+
+  template <int W>
+  EXOLEG_SINCOS_INLINE void run() const noexcept {
+    using L = Lanes<W>;
+    using Kernel = ThreeLinkKernel<L, LanesTrig>;
+    const ThreeLinkCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
+    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[3], b[3], c[3];
+      load_block<W, 3>(q, i0, count, a);
+      load_block<W, 3>(qd, i0, count, b);
+      load_block<W, 3>(qdd, i0, count, c);
+      const ThreeLinkCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
+      const JointVector<L, 3> r = exoleg::inverse_dynamics(
+          k, Kernel::joint_trig_of(Kernel::trig_of(vector3_of(a))), vector3_of(b), vector3_of(c));
+      const L out[3] = {r(0), r(1), r(2)};
+      store_block<W, 3>(out, tau, i0, count);
     });
   }
 };
@@ -413,6 +500,33 @@ template <class Scalar>
 void total_energy_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                         const Scalar* qd, Scalar* energy) noexcept {
   detail::run_batch(detail::TotalEnergyRows<Scalar, true>{{k}, n, q, qd, energy});
+}
+
+// The 3-link leg (hip, knee, ankle; dynamics/chain.hpp's closed form): rows of 3 numbers.
+
+/// qdd of n rows [rad/s^2] of one 3-link leg: q [rad], qd [rad/s], tau [N m] rows of 3.
+template <class Scalar>
+void forward_dynamics_batch(const ThreeLinkCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
+  detail::run_batch(detail::ForwardDynamics3Rows<Scalar, false>{{&k}, n, q, qd, tau, qdd});
+}
+/// The 3-link forward_dynamics_batch with row i of leg k[i].
+template <class Scalar>
+void forward_dynamics_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
+  detail::run_batch(detail::ForwardDynamics3Rows<Scalar, true>{{k}, n, q, qd, tau, qdd});
+}
+/// tau of n rows [N m] of one 3-link leg: q [rad], qd [rad/s], qdd [rad/s^2] rows of 3.
+template <class Scalar>
+void inverse_dynamics_batch(const ThreeLinkCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
+  detail::run_batch(detail::InverseDynamics3Rows<Scalar, false>{{&k}, n, q, qd, qdd, tau});
+}
+/// The 3-link inverse_dynamics_batch with row i of leg k[i].
+template <class Scalar>
+void inverse_dynamics_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                            const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
+  detail::run_batch(detail::InverseDynamics3Rows<Scalar, true>{{k}, n, q, qd, qdd, tau});
 }
 
 }  // namespace exoleg

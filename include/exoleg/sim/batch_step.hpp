@@ -28,7 +28,7 @@ namespace detail {
 /// One RK4 step of each row (rk4_step_batch).
 template <class Scalar, bool PerLeg>
 struct Rk4StepRows {
-  BatchLegs<Scalar, PerLeg> legs;
+  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* x;
   const Scalar* u;
@@ -65,7 +65,7 @@ struct Rk4StepRows {
 /// registers over all its steps (loaded and stored once).
 template <class Scalar, bool PerLeg>
 struct Rk4IntegrateRows {
-  BatchLegs<Scalar, PerLeg> legs;
+  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* x;
   const Scalar* u;
