@@ -18,29 +18,15 @@
 #include "exoleg/core/isa.hpp"
 #include "exoleg/dynamics/batch.hpp"
 #include "exoleg/dynamics/dynamics.hpp"
+#include "support/isa_support.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
+using exoleg::test::ForcedIsa;
 using exoleg::test::Sampler;
+using exoleg::test::supported_isas;
 
 namespace {
-
-/// Forces `isa` for the lifetime of the object (and restores the default after).
-struct ForcedIsa {
-  explicit ForcedIsa(SimdIsa isa) { REQUIRE_FALSE(simd_force(isa)); }
-  ~ForcedIsa() { simd_unforce(); }
-  ForcedIsa(const ForcedIsa&) = delete;
-  ForcedIsa& operator=(const ForcedIsa&) = delete;
-};
-
-/// The ISAs this machine runs (the baseline at least).
-std::vector<SimdIsa> supported_isas() {
-  std::vector<SimdIsa> out;
-  for (SimdIsa isa : kSimdIsas) {
-    if (simd_supported(isa)) out.push_back(isa);
-  }
-  return out;
-}
 
 /// The distance of a from b in ulps of b's scalar type.
 template <class T>

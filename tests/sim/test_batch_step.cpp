@@ -14,27 +14,15 @@
 #include "exoleg/dynamics/batch.hpp"
 #include "exoleg/sim/batch_step.hpp"
 #include "exoleg/sim/kernel_rk4.hpp"
+#include "support/isa_support.hpp"
 #include "support/test_support.hpp"
 
 using namespace exoleg;
+using exoleg::test::ForcedIsa;
 using exoleg::test::Sampler;
+using exoleg::test::supported_isas;
 
 namespace {
-
-struct ForcedIsa {
-  explicit ForcedIsa(SimdIsa isa) { REQUIRE_FALSE(simd_force(isa)); }
-  ~ForcedIsa() { simd_unforce(); }
-  ForcedIsa(const ForcedIsa&) = delete;
-  ForcedIsa& operator=(const ForcedIsa&) = delete;
-};
-
-std::vector<SimdIsa> supported_isas() {
-  std::vector<SimdIsa> out;
-  for (SimdIsa isa : kSimdIsas) {
-    if (simd_supported(isa)) out.push_back(isa);
-  }
-  return out;
-}
 
 /// The scale of component j of a step from x: |x_j| + h |xdot_j|, with the acceleration's
 /// own scale |M^-1| (|tau| + |c| + |G| + |B qd|) for a velocity.

@@ -25,46 +25,10 @@
 namespace exoleg {
 namespace detail {
 
-/// One RK4 step of each row (rk4_step_batch).
-template <class Scalar, bool PerLeg>
-struct Rk4StepRows {
-  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
-  std::size_t n;
-  const Scalar* x;
-  const Scalar* u;
-  double h;
-  Scalar* x_next;
-
-  /// W0: the ISA's doubles a register. A block's steps are one dependency chain (each step
-  /// needs the last), so a block of one register waits on its latency; on AVX2 and AVX-512 two
-  /// registers' worth of rows a block (W = 2 W0) gives the processor two independent chains to
-  /// overlap (measured, docs/benchmarks.md: 8.0 instead of 10.7-14.5 ns a leg-step on AVX-512,
-  /// 27 instead of 33-40 on AVX2; four registers spill, and so do two on the baseline's 16
-  /// xmm registers: 52 instead of 40 ns).
-  template <int W0>
-  EXOLEG_SINCOS_INLINE void run() const noexcept {
-    constexpr int W = W0 == 2 ? 2 : 2 * W0;
-    using L = Lanes<W>;
-    const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
-    const L step(h);
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L s[4], c[2];
-      load_block<W, 4>(x, i0, count, s);
-      load_block<W, 2>(u, i0, count, c);
-      const auto kernel =
-          PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
-      const State<L> next =
-          exoleg::rk4_step(kernel, State<L>(s[0], s[1], s[2], s[3]), vector_of(c), step);
-      const L out[4] = {next(0), next(1), next(2), next(3)};
-      store_block<W, 4>(out, x_next, i0, count);
-    });
-  }
-};
-
-/// `steps` RK4 steps of each row (rk4_integrate_batch): a block's state, input and leg stay in
-/// registers over all its steps (loaded and stored once).
-template <class Scalar, bool PerLeg>
-struct Rk4IntegrateRows {
+/// `steps` RK4 steps of each row (rk4_step_batch: one; rk4_integrate_batch): a block's state,
+/// input and leg stay in registers over all its steps (loaded and stored once).
+template <class Scalar, bool PerLeg, bool kInterleave>
+struct Rk4Rows {
   BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
   std::size_t n;
   const Scalar* x;
@@ -74,14 +38,16 @@ struct Rk4IntegrateRows {
   Scalar* x_next;
 
   /// W0: the ISA's doubles a register. A block's steps are one dependency chain (each step
-  /// needs the last), so a block of one register waits on its latency; on AVX2 and AVX-512 two
-  /// registers' worth of rows a block (W = 2 W0) gives the processor two independent chains to
-  /// overlap (measured, docs/benchmarks.md: 8.0 instead of 10.7-14.5 ns a leg-step on AVX-512,
-  /// 27 instead of 33-40 on AVX2; four registers spill, and so do two on the baseline's 16
-  /// xmm registers: 52 instead of 40 ns).
+  /// needs the last), so over many steps (kInterleave: rk4_integrate_batch) a block of one
+  /// register waits on its latency; on AVX2 and AVX-512 two registers' worth of rows a block
+  /// (W = 2 W0) gives the processor two independent chains to overlap (measured,
+  /// docs/benchmarks.md: 8.0 instead of 10.7-14.5 ns a leg-step on AVX-512, 27 instead of
+  /// 33-40 on AVX2; four registers spill, and so do two on the baseline's 16 xmm registers: 52
+  /// instead of 40 ns). One step a call (rk4_step_batch) overlaps its blocks anyway, and two
+  /// registers a block only spill there (17 instead of 9.5 ns on AVX-512).
   template <int W0>
   EXOLEG_SINCOS_INLINE void run() const noexcept {
-    constexpr int W = W0 == 2 ? 2 : 2 * W0;
+    constexpr int W = kInterleave && W0 != 2 ? 2 * W0 : W0;
     using L = Lanes<W>;
     const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
     const L step(h);
@@ -108,13 +74,13 @@ struct Rk4IntegrateRows {
 template <class Scalar>
 void rk4_step_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* x,
                     const Scalar* u, Scalar h, Scalar* x_next) noexcept {
-  detail::run_batch(detail::Rk4StepRows<Scalar, false>{{&k}, n, x, u, double(h), x_next});
+  detail::run_batch(detail::Rk4Rows<Scalar, false, false>{{&k}, n, x, u, double(h), 1L, x_next});
 }
 /// rk4_step_batch with row i of leg k[i].
 template <class Scalar>
 void rk4_step_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* x,
                     const Scalar* u, Scalar h, Scalar* x_next) noexcept {
-  detail::run_batch(detail::Rk4StepRows<Scalar, true>{{k}, n, x, u, double(h), x_next});
+  detail::run_batch(detail::Rk4Rows<Scalar, true, false>{{k}, n, x, u, double(h), 1L, x_next});
 }
 
 /// `steps` RK4 steps of h [s] of each of n rows of one leg with u held (steps >= 0): the steps
@@ -124,14 +90,13 @@ void rk4_step_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const 
 template <class Scalar>
 void rk4_integrate_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* x,
                          const Scalar* u, Scalar h, long steps, Scalar* x_next) noexcept {
-  detail::run_batch(
-      detail::Rk4IntegrateRows<Scalar, false>{{&k}, n, x, u, double(h), steps, x_next});
+  detail::run_batch(detail::Rk4Rows<Scalar, false, true>{{&k}, n, x, u, double(h), steps, x_next});
 }
 /// rk4_integrate_batch with row i of leg k[i].
 template <class Scalar>
 void rk4_integrate_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* x,
                          const Scalar* u, Scalar h, long steps, Scalar* x_next) noexcept {
-  detail::run_batch(detail::Rk4IntegrateRows<Scalar, true>{{k}, n, x, u, double(h), steps, x_next});
+  detail::run_batch(detail::Rk4Rows<Scalar, true, true>{{k}, n, x, u, double(h), steps, x_next});
 }
 
 }  // namespace exoleg
