@@ -234,7 +234,7 @@ EXOLEG_SINCOS_INLINE void pad_rows(const Scalar* p, std::size_t count,
 /// where load<S>(array) gives a block's lanes of an input of S numbers a row and
 /// store<S>(lanes, array) writes an output's. Full blocks read and write the arrays in place,
 /// the last one (n mod W rows) a padded copy.
-template <int W, class Scalar, class F>
+template <int W, class F>
 EXOLEG_SINCOS_INLINE void for_each_block(std::size_t n, F&& f) noexcept {
   const std::size_t kW = static_cast<std::size_t>(W);
   std::size_t i0 = 0;
@@ -272,153 +272,127 @@ EXOLEG_SINCOS_INLINE void store_block(const Lanes<W> (&in)[static_cast<std::size
   }
 }
 
-template <int W>
-EXOLEG_SINCOS_INLINE Vector2<Lanes<W>> vector_of(const Lanes<W> (&a)[2]) noexcept {
-  return Vector2<Lanes<W>>(a[0], a[1]);
+/// The lanes of N inputs as a joint vector.
+template <int W, int N>
+EXOLEG_SINCOS_INLINE JointVector<Lanes<W>, N> vector_of(
+    const Lanes<W> (&a)[static_cast<std::size_t>(N)]) noexcept {
+  JointVector<Lanes<W>, N> v;
+  for (int i = 0; i < N; ++i) v(i) = a[i];
+  return v;
 }
 
-/// The forward dynamics of rows (forward_dynamics_batch).
-template <class Scalar, bool PerLeg>
-struct ForwardDynamicsRows {
-  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
-  std::size_t n;
-  const Scalar* q;
-  const Scalar* qd;
-  const Scalar* tau;
-  Scalar* qdd;
-
-  template <int W>
-  EXOLEG_SINCOS_INLINE void run() const noexcept {
-    using L = Lanes<W>;
-    const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L a[2], b[2], c[2];
-      load_block<W, 2>(q, i0, count, a);
-      load_block<W, 2>(qd, i0, count, b);
-      load_block<W, 2>(tau, i0, count, c);
-      const auto kernel =
-          PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
-      const Vector2<L> r = kernel.forward_dynamics(vector_of(a), vector_of(b), vector_of(c));
-      const L out[2] = {r(0), r(1)};
-      store_block<W, 2>(out, qdd, i0, count);
-    });
-  }
-};
-
-/// The inverse dynamics of rows (inverse_dynamics_batch).
-template <class Scalar, bool PerLeg>
-struct InverseDynamicsRows {
-  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
-  std::size_t n;
-  const Scalar* q;
-  const Scalar* qd;
-  const Scalar* qdd;
-  Scalar* tau;
-
-  template <int W>
-  EXOLEG_SINCOS_INLINE void run() const noexcept {
-    using L = Lanes<W>;
-    const DynamicsCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L a[2], b[2], c[2];
-      load_block<W, 2>(q, i0, count, a);
-      load_block<W, 2>(qd, i0, count, b);
-      load_block<W, 2>(qdd, i0, count, c);
-      const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
-      const auto trig = DynamicsKernel<L, LanesTrig>::joint_trig_of(
-          DynamicsKernel<L, LanesTrig>::trig_of(a[0], a[1]));
-      const Vector2<L> r = exoleg::inverse_dynamics(k, trig, vector_of(b), vector_of(c));
-      const L out[2] = {r(0), r(1)};
-      store_block<W, 2>(out, tau, i0, count);
-    });
-  }
-};
-
-/// The total energy of rows (total_energy_batch).
-template <class Scalar, bool PerLeg>
-struct TotalEnergyRows {
-  BatchLegs<DynamicsCoefficients, Scalar, PerLeg> legs;
-  std::size_t n;
-  const Scalar* q;
-  const Scalar* qd;
-  Scalar* energy;
-
-  template <int W>
-  EXOLEG_SINCOS_INLINE void run() const noexcept {
-    using L = Lanes<W>;
-    const DynamicsCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L a[2], b[2];
-      load_block<W, 2>(q, i0, count, a);
-      load_block<W, 2>(qd, i0, count, b);
-      const DynamicsCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
-      const L out[1] = {exoleg::total_energy(k, vector_of(a), vector_of(b))};
-      store_block<W, 1>(out, energy, i0, count);
-    });
-  }
-};
-
-template <int W>
-EXOLEG_SINCOS_INLINE JointVector<Lanes<W>, 3> vector3_of(const Lanes<W> (&a)[3]) noexcept {
-  return JointVector<Lanes<W>, 3>(a[0], a[1], a[2]);
+/// The trigonometry of a block's angles q that M and the bias need: the 2-link kernel's or the
+/// 3-link kernel's (dynamics/kernel.hpp), one sincos per angle.
+template <class L>
+EXOLEG_SINCOS_INLINE JointTrig<L> joint_trig_lanes(const DynamicsCoefficients<L>& /*leg*/,
+                                                   const Vector2<L>& q) noexcept {
+  using K = DynamicsKernel<L, LanesTrig>;
+  return K::joint_trig_of(K::trig_of(q));
+}
+template <class L>
+EXOLEG_SINCOS_INLINE ThreeLinkTrig<L> joint_trig_lanes(const ThreeLinkCoefficients<L>& /*leg*/,
+                                                       const JointVector<L, 3>& q) noexcept {
+  using K = ThreeLinkKernel<L, LanesTrig>;
+  return K::joint_trig_of(K::trig_of(q));
 }
 
-/// The 3-link leg's forward dynamics of rows (forward_dynamics_batch on
-/// ThreeLinkCoefficients): ThreeLinkKernel's closed form (dynamics/chain.hpp) in lanes.
-template <class Scalar, bool PerLeg>
-struct ForwardDynamics3Rows {
-  BatchLegs<ThreeLinkCoefficients, Scalar, PerLeg> legs;
-  std::size_t n;
-  const Scalar* q;
-  const Scalar* qd;
-  const Scalar* tau;
-  Scalar* qdd;
-
-  template <int W>
-  EXOLEG_SINCOS_INLINE void run() const noexcept {
-    using L = Lanes<W>;
-    using Kernel = ThreeLinkKernel<L, LanesTrig>;
-    const Kernel one_leg = Kernel::make(legs.template lanes<W>(0, 1));
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L a[3], b[3], c[3];
-      load_block<W, 3>(q, i0, count, a);
-      load_block<W, 3>(qd, i0, count, b);
-      load_block<W, 3>(tau, i0, count, c);
-      const Kernel kernel = PerLeg ? Kernel::make(legs.template lanes<W>(i0, count)) : one_leg;
-      const JointVector<L, 3> r =
-          kernel.forward_dynamics(Kernel::trig_of(vector3_of(a)), vector3_of(b), vector3_of(c));
-      const L out[3] = {r(0), r(1), r(2)};
-      store_block<W, 3>(out, qdd, i0, count);
-    });
+// What a dynamics batch evaluates on a block: `prepare` makes what the evaluation takes from a
+// block's coefficients (once for one leg), `apply` evaluates it on the lanes of the inputs.
+/// qdd = forward dynamics (the kernels of dynamics/kernel.hpp: 2 or 3 links).
+struct ForwardDynamicsEval {
+  static constexpr int kInputs = 3;  // q, qd, tau
+  static constexpr bool kScalarOutput = false;
+  template <class L>
+  EXOLEG_SINCOS_INLINE static DynamicsKernel<L, LanesTrig> prepare(
+      const DynamicsCoefficients<L>& k) noexcept {
+    return DynamicsKernel<L, LanesTrig>::make(k);
+  }
+  template <class L>
+  EXOLEG_SINCOS_INLINE static ThreeLinkKernel<L, LanesTrig> prepare(
+      const ThreeLinkCoefficients<L>& k) noexcept {
+    return ThreeLinkKernel<L, LanesTrig>::make(k);
+  }
+  template <class Kernel, class V>
+  EXOLEG_SINCOS_INLINE static V apply(const Kernel& kernel, const V& q, const V& qd,
+                                      const V& tau) noexcept {
+    return kernel.forward_dynamics(Kernel::trig_of(q), qd, tau);
+  }
+};
+/// tau = inverse dynamics (dynamics.hpp's and dynamics/chain.hpp's inverse_dynamics).
+struct InverseDynamicsEval {
+  static constexpr int kInputs = 3;  // q, qd, qdd
+  static constexpr bool kScalarOutput = false;
+  template <class K>
+  EXOLEG_SINCOS_INLINE static const K& prepare(const K& k) noexcept {
+    return k;
+  }
+  template <class K, class V>
+  EXOLEG_SINCOS_INLINE static V apply(const K& k, const V& q, const V& qd, const V& qdd) noexcept {
+    return V(exoleg::inverse_dynamics(k, joint_trig_lanes(k, q), qd, qdd));
+  }
+};
+/// T + V (dynamics.hpp's total_energy; the 2-link leg).
+struct TotalEnergyEval {
+  static constexpr int kInputs = 2;  // q, qd
+  static constexpr bool kScalarOutput = true;
+  template <class K>
+  EXOLEG_SINCOS_INLINE static const K& prepare(const K& k) noexcept {
+    return k;
+  }
+  template <class K, class V>
+  EXOLEG_SINCOS_INLINE static auto apply(const K& k, const V& q, const V& qd,
+                                         const V& /*unused*/) noexcept {
+    return exoleg::total_energy(k, q, qd);
   }
 };
 
-/// The 3-link leg's inverse dynamics of rows (dynamics/chain.hpp's closed form in lanes).
-template <class Scalar, bool PerLeg>
-struct InverseDynamics3Rows {
-  BatchLegs<ThreeLinkCoefficients, Scalar, PerLeg> legs;
+/// The one skeleton of the dynamics batches: each block's lanes of Eval's inputs (rows of N
+/// numbers), the block's coefficients (one leg: prepared once), Eval's result stored (rows of
+/// N numbers, or of one).
+template <template <class> class Coef, class Scalar, bool PerLeg, int N, class Eval>
+struct DynamicsRows {
+  BatchLegs<Coef, Scalar, PerLeg> legs;
   std::size_t n;
-  const Scalar* q;
-  const Scalar* qd;
-  const Scalar* qdd;
-  Scalar* tau;
+  const Scalar* in[3];  ///< the inputs (the last null for two)
+  Scalar* out;
 
   template <int W>
   EXOLEG_SINCOS_INLINE void run() const noexcept {
     using L = Lanes<W>;
-    using Kernel = ThreeLinkKernel<L, LanesTrig>;
-    const ThreeLinkCoefficients<L> one_leg = legs.template lanes<W>(0, 1);
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
-      L a[3], b[3], c[3];
-      load_block<W, 3>(q, i0, count, a);
-      load_block<W, 3>(qd, i0, count, b);
-      load_block<W, 3>(qdd, i0, count, c);
-      const ThreeLinkCoefficients<L> k = PerLeg ? legs.template lanes<W>(i0, count) : one_leg;
-      const JointVector<L, 3> r = exoleg::inverse_dynamics(
-          k, Kernel::joint_trig_of(Kernel::trig_of(vector3_of(a))), vector3_of(b), vector3_of(c));
-      const L out[3] = {r(0), r(1), r(2)};
-      store_block<W, 3>(out, tau, i0, count);
+    constexpr int kOut = Eval::kScalarOutput ? 1 : N;
+    const auto one_leg = Eval::prepare(legs.template lanes<W>(0, 1));
+    for_each_block<W>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+      L a[static_cast<std::size_t>(N)], b[static_cast<std::size_t>(N)],
+          c[static_cast<std::size_t>(N)];
+      load_block<W, N>(in[0], i0, count, a);
+      load_block<W, N>(in[1], i0, count, b);
+      if constexpr (Eval::kInputs == 3) {
+        load_block<W, N>(in[2], i0, count, c);
+      } else {
+        for (int i = 0; i < N; ++i) c[i] = L(0.0);  // unused by a two-input evaluation
+      }
+      const JointVector<L, N> va = vector_of<W, N>(a), vb = vector_of<W, N>(b),
+                              vc = vector_of<W, N>(c);
+      L r[static_cast<std::size_t>(kOut)];
+      if constexpr (PerLeg) {
+        const Coef<L> k = legs.template lanes<W>(i0, count);
+        store_result(Eval::apply(Eval::prepare(k), va, vb, vc), r);
+      } else {
+        store_result(Eval::apply(one_leg, va, vb, vc), r);
+      }
+      store_block<W, kOut>(r, out, i0, count);
     });
+  }
+
+ private:
+  template <class L>
+  EXOLEG_SINCOS_INLINE static void store_result(const L& e, L (&r)[1]) noexcept {
+    r[0] = e;
+  }
+  template <class L>
+  EXOLEG_SINCOS_INLINE static void store_result(const JointVector<L, N>& x,
+                                                L (&r)[static_cast<std::size_t>(N)]) noexcept {
+    for (int i = 0; i < N; ++i) r[i] = x(i);
   }
 };
 
@@ -466,13 +440,17 @@ void run_batch(const Op& op) noexcept {
 template <class Scalar>
 void forward_dynamics_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
-  detail::run_batch(detail::ForwardDynamicsRows<Scalar, false>{{&k}, n, q, qd, tau, qdd});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, false, 2, detail::ForwardDynamicsEval>{
+          {&k}, n, {q, qd, tau}, qdd});
 }
 /// forward_dynamics_batch with row i of leg k[i] (n coefficients: a population).
 template <class Scalar>
 void forward_dynamics_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
-  detail::run_batch(detail::ForwardDynamicsRows<Scalar, true>{{k}, n, q, qd, tau, qdd});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, true, 2, detail::ForwardDynamicsEval>{
+          {k}, n, {q, qd, tau}, qdd});
 }
 
 /// tau of n rows [N m] of one leg: tau_i = M(q_i) qdd_i + c + G + B qd_i (rows of 2: q [rad],
@@ -480,26 +458,34 @@ void forward_dynamics_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n
 template <class Scalar>
 void inverse_dynamics_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
-  detail::run_batch(detail::InverseDynamicsRows<Scalar, false>{{&k}, n, q, qd, qdd, tau});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, false, 2, detail::InverseDynamicsEval>{
+          {&k}, n, {q, qd, qdd}, tau});
 }
 /// inverse_dynamics_batch with row i of leg k[i].
 template <class Scalar>
 void inverse_dynamics_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
-  detail::run_batch(detail::InverseDynamicsRows<Scalar, true>{{k}, n, q, qd, qdd, tau});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, true, 2, detail::InverseDynamicsEval>{
+          {k}, n, {q, qd, qdd}, tau});
 }
 
 /// T + V of n rows [J] of one leg (rows of 2: q [rad], qd [rad/s]; energy one a row).
 template <class Scalar>
 void total_energy_batch(const DynamicsCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
                         const Scalar* qd, Scalar* energy) noexcept {
-  detail::run_batch(detail::TotalEnergyRows<Scalar, false>{{&k}, n, q, qd, energy});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, false, 2, detail::TotalEnergyEval>{
+          {&k}, n, {q, qd, nullptr}, energy});
 }
 /// total_energy_batch with row i of leg k[i].
 template <class Scalar>
 void total_energy_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                         const Scalar* qd, Scalar* energy) noexcept {
-  detail::run_batch(detail::TotalEnergyRows<Scalar, true>{{k}, n, q, qd, energy});
+  detail::run_batch(
+      detail::DynamicsRows<DynamicsCoefficients, Scalar, true, 2, detail::TotalEnergyEval>{
+          {k}, n, {q, qd, nullptr}, energy});
 }
 
 // The 3-link leg (hip, knee, ankle; dynamics/chain.hpp's closed form): rows of 3 numbers.
@@ -508,25 +494,33 @@ void total_energy_batch(const DynamicsCoefficients<Scalar>* k, std::size_t n, co
 template <class Scalar>
 void forward_dynamics_batch(const ThreeLinkCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
-  detail::run_batch(detail::ForwardDynamics3Rows<Scalar, false>{{&k}, n, q, qd, tau, qdd});
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, false, 3, detail::ForwardDynamicsEval>{
+          {&k}, n, {q, qd, tau}, qdd});
 }
 /// The 3-link forward_dynamics_batch with row i of leg k[i].
 template <class Scalar>
 void forward_dynamics_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* tau, Scalar* qdd) noexcept {
-  detail::run_batch(detail::ForwardDynamics3Rows<Scalar, true>{{k}, n, q, qd, tau, qdd});
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, true, 3, detail::ForwardDynamicsEval>{
+          {k}, n, {q, qd, tau}, qdd});
 }
 /// tau of n rows [N m] of one 3-link leg: q [rad], qd [rad/s], qdd [rad/s^2] rows of 3.
 template <class Scalar>
 void inverse_dynamics_batch(const ThreeLinkCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
-  detail::run_batch(detail::InverseDynamics3Rows<Scalar, false>{{&k}, n, q, qd, qdd, tau});
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, false, 3, detail::InverseDynamicsEval>{
+          {&k}, n, {q, qd, qdd}, tau});
 }
 /// The 3-link inverse_dynamics_batch with row i of leg k[i].
 template <class Scalar>
 void inverse_dynamics_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
                             const Scalar* qd, const Scalar* qdd, Scalar* tau) noexcept {
-  detail::run_batch(detail::InverseDynamics3Rows<Scalar, true>{{k}, n, q, qd, qdd, tau});
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, true, 3, detail::InverseDynamicsEval>{
+          {k}, n, {q, qd, qdd}, tau});
 }
 
 }  // namespace exoleg

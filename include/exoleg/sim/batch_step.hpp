@@ -51,13 +51,13 @@ struct Rk4Rows {
     using L = Lanes<W>;
     const auto one_leg = DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(0, 1));
     const L step(h);
-    for_each_block<W, Scalar>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
+    for_each_block<W>(n, [&](std::size_t i0, std::size_t count) EXOLEG_BLOCK_INLINE {
       L s[4], c[2];
       load_block<W, 4>(x, i0, count, s);
       load_block<W, 2>(u, i0, count, c);
       const auto kernel =
           PerLeg ? DynamicsKernel<L, LanesTrig>::make(legs.template lanes<W>(i0, count)) : one_leg;
-      const Vector2<L> torque = vector_of(c);
+      const Vector2<L> torque = vector_of<W, 2>(c);
       State<L> state(s[0], s[1], s[2], s[3]);
       for (long k = 0; k < steps; ++k) state = exoleg::rk4_step(kernel, state, torque, step);
       const L out[4] = {state(0), state(1), state(2), state(3)};
