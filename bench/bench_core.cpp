@@ -14,6 +14,7 @@
 #include "exoleg/core/isa.hpp"
 #include "exoleg/dynamics/batch.hpp"
 #include "exoleg/dynamics/kernel.hpp"
+#include "exoleg/ident/batch.hpp"
 #include "exoleg/sim/batch_step.hpp"
 #include "exoleg/sim/kernel_rk4.hpp"
 
@@ -272,6 +273,54 @@ void bm_batch_on(benchmark::State& st, SimdIsa isa) {
   simd_unforce();
 }
 
+// The identification's regressor over a log (ident/batch.hpp): the residual sum and the normal
+// equations of kBatchRows samples (the 64 samples' angles and velocities, their torques as
+// accelerations), the scalar regressor sample by sample against the batch; P = 7 (the default
+// `exoleg identify`). The time of one iteration is the whole log; "rows" divides it.
+template <bool Batch>
+void bm_regressor_residual(benchmark::State& st) {
+  constexpr int P = ident::kBaseParameters;
+  BatchRows<double> b;
+  const ident::ParameterVector<double, P> theta =
+      ident::parameter_vector(base_parameters(coefficients(paper_model())));
+  for (auto _ : st) {
+    double r = 0;
+    if constexpr (Batch) {
+      r = ident::residual_sum_batch<P>(kBatchRows, 1, b.q.data(), b.qd.data(), b.tau.data(),
+                                       b.tau.data(), theta);
+    } else {
+      for (std::size_t i = 0; i < kBatchRows; ++i) {
+        const Vector2<double> q(b.q[2 * i], b.q[2 * i + 1]), qd(b.qd[2 * i], b.qd[2 * i + 1]),
+            a(b.tau[2 * i], b.tau[2 * i + 1]);
+        r += (a - ident::regressor<double, P>(q, qd, a) * theta).squaredNorm();
+      }
+    }
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["rows"] = double(kBatchRows);
+}
+
+template <bool Batch>
+void bm_normal_equations(benchmark::State& st) {
+  constexpr int P = ident::kBaseParameters;
+  BatchRows<double> b;
+  for (auto _ : st) {
+    ident::NormalEquations<double, P> ne;
+    if constexpr (Batch) {
+      ident::add_samples_batch<P>(ne, kBatchRows, 1, b.q.data(), b.qd.data(), b.tau.data(),
+                                  b.tau.data());
+    } else {
+      for (std::size_t i = 0; i < kBatchRows; ++i) {
+        const Vector2<double> q(b.q[2 * i], b.q[2 * i + 1]), qd(b.qd[2 * i], b.qd[2 * i + 1]),
+            a(b.tau[2 * i], b.tau[2 * i + 1]);
+        ne.add(ident::regressor<double, P>(q, qd, a), a);
+      }
+    }
+    benchmark::DoNotOptimize(ne.c[0]);
+  }
+  st.counters["rows"] = double(kBatchRows);
+}
+
 template <class Scalar>
 void bm_rk4_step_leg_model(benchmark::State& st) {
   run_over_samples<Scalar>(st, [](const LegModel<Scalar>& m, const SampleT<Scalar>& x) {
@@ -412,6 +461,11 @@ void register_core_benchmarks() {
     benchmark::RegisterBenchmark(("exoleg/rk4_step_batch_" + name + "/double").c_str(),
                                  bm_batch_on<double, true>, isa);
   }
+  benchmark::RegisterBenchmark("exoleg/regressor_residual/double", bm_regressor_residual<false>);
+  benchmark::RegisterBenchmark("exoleg/regressor_residual_batch/double",
+                               bm_regressor_residual<true>);
+  benchmark::RegisterBenchmark("exoleg/normal_equations/double", bm_normal_equations<false>);
+  benchmark::RegisterBenchmark("exoleg/normal_equations_batch/double", bm_normal_equations<true>);
   benchmark::RegisterBenchmark("exoleg/forward_dynamics_leg_model/double",
                                bm_forward_dynamics_leg_model<double>);
   benchmark::RegisterBenchmark("exoleg/rk4_step_leg_model/double", bm_rk4_step_leg_model<double>);

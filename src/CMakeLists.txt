@@ -56,12 +56,15 @@ set_property(
 
 # identify and excite run the identification's numerics (cross-validation over cut-offs, the
 # excitation optimiser) over whole logs: optimised even in the Debug preset (-O1: most of -O2's
-# speed here for half its compile time, which under the dev preset's sanitizers was minutes).
+# speed here for half its compile time, which under the dev preset's sanitizers was minutes);
+# an optimised build type keeps its own level (-O1 after -O2 had left the release tool's
+# regressor batch at a third of its speed).
 # A precompiled header is only valid at the optimisation level it was made at: these two see
 # the instances' declarations force-included instead.
 set(optimised "${CMAKE_CURRENT_SOURCE_DIR}/commands/identify.cpp"
               "${CMAKE_CURRENT_SOURCE_DIR}/commands/excite.cpp")
-set_property(SOURCE ${optimised} APPEND PROPERTY COMPILE_OPTIONS -O1)
+set_property(SOURCE ${optimised} APPEND
+             PROPERTY COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O1>")
 set_source_files_properties(${optimised} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 if(EXOLEG_EXTERN_TEMPLATES)
   set_property(

@@ -95,7 +95,7 @@ set_source_files_properties(dynamics/test_fast_trig.cpp dynamics/test_kernel_tri
 # the build type, so that the ISA code tested is the code users run (the batch group,
 # tests/batch, runs simulate_batch's RK4 lanes at the build's own -O0).
 set_source_files_properties(dynamics/test_dynamics_batch.cpp sim/test_batch_step.cpp
-                            noalloc/test_noalloc_batch.cpp
+                            noalloc/test_noalloc_batch.cpp ident/test_regressor_batch.cpp
                             PROPERTIES COMPILE_OPTIONS -O2 SKIP_PRECOMPILE_HEADERS ON)
 
 # core/: exoleg::sincos against correctly rounded references (10^7 arguments per scalar): built

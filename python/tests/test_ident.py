@@ -74,6 +74,11 @@ def test_identify_recovers_the_plant_from_a_package_session(session):
     assert fit < 0.5 * prior, (fit, prior)
 
 
+def same_numbers(want: dict) -> dict:
+    """`want`'s names with its numbers to 1e-9 relative (pytest.approx, compared with ==)."""
+    return {name: pytest.approx(value, rel=1e-9) for name, value in want.items()}
+
+
 def test_identify_takes_a_path_a_session_or_columns_alike(session, tmp_path, cli):
     _, _, s = session
     path = tmp_path / "session.csv"
@@ -84,16 +89,21 @@ def test_identify_takes_a_path_a_session_or_columns_alike(session, tmp_path, cli
     a = exoleg.identify(path, **args)
     b = exoleg.identify(s, **args)
     c = exoleg.identify(columns, **args)
-    # The CLI on the same file: the same numbers (one implementation).
+    # The CLI on the same file: the same numbers (one implementation), to the rounding of the
+    # regressor batch's sums (ident/batch.hpp), whose fused multiply-adds are the compiler's
+    # (the extension's GCC -O2, the test CLI's Clang -O0): 1e-13 of a parameter measured.
     want = cli.json(
         "identify", "--input", str(path), "--height", "1.75", "--mass", "70", "--cutoff", "5"
     )
     for r in (a,):
-        assert r.parameters == want["parameters"]
-        assert r.std_errors == want["std_errors"]
-        assert r.condition_number == want["condition_number"]
+        assert r.parameters == same_numbers(want["parameters"])
+        assert r.std_errors == same_numbers(want["std_errors"])
+        assert r.condition_number == pytest.approx(want["condition_number"], rel=1e-9)
         assert r.samples == want["samples"]
-        assert r.rms_residual.tolist() == want["rms_residual"]
+        # The residuals come from the normal equations, c - 2 theta' b + theta' A theta: a
+        # cancellation, so their rounding is absolute, 1e-16 of the torques' mean square over
+        # the residual (2e-12 N m measured here).
+        assert r.rms_residual.tolist() == pytest.approx(want["rms_residual"], rel=1e-9, abs=1e-9)
     # The session's own arrays (b, and c of its columns) are not the CSV's rounded text: close
     # to the file's result, and b and c equal to each other (the same numbers in).
     assert b.parameters == c.parameters
@@ -259,8 +269,9 @@ def test_identify_three_links_recovers_the_plant_of_a_gait_session(tmp_path, cli
     # One implementation: the CLI's numbers on the same file.
     want = cli.json("identify", "--links", "3", "--input", str(path), "--height", "1.75",
                     "--mass", "70")
-    assert j.parameters == want["parameters"] and j.std_errors == want["std_errors"]
-    assert j.rms_residual.tolist() == want["rms_residual"]
+    assert j.parameters == same_numbers(want["parameters"])
+    assert j.std_errors == same_numbers(want["std_errors"])
+    assert j.rms_residual.tolist() == pytest.approx(want["rms_residual"], rel=1e-9, abs=1e-9)
     # The plant's parameters, read off its mass matrix and gravity (not the identification's
     # formulas): within 1 %.
     truth = closed_form_parameters3(exoleg.LegModel(height=1.90, mass=90.0, links=3))

@@ -1,7 +1,7 @@
-// No heap allocation in the batches (dynamics/batch.hpp, sim/batch_step.hpp) on any ISA this
-// machine runs: Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) and the replaced global operator
-// new. Built with -O2 (tests/CMakeLists.txt), so that the AVX2 and AVX-512 code is the code
-// checked.
+// No heap allocation in the batches (dynamics/batch.hpp, sim/batch_step.hpp, ident/batch.hpp) on
+// any ISA this machine runs: Eigen's own check (EIGEN_RUNTIME_NO_MALLOC) and the replaced global
+// operator new. Built with -O2 (tests/CMakeLists.txt), so that the AVX2 and AVX-512 code is the
+// code checked.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include "exoleg/core/isa.hpp"
 #include "exoleg/dynamics/batch.hpp"
+#include "exoleg/ident/batch.hpp"
 #include "exoleg/model/leg_model.hpp"
 #include "exoleg/sim/batch_step.hpp"
 #include "support/counting_allocator.hpp"
@@ -39,6 +40,29 @@ TEST_CASE("The batched dynamics and RK4 step do not allocate, on any ISA", "[noa
     Eigen::internal::set_is_malloc_allowed(true);
     CHECK(g_allocations.load() == before);
     CHECK(std::isfinite(out[0] + e[0] + xn[0] + double(outf[0]) + double(xnf[0])));
+  }
+  simd_unforce();
+}
+
+TEST_CASE("The regressor batches do not allocate, on any ISA", "[noalloc][batch]") {
+  constexpr std::size_t n = 37;
+  constexpr int P = ident::kArmatureCoulombParameters;
+  std::vector<double> q(2 * n, 0.3), qd(2 * n, -0.2), qdd(2 * n, 4.0), tau(2 * n, 1.0);
+  std::vector<double> Y(2 * P * n);
+  const ident::ParameterVector<double, P> theta = ident::ParameterVector<double, P>::Ones();
+  for (SimdIsa isa : kSimdIsas) {
+    if (!simd_supported(isa)) continue;
+    REQUIRE_FALSE(simd_force(isa));
+    ident::NormalEquations<double, P> ne;
+    const long before = g_allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    ident::regressor_batch<P>(n, q.data(), qd.data(), qdd.data(), Y.data());
+    ident::add_samples_batch<P>(ne, n / 2, 2, q.data(), qd.data(), qdd.data(), tau.data());
+    const double r =
+        ident::residual_sum_batch<P>(n, 1, q.data(), qd.data(), qdd.data(), tau.data(), theta);
+    Eigen::internal::set_is_malloc_allowed(true);
+    CHECK(g_allocations.load() == before);
+    CHECK(std::isfinite(Y[0] + ne.A[0](0, 0) + r));
   }
   simd_unforce();
 }

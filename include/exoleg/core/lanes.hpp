@@ -4,9 +4,9 @@
 //
 //   Lanes<W>  W = 2 (SSE2's xmm, NEON), 4 (AVX2's ymm) or 8 (AVX-512's zmm) doubles, or 16 (two
 //             registers' worth: two blocks interleaved, rk4_integrate_batch); +, -, *,
-//             /, negation like a double; sin, cos and sincos by core/sincos.hpp's one double
-//             kernel (every lane in its Cody-Waite range: one vector evaluation; otherwise
-//             lane by lane through exoleg::sincos, the same bits)
+//             /, negation like a double; sqrt lane by lane; sin, cos and sincos by
+//             core/sincos.hpp's one double kernel (every lane in its Cody-Waite range: one vector
+//             evaluation; otherwise lane by lane through exoleg::sincos, the same bits)
 //
 // A Lanes<W> is a GCC/Clang vector (`vector_size`) wrapped in a class so that Eigen takes it as
 // a scalar (the NumTraits below): Vector2<Lanes<4>> holds four legs' joint vectors, and
@@ -96,8 +96,14 @@ struct Lanes {
 
   Lanes() noexcept = default;
   /// `x` in every lane (implicit: the formulas write Scalar(2), Scalar(0.5), and 2 * x).
+  /// At run time a broadcast of the vector: W stores of x, which a vector load then reads,
+  /// stall on their forwarding where x is not a constant (3x the regressor batch's time).
   EXOLEG_SINCOS_INLINE constexpr Lanes(double x) noexcept : v{} {
-    for (int i = 0; i < W; ++i) v[i] = x;
+    if (__builtin_is_constant_evaluated()) {
+      for (int i = 0; i < W; ++i) v[i] = x;
+    } else {
+      set(detail::splat<V>(x));
+    }
   }
   EXOLEG_SINCOS_INLINE explicit Lanes(const V& x) noexcept { set(x); }
 
@@ -143,6 +149,14 @@ struct Lanes {
   EXOLEG_SINCOS_INLINE Lanes& operator/=(const Lanes& b) noexcept {
     set(vec() / b.vec());
     return *this;
+  }
+
+  /// The square root of every lane, lane by lane (correctly rounded, as std::sqrt: the same
+  /// bits; the regressor's smooth Coulomb sign, ident/batch.hpp).
+  EXOLEG_SINCOS_INLINE friend Lanes sqrt(const Lanes& x) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = __builtin_sqrt(x.v[i]);
+    return r;
   }
 
   /// sin x [1] of x [rad] in every lane (lanes_sincos).

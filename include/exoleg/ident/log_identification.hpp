@@ -1,6 +1,6 @@
 // exoleg: from a logged session (time, angles, torques, optionally velocities) to the base
-// parameters: zero-phase Savitzky-Golay smoothing and differentiation, the regressor of every
-// sample, batch least squares with the prior (least_squares.hpp).
+// parameters: zero-phase low-pass filtering and differentiation, the regressor of every
+// sample (in SIMD lanes: batch.hpp), batch least squares with the prior (least_squares.hpp).
 //
 // The low-pass is a 4th-order Butterworth filter (bilinear transform with pre-warping, two
 // biquad sections; Oppenheim and Schafer, "Discrete-Time Signal Processing", 3rd ed.,
@@ -33,8 +33,9 @@
 #include <utility>
 #include <vector>
 
-#include "exoleg/core/error.hpp"
 #include "exoleg/core/constants.hpp"
+#include "exoleg/core/error.hpp"
+#include "exoleg/ident/batch.hpp"
 #include "exoleg/ident/least_squares.hpp"
 #include "exoleg/ident/regressor.hpp"
 
@@ -245,34 +246,54 @@ FilteredJointLog<N> filter_log(const JointLog<N>& log, double fc) {
   return f;
 }
 
-/// The normal equations of the decimated filtered samples i (every stride-th) with keep(i).
+namespace detail {
+/// f(i0, count) for each run of the samples i0, i0 + stride, ... (count of them) with keep(i),
+/// i < n: the stretches a regressor batch (batch.hpp) takes at once.
+template <class Keep, class F>
+void for_each_kept_run(std::size_t n, std::size_t stride, Keep&& keep, F&& f) {
+  std::size_t i = 0;
+  while (i < n) {
+    if (!keep(i)) {
+      i += stride;
+      continue;
+    }
+    const std::size_t i0 = i;
+    std::size_t count = 0;
+    for (; i < n && keep(i); i += stride) ++count;
+    f(i0, count);
+  }
+}
+}  // namespace detail
+
+/// The normal equations of the decimated filtered samples i (every stride-th) with keep(i),
+/// through the regressor batch (batch.hpp).
 template <int P, class Keep>
 NormalEquations<double, P> normal_equations(const FilteredJointLog<kJointsOfParameters<P>>& f,
                                             Keep&& keep,
                                             double velocity_scale = kCoulombVelocityScale) {
+  constexpr std::size_t N = static_cast<std::size_t>(kJointsOfParameters<P>);
+  static_assert(sizeof(JointVector<double, kJointsOfParameters<P>>) == N * sizeof(double),
+                "a log's samples are rows of N doubles");
   NormalEquations<double, P> ne;
-  for (std::size_t i = 0; i < f.t.size(); i += static_cast<std::size_t>(f.stride)) {
-    if (keep(i)) {
-      ne.add(joint_regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale), f.tau[i]);
-    }
-  }
+  const auto stride = static_cast<std::size_t>(f.stride);
+  detail::for_each_kept_run(f.t.size(), stride, keep, [&](std::size_t i0, std::size_t count) {
+    add_samples_batch<P>(ne, count, stride, f.q[i0].data(), f.qd[i0].data(), f.qdd[i0].data(),
+                         f.tau[i0].data(), velocity_scale);
+  });
   return ne;
 }
 
 /// The sum of squared prediction errors of the logged (unfiltered) torques by theta over the
-/// samples with keep(i) [N^2 m^2].
+/// samples with keep(i) [N^2 m^2], through the regressor batch (batch.hpp).
 template <int P, class Keep>
 double prediction_error(const FilteredJointLog<kJointsOfParameters<P>>& f,
                         const ParameterVector<double, P>& theta, Keep&& keep,
                         double velocity_scale = kCoulombVelocityScale) {
   double s = 0;
-  for (std::size_t i = 0; i < f.t.size(); ++i) {
-    if (!keep(i)) continue;
-    const JointVector<double, kJointsOfParameters<P>> r =
-        f.tau_raw[i] -
-        joint_regressor<double, P>(f.q[i], f.qd[i], f.qdd[i], velocity_scale) * theta;
-    s += r.squaredNorm();
-  }
+  detail::for_each_kept_run(f.t.size(), 1, keep, [&](std::size_t i0, std::size_t count) {
+    s += residual_sum_batch<P>(count, 1, f.q[i0].data(), f.qd[i0].data(), f.qdd[i0].data(),
+                               f.tau_raw[i0].data(), theta, velocity_scale);
+  });
   return s;
 }
 
