@@ -15,6 +15,7 @@
 #include "exoleg/dynamics/batch.hpp"
 #include "exoleg/dynamics/kernel.hpp"
 #include "exoleg/ident/batch.hpp"
+#include "exoleg/model/chain.hpp"
 #include "exoleg/sim/batch_step.hpp"
 #include "exoleg/sim/kernel_rk4.hpp"
 
@@ -273,6 +274,40 @@ void bm_batch_on(benchmark::State& st, SimdIsa isa) {
   simd_unforce();
 }
 
+// The 3-link leg's RK4 step (sim/batch_step.hpp): kBatchRows legs (a subject a row, as above),
+// each stepped alone by its kernel (sim/kernel_rk4.hpp, the kernels made before the loop) or
+// all together by the batch.
+template <bool Batch>
+void bm_rk4_step3(benchmark::State& st) {
+  std::vector<double> x, u, out(6 * kBatchRows);
+  std::vector<ThreeLinkCoefficients<double>> legs;
+  std::vector<ThreeLinkKernel<double>> kernels;
+  const std::vector<Sample>& s = samples();
+  for (std::size_t i = 0; i < kBatchRows; ++i) {
+    const Sample& r = s[i % s.size()];
+    x.insert(x.end(), {r.q(0) - 0.5, r.qd(0), r.q(1), r.qd(1), 0.5 * r.q(0), -r.qd(1)});
+    u.insert(u.end(), {r.tau(0), r.tau(1), 0.5 * r.tau(1)});
+    const double f = double(i) / double(kBatchRows - 1);
+    legs.push_back(coefficients(
+        try_make_leg_chain3(Subject<double>{1.5 + 0.5 * f, 50.0 + 60.0 * (1.0 - f)}).value()));
+    kernels.push_back(ThreeLinkKernel<double>::make(legs.back()));
+  }
+  for (auto _ : st) {
+    if constexpr (Batch) {
+      rk4_step_batch(legs.data(), kBatchRows, x.data(), u.data(), 1e-3, out.data());
+    } else {
+      for (std::size_t i = 0; i < kBatchRows; ++i) {
+        const JointState<double, 3> xi(x.data() + 6 * i);
+        const JointVector<double, 3> ui(u.data() + 3 * i);
+        Eigen::Map<JointState<double, 3>>(out.data() + 6 * i) = rk4_step(kernels[i], xi, ui, 1e-3);
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["rows"] = double(kBatchRows);
+}
+
 // The identification's regressor over a log (ident/batch.hpp): the residual sum and the normal
 // equations of kBatchRows samples (the 64 samples' angles and velocities, their torques as
 // accelerations), the scalar regressor sample by sample against the batch; P = 7 (the default
@@ -461,6 +496,8 @@ void register_core_benchmarks() {
     benchmark::RegisterBenchmark(("exoleg/rk4_step_batch_" + name + "/double").c_str(),
                                  bm_batch_on<double, true>, isa);
   }
+  benchmark::RegisterBenchmark("exoleg/rk4_step3/double", bm_rk4_step3<false>);
+  benchmark::RegisterBenchmark("exoleg/rk4_step3_batch/double", bm_rk4_step3<true>);
   benchmark::RegisterBenchmark("exoleg/regressor_residual/double", bm_regressor_residual<false>);
   benchmark::RegisterBenchmark("exoleg/regressor_residual_batch/double",
                                bm_regressor_residual<true>);

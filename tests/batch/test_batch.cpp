@@ -288,17 +288,18 @@ TEST_CASE("3-link batches report bad cases in their slot and refuse taylor",
 
 namespace {
 /// |a - b| <= tol (1 + |b|) for every entry of two summaries' numbers.
-bool close_summary(const BatchSummary<double>& a, const BatchSummary<double>& b, double tol) {
+template <int N>
+bool close_summary(const BatchSummary<double, N>& a, const BatchSummary<double, N>& b, double tol) {
   auto near = [tol](double x, double y) { return std::fabs(x - y) <= tol * (1.0 + std::fabs(y)); };
   bool ok = a.status == b.status && a.message == b.message && a.stats.steps == b.stats.steps &&
             a.stats.rhs_evals == b.stats.rhs_evals && a.t_reached == b.t_reached &&
             near(a.peak_speed, b.peak_speed) && near(a.initial_energy, b.initial_energy) &&
             near(a.final_energy, b.final_energy) &&
             std::strcmp(a.stats.method, b.stats.method) == 0;
-  for (int j = 0; j < 2; ++j) {
+  for (int j = 0; j < N; ++j) {
     ok = ok && near(a.theta_min(j), b.theta_min(j)) && near(a.theta_max(j), b.theta_max(j));
   }
-  for (int i = 0; i < 4; ++i) ok = ok && near(a.final_state(i), b.final_state(i));
+  for (int i = 0; i < 2 * N; ++i) ok = ok && near(a.final_state(i), b.final_state(i));
   return ok;
 }
 }  // namespace
@@ -354,4 +355,51 @@ TEST_CASE("RK4 lanes keep bad cases, torque laws, other grids and failures in th
   }
   CHECK(r[7].status == SimulationStatus::integrator_failure);
   CHECK(r[0].ok());
+}
+
+TEST_CASE("3-link RK4 batches run in SIMD lanes too: each case as simulate() alone to rounding",
+          "[batch][three_link]") {
+  // 70 cases (a group of 64 and one of 5, and a case with a torque law alone), 1 and 2 threads.
+  std::vector<BatchCase<double, 3>> cases;
+  for (int i = 0; i < 70; ++i) {
+    BatchCase<double, 3> c;
+    c.subject = {1.50 + 0.5 * (i % 7) / 6.0, 50.0 + 60.0 * (i % 5) / 4.0};
+    c.problem.initial_state << -0.3 - 0.1 * (i % 3), 0.2 * (i % 4), 0.4 + 0.02 * i, 0.0,
+        0.1 * (i % 2), -0.3;
+    c.problem.torque.constant = JointVector<double, 3>(2.0 * (i % 2), 0.5, -0.1 * (i % 3));
+    c.problem.t_end = 1.0;
+    c.problem.dt_out = 0.05;
+    cases.push_back(c);
+  }
+  cases[10].problem.torque.law = [](double, const JointState<double, 3>& x) {
+    return JointVector<double, 3>(-20.0 * x(0), -5.0 * x(2), -x(5));
+  };
+  cases[20].model_options.friction(1) = -1.0;  // rejected in its own slot
+  Rk4Options<double> o;
+  o.step = 2e-3;
+  const std::vector<BatchSummary<double, 3>> one = simulate_batch(cases, o, 1);
+  const std::vector<BatchSummary<double, 3>> two = simulate_batch(cases, o, 2);
+  int far = 0, differ = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    INFO("case " << i);
+    differ += !identical(one[i], two[i]);
+    const Result<LegChain<double, 3>> m =
+        try_make_leg_chain3(cases[i].subject, cases[i].model_options);
+    if (!m.ok()) {
+      CHECK(one[i].status == SimulationStatus::invalid_input);
+      CHECK(one[i].message.find("friction") != std::string::npos);
+      continue;
+    }
+    const BatchSummary<double, 3> alone = summarize(simulate(m.value(), cases[i].problem, o));
+    if (i == 10) {
+      CHECK(identical(one[i], alone));  // a law: through simulate() itself
+    } else {
+      far += !close_summary(one[i], alone, 1e-10);
+    }
+  }
+  CHECK(far == 0);
+  CHECK(differ == 0);
+  CHECK(one[0].ok());
+  CHECK(one[0].stats.steps == 500);
+  CHECK(!identical(one[0], one[1]));
 }

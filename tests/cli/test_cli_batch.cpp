@@ -228,6 +228,27 @@ TEST_CASE("exoleg batch --links 3: each row is exoleg simulate --links 3's end s
     CHECK(std::stod(row[11 + j]) == Approx(std::stod(last[1 + j])).margin(1e-12));
   }
   CHECK(std::stod(row[4]) <= -1.2);  // theta1_min at most the start
+  // RK4: the 3-link subjects in SIMD lanes, the same rows for any --threads, and row 1 exoleg
+  // simulate --links 3 --integrator rk4's last sample to rounding (and near DOP853's).
+  std::vector<std::string> rk1 = one;
+  rk1.insert(rk1.end(), {"--integrator", "rk4", "--rk4-step", "0.001"});
+  std::vector<std::string> rk2 = two;
+  rk2.insert(rk2.end(), {"--integrator", "rk4", "--rk4-step", "0.001"});
+  const CliResult k1 = run_cli(rk1);
+  const CliResult k2 = run_cli(rk2);
+  REQUIRE(k1.status == 0);
+  CHECK(k1.out == k2.out);
+  const CliResult ks =
+      run_cli({"simulate", "--links", "3", "--height", "1.75", "--mass", "75", "--state",
+               "-1.2,0,0.3,0,0.2,0", "--torque", "5,0,0", "--t-end", "1", "--dt-out", "1",
+               "--integrator", "rk4", "--rk4-step", "0.001"});
+  REQUIRE(ks.status == 0);
+  const std::vector<std::string> krow = split(lines(k1.out)[1]);
+  const std::vector<std::string> klast = split(lines(ks.out).back());
+  for (std::size_t j = 0; j < 6; ++j) {
+    CHECK(std::stod(krow[11 + j]) == Approx(std::stod(klast[1 + j])).margin(1e-9));
+    CHECK(std::stod(krow[11 + j]) == Approx(std::stod(row[11 + j])).margin(1e-5));
+  }
   // A 3-link column in a 2-link batch, a 2-entry --state with --links 3, taylor: exit 2.
   const CliResult col = run_cli({"batch", "--subjects", file});
   CHECK(col.status == 2);

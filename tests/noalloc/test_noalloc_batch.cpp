@@ -10,6 +10,7 @@
 #include "exoleg/core/isa.hpp"
 #include "exoleg/dynamics/batch.hpp"
 #include "exoleg/ident/batch.hpp"
+#include "exoleg/model/chain.hpp"
 #include "exoleg/model/leg_model.hpp"
 #include "exoleg/sim/batch_step.hpp"
 #include "support/counting_allocator.hpp"
@@ -24,6 +25,10 @@ TEST_CASE("The batched dynamics and RK4 step do not allocate, on any ISA", "[noa
   std::vector<double> x(4 * n, 0.1), xn(4 * n);
   std::vector<float> qf(2 * n, 0.3f), outf(2 * n), xf(4 * n, 0.1f), xnf(4 * n);
   std::vector<DynamicsCoefficients<double>> legs(n, k);
+  const ThreeLinkCoefficients<double> k3 =
+      coefficients(try_make_leg_chain3(Subject<double>{1.75, 75.0}).value());
+  std::vector<ThreeLinkCoefficients<double>> legs3(n, k3);
+  std::vector<double> x3(6 * n, 0.1), u3(3 * n, 1.0), x3n(6 * n);
   for (SimdIsa isa : kSimdIsas) {
     if (!simd_supported(isa)) continue;
     REQUIRE_FALSE(simd_force(isa));
@@ -37,9 +42,11 @@ TEST_CASE("The batched dynamics and RK4 step do not allocate, on any ISA", "[noa
     rk4_step_batch(legs.data(), n, x.data(), tau.data(), 1e-3, xn.data());
     forward_dynamics_batch(kf, n, qf.data(), qf.data(), qf.data(), outf.data());
     rk4_step_batch(kf, n, xf.data(), qf.data(), 1e-3f, xnf.data());
+    rk4_step_batch(k3, n, x3.data(), u3.data(), 1e-3, x3n.data());
+    rk4_integrate_batch(legs3.data(), n, x3.data(), u3.data(), 1e-3, 3L, x3n.data());
     Eigen::internal::set_is_malloc_allowed(true);
     CHECK(g_allocations.load() == before);
-    CHECK(std::isfinite(out[0] + e[0] + xn[0] + double(outf[0]) + double(xnf[0])));
+    CHECK(std::isfinite(out[0] + e[0] + xn[0] + double(outf[0]) + double(xnf[0]) + x3n[0]));
   }
   simd_unforce();
 }

@@ -6,7 +6,8 @@
 //   total_energy_batch(k, n, q, qd, energy)           E_i = T + V
 //   forward/inverse_dynamics_batch(k3, ...)           the 3-link leg's (ThreeLinkCoefficients,
 //                                                     dynamics/chain.hpp), rows of 3
-//   (sim/batch_step.hpp: rk4_step_batch, the RK4 step of each row, on the same machinery)
+//   (sim/batch_step.hpp: rk4_step_batch, the RK4 step of each row, 2 and 3 links, on the same
+//   machinery)
 //
 // `k` is one leg's coefficients (every row that leg: a sweep over states) or a pointer to n of
 // them (row i the leg k[i]: a population, each lane its own subject). The arrays are rows of
@@ -147,14 +148,14 @@ EXOLEG_SINCOS_INLINE V interleave_hi(const V& a, const V& b, std::index_sequence
   return __builtin_shufflevector(a, b, ((I % 2) * W + W / 2 + I / 2)...);
 }
 
-/// The S numbers of each of W rows (row-major, S = 1, 2, 3 or 4) as S vectors of lanes: S
-/// contiguous loads, then shuffles (double, S = 1, 2, 4); element by element (float, with a
-/// conversion, and the 3-link leg's rows of 3).
+/// The S numbers of each of W rows (row-major) as S vectors of lanes: S contiguous loads, then
+/// shuffles (double, S = 1, 2, 4); element by element otherwise (float, with a conversion, and
+/// the 3-link leg's rows of 3 and 6).
 template <int W, int S, class Scalar>
 EXOLEG_SINCOS_INLINE void load_rows(const Scalar* p,
                                     Lanes<W> (&out)[static_cast<std::size_t>(S)]) noexcept {
   using V = typename Lanes<W>::V;
-  if constexpr (std::is_same_v<Scalar, double> && S != 3) {
+  if constexpr (std::is_same_v<Scalar, double> && (S == 1 || S == 2 || S == 4)) {
     V v[static_cast<std::size_t>(S)];
     // One unaligned load a vector (a single memcpy of the S vectors becomes 16-byte copies
     // through the stack, whose wide reloads then miss the store forwarding).
@@ -189,7 +190,7 @@ template <int W, int S, class Scalar>
 EXOLEG_SINCOS_INLINE void store_rows(const Lanes<W> (&in)[static_cast<std::size_t>(S)],
                                      Scalar* p) noexcept {
   using V = typename Lanes<W>::V;
-  if constexpr (std::is_same_v<Scalar, double> && S != 3) {
+  if constexpr (std::is_same_v<Scalar, double> && (S == 1 || S == 2 || S == 4)) {
     constexpr auto lanes = std::make_index_sequence<static_cast<std::size_t>(W)>{};
     constexpr std::size_t kW = static_cast<std::size_t>(W);
     V v[static_cast<std::size_t>(S)];

@@ -14,7 +14,7 @@
 // With DOPRI5 and DOP853 the cases run two at a time in each thread, cases 2j and 2j + 1
 // together (simulate_pair, sim/lockstep.hpp: their steps side by side, so that the processor
 // overlaps two evaluations of the dynamics), and the threads share out the pairs. With RK4 (2
-// joints, double) the cases with constant torques run in groups of up to 64, every output
+// or 3 joints, double) the cases with constant torques run in groups of up to 64, every output
 // interval one rk4_integrate_batch over the group (sim/batch_step.hpp: a subject a SIMD lane, the
 // ISA chosen at run time), and the threads share out the groups; every other integrator (Taylor,
 // CVODE) and case runs one at a time. Each summary is still the one its case gives alone: bit for
@@ -172,21 +172,40 @@ void batch_one(const BatchCase<Scalar, N>& c, const Options& options,
 /// population splits into groups for every thread).
 inline constexpr std::size_t kRk4LanesGroup = 64;
 
-/// Whether case c runs in the lanes of the RK4 batch, and its coefficients: a valid leg and
-/// problem, valid RK4 options and constant torques (a torque law is a function of each case's
-/// own time and state: those cases run through simulate()).
-inline bool rk4_lanes_case(const BatchCase<double, 2>& c, const Rk4Options<double>& o,
-                           DynamicsCoefficients<double>& k) {
+/// The lanes' leg of N joints: its coefficients for the RK4 batch (DynamicsCoefficients,
+/// ThreeLinkCoefficients: sim/batch_step.hpp) and the model that gives simulate()'s energy
+/// column (LegModel, LegChain).
+template <int N>
+struct LanesLeg;
+template <>
+struct LanesLeg<2> {
+  using Coef = DynamicsCoefficients<double>;
+  using Model = LegModel<double>;
+};
+template <>
+struct LanesLeg<3> {
+  using Coef = ThreeLinkCoefficients<double>;
+  using Model = LegChain<double, 3>;
+};
+
+/// Whether case c runs in the lanes of the RK4 batch, and its model and coefficients: a valid
+/// leg and problem, valid RK4 options and constant torques (a torque law is a function of each
+/// case's own time and state: those cases run through simulate()).
+template <int N>
+bool rk4_lanes_case(const BatchCase<double, N>& c, const Rk4Options<double>& o,
+                    typename LanesLeg<N>::Model& model, typename LanesLeg<N>::Coef& k) {
   if (c.problem.torque.law) return false;
-  const Result<LegModel<double>> m = try_make_leg_model(c.subject, c.model_options);
+  const auto m = BatchLeg<double, N>::make(c.subject, c.model_options);
   if (!m.ok() || validate(c.problem) || validate(o, c.problem)) return false;
-  k = coefficients(m.value());
+  model = m.value();
+  k = coefficients(model);
   return true;
 }
 
 /// Whether two problems have the same output grid (the lanes of a group step together).
-inline bool same_output_grid(const SimulationProblem<double, 2>& a,
-                             const SimulationProblem<double, 2>& b) noexcept {
+template <int N>
+bool same_output_grid(const SimulationProblem<double, N>& a,
+                      const SimulationProblem<double, N>& b) noexcept {
   return a.t_end == b.t_end && a.dt_out == b.dt_out && a.output_times == b.output_times;
 }
 
@@ -194,23 +213,25 @@ inline bool same_output_grid(const SimulationProblem<double, 2>& a,
 /// fixed-step RK4: every output interval split as simulate() splits it (rk4_substeps), its
 /// steps one rk4_integrate_batch over the group's rows (the kernel's anchored step of
 /// sim/kernel_rk4.hpp; the same equations as simulate()'s RK4, agreeing to rounding: tests/batch).
-/// Each summary is reduced as summarize() reduces a trajectory; a case whose state or energy stops
-/// being finite at an output is run again alone through simulate(), for its failure as simulate()
-/// reports it.
-inline void rk4_lanes_group(const std::vector<BatchCase<double, 2>>& cases,
-                            const std::vector<std::size_t>& idx,
-                            const std::vector<DynamicsCoefficients<double>>& coef,
-                            const Rk4Options<double>& o,
-                            std::vector<BatchSummary<double, 2>>& out) {
+/// Each summary is reduced as summarize() reduces a trajectory (the energy of the 2-link leg
+/// through total_energy_batch, of the 3-link leg through its chain's total_energy, as simulate()
+/// records it); a case whose state or energy stops being finite at an output is run again alone
+/// through simulate(), for its failure as simulate() reports it.
+template <int N>
+void rk4_lanes_group(const std::vector<BatchCase<double, N>>& cases,
+                     const std::vector<std::size_t>& idx,
+                     const std::vector<typename LanesLeg<N>::Model>& models,
+                     const std::vector<typename LanesLeg<N>::Coef>& coef,
+                     const Rk4Options<double>& o, std::vector<BatchSummary<double, N>>& out) {
+  constexpr std::size_t kN = static_cast<std::size_t>(N);
   const std::size_t g = idx.size();
-  std::vector<double> x(4 * g), u(2 * g), q(2 * g), qd(2 * g), e(g);
-  std::vector<DynamicsCoefficients<double>> legs(g);
+  std::vector<double> x(2 * kN * g), u(kN * g), q(kN * g), qd(kN * g), e(g);
+  std::vector<typename LanesLeg<N>::Coef> legs(g);
   std::vector<char> failed(g, 0);
   for (std::size_t j = 0; j < g; ++j) {
-    const SimulationProblem<double, 2>& p = cases[idx[j]].problem;
-    for (int c = 0; c < 4; ++c) x[4 * j + std::size_t(c)] = p.initial_state(c);
-    u[2 * j] = p.torque.constant(0);
-    u[2 * j + 1] = p.torque.constant(1);
+    const SimulationProblem<double, N>& p = cases[idx[j]].problem;
+    for (std::size_t c = 0; c < 2 * kN; ++c) x[2 * kN * j + c] = p.initial_state(Eigen::Index(c));
+    for (std::size_t c = 0; c < kN; ++c) u[kN * j + c] = p.torque.constant(Eigen::Index(c));
     legs[j] = coef[idx[j]];
   }
   const std::vector<double> times = output_grid(cases[idx[0]].problem);
@@ -229,20 +250,27 @@ inline void rk4_lanes_group(const std::vector<BatchCase<double, 2>>& cases,
       t = t_out;
     }
     for (std::size_t j = 0; j < g; ++j) {
-      q[2 * j] = x[4 * j];
-      q[2 * j + 1] = x[4 * j + 2];
-      qd[2 * j] = x[4 * j + 1];
-      qd[2 * j + 1] = x[4 * j + 3];
+      for (std::size_t c = 0; c < kN; ++c) {
+        q[kN * j + c] = x[2 * kN * j + 2 * c];
+        qd[kN * j + c] = x[2 * kN * j + 2 * c + 1];
+      }
     }
-    total_energy_batch(legs.data(), g, q.data(), qd.data(), e.data());
+    if constexpr (N == 2) {
+      total_energy_batch(legs.data(), g, q.data(), qd.data(), e.data());
+    } else {
+      for (std::size_t j = 0; j < g; ++j) {
+        e[j] = total_energy(models[idx[j]], JointVector<double, N>(q.data() + kN * j),
+                            JointVector<double, N>(qd.data() + kN * j));
+      }
+    }
     for (std::size_t j = 0; j < g; ++j) {
       if (failed[j]) continue;
-      const State<double> xs(x[4 * j], x[4 * j + 1], x[4 * j + 2], x[4 * j + 3]);
+      const JointState<double, N> xs(x.data() + 2 * kN * j);
       if (!all_finite(xs) || !std::isfinite(e[j])) {
         failed[j] = 1;
         continue;
       }
-      BatchSummary<double, 2>& s = out[idx[j]];
+      BatchSummary<double, N>& s = out[idx[j]];
       if (first) {
         s.theta_min = s.theta_max = angles(xs);
         s.initial_energy = e[j];
@@ -256,9 +284,9 @@ inline void rk4_lanes_group(const std::vector<BatchCase<double, 2>>& cases,
     first = false;
   }
   for (std::size_t j = 0; j < g; ++j) {
-    BatchSummary<double, 2>& s = out[idx[j]];
+    BatchSummary<double, N>& s = out[idx[j]];
     if (failed[j]) {
-      s = BatchSummary<double, 2>{};
+      s = BatchSummary<double, N>{};
       batch_one(cases[idx[j]], o, s);
       continue;
     }
@@ -272,29 +300,31 @@ inline void rk4_lanes_group(const std::vector<BatchCase<double, 2>>& cases,
   }
 }
 
-/// simulate_batch's RK4 path for the 2-link leg in double: the cases that rk4_lanes_case takes
-/// in lanes groups (consecutive cases of one output grid, at most kRk4LanesGroup), every other
-/// case alone through simulate(); groups and single cases shared out over the threads.
-inline void rk4_lanes_batch(const std::vector<BatchCase<double, 2>>& cases,
-                            const Rk4Options<double>& o, unsigned threads,
-                            std::vector<BatchSummary<double, 2>>& out) {
-  std::vector<DynamicsCoefficients<double>> coef(cases.size());
+/// simulate_batch's RK4 path for the leg of N = 2 or 3 joints in double: the cases that
+/// rk4_lanes_case takes in lanes groups (consecutive cases of one output grid, at most
+/// kRk4LanesGroup), every other case alone through simulate(); groups and single cases shared
+/// out over the threads.
+template <int N>
+void rk4_lanes_batch(const std::vector<BatchCase<double, N>>& cases, const Rk4Options<double>& o,
+                     unsigned threads, std::vector<BatchSummary<double, N>>& out) {
+  std::vector<typename LanesLeg<N>::Model> models(cases.size());
+  std::vector<typename LanesLeg<N>::Coef> coef(cases.size());
   std::vector<std::vector<std::size_t>> groups;
   std::vector<std::size_t> alone;
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (!rk4_lanes_case(cases[i], o, coef[i])) {
+    if (!rk4_lanes_case<N>(cases[i], o, models[i], coef[i])) {
       alone.push_back(i);
       continue;
     }
     if (groups.empty() || groups.back().size() == kRk4LanesGroup ||
-        !same_output_grid(cases[groups.back().front()].problem, cases[i].problem)) {
+        !same_output_grid<N>(cases[groups.back().front()].problem, cases[i].problem)) {
       groups.emplace_back();
     }
     groups.back().push_back(i);
   }
   parallel_for(groups.size() + alone.size(), threads, [&](std::size_t w) {
     if (w < groups.size()) {
-      rk4_lanes_group(cases, groups[w], coef, o, out);
+      rk4_lanes_group<N>(cases, groups[w], models, coef, o, out);
     } else {
       const std::size_t i = alone[w - groups.size()];
       batch_one(cases[i], o, out[i]);
@@ -309,7 +339,7 @@ inline void rk4_lanes_batch(const std::vector<BatchCase<double, 2>>& cases,
 /// `threads` threads (0: every core) and returns one summary per case, in order. A case whose
 /// subject or problem is invalid gets status invalid_input and the error in its message; the
 /// others still run. With DOPRI5 and DOP853 and 2 joints, cases 2j and 2j + 1 run together
-/// (simulate_pair). With RK4 (double, 2 joints) the cases with constant torques run in lanes
+/// (simulate_pair). With RK4 (double, 2 or 3 joints) the cases with constant torques run in lanes
 /// groups of up to kRk4LanesGroup (detail::rk4_lanes_batch: SIMD across the subjects, the ISA
 /// chosen at run time), their summaries within rounding of simulate()'s (the kernel's anchored
 /// step; tests/batch). Results do not depend on `threads`, and each is the summary of
@@ -319,8 +349,8 @@ std::vector<BatchSummary<Scalar, N>> simulate_batch(const std::vector<BatchCase<
                                                     const Options& options,
                                                     unsigned threads = 0) {
   std::vector<BatchSummary<Scalar, N>> out(cases.size());
-  if constexpr (N == 2 && std::is_same_v<Options, Rk4Options<double>>) {
-    detail::rk4_lanes_batch(cases, options, threads, out);
+  if constexpr (std::is_same_v<Scalar, double> && std::is_same_v<Options, Rk4Options<double>>) {
+    detail::rk4_lanes_batch<N>(cases, options, threads, out);
   } else if constexpr (N == 2 && detail::kLockstepPairs<Options>) {
     const std::size_t n = cases.size();
     parallel_for((n + 1) / 2, threads, [&cases, &options, &out, n](std::size_t j) {
