@@ -188,12 +188,13 @@ Array energy_rows(const M& m, const Rows& q, const Rows& qd) {
   constexpr int N = kJoints<M>;
   const std::size_t n = q.shape(0);
   check_rows({&qd}, n);
-  if constexpr (Which == Energy::total && N == 2) {
+  if constexpr (Which == Energy::total) {
+    const auto k = batch_coefficients(m);
     double* out = nullptr;
     Array result = new_array({n}, out);
     {
       nb::gil_scoped_release release;
-      total_energy_batch(m.k, n, q.data(), qd.data(), out);  // dynamics/batch.hpp
+      total_energy_batch(k, n, q.data(), qd.data(), out);  // dynamics/batch.hpp, 2 or 3 links
     }
     return result;
   }

@@ -56,6 +56,15 @@ def test_broadcasting_over_three_joints():
             np.testing.assert_array_equal(
                 qdd[i, k], exoleg.forward_dynamics(leg, q[i, 0], qd[k], tau)
             )
+    # The total energy (one batch call of the closed form) is the chain's kinetic plus
+    # potential energy (row loops over LegChain) to rounding.
+    rng = np.random.default_rng(3)
+    qr, qdr = rng.uniform(-3, 3, (101, 3)), rng.uniform(-8, 8, (101, 3))
+    e = exoleg.total_energy(leg, qr, qdr)
+    assert e.shape == (101,)
+    np.testing.assert_allclose(
+        e, exoleg.kinetic_energy(leg, qr, qdr) + exoleg.potential_energy(leg, qr),
+        rtol=1e-12, atol=1e-12)
     with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
         exoleg.forward_dynamics(leg, np.zeros(2), np.zeros(3), tau)
     with pytest.raises(ValueError, match=r"x: expected an array of shape \(\.\.\., 6\)"):

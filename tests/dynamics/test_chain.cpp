@@ -179,6 +179,15 @@ TEST_CASE("3 links: Mdot - 2C is skew, G = dV/dq, and the power balance (AutoDif
     const double power = qd.dot(tau - friction(c, qd));
     CHECK(std::abs(dEdt - power) <=
           1e-10 * (1.0 + std::abs(power) + qd.cwiseAbs().dot(tau.cwiseAbs())));
+    // The same balance for the closed form's energy (dynamics/chain.hpp: g_i sin phi_i), its
+    // gradients by AutoDiff, along the closed form's own accelerations.
+    const ThreeLinkCoefficients<double> k = coefficients(c);
+    const ThreeLinkCoefficients<AD> kad = coefficients(cad);
+    const Eigen::Vector3d qdd_k = forward_dynamics(k, q, qd, tau);
+    const double dEdt_k = total_energy(kad, qa, qd_const).derivatives().dot(qd) +
+                          total_energy(kad, q_const, qda).derivatives().dot(qdd_k);
+    CHECK(std::abs(dEdt_k - qd.dot(tau - friction(k, qd))) <=
+          1e-10 * (1.0 + std::abs(power) + qd.cwiseAbs().dot(tau.cwiseAbs())));
   }
 }
 
@@ -246,6 +255,11 @@ TEMPLATE_TEST_CASE("The 3-link closed form equals the generic chain and the symp
           scale * (std::is_same_v<S, float> ? 1e-5 : 1e-13));
     CHECK(near_scaled(inverse_dynamics(k, q, qd, qdd), inverse_dynamics(c, q, qd, qdd),
                       tol * (1.0 + static_cast<double>(qdd.cwiseAbs().maxCoeff()))));
+    // The closed form's T + V (g_i sin phi_i) is the chain's (its centres of mass' heights):
+    // within the rounding of the terms, T and |V|'s amplitudes g1 + g2 + g3.
+    const S e_scale = S(0.5) * qd.cwiseAbs().dot(M.cwiseAbs() * qd.cwiseAbs()) + k.g1 + k.g2 + k.g3;
+    CHECK(std::abs(static_cast<double>(total_energy(k, q, qd) - total_energy(c, q, qd))) <=
+          tol * static_cast<double>(e_scale));
   }
   const ThreeLinkCoefficients<S> k = coefficients(oracle_chain<S>());
   for (const auto& row : kOracleStates) {

@@ -255,6 +255,7 @@ TEST_CASE("Batches take their output in an input's array, and any angle", "[batc
 }
 
 TEST_CASE("The 3-link batches agree with the closed form of dynamics/chain.hpp", "[batch]") {
+  // Forward and inverse dynamics and the energy.
   Sampler<double> s;
   s.rng.seed(13u);
   const std::size_t n = 203;
@@ -275,15 +276,18 @@ TEST_CASE("The 3-link batches agree with the closed form of dynamics/chain.hpp",
     ForcedIsa forced(isa);
     for (bool per_leg : {false, true}) {
       INFO(to_string(isa) << (per_leg ? ", a leg a row" : ", one leg"));
-      std::vector<double> qdd(3 * n), back(3 * n);
+      std::vector<double> qdd(3 * n), back(3 * n), e(n + 1, -7.0);
       if (per_leg) {
         forward_dynamics_batch(legs.data(), n, q.data(), qd.data(), tau.data(), qdd.data());
         inverse_dynamics_batch(legs.data(), n, q.data(), qd.data(), qdd.data(), back.data());
+        total_energy_batch(legs.data(), n, q.data(), qd.data(), e.data());
       } else {
         forward_dynamics_batch(legs[0], n, q.data(), qd.data(), tau.data(), qdd.data());
         inverse_dynamics_batch(legs[0], n, q.data(), qd.data(), qdd.data(), back.data());
+        total_energy_batch(legs[0], n, q.data(), qd.data(), e.data());
       }
-      int bad_fd = 0, bad_id = 0;
+      CHECK(e[n] == -7.0);
+      int bad_fd = 0, bad_id = 0, bad_e = 0;
       for (std::size_t i = 0; i < n; ++i) {
         const ThreeLinkCoefficients<double>& k = per_leg ? legs[i] : legs[0];
         const JointVector<double, 3> ref = forward_dynamics(k, row(q, i), row(qd, i), row(tau, i));
@@ -300,9 +304,16 @@ TEST_CASE("The 3-link batches agree with the closed form of dynamics/chain.hpp",
           // Physics: the torques come back from the batch's accelerations.
           bad_id += !(std::fabs(back[r] - tau[r]) <= 1e-9 * ts);
         }
+        // The energy: within 2 ulp or 1e-15 of its terms (T, the g_i) of the scalar closed form.
+        const double e_ref = total_energy(k, row(q, i), row(qd, i));
+        const double es = 0.5 * row(qd, i).cwiseAbs().dot(mass_matrix(k, row(q, i)).cwiseAbs() *
+                                                          row(qd, i).cwiseAbs()) +
+                          k.g1 + k.g2 + k.g3;
+        bad_e += !close_double(e[i], e_ref, es);
       }
       CHECK(bad_fd == 0);
       CHECK(bad_id == 0);
+      CHECK(bad_e == 0);
     }
   }
 }

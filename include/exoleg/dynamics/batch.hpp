@@ -5,7 +5,7 @@
 //   inverse_dynamics_batch(k, n, q, qd, qdd, tau)     tau_i = M qdd + c + G + B qd
 //   total_energy_batch(k, n, q, qd, energy)           E_i = T + V
 //   forward/inverse_dynamics_batch(k3, ...)           the 3-link leg's (ThreeLinkCoefficients,
-//                                                     dynamics/chain.hpp), rows of 3
+//   total_energy_batch(k3, ...)                       dynamics/chain.hpp), rows of 3
 //   (sim/batch_step.hpp: rk4_step_batch, the RK4 step of each row, 2 and 3 links, on the same
 //   machinery)
 //
@@ -332,7 +332,8 @@ struct InverseDynamicsEval {
     return V(exoleg::inverse_dynamics(k, joint_trig_lanes(k, q), qd, qdd));
   }
 };
-/// T + V (dynamics.hpp's total_energy; the 2-link leg).
+/// T + V (dynamics.hpp's total_energy; the 3-link leg's closed form of dynamics/chain.hpp,
+/// from the 3-link kernel's trigonometry).
 struct TotalEnergyEval {
   static constexpr int kInputs = 2;  // q, qd
   static constexpr bool kScalarOutput = true;
@@ -340,10 +341,17 @@ struct TotalEnergyEval {
   EXOLEG_SINCOS_INLINE static const K& prepare(const K& k) noexcept {
     return k;
   }
-  template <class K, class V>
-  EXOLEG_SINCOS_INLINE static auto apply(const K& k, const V& q, const V& qd,
-                                         const V& /*unused*/) noexcept {
+  template <class L>
+  EXOLEG_SINCOS_INLINE static L apply(const DynamicsCoefficients<L>& k, const Vector2<L>& q,
+                                      const Vector2<L>& qd, const Vector2<L>& /*unused*/) noexcept {
     return exoleg::total_energy(k, q, qd);
+  }
+  template <class L>
+  EXOLEG_SINCOS_INLINE static L apply(const ThreeLinkCoefficients<L>& k, const JointVector<L, 3>& q,
+                                      const JointVector<L, 3>& qd,
+                                      const JointVector<L, 3>& /*unused*/) noexcept {
+    const auto a = ThreeLinkKernel<L, LanesTrig>::trig_of(q);
+    return detail::three_link_energy_from(k, a.s1, a.c1, a.s2, a.c2, a.s3, a.c3, qd);
   }
 };
 
@@ -522,6 +530,24 @@ void inverse_dynamics_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t 
   detail::run_batch(
       detail::DynamicsRows<ThreeLinkCoefficients, Scalar, true, 3, detail::InverseDynamicsEval>{
           {k}, n, {q, qd, qdd}, tau});
+}
+
+/// T + V [J] of n rows of one 3-link leg (q, qd rows of 3 [rad], [rad/s]; energy 1 a row): the
+/// closed form's total_energy (dynamics/chain.hpp).
+template <class Scalar>
+void total_energy_batch(const ThreeLinkCoefficients<Scalar>& k, std::size_t n, const Scalar* q,
+                        const Scalar* qd, Scalar* energy) noexcept {
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, false, 3, detail::TotalEnergyEval>{
+          {&k}, n, {q, qd, nullptr}, energy});
+}
+/// The 3-link total_energy_batch with row i of leg k[i].
+template <class Scalar>
+void total_energy_batch(const ThreeLinkCoefficients<Scalar>* k, std::size_t n, const Scalar* q,
+                        const Scalar* qd, Scalar* energy) noexcept {
+  detail::run_batch(
+      detail::DynamicsRows<ThreeLinkCoefficients, Scalar, true, 3, detail::TotalEnergyEval>{
+          {k}, n, {q, qd, nullptr}, energy});
 }
 
 }  // namespace exoleg

@@ -549,6 +549,48 @@ JointVector<Scalar, 3> gravity(const ThreeLinkCoefficients<Scalar>& k,
   return gravity(k, detail::three_link_trig(q));
 }
 
+namespace detail {
+/// T + V [J] of the closed form from the joint angles' sines and cosines (any trigonometry
+/// policy: exoleg::sincos here, LanesTrig in dynamics/batch.hpp) and qd [rad/s]: T = 1/2 qd' M
+/// qd with the closed form's M, and V = g1 sin phi1 + g2 sin phi2 + g3 sin phi3 (the absolute
+/// angles by the angle-sum identities, as three_link_trig_from), whose derivatives dV/dq_i
+/// are the gravity torques above. With the g_i of coefficients(chain), V is the chain's
+/// g sum_i m_i y_i (y of each centre of mass, up from the hip; zero with the links
+/// horizontal), term by term: m1 lc1 sin phi1 + m2 (L1 sin phi1 + lc2 sin phi2) + m3 (L1 sin
+/// phi1 + L2 sin phi2 + lc3 sin phi3), collected by sin phi_i (docs/model.md, "Three links").
+template <class Scalar>
+Scalar three_link_energy_from(const ThreeLinkCoefficients<Scalar>& k, const Scalar& s1,
+                              const Scalar& c1, const Scalar& s2, const Scalar& c2,
+                              const Scalar& s3, const Scalar& c3,
+                              const JointVector<Scalar, 3>& qd) noexcept {
+  const ThreeLinkTrig<Scalar> t = three_link_trig_from(s1, c1, s2, c2, s3, c3);
+  const Scalar sphi2 = s1 * c2 + c1 * s2;
+  const Scalar sphi3 = sphi2 * c3 + t.cphi2 * s3;
+  const Scalar T = Scalar(0.5) * qd.dot(three_link_mass_matrix(k, t) * qd);
+  return T + (k.g1 * s1 + k.g2 * sphi2 + k.g3 * sphi3);
+}
+}  // namespace detail
+
+/// Total mechanical energy T + V [J] of the 3-link leg by its closed form
+/// (detail::three_link_energy_from: equal to the chain's total_energy to rounding); q [rad],
+/// qd [rad/s].
+template <class Scalar>
+Scalar total_energy(const ThreeLinkCoefficients<Scalar>& k,
+                    const detail::identity_t<JointVector<Scalar, 3>>& q,
+                    const detail::identity_t<JointVector<Scalar, 3>>& qd) noexcept {
+  using detail::cos_of;
+  using detail::sin_of;
+  if constexpr (std::is_floating_point_v<Scalar>) {
+    Scalar s1, c1, s2, c2, s3, c3;
+    sincos2(q(0), q(1), s1, c1, s2, c2);
+    sincos(q(2), s3, c3);
+    return detail::three_link_energy_from(k, s1, c1, s2, c2, s3, c3, qd);
+  } else {
+    return detail::three_link_energy_from(k, sin_of(q(0)), cos_of(q(0)), sin_of(q(1)), cos_of(q(1)),
+                                          sin_of(q(2)), cos_of(q(2)), qd);
+  }
+}
+
 /// Viscous friction torques B qd [N m] of the closed form's constants; qd [rad/s].
 template <class Scalar>
 JointVector<Scalar, 3> friction(const ThreeLinkCoefficients<Scalar>& k,

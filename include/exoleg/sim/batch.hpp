@@ -172,33 +172,21 @@ void batch_one(const BatchCase<Scalar, N>& c, const Options& options,
 /// population splits into groups for every thread).
 inline constexpr std::size_t kRk4LanesGroup = 64;
 
-/// The lanes' leg of N joints: its coefficients for the RK4 batch (DynamicsCoefficients,
-/// ThreeLinkCoefficients: sim/batch_step.hpp) and the model that gives simulate()'s energy
-/// column (LegModel, LegChain).
+/// The coefficients of a leg of N joints that the RK4 batch steps (sim/batch_step.hpp).
 template <int N>
-struct LanesLeg;
-template <>
-struct LanesLeg<2> {
-  using Coef = DynamicsCoefficients<double>;
-  using Model = LegModel<double>;
-};
-template <>
-struct LanesLeg<3> {
-  using Coef = ThreeLinkCoefficients<double>;
-  using Model = LegChain<double, 3>;
-};
+using LanesCoefficients =
+    std::conditional_t<N == 2, DynamicsCoefficients<double>, ThreeLinkCoefficients<double>>;
 
-/// Whether case c runs in the lanes of the RK4 batch, and its model and coefficients: a valid
-/// leg and problem, valid RK4 options and constant torques (a torque law is a function of each
-/// case's own time and state: those cases run through simulate()).
+/// Whether case c runs in the lanes of the RK4 batch, and its coefficients: a valid leg and
+/// problem, valid RK4 options and constant torques (a torque law is a function of each case's
+/// own time and state: those cases run through simulate()).
 template <int N>
 bool rk4_lanes_case(const BatchCase<double, N>& c, const Rk4Options<double>& o,
-                    typename LanesLeg<N>::Model& model, typename LanesLeg<N>::Coef& k) {
+                    LanesCoefficients<N>& k) {
   if (c.problem.torque.law) return false;
   const auto m = BatchLeg<double, N>::make(c.subject, c.model_options);
   if (!m.ok() || validate(c.problem) || validate(o, c.problem)) return false;
-  model = m.value();
-  k = coefficients(model);
+  k = coefficients(m.value());
   return true;
 }
 
@@ -213,20 +201,19 @@ bool same_output_grid(const SimulationProblem<double, N>& a,
 /// fixed-step RK4: every output interval split as simulate() splits it (rk4_substeps), its
 /// steps one rk4_integrate_batch over the group's rows (the kernel's anchored step of
 /// sim/kernel_rk4.hpp; the same equations as simulate()'s RK4, agreeing to rounding: tests/batch).
-/// Each summary is reduced as summarize() reduces a trajectory (the energy of the 2-link leg
-/// through total_energy_batch, of the 3-link leg through its chain's total_energy, as simulate()
-/// records it); a case whose state or energy stops being finite at an output is run again alone
-/// through simulate(), for its failure as simulate() reports it.
+/// Each summary is reduced as summarize() reduces a trajectory (the energies through
+/// total_energy_batch: the closed form's, which simulate()'s model gives to rounding); a case
+/// whose state or energy stops being finite at an output is run again alone through simulate(),
+/// for its failure as simulate() reports it.
 template <int N>
 void rk4_lanes_group(const std::vector<BatchCase<double, N>>& cases,
                      const std::vector<std::size_t>& idx,
-                     const std::vector<typename LanesLeg<N>::Model>& models,
-                     const std::vector<typename LanesLeg<N>::Coef>& coef,
-                     const Rk4Options<double>& o, std::vector<BatchSummary<double, N>>& out) {
+                     const std::vector<LanesCoefficients<N>>& coef, const Rk4Options<double>& o,
+                     std::vector<BatchSummary<double, N>>& out) {
   constexpr std::size_t kN = static_cast<std::size_t>(N);
   const std::size_t g = idx.size();
   std::vector<double> x(2 * kN * g), u(kN * g), q(kN * g), qd(kN * g), e(g);
-  std::vector<typename LanesLeg<N>::Coef> legs(g);
+  std::vector<LanesCoefficients<N>> legs(g);
   std::vector<char> failed(g, 0);
   for (std::size_t j = 0; j < g; ++j) {
     const SimulationProblem<double, N>& p = cases[idx[j]].problem;
@@ -255,14 +242,7 @@ void rk4_lanes_group(const std::vector<BatchCase<double, N>>& cases,
         qd[kN * j + c] = x[2 * kN * j + 2 * c + 1];
       }
     }
-    if constexpr (N == 2) {
-      total_energy_batch(legs.data(), g, q.data(), qd.data(), e.data());
-    } else {
-      for (std::size_t j = 0; j < g; ++j) {
-        e[j] = total_energy(models[idx[j]], JointVector<double, N>(q.data() + kN * j),
-                            JointVector<double, N>(qd.data() + kN * j));
-      }
-    }
+    total_energy_batch(legs.data(), g, q.data(), qd.data(), e.data());
     for (std::size_t j = 0; j < g; ++j) {
       if (failed[j]) continue;
       const JointState<double, N> xs(x.data() + 2 * kN * j);
@@ -307,12 +287,11 @@ void rk4_lanes_group(const std::vector<BatchCase<double, N>>& cases,
 template <int N>
 void rk4_lanes_batch(const std::vector<BatchCase<double, N>>& cases, const Rk4Options<double>& o,
                      unsigned threads, std::vector<BatchSummary<double, N>>& out) {
-  std::vector<typename LanesLeg<N>::Model> models(cases.size());
-  std::vector<typename LanesLeg<N>::Coef> coef(cases.size());
+  std::vector<LanesCoefficients<N>> coef(cases.size());
   std::vector<std::vector<std::size_t>> groups;
   std::vector<std::size_t> alone;
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (!rk4_lanes_case<N>(cases[i], o, models[i], coef[i])) {
+    if (!rk4_lanes_case<N>(cases[i], o, coef[i])) {
       alone.push_back(i);
       continue;
     }
@@ -324,7 +303,7 @@ void rk4_lanes_batch(const std::vector<BatchCase<double, N>>& cases, const Rk4Op
   }
   parallel_for(groups.size() + alone.size(), threads, [&](std::size_t w) {
     if (w < groups.size()) {
-      rk4_lanes_group<N>(cases, groups[w], models, coef, o, out);
+      rk4_lanes_group<N>(cases, groups[w], coef, o, out);
     } else {
       const std::size_t i = alone[w - groups.size()];
       batch_one(cases[i], o, out[i]);
