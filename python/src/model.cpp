@@ -261,7 +261,9 @@ Array peak_torques(const Model& like, const Column& height, const Column& mass, 
 }
 
 /// Peak |tau_i| [N m] (n, 3) of each 3-link subject of `like`'s options over one motion (the
-/// rows of q, qd, qdd), by the closed-form inverse dynamics (ThreeLinkCoefficients).
+/// rows of q, qd, qdd), by the closed-form inverse dynamics (ThreeLinkCoefficients): one
+/// inverse_dynamics_batch a subject over the motion's samples (dynamics/batch.hpp, in SIMD
+/// lanes).
 Array peak_torques3(const Model3& like, const Column& height, const Column& mass, const Rows& q,
                     const Rows& qd, const Rows& qdd) {
   const std::size_t n = height.shape(0);
@@ -274,6 +276,7 @@ Array peak_torques3(const Model3& like, const Column& height, const Column& mass
   std::size_t bad = 0;
   {
     nb::gil_scoped_release release;
+    std::vector<double> tau(3 * t);
     for (std::size_t i = 0; i < n; ++i) {
       const Result<LegChain<double, 3>> leg =
           try_make_leg_chain3(Subject<double>{height.data()[i], mass.data()[i]}, like.options);
@@ -283,10 +286,10 @@ Array peak_torques3(const Model3& like, const Column& height, const Column& mass
         break;
       }
       const ThreeLinkCoefficients<double> k = coefficients(leg.value());
+      inverse_dynamics_batch(k, t, q.data(), qd.data(), qdd.data(), tau.data());
       Eigen::Vector3d peak = Eigen::Vector3d::Zero();
       for (std::size_t j = 0; j < t; ++j) {
-        const Eigen::Vector3d tau = inverse_dynamics(k, row<3>(q, j), row<3>(qd, j), row<3>(qdd, j));
-        peak = peak.cwiseMax(tau.cwiseAbs());
+        peak = peak.cwiseMax(Eigen::Map<const Eigen::Vector3d>(tau.data() + 3 * j).cwiseAbs());
       }
       Eigen::Map<Eigen::Vector3d>(out + 3 * i) = peak;
     }
